@@ -1,0 +1,21 @@
+# Every dependency comes from a Debian 12 package; cmake/setup.sh installs them.
+# ../shared/NOTES-deps.md explains the odd ones (Bullet via pkg-config).
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Double precision Bullet, to match the double geometry. Its CMake config is broken on Debian.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+if(PILESAFE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(PILESAFE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: installs the Debian packages pilesafe needs
+# (idempotent; as root, or through sudo), configures and builds with the `release` preset,
+# then runs the main job or the tests.
+#
+#   cmake/setup.sh deps    install missing Debian packages only
+#   cmake/setup.sh build   deps + configure + build
+#   cmake/setup.sh demo    build + the main job
+#   cmake/setup.sh test    build + the whole test suite (what CI runs)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# Only what the build uses, each with --no-install-recommends.
+PACKAGES=(
+  cmake ninja-build g++ ccache pkg-config
+  libeigen3-dev libfcl-dev libspdlog-dev libfmt-dev
+  libprotobuf-dev protobuf-compiler
+  libbullet-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+log() { printf '[setup] %s\n' "$*" >&2; }
+
+install_deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]} == 0)); then
+    log "all ${#PACKAGES[@]} Debian packages present"
+    return
+  fi
+  local sudo=()
+  ((EUID == 0)) || sudo=(sudo)
+  log "installing: ${missing[*]}"
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  install_deps
+  cmake --preset release
+  cmake --build --preset release
+}
+
+case "${1:-}" in
+  deps) install_deps ;;
+  build) build ;;
+  demo)
+    build
+    log "main job: pilesafe overlaps on the bundled example scene"
+    build/release/tools/pilesafe/pilesafe overlaps tests/data/overlapping_boxes.json
+    ;;
+  test)
+    build
+    ctest --preset release
+    ;;
+  *)
+    sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac

@@ -1,0 +1,6 @@
+# The algorithms, one library per module. Dependencies between modules are explicit here.
+add_subdirectory(common)
+add_subdirectory(geometry)
+add_subdirectory(collision)
+add_subdirectory(scene)
+add_subdirectory(io)

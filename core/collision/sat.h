@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "core/geometry/convex_polyhedron.h"
+
+namespace pilesafe {
+
+/// Which family of fundamental axes gave the minimum translation.
+enum class SatAxisKind { kFaceOfA, kFaceOfB, kEdgeEdge };
+
+/// Inter-penetration of two convex polyhedra (thesis Algorithm 4.1, corrected).
+struct Penetration {
+  double depth = 0.0;              ///< depth of penetration (DOP), metres, > 0
+  Eigen::Vector3d mtv_W;           ///< minimum translation that moves `a` out of `b`; |mtv| = depth
+  Eigen::Vector3d axis_W;          ///< unit axis of least overlap, mtv_W = ±depth · axis_W
+  SatAxisKind axis_kind = SatAxisKind::kFaceOfA;
+};
+
+/// Exact depth of penetration and minimum translation vector of two convex polyhedra by
+/// the separating-axis test.
+///
+/// Both polyhedra are in the world frame. The fundamental axes are every unique face
+/// normal of both and the cross product of every unique edge direction of `a` with every
+/// unique edge direction of `b` (pairs that are parallel to within
+/// ConvexPolyhedron::kParallelTolerance are skipped: their axes are covered by the face
+/// normals). On each axis the overlap is the shorter of the two slides that pull the
+/// projections apart; the depth is the least overlap over all axes.
+///
+/// Returns std::nullopt when the polyhedra are separated or touching, i.e. when some axis
+/// has an overlap ≤ `tolerance` (metres); the search stops at the first such axis.
+/// Otherwise translating `a` by `mtv_W` leaves the two touching.
+std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
+                                           double tolerance = 0.0);
+
+}  // namespace pilesafe

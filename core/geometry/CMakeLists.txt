@@ -1,0 +1,4 @@
+pilesafe_module(geometry
+  SOURCES shape.cc convex_polyhedron.cc
+  PUBLIC_LINKS pilesafe::common Eigen3::Eigen
+  PRIVATE_LINKS PkgConfig::BULLET fmt::fmt)

@@ -1,0 +1,352 @@
+#include "core/geometry/convex_polyhedron.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <numbers>
+
+#include <LinearMath/btConvexHullComputer.h>
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+
+namespace pilesafe {
+namespace {
+
+// Relative to the size of the hull: how far a vertex may lie off its face's plane.
+constexpr double kPlanarityTolerance = 1e-8;
+
+bool IsParallel(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+  return u.cross(v).norm() < ConvexPolyhedron::kParallelTolerance;
+}
+
+// Appends unit vector `d` unless a parallel (or anti-parallel) one is already there.
+void AddUniqueDirection(const Eigen::Vector3d& d, std::vector<Eigen::Vector3d>* set) {
+  for (const auto& u : *set) {
+    if (IsParallel(u, d)) return;
+  }
+  set->push_back(d);
+}
+
+// Index of the ring vertex k whose angle 2πk/n is nearest to atan2(y, x), i.e. the one
+// maximising x cos θk + y sin θk.
+int NearestRingIndex(double x, double y, int n) {
+  const double angle = std::atan2(y, x);
+  int k = static_cast<int>(std::lround(angle * n / (2.0 * std::numbers::pi)));
+  k %= n;
+  return k < 0 ? k + n : k;
+}
+
+Interval ProjectRing(const internal::RingSupport& ring, const Eigen::Vector3d& axis_W) {
+  const Eigen::Vector3d d_B = ring.R_WB.transpose() * axis_W;
+  const int n = ring.segments;
+  const auto ring_dot = [&](int k) {
+    const double angle = 2.0 * std::numbers::pi * k / n;
+    return d_B.x() * std::cos(angle) + d_B.y() * std::sin(angle);
+  };
+  // ring_dot(k) is the projection of the unit-radius vertex k; the extremes are the
+  // vertices nearest the axis direction and its opposite.
+  const double m_max = ring_dot(NearestRingIndex(d_B.x(), d_B.y(), n));
+  const double m_min = ring_dot(NearestRingIndex(-d_B.x(), -d_B.y(), n));
+  const double z_reach = ring.half_height * std::abs(d_B.z());
+  Interval out{ring.end_radius * m_min - z_reach, ring.end_radius * m_max + z_reach};
+  if (ring.mid_radius > 0.0) {
+    out.min = std::min(out.min, ring.mid_radius * m_min);
+    out.max = std::max(out.max, ring.mid_radius * m_max);
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace internal {
+
+Eigen::Vector3d NewellNormal(const std::vector<Eigen::Vector3d>& vertices, const std::vector<int>& loop) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < loop.size(); ++i) {
+    n += vertices[loop[i]].cross(vertices[loop[(i + 1) % loop.size()]]);
+  }
+  return n;
+}
+
+void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices,
+                        const std::vector<std::vector<int>>& loops, double distance_tolerance,
+                        std::vector<Eigen::Vector3d>* merged_vertices,
+                        std::vector<std::vector<int>>* merged_loops) {
+  const int num_faces = static_cast<int>(loops.size());
+  std::vector<Eigen::Vector3d> normals;
+  for (const auto& loop : loops) normals.push_back(NewellNormal(vertices, loop).normalized());
+  std::map<std::pair<int, int>, int> face_of_edge;
+  for (int f = 0; f < num_faces; ++f) {
+    for (size_t i = 0; i < loops[f].size(); ++i) {
+      face_of_edge[{loops[f][i], loops[f][(i + 1) % loops[f].size()]}] = f;
+    }
+  }
+  // Union-find over faces joined by an edge whose two faces lie in one plane.
+  std::vector<int> group(num_faces);
+  std::iota(group.begin(), group.end(), 0);
+  const auto find = [&](int f) {
+    while (group[f] != f) f = group[f] = group[group[f]];
+    return f;
+  };
+  const auto coplanar = [&](int f, int g) {
+    if (normals[f].cross(normals[g]).norm() > ConvexPolyhedron::kParallelTolerance ||
+        normals[f].dot(normals[g]) < 0.0) {
+      return false;
+    }
+    const double offset = normals[f].dot(vertices[loops[f][0]]);
+    for (int v : loops[g]) {
+      if (std::abs(normals[f].dot(vertices[v]) - offset) > distance_tolerance) return false;
+    }
+    return true;
+  };
+  for (const auto& [edge, f] : face_of_edge) {
+    const auto reverse = face_of_edge.find({edge.second, edge.first});
+    if (reverse != face_of_edge.end() && find(f) != find(reverse->second) && coplanar(f, reverse->second)) {
+      group[find(f)] = find(reverse->second);
+    }
+  }
+  // Each group's boundary: its directed edges whose reverse belongs to another group.
+  std::map<int, std::map<int, int>> next_in_group;  // group -> tail -> head
+  for (const auto& [edge, f] : face_of_edge) {
+    const auto reverse = face_of_edge.find({edge.second, edge.first});
+    if (reverse == face_of_edge.end() || find(reverse->second) != find(f)) {
+      next_in_group[find(f)][edge.first] = edge.second;
+    }
+  }
+  std::vector<std::vector<int>> boundary_loops;
+  for (const auto& [g, next] : next_in_group) {
+    std::vector<int> loop;
+    int v = next.begin()->first;
+    do {
+      loop.push_back(v);
+      const auto it = next.find(v);
+      if (it == next.end() || loop.size() > next.size()) {
+        throw InputError("the hull's faces do not form closed polygons");
+      }
+      v = it->second;
+    } while (v != loop.front());
+    boundary_loops.push_back(std::move(loop));
+  }
+  // Drop vertices that lie on a straight run of a loop (they are on an edge, not corners),
+  // then those that no loop uses.
+  std::vector<int> uses(vertices.size(), 0);
+  for (auto& loop : boundary_loops) {
+    std::vector<int> corners;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Eigen::Vector3d& p = vertices[loop[(i + loop.size() - 1) % loop.size()]];
+      const Eigen::Vector3d& v = vertices[loop[i]];
+      const Eigen::Vector3d& q = vertices[loop[(i + 1) % loop.size()]];
+      const Eigen::Vector3d in = (v - p).normalized(), out = (q - v).normalized();
+      if (in.cross(out).norm() > ConvexPolyhedron::kParallelTolerance || in.dot(out) < 0.0) {
+        corners.push_back(loop[i]);
+      }
+    }
+    loop = std::move(corners);
+    for (int v : loop) ++uses[v];
+  }
+  std::vector<int> new_index(vertices.size(), -1);
+  merged_vertices->clear();
+  for (size_t v = 0; v < vertices.size(); ++v) {
+    if (uses[v] > 0) {
+      new_index[v] = static_cast<int>(merged_vertices->size());
+      merged_vertices->push_back(vertices[v]);
+    }
+  }
+  merged_loops->clear();
+  for (const auto& loop : boundary_loops) {
+    std::vector<int> renumbered;
+    for (int v : loop) renumbered.push_back(new_index[v]);
+    merged_loops->push_back(std::move(renumbered));
+  }
+}
+
+}  // namespace internal
+
+ConvexPolyhedron ConvexPolyhedron::FromPoints(const std::vector<Eigen::Vector3d>& points_W) {
+  ConvexPolyhedron polyhedron;
+  polyhedron.BuildFromHull(points_W);
+  return polyhedron;
+}
+
+ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_WB) {
+  ValidateShape(shape);
+  const Eigen::Isometry3d X = X_WB.ToIsometry();
+  std::vector<Eigen::Vector3d> points_W;
+  for (const auto& p_B : ShapePoints(shape)) points_W.push_back(X * p_B);
+
+  ConvexPolyhedron polyhedron;
+  polyhedron.BuildFromHull(points_W);
+  polyhedron.p_WB_ = X_WB.p_WB;
+  const Eigen::Matrix3d R_WB = X.linear();
+  if (const auto* box = std::get_if<Box>(&shape)) {
+    polyhedron.support_ = internal::BoxSupport{R_WB, box->size / 2.0};
+  } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
+    polyhedron.support_ = internal::RingSupport{R_WB, cylinder->segments, cylinder->radius, 0.0,
+                                                cylinder->height / 2.0};
+  } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
+    polyhedron.support_ = internal::RingSupport{R_WB, barrel->segments, barrel->end_radius,
+                                                barrel->mid_radius, barrel->height / 2.0};
+  }
+  return polyhedron;
+}
+
+void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_W) {
+  if (points_W.size() < 4) {
+    throw InputError(fmt::format("a polyhedron needs at least 4 points, got {}", points_W.size()));
+  }
+  btConvexHullComputer hull;
+  hull.compute(points_W.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points_W.size()),
+               0.0, 0.0);
+  const Eigen::AlignedBox3d input_box = [&] {
+    Eigen::AlignedBox3d box;
+    for (const auto& p : points_W) box.extend(p);
+    return box;
+  }();
+  const double scale = std::max(input_box.diagonal().norm(), 1e-300);
+  if (hull.faces.size() < 4) {
+    throw InputError("the points are coplanar or collinear: they span no volume");
+  }
+
+  // The hull computer works on quantised coordinates: take each vertex back to the exact
+  // input point it came from.
+  std::vector<Eigen::Vector3d> hull_vertices;
+  for (int i = 0; i < hull.vertices.size(); ++i) {
+    const Eigen::Vector3d q(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
+    const auto nearest = std::min_element(points_W.begin(), points_W.end(),
+                                          [&](const auto& a, const auto& b) {
+                                            return (a - q).squaredNorm() < (b - q).squaredNorm();
+                                          });
+    hull_vertices.push_back(*nearest);
+  }
+  std::vector<std::vector<int>> hull_loops;
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    std::vector<int> loop;
+    const btConvexHullComputer::Edge* start = &hull.edges[hull.faces[f]];
+    const btConvexHullComputer::Edge* e = start;
+    do {
+      loop.push_back(e->getTargetVertex());
+      e = e->getNextEdgeOfFace();
+    } while (e != start);
+    hull_loops.push_back(std::move(loop));
+  }
+  // Quantisation splits faces that are planar up to rounding (a rotated box's, a barrel's
+  // trapezoids) into triangles: merge them back.
+  std::vector<std::vector<int>> loops;
+  internal::MergeCoplanarFaces(hull_vertices, hull_loops, kPlanarityTolerance * scale, &vertices_W_, &loops);
+
+  faces_.clear();
+  for (auto& loop : loops) {
+    Face face;
+    face.loop = std::move(loop);
+    face.n_W = internal::NewellNormal(vertices_W_, face.loop);
+    if (face.n_W.norm() <= std::numeric_limits<double>::min()) {
+      throw InputError("the hull has a face of zero area");
+    }
+    face.n_W.normalize();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int v : face.loop) mean += vertices_W_[v];
+    face.offset = face.n_W.dot(mean / static_cast<double>(face.loop.size()));
+    faces_.push_back(std::move(face));
+  }
+
+  // Volume and centroid from tetrahedra between an interior point and a fan of each face.
+  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+  for (const auto& v : vertices_W_) inside += v;
+  inside /= static_cast<double>(vertices_W_.size());
+  volume_ = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const auto& face : faces_) {
+    const Eigen::Vector3d& a = vertices_W_[face.loop[0]];
+    for (size_t i = 1; i + 1 < face.loop.size(); ++i) {
+      const Eigen::Vector3d& b = vertices_W_[face.loop[i]];
+      const Eigen::Vector3d& c = vertices_W_[face.loop[i + 1]];
+      const double v = (a - inside).dot((b - inside).cross(c - inside)) / 6.0;
+      volume_ += v;
+      moment += v * (inside + a + b + c) / 4.0;
+    }
+  }
+  if (!(volume_ > 1e-12 * scale * scale * scale)) {
+    throw InputError("the points span no volume (degenerate polyhedron)");
+  }
+  centroid_W_ = moment / volume_;
+
+  // Closed and convex: every face planar and every vertex behind every face's plane.
+  for (const auto& face : faces_) {
+    for (int v : face.loop) {
+      if (std::abs(face.n_W.dot(vertices_W_[v]) - face.offset) > kPlanarityTolerance * scale) {
+        throw InputError("the hull has a non-planar face");
+      }
+    }
+    for (const auto& v : vertices_W_) {
+      if (face.n_W.dot(v) - face.offset > kPlanarityTolerance * scale) {
+        throw InputError("the polyhedron is not convex");
+      }
+    }
+  }
+
+  edges_.clear();
+  std::map<std::pair<int, int>, int> face_of_directed_edge;
+  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) {
+    const auto& loop = faces_[f].loop;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      face_of_directed_edge[{loop[i], loop[(i + 1) % loop.size()]}] = f;
+    }
+  }
+  for (const auto& [directed, face] : face_of_directed_edge) {
+    const auto [tail, head] = directed;
+    const auto reverse = face_of_directed_edge.find({head, tail});
+    if (reverse == face_of_directed_edge.end()) {
+      throw InputError("the hull is not a closed surface (an edge borders one face)");
+    }
+    if (tail < head) edges_.push_back(Edge{tail, head, face, reverse->second});
+  }
+  if (static_cast<int>(vertices_W_.size()) - static_cast<int>(edges_.size()) +
+          static_cast<int>(faces_.size()) != 2) {
+    throw InputError("the hull is not a closed surface (Euler characteristic is not 2)");
+  }
+
+  unique_normals_W_.clear();
+  for (const auto& face : faces_) AddUniqueDirection(face.n_W, &unique_normals_W_);
+  unique_edges_W_.clear();
+  for (const auto& edge : edges_) {
+    AddUniqueDirection((vertices_W_[edge.head] - vertices_W_[edge.tail]).normalized(),
+                       &unique_edges_W_);
+  }
+
+  bounding_box_W_.setEmpty();
+  for (const auto& v : vertices_W_) bounding_box_W_.extend(v);
+  support_ = internal::VertexSupport{};
+}
+
+Interval ConvexPolyhedron::Project(const Eigen::Vector3d& axis_W) const {
+  if (const auto* box = std::get_if<internal::BoxSupport>(&support_)) {
+    const double center = axis_W.dot(p_WB_);
+    const double reach = (box->R_WB.transpose() * axis_W).cwiseAbs().dot(box->half_size);
+    return {center - reach, center + reach};
+  }
+  if (const auto* ring = std::get_if<internal::RingSupport>(&support_)) {
+    const double center = axis_W.dot(p_WB_);
+    const Interval local = ProjectRing(*ring, axis_W);
+    return {center + local.min, center + local.max};
+  }
+  Interval out{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const auto& v : vertices_W_) {
+    const double s = axis_W.dot(v);
+    out.min = std::min(out.min, s);
+    out.max = std::max(out.max, s);
+  }
+  return out;
+}
+
+void ConvexPolyhedron::Translate(const Eigen::Vector3d& t_W) {
+  for (auto& v : vertices_W_) v += t_W;
+  for (auto& face : faces_) face.offset += face.n_W.dot(t_W);
+  centroid_W_ += t_W;
+  p_WB_ += t_W;
+  bounding_box_W_.translate(t_W);
+}
+
+}  // namespace pilesafe

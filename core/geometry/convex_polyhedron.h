@@ -1,0 +1,124 @@
+#pragma once
+
+#include <variant>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/geometry/pose.h"
+#include "core/geometry/shape.h"
+
+namespace pilesafe {
+
+/// Closed interval of a polyhedron's projection on an axis, in metres along that axis.
+struct Interval {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+namespace internal {
+
+/// Closed-form projection of a box, given by its half extents along the columns of R_WB.
+struct BoxSupport {
+  Eigen::Matrix3d R_WB;
+  Eigen::Vector3d half_size;
+};
+
+/// Closed-form projection of a cylinder (no middle ring) or a barrel: rings of a regular
+/// polygon around B's z axis, vertex k at angle 2πk/segments.
+struct RingSupport {
+  Eigen::Matrix3d R_WB;
+  int segments = 0;
+  double end_radius = 0.0;
+  double mid_radius = 0.0;  // 0 for a cylinder
+  double half_height = 0.0;
+};
+
+/// Projection by scanning every vertex (hulls of arbitrary points).
+struct VertexSupport {};
+
+using Support = std::variant<VertexSupport, BoxSupport, RingSupport>;
+
+/// Newell's normal of a polygon loop (not normalised; its length is twice the area).
+Eigen::Vector3d NewellNormal(const std::vector<Eigen::Vector3d>& vertices, const std::vector<int>& loop);
+
+/// Merges adjacent faces that lie in one plane (normals parallel within
+/// ConvexPolyhedron::kParallelTolerance, vertices within `distance_tolerance` of the plane)
+/// and drops the vertices that are then no corner of any face.
+/// @throws InputError when the faces do not form a closed surface.
+void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices,
+                        const std::vector<std::vector<int>>& loops, double distance_tolerance,
+                        std::vector<Eigen::Vector3d>* merged_vertices,
+                        std::vector<std::vector<int>>* merged_loops);
+
+}  // namespace internal
+
+/// A closed convex polyhedron in the world frame W, with the features that the
+/// separating-axis test and the contact analysis need.
+///
+/// Faces have outward unit normals and vertex loops counter-clockwise seen from outside;
+/// coplanar facets are merged. `unique_face_normals()` holds one normal per family of
+/// parallel faces (n and −n are one axis) and `unique_edge_directions()` one unit vector
+/// per family of parallel edges, both merged when the sine of the angle between them is
+/// below kParallelTolerance.
+///
+/// Right:  auto P = ConvexPolyhedron::FromShape(Box{{0.6, 0.4, 0.3}}, X_WB);
+/// Wrong:  building one per SAT query in a search loop; build once and Translate() it.
+class ConvexPolyhedron {
+ public:
+  /// Sine of the largest angle at which two directions still count as parallel.
+  static constexpr double kParallelTolerance = 1e-7;
+
+  struct Face {
+    Eigen::Vector3d n_W;      ///< outward unit normal
+    double offset = 0.0;      ///< the face's plane is {x : n_W·x = offset}
+    std::vector<int> loop;    ///< vertex indices, counter-clockwise seen from outside
+  };
+
+  struct Edge {
+    int tail = 0;          ///< vertex index
+    int head = 0;          ///< vertex index
+    int left_face = 0;     ///< face whose loop runs tail → head
+    int right_face = 0;    ///< face whose loop runs head → tail
+  };
+
+  /// The convex hull of `points_W`.
+  /// @throws InputError when the points span no volume (fewer than 4 points not in a plane).
+  static ConvexPolyhedron FromPoints(const std::vector<Eigen::Vector3d>& points_W);
+
+  /// `shape` placed at X_WB. Boxes, cylinders and barrels keep a closed-form projection.
+  /// @throws InputError when ValidateShape(shape) fails or the hull is degenerate.
+  static ConvexPolyhedron FromShape(const Shape& shape, const Pose& X_WB);
+
+  const std::vector<Eigen::Vector3d>& vertices() const { return vertices_W_; }
+  const std::vector<Face>& faces() const { return faces_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  const std::vector<Eigen::Vector3d>& unique_face_normals() const { return unique_normals_W_; }
+  const std::vector<Eigen::Vector3d>& unique_edge_directions() const { return unique_edges_W_; }
+  const Eigen::Vector3d& centroid() const { return centroid_W_; }
+  double volume() const { return volume_; }
+  const Eigen::AlignedBox3d& bounding_box() const { return bounding_box_W_; }
+
+  /// Extent of the polyhedron along `axis_W` (any non-zero vector; a unit one gives metres).
+  Interval Project(const Eigen::Vector3d& axis_W) const;
+
+  /// Moves the polyhedron by t_W; normals and directions are unchanged.
+  void Translate(const Eigen::Vector3d& t_W);
+
+ private:
+  ConvexPolyhedron() = default;
+  void BuildFromHull(const std::vector<Eigen::Vector3d>& points_W);
+
+  std::vector<Eigen::Vector3d> vertices_W_;
+  std::vector<Face> faces_;
+  std::vector<Edge> edges_;
+  std::vector<Eigen::Vector3d> unique_normals_W_;
+  std::vector<Eigen::Vector3d> unique_edges_W_;
+  Eigen::Vector3d centroid_W_ = Eigen::Vector3d::Zero();
+  double volume_ = 0.0;
+  Eigen::AlignedBox3d bounding_box_W_;
+  internal::Support support_;
+  Eigen::Vector3d p_WB_ = Eigen::Vector3d::Zero();  // origin of the closed-form support
+};
+
+}  // namespace pilesafe

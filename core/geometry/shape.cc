@@ -1,0 +1,96 @@
+#include "core/geometry/shape.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/common/format.h"
+#include "core/common/input_error.h"
+
+namespace pilesafe {
+namespace {
+
+bool IsPositive(double x) { return std::isfinite(x) && x > 0.0; }
+
+void CheckSegments(const char* kind, int segments) {
+  if (segments < 3) {
+    throw InputError(fmt::format("{} has {} segments; at least 3 are needed", kind, segments));
+  }
+}
+
+void AppendRing(double radius, double z, int segments, std::vector<Eigen::Vector3d>* points) {
+  for (int k = 0; k < segments; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / segments;
+    points->emplace_back(radius * std::cos(angle), radius * std::sin(angle), z);
+  }
+}
+
+}  // namespace
+
+std::string ShapeKindName(const Shape& shape) {
+  static constexpr const char* kNames[] = {"box", "cylinder", "barrel", "convex"};
+  return kNames[shape.index()];
+}
+
+void ValidateShape(const Shape& shape) {
+  if (const auto* box = std::get_if<Box>(&shape)) {
+    if (!(IsPositive(box->size.x()) && IsPositive(box->size.y()) && IsPositive(box->size.z()))) {
+      throw InputError(fmt::format("box size {} has a non-positive or non-finite edge",
+                                   FormatVector(box->size)));
+    }
+  } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
+    if (!IsPositive(cylinder->radius) || !IsPositive(cylinder->height)) {
+      throw InputError(fmt::format("cylinder radius {} and height {} must be positive",
+                                   cylinder->radius, cylinder->height));
+    }
+    CheckSegments("cylinder", cylinder->segments);
+  } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
+    if (!IsPositive(barrel->end_radius) || !IsPositive(barrel->mid_radius) ||
+        !IsPositive(barrel->height)) {
+      throw InputError(fmt::format(
+          "barrel end_radius {}, mid_radius {} and height {} must be positive",
+          barrel->end_radius, barrel->mid_radius, barrel->height));
+    }
+    if (barrel->mid_radius < barrel->end_radius) {
+      throw InputError(fmt::format(
+          "barrel mid_radius {} is smaller than end_radius {}: the barrel would not be convex",
+          barrel->mid_radius, barrel->end_radius));
+    }
+    CheckSegments("barrel", barrel->segments);
+  } else {
+    const auto& convex = std::get<Convex>(shape);
+    if (convex.vertices_B.size() < 4) {
+      throw InputError(fmt::format("convex shape has {} vertices; at least 4 are needed",
+                                   convex.vertices_B.size()));
+    }
+    for (const auto& v : convex.vertices_B) {
+      if (!v.allFinite()) {
+        throw InputError(fmt::format("convex vertex {} is not finite", FormatVector(v)));
+      }
+    }
+  }
+}
+
+std::vector<Eigen::Vector3d> ShapePoints(const Shape& shape) {
+  std::vector<Eigen::Vector3d> points;
+  if (const auto* box = std::get_if<Box>(&shape)) {
+    const Eigen::Vector3d h = box->size / 2.0;
+    for (int i = 0; i < 8; ++i) {
+      points.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
+                          (i & 4) ? h.z() : -h.z());
+    }
+  } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
+    AppendRing(cylinder->radius, cylinder->height / 2.0, cylinder->segments, &points);
+    AppendRing(cylinder->radius, -cylinder->height / 2.0, cylinder->segments, &points);
+  } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
+    AppendRing(barrel->end_radius, barrel->height / 2.0, barrel->segments, &points);
+    AppendRing(barrel->mid_radius, 0.0, barrel->segments, &points);
+    AppendRing(barrel->end_radius, -barrel->height / 2.0, barrel->segments, &points);
+  } else {
+    points = std::get<Convex>(shape).vertices_B;
+  }
+  return points;
+}
+
+}  // namespace pilesafe

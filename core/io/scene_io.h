@@ -1,0 +1,28 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/scene/scene.h"
+
+namespace pilesafe {
+
+/// Parses a scene in the JSON form of DESIGN.md (Protobuf JSON mapping of
+/// idl/proto/scene.proto) and validates it (ValidateScene). A nearly-unit quaternion
+/// (|‖q‖ − 1| ≤ 1e-3) is normalised; others are rejected.
+/// @param source names the input in error messages (usually the file path).
+/// @throws InputError naming `source`, the object and the field: unknown field, missing
+///         shape or pose, wrong vector length, NaN or Inf, bad shape, duplicate id, ...
+Scene ParseSceneJson(std::string_view json, std::string_view source);
+
+/// Reads and parses a scene file. @throws InputError when it cannot be read or parsed.
+Scene ReadSceneFile(const std::filesystem::path& path);
+
+/// The scene as pretty-printed JSON that ParseSceneJson reads back to an equal Scene.
+std::string SceneToJson(const Scene& scene);
+
+/// Writes SceneToJson(scene) to `path`. @throws std::runtime_error when it cannot write.
+void WriteSceneFile(const Scene& scene, const std::filesystem::path& path);
+
+}  // namespace pilesafe

@@ -1,0 +1,4 @@
+pilesafe_module(scene
+  SOURCES scene.cc
+  PUBLIC_LINKS pilesafe::geometry
+  PRIVATE_LINKS fmt::fmt)

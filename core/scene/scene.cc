@@ -1,0 +1,94 @@
+#include "core/scene/scene.h"
+
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/common/format.h"
+#include "core/common/input_error.h"
+
+namespace pilesafe {
+namespace {
+
+void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source,
+                     std::string_view list) {
+  std::set<std::string> ids;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const SceneObject& object = objects[i];
+    if (object.id.empty()) {
+      throw InputError(fmt::format("{}: {}[{}] has no id", source, list, i));
+    }
+    const auto fail = [&](const std::string& what) {
+      throw InputError(fmt::format("{}: object \"{}\": {}", source, object.id, what));
+    };
+    if (!ids.insert(object.id).second) fail(fmt::format("duplicate id in {}", list));
+    try {
+      ValidateShape(object.shape);
+    } catch (const InputError& e) {
+      fail(e.what());
+    }
+    if (!object.pose.p_WB.allFinite()) {
+      fail(fmt::format("position {} is not finite", FormatVector(object.pose.p_WB)));
+    }
+    const double norm = object.pose.q_WB.norm();
+    if (!object.pose.q_WB.coeffs().allFinite() || std::abs(norm - 1.0) > 1e-9) {
+      fail(fmt::format("orientation {} is not a unit quaternion",
+                       FormatVector(object.pose.q_WB.coeffs())));
+    }
+    if (object.mass && !(std::isfinite(*object.mass) && *object.mass > 0.0)) {
+      fail(fmt::format("mass {} must be positive", *object.mass));
+    }
+    if (object.friction && !(std::isfinite(*object.friction) && *object.friction >= 0.0)) {
+      fail(fmt::format("friction {} must be non-negative", *object.friction));
+    }
+    if (!object.surface.empty() && object.surface != "carton" && object.surface != "metal" &&
+        object.surface != "rubber") {
+      fail(fmt::format("surface \"{}\" is not one of carton, metal, rubber", object.surface));
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<int> Scene::FindObject(std::string_view id) const {
+  for (size_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].id == id) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+void ValidateScene(const Scene& scene, std::string_view source) {
+  if (!(std::isfinite(scene.friction_max) && scene.friction_max >= 0.0)) {
+    throw InputError(
+        fmt::format("{}: friction_max {} must be finite and non-negative", source, scene.friction_max));
+  }
+  if (!(std::isfinite(scene.contact_tolerance) && scene.contact_tolerance > 0.0)) {
+    throw InputError(fmt::format("{}: contact_tolerance {} must be finite and positive", source,
+                                 scene.contact_tolerance));
+  }
+  for (const auto* list : {&scene.objects, &scene.truth}) {
+    if (list->size() > static_cast<size_t>(Scene::kMaxObjects)) {
+      throw InputError(fmt::format("{}: {} objects, more than the limit of {}", source,
+                                   list->size(), Scene::kMaxObjects));
+    }
+  }
+  ValidateObjects(scene.objects, source, "objects");
+  ValidateObjects(scene.truth, source, "truth.objects");
+}
+
+std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects,
+                                             std::string_view source) {
+  std::vector<ConvexPolyhedron> polyhedra;
+  polyhedra.reserve(objects.size());
+  for (const auto& object : objects) {
+    try {
+      polyhedra.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: object \"{}\": {}", source, object.id, e.what()));
+    }
+  }
+  return polyhedra;
+}
+
+}  // namespace pilesafe

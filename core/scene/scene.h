@@ -1,0 +1,70 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/geometry/convex_polyhedron.h"
+#include "core/geometry/pose.h"
+#include "core/geometry/shape.h"
+
+namespace pilesafe {
+
+/// One object of a pile, or a static part of the container (DESIGN.md, "Scene files").
+struct SceneObject {
+  std::string id;
+  bool is_static = false;
+  Shape shape;
+  Pose pose;                        ///< X_WB: object frame B, centred on the shape, to world
+  std::optional<double> mass;       ///< kg, for the simulator
+  std::optional<double> friction;   ///< Coulomb coefficient, for the simulator
+  std::string surface;              ///< "carton", "metal", "rubber" or empty
+  bool operator==(const SceneObject&) const = default;
+};
+
+/// How a generated scene was made.
+struct GeneratorInfo {
+  std::uint64_t seed = 0;
+  int tries = 0;
+  double max_penetration = 0.0;  ///< metres
+  std::string kind;
+  int objects = 0;
+  double noise_t = 0.0;      ///< metres
+  double noise_r_deg = 0.0;  ///< degrees
+  int detect = 0;
+  bool operator==(const GeneratorInfo&) const = default;
+};
+
+struct Scene {
+  static constexpr double kDefaultFrictionMax = 0.8;
+  static constexpr double kDefaultContactTolerance = 0.002;  // metres
+  static constexpr int kMaxObjects = 10000;
+
+  std::string name;
+  double friction_max = kDefaultFrictionMax;
+  double contact_tolerance = kDefaultContactTolerance;  ///< ε of DESIGN.md, metres
+  bool complete = true;  ///< the objects are the whole pile (CSO) or a detection (ICSO)
+  std::vector<SceneObject> objects;
+  std::string points;                    ///< path of a point cloud, or empty
+  std::vector<SceneObject> truth;        ///< ground-truth objects, or empty
+  std::optional<GeneratorInfo> generator;
+
+  /// Index of the object with this id in `objects`, or std::nullopt.
+  std::optional<int> FindObject(std::string_view id) const;
+  bool operator==(const Scene&) const = default;
+};
+
+/// Checks what the file format alone cannot: ids present and unique, shapes valid,
+/// poses finite with unit quaternions, tolerances finite and positive, at most
+/// Scene::kMaxObjects objects. Messages start with `source` and name the object.
+/// @throws InputError on the first problem found.
+void ValidateScene(const Scene& scene, std::string_view source);
+
+/// The objects' polyhedra in the world frame, in the order of `objects`.
+/// @throws InputError naming the object whose shape is degenerate.
+std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects,
+                                             std::string_view source);
+
+}  // namespace pilesafe

@@ -1,0 +1,7 @@
+if(PILESAFE_BUILD_TESTS)
+  add_subdirectory(unit)
+  add_subdirectory(system)
+endif()
+if(PILESAFE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,152 @@
+#include "core/geometry/convex_polyhedron.h"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tests/common/test_helpers.h"
+
+namespace pilesafe {
+namespace {
+
+using test::ThrowsInputError;
+using test::VectorsNear;
+
+constexpr double kTol = 1e-12;  // a few ulps on sums of metre-scale products
+
+Pose RandomPose(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Pose pose;
+  pose.p_WB = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  pose.q_WB = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+  return pose;
+}
+
+// Faces are planar, outward and counter-clockwise seen from outside; edges border the
+// two faces they name.
+void ExpectWellFormed(const ConvexPolyhedron& p) {
+  for (const auto& face : p.faces()) {
+    EXPECT_NEAR(face.n_W.norm(), 1.0, kTol);
+    EXPECT_LT(face.n_W.dot(p.centroid()), face.offset) << "normal points outwards";
+    for (size_t i = 0; i < face.loop.size(); ++i) {
+      const Eigen::Vector3d& a = p.vertices()[face.loop[i]];
+      const Eigen::Vector3d& b = p.vertices()[face.loop[(i + 1) % face.loop.size()]];
+      const Eigen::Vector3d& c = p.vertices()[face.loop[(i + 2) % face.loop.size()]];
+      EXPECT_NEAR(face.n_W.dot(a), face.offset, 1e-9);
+      EXPECT_GT((b - a).cross(c - b).dot(face.n_W), 0.0) << "counter-clockwise from outside";
+    }
+  }
+  for (const auto& edge : p.edges()) {
+    const auto& left = p.faces()[edge.left_face].loop;
+    bool found = false;
+    for (size_t i = 0; i < left.size(); ++i) {
+      found |= left[i] == edge.tail && left[(i + 1) % left.size()] == edge.head;
+    }
+    EXPECT_TRUE(found) << "left face runs tail → head";
+  }
+}
+
+TEST(ConvexPolyhedronTest, BoxFeatures) {
+  const auto p = ConvexPolyhedron::FromShape(Box{{0.6, 0.4, 0.2}}, Pose{});
+  EXPECT_EQ(p.vertices().size(), 8u);
+  EXPECT_EQ(p.edges().size(), 12u);
+  EXPECT_EQ(p.faces().size(), 6u);
+  EXPECT_EQ(p.unique_face_normals().size(), 3u);
+  EXPECT_EQ(p.unique_edge_directions().size(), 3u);
+  EXPECT_NEAR(p.volume(), 0.6 * 0.4 * 0.2, kTol);
+  EXPECT_TRUE(VectorsNear(p.centroid(), Eigen::Vector3d::Zero(), kTol));
+  ExpectWellFormed(p);
+}
+
+TEST(ConvexPolyhedronTest, CylinderFeaturesMatchTheRegularPrism) {
+  const int n = 36;
+  const double r = 0.3, h = 0.8;
+  const Pose pose{{1.0, 2.0, 3.0}, Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()))};
+  const auto p = ConvexPolyhedron::FromShape(Cylinder{r, h, n}, pose);
+  EXPECT_EQ(p.vertices().size(), 72u);
+  EXPECT_EQ(p.faces().size(), 38u);
+  EXPECT_EQ(p.edges().size(), 108u);
+  // 18 pairs of opposite side faces and the two caps; one side direction and 18 cap ones.
+  EXPECT_EQ(p.unique_face_normals().size(), 19u);
+  EXPECT_EQ(p.unique_edge_directions().size(), 19u);
+  EXPECT_NEAR(p.volume(), n / 2.0 * r * r * std::sin(2 * std::numbers::pi / n) * h, 1e-12);
+  EXPECT_TRUE(VectorsNear(p.centroid(), pose.p_WB, 1e-12));
+  ExpectWellFormed(p);
+}
+
+TEST(ConvexPolyhedronTest, BarrelFeatures) {
+  const auto p = ConvexPolyhedron::FromShape(Barrel{0.25, 0.3, 1.0, 36}, Pose{});
+  EXPECT_EQ(p.vertices().size(), 108u);
+  EXPECT_EQ(p.faces().size(), 74u);
+  ExpectWellFormed(p);
+  // Barrel with equal radii is the cylinder: coplanar facets are merged.
+  const auto straight = ConvexPolyhedron::FromShape(Barrel{0.3, 0.3, 1.0, 36}, Pose{});
+  EXPECT_EQ(straight.faces().size(), 38u);
+  EXPECT_EQ(straight.vertices().size(), 72u);
+}
+
+TEST(ConvexPolyhedronTest, HullOfPointsDropsInteriorPoints) {
+  std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.1, 0.1, 0.1}};
+  const auto p = ConvexPolyhedron::FromPoints(points);
+  EXPECT_EQ(p.vertices().size(), 4u);
+  EXPECT_EQ(p.faces().size(), 4u);
+  EXPECT_NEAR(p.volume(), 1.0 / 6.0, kTol);
+  EXPECT_TRUE(VectorsNear(p.centroid(), Eigen::Vector3d(0.25, 0.25, 0.25), kTol));
+  ExpectWellFormed(p);
+}
+
+TEST(ConvexPolyhedronTest, DegeneratePointSetsAreRejected) {
+  EXPECT_TRUE(ThrowsInputError(
+      [] { ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}); },
+      {"no volume"}));
+  EXPECT_TRUE(ThrowsInputError([] { ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}); },
+                               {"no volume"}));
+  EXPECT_TRUE(ThrowsInputError([] { ConvexPolyhedron::FromShape(Barrel{0.3, 0.2, 1, 36}, Pose{}); },
+                               {"not be convex"}));
+}
+
+// The closed-form projections of boxes, cylinders and barrels agree with scanning vertices.
+TEST(ConvexPolyhedronTest, ClosedFormProjectionMatchesVertexScan) {
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> g;
+  const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36},
+                                     Cylinder{0.2, 0.5, 7}, Barrel{0.2, 0.3, 0.9, 36},
+                                     Barrel{0.2, 0.25, 0.4, 5}};
+  for (const auto& shape : shapes) {
+    for (int trial = 0; trial < 200; ++trial) {
+      const auto p = ConvexPolyhedron::FromShape(shape, RandomPose(rng));
+      const auto hull = ConvexPolyhedron::FromPoints(p.vertices());
+      Eigen::Vector3d axis(g(rng), g(rng), g(rng));
+      if (trial % 4 == 0) axis = p.faces()[trial % p.faces().size()].n_W;  // exact ties
+      const Interval a = p.Project(axis);
+      const Interval b = hull.Project(axis);
+      ASSERT_NEAR(a.min, b.min, 1e-12) << ShapeKindName(shape) << " trial " << trial;
+      ASSERT_NEAR(a.max, b.max, 1e-12) << ShapeKindName(shape) << " trial " << trial;
+    }
+  }
+}
+
+TEST(ConvexPolyhedronTest, TranslateMovesEverything) {
+  std::mt19937_64 rng(7);
+  auto p = ConvexPolyhedron::FromShape(Cylinder{0.3, 0.7, 36}, RandomPose(rng));
+  const Eigen::Vector3d t(0.1, -0.2, 0.3);
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
+  const Interval before = p.Project(axis);
+  const auto expected = ConvexPolyhedron::FromPoints([&] {
+    auto v = p.vertices();
+    for (auto& x : v) x += t;
+    return v;
+  }());
+  p.Translate(t);
+  EXPECT_NEAR(p.Project(axis).min, before.min + axis.dot(t), kTol);
+  EXPECT_TRUE(VectorsNear(p.centroid(), expected.centroid(), kTol));
+  EXPECT_TRUE(VectorsNear(p.bounding_box().min(), expected.bounding_box().min(), kTol));
+  for (size_t f = 0; f < p.faces().size(); ++f) {
+    EXPECT_NEAR(p.faces()[f].offset, p.faces()[f].n_W.dot(p.vertices()[p.faces()[f].loop[0]]), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace pilesafe

@@ -1,0 +1,56 @@
+// pilesafe: the command-line tool over scene files. No DDS.
+//
+// Exit codes: 0 success, 2 bad usage or bad input (message names the file and the
+// problem), 1 internal failure. Results go to stdout (text, or one JSON document with
+// --json); logs and errors go to stderr.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "tools/pilesafe/commands.h"
+
+namespace {
+
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pilesafe::cli;
+  CLI::App app{
+      "pilesafe: which object can a robot take out of a pile without bringing the rest down.\n"
+      "World frame: right-handed, z up; SI units (metres, kilograms, seconds, radians)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pilesafe 0.1.0");
+
+  OverlapsOptions overlaps;
+  CLI::App* overlaps_cmd = app.add_subcommand(
+      "overlaps", "List every pair of objects that inter-penetrate (exact separating-axis test).");
+  overlaps_cmd->add_option("scene", overlaps.scene_path, "Scene file (JSON)")->required();
+  overlaps_cmd->add_option("--tolerance", overlaps.tolerance,
+                           "Report pairs penetrating deeper than this, metres")
+      ->capture_default_str();
+  overlaps_cmd->add_flag("--json", overlaps.json, "Print one JSON document on stdout");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  try {
+    if (*overlaps_cmd) return RunOverlaps(overlaps);
+  } catch (const pilesafe::InputError& e) {
+    fmt::print(stderr, "pilesafe: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "pilesafe: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

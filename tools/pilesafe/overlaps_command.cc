@@ -1,0 +1,53 @@
+#include <cstdio>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/collision/overlapping_pairs.h"
+#include "core/common/format.h"
+#include "core/common/input_error.h"
+#include "core/io/scene_io.h"
+#include "tools/pilesafe/commands.h"
+
+namespace pilesafe::cli {
+
+int RunOverlaps(const OverlapsOptions& options) {
+  if (!(options.tolerance >= 0.0)) {
+    throw InputError(fmt::format("--tolerance {} must be a non-negative number of metres",
+                                 options.tolerance));
+  }
+  const Scene scene = ReadSceneFile(options.scene_path);
+  const std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(scene.objects, options.scene_path);
+  std::vector<bool> is_static;
+  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
+  const auto pairs = FindOverlappingPairs(polyhedra, is_static, options.tolerance);
+
+  if (options.json) {
+    nlohmann::ordered_json out = {{"scene", options.scene_path},
+                          {"tolerance", options.tolerance},
+                          {"pairs", nlohmann::ordered_json::array()}};
+    for (const auto& pair : pairs) {
+      const Eigen::Vector3d& mtv = pair.penetration.mtv_W;
+      out["pairs"].push_back({{"a", scene.objects[pair.a].id},
+                              {"b", scene.objects[pair.b].id},
+                              {"depth", pair.penetration.depth},
+                              {"mtv", {mtv.x() + 0.0, mtv.y() + 0.0, mtv.z() + 0.0}}});
+    }
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("{}: {} objects, {} overlapping pair{} (tolerance {} m)\n", options.scene_path,
+             scene.objects.size(), pairs.size(), pairs.size() == 1 ? "" : "s", options.tolerance);
+  for (const auto& pair : pairs) {
+    // Say which movable object to move: a, or b by the opposite translation.
+    const bool move_b = scene.objects[pair.a].is_static;
+    fmt::print("  {} / {}: depth {:.6f} m; moving {} by {} m separates them\n",
+               scene.objects[pair.a].id, scene.objects[pair.b].id, pair.penetration.depth,
+               scene.objects[move_b ? pair.b : pair.a].id,
+               FormatVector(move_b ? Eigen::Vector3d(-pair.penetration.mtv_W) : pair.penetration.mtv_W));
+  }
+  return 0;
+}
+
+}  // namespace pilesafe::cli
