@@ -178,7 +178,25 @@ ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_W
   for (const auto& p_B : ShapePoints(shape)) points_W.push_back(X * p_B);
 
   ConvexPolyhedron polyhedron;
-  polyhedron.BuildFromHull(points_W);
+  const int n = RingSize(shape);
+  if (n == 0) {
+    polyhedron.BuildFromHull(points_W);
+    return polyhedron;
+  }
+  // Rings stacked from the top down: caps, and a quad between each ring and the next.
+  const int rings = static_cast<int>(points_W.size()) / n;
+  std::vector<std::vector<int>> loops(2);
+  for (int k = 0; k < n; ++k) {
+    loops[0].push_back(k);
+    loops[1].push_back((rings - 1) * n + (n - 1 - k));
+  }
+  for (int i = 0; i + 1 < rings; ++i) {
+    for (int k = 0; k < n; ++k) {
+      const int next = (k + 1) % n;
+      loops.push_back({i * n + k, (i + 1) * n + k, (i + 1) * n + next, i * n + next});
+    }
+  }
+  polyhedron.BuildFromLoops(points_W, loops);
   polyhedron.p_WB_ = X_WB.p_WB;
   const Eigen::Matrix3d R_WB = X.linear();
   if (const auto* box = std::get_if<Box>(&shape)) {
@@ -200,12 +218,6 @@ void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_
   btConvexHullComputer hull;
   hull.compute(points_W.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points_W.size()),
                0.0, 0.0);
-  const Eigen::AlignedBox3d input_box = [&] {
-    Eigen::AlignedBox3d box;
-    for (const auto& p : points_W) box.extend(p);
-    return box;
-  }();
-  const double scale = std::max(input_box.diagonal().norm(), 1e-300);
   if (hull.faces.size() < 4) {
     throw InputError("the points are coplanar or collinear: they span no volume");
   }
@@ -232,10 +244,18 @@ void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_
     } while (e != start);
     hull_loops.push_back(std::move(loop));
   }
-  // Quantisation splits faces that are planar up to rounding (a rotated box's, a barrel's
-  // trapezoids) into triangles: merge them back.
+  BuildFromLoops(hull_vertices, hull_loops);
+}
+
+void ConvexPolyhedron::BuildFromLoops(const std::vector<Eigen::Vector3d>& points_W,
+                                      const std::vector<std::vector<int>>& input_loops) {
+  Eigen::AlignedBox3d input_box;
+  for (const auto& p : points_W) input_box.extend(p);
+  const double scale = std::max(input_box.diagonal().norm(), 1e-300);
+  // Faces that are planar up to rounding (a rotated box's, a straight barrel's, or the
+  // triangles the quantised hull splits them into) become one face.
   std::vector<std::vector<int>> loops;
-  internal::MergeCoplanarFaces(hull_vertices, hull_loops, kPlanarityTolerance * scale, &vertices_W_, &loops);
+  internal::MergeCoplanarFaces(points_W, input_loops, kPlanarityTolerance * scale, &vertices_W_, &loops);
 
   faces_.clear();
   for (auto& loop : loops) {

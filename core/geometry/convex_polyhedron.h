@@ -108,6 +108,10 @@ class ConvexPolyhedron {
  private:
   ConvexPolyhedron() = default;
   void BuildFromHull(const std::vector<Eigen::Vector3d>& points_W);
+  // Builds from face loops (counter-clockwise seen from outside) over `points_W`, merging
+  // coplanar faces, and validates the result. @throws InputError.
+  void BuildFromLoops(const std::vector<Eigen::Vector3d>& points_W,
+                      const std::vector<std::vector<int>>& loops);
 
   std::vector<Eigen::Vector3d> vertices_W_;
   std::vector<Face> faces_;

@@ -72,13 +72,23 @@ void ValidateShape(const Shape& shape) {
   }
 }
 
+int RingSize(const Shape& shape) {
+  if (std::holds_alternative<Box>(shape)) return 4;
+  if (const auto* cylinder = std::get_if<Cylinder>(&shape)) return cylinder->segments;
+  if (const auto* barrel = std::get_if<Barrel>(&shape)) return barrel->segments;
+  return 0;
+}
+
 std::vector<Eigen::Vector3d> ShapePoints(const Shape& shape) {
   std::vector<Eigen::Vector3d> points;
   if (const auto* box = std::get_if<Box>(&shape)) {
+    // Two rings of four corners, counter-clockwise about +z: a prism over a rectangle.
     const Eigen::Vector3d h = box->size / 2.0;
-    for (int i = 0; i < 8; ++i) {
-      points.emplace_back((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
-                          (i & 4) ? h.z() : -h.z());
+    for (double z : {h.z(), -h.z()}) {
+      points.emplace_back(h.x(), h.y(), z);
+      points.emplace_back(-h.x(), h.y(), z);
+      points.emplace_back(-h.x(), -h.y(), z);
+      points.emplace_back(h.x(), -h.y(), z);
     }
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
     AppendRing(cylinder->radius, cylinder->height / 2.0, cylinder->segments, &points);

@@ -53,8 +53,13 @@ std::string ShapeKindName(const Shape& shape);
 void ValidateShape(const Shape& shape);
 
 /// The points whose convex hull is the shape, in B. For the parametric shapes these
-/// are exactly the vertices of DESIGN.md (ring by ring, k = 0..segments-1).
+/// are exactly the vertices of DESIGN.md, ring by ring from the top (z = +height/2) down,
+/// each ring counter-clockwise about +z; a box is two rings of four corners.
 /// @pre ValidateShape(shape) passes.
 std::vector<Eigen::Vector3d> ShapePoints(const Shape& shape);
+
+/// For a box, cylinder or barrel: the number of points in each ring of ShapePoints();
+/// 0 for a convex shape (no ring structure).
+int RingSize(const Shape& shape);
 
 }  // namespace pilesafe

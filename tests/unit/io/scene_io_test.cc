@@ -1,0 +1,129 @@
+#include "core/io/scene_io.h"
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/common/test_helpers.h"
+
+namespace pilesafe {
+namespace {
+
+using test::ThrowsInputError;
+
+const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
+
+// One object, with `object_fields` spliced into it (after a valid id, shape and pose).
+std::string OneObject(const std::string& object_fields, const std::string& shape = R"({"box": {"size": [1, 1, 1]}})",
+                      const std::string& pose = R"({"position": [0, 0, 0], "orientation": [1, 0, 0, 0]})") {
+  return R"({"objects": [{"id": "B3", "shape": )" + shape + R"(, "pose": )" + pose + object_fields + "}]}";
+}
+
+TEST(SceneIoTest, ReadsEveryField) {
+  const Scene scene = ParseSceneJson(R"({
+    "name": "all", "friction_max": 0.5, "contact_tolerance": 0.001, "complete": false,
+    "objects": [{"id": "A", "static": true, "shape": {"cylinder": {"radius": 0.2, "height": 0.5}},
+                 "pose": {"position": [1, 2, 3], "orientation": [0, 0, 0, 1]},
+                 "mass": 3.5, "friction": 0.4, "surface": "rubber"}],
+    "points": "cloud.pcd",
+    "truth": {"objects": [{"id": "A", "shape": {"convex": {"vertices": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}},
+                           "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]},
+    "generator": {"seed": 7, "tries": 2, "max_penetration": 0.0004, "kind": "mix", "objects": 1}
+  })", "all.json");
+  EXPECT_EQ(scene.name, "all");
+  EXPECT_EQ(scene.friction_max, 0.5);
+  EXPECT_EQ(scene.contact_tolerance, 0.001);
+  EXPECT_FALSE(scene.complete);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  const SceneObject& a = scene.objects[0];
+  EXPECT_TRUE(a.is_static);
+  EXPECT_EQ(std::get<Cylinder>(a.shape), (Cylinder{0.2, 0.5, 36})) << "segments default to 36";
+  EXPECT_EQ(a.pose.p_WB, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(a.pose.q_WB.z(), 1.0) << "orientation is [w, x, y, z]";
+  EXPECT_EQ(a.mass, 3.5);
+  EXPECT_EQ(a.friction, 0.4);
+  EXPECT_EQ(a.surface, "rubber");
+  EXPECT_EQ(scene.points, "cloud.pcd");
+  ASSERT_EQ(scene.truth.size(), 1u);
+  EXPECT_EQ(std::get<Convex>(scene.truth[0].shape).vertices_B.size(), 4u);
+  ASSERT_TRUE(scene.generator.has_value());
+  EXPECT_EQ(scene.generator->seed, 7u);
+  EXPECT_EQ(scene.generator->tries, 2);
+  EXPECT_EQ(scene.generator->kind, "mix");
+}
+
+TEST(SceneIoTest, DefaultsApplyWhenFieldsAreAbsent) {
+  const Scene scene = ParseSceneJson(OneObject(""), "s.json");
+  EXPECT_EQ(scene.friction_max, Scene::kDefaultFrictionMax);
+  EXPECT_EQ(scene.contact_tolerance, Scene::kDefaultContactTolerance);
+  EXPECT_TRUE(scene.complete);
+  EXPECT_FALSE(scene.objects[0].mass.has_value());
+  EXPECT_FALSE(scene.generator.has_value());
+}
+
+TEST(SceneIoTest, RoundTripsTheBundledScenes) {
+  for (const char* name : {"overlapping_boxes.json", "stack_of_three.json"}) {
+    const Scene scene = ReadSceneFile(kData / name);
+    const std::string json = SceneToJson(scene);
+    const Scene again = ParseSceneJson(json, "again");
+    EXPECT_EQ(again, scene) << name;
+    EXPECT_EQ(SceneToJson(again), json) << "printing is deterministic";
+  }
+}
+
+TEST(SceneIoTest, NearlyUnitQuaternionsAreNormalised) {
+  const Scene scene = ParseSceneJson(
+      OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, 0, 0], "orientation": [0.9999, 0, 0, 0]})"),
+      "s.json");
+  EXPECT_NEAR(scene.objects[0].pose.q_WB.norm(), 1.0, 1e-15);
+}
+
+TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
+  const auto parse = [](const std::string& json) { return [json] { ParseSceneJson(json, "scene.json"); }; };
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "colour": "red")")), {"scene.json", "colour", "unknown field"}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [{"id": "B3", "pose": {"position": [0,0,0], "orientation": [1,0,0,0]}}]})"),
+                               {"scene.json", "\"B3\"", "shape", "missing"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", "{}")),
+                               {"\"B3\"", "pose.position", "expected 3"}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [{"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}}]})"),
+                               {"\"B3\"", "pose", "missing"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [0.6, 0, 0.3]}})")),
+                               {"scene.json", "\"B3\"", "box size [0.6, 0, 0.3]", "non-positive"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"barrel": {"end_radius": 0.3, "mid_radius": 0.2, "height": 1}})")),
+                               {"\"B3\"", "not be convex"}));
+  EXPECT_TRUE(ThrowsInputError(
+      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, 0, 0], "orientation": [0, 0, 0, 0]})")),
+      {"\"B3\"", "pose.orientation", "zero quaternion"}));
+  EXPECT_TRUE(ThrowsInputError(
+      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, 0, 0], "orientation": [2, 0, 0, 0]})")),
+      {"\"B3\"", "not a unit quaternion"}));
+  EXPECT_TRUE(ThrowsInputError(
+      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, "NaN", 0], "orientation": [1, 0, 0, 0]})")),
+      {"\"B3\"", "pose.position", "not a finite number"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, "Infinity", 1]}})")),
+                               {"\"B3\"", "shape.box.size", "not a finite number"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "surface": "velvet")")), {"\"B3\"", "velvet"}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"contact_tolerance": -1})"), {"scene.json", "contact_tolerance"}));
+  EXPECT_TRUE(ThrowsInputError(parse("{not json"), {"scene.json", "not a valid scene"}));
+  const std::string two = R"({"objects": [
+      {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}},
+      {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]})";
+  EXPECT_TRUE(ThrowsInputError(parse(two), {"scene.json", "\"B3\"", "duplicate id"}));
+  EXPECT_TRUE(ThrowsInputError([] { ReadSceneFile("/nonexistent/scene.json"); }, {"/nonexistent/scene.json", "cannot open"}));
+}
+
+TEST(SceneIoTest, TooManyObjectsAreRejected) {
+  std::string json = R"({"objects": [)";
+  for (int i = 0; i <= Scene::kMaxObjects; ++i) {
+    if (i > 0) json += ",";
+    json += R"({"id": "o)";
+    json += std::to_string(i);
+    json += R"(", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}})";
+  }
+  json += "]}";
+  EXPECT_TRUE(ThrowsInputError([&] { ParseSceneJson(json, "big.json"); }, {"big.json", "10001 objects", "10000"}));
+}
+
+}  // namespace
+}  // namespace pilesafe
