@@ -1,0 +1,119 @@
+// Runs the real `pilesafe` binary as a user would: exit codes, JSON on stdout, errors on stderr.
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::filesystem::path kBinary = PILESAFE_CLI;
+const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunResult Pilesafe(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out = dir / ("pilesafe_cli_test_" + std::to_string(::getpid()) + ".out");
+  const auto err = dir / ("pilesafe_cli_test_" + std::to_string(::getpid()) + ".err");
+  const std::string command = kBinary.string() + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(command.c_str());
+  RunResult run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return run;
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(CliTest, OverlapsJsonListsThePenetratingPairs) {
+  const RunResult run = Pilesafe("overlaps --json " + (kData / "overlapping_boxes.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  ASSERT_EQ(json["pairs"].size(), 3u) << run.out;
+  const auto& floor_a = json["pairs"][0];
+  EXPECT_EQ(floor_a["a"], "floor");
+  EXPECT_EQ(floor_a["b"], "A");
+  EXPECT_NEAR(floor_a["depth"].get<double>(), 0.02, 1e-12) << "A sinks 2 cm into the floor";
+  EXPECT_NEAR(floor_a["mtv"][2].get<double>(), -0.02, 1e-12) << "mtv moves the floor (a) down, out of A";
+  EXPECT_EQ(json["pairs"][1]["b"], "B");
+  const auto& a_c = json["pairs"][2];
+  EXPECT_EQ(a_c["b"], "C");
+  EXPECT_NEAR(a_c["depth"].get<double>(), 0.01, 1e-12);
+  EXPECT_NEAR(a_c["mtv"][2].get<double>(), -0.01, 1e-12) << "mtv moves A down, out of C";
+  for (const auto& pair : json["pairs"]) {
+    const double depth = pair["depth"];
+    const double length = std::hypot(pair["mtv"][0].get<double>(), pair["mtv"][1].get<double>(),
+                                      pair["mtv"][2].get<double>());
+    EXPECT_NEAR(length, depth, 1e-12);
+  }
+}
+
+TEST(CliTest, ConsistentSceneHasNoPairsAndTextSaysSo) {
+  const RunResult json = Pilesafe("overlaps --json " + (kData / "stack_of_three.json").string());
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_TRUE(nlohmann::json::parse(json.out)["pairs"].empty()) << "touching is not overlapping";
+  const RunResult text = Pilesafe("overlaps " + (kData / "overlapping_boxes.json").string());
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("3 overlapping pairs"), std::string::npos) << text.out;
+}
+
+TEST(CliTest, ToleranceFiltersShallowPairs) {
+  const RunResult run = Pilesafe("overlaps --json --tolerance 0.015 " + (kData / "overlapping_boxes.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["pairs"].size(), 2u) << "the 1 cm pair is below 1.5 cm";
+}
+
+TEST(CliTest, BadInputExitsWithTwoAndNamesTheProblem) {
+  const std::string bad = WriteTemp("pilesafe_bad_scene.json",
+                                    R"({"objects": [{"id": "B3", "shape": {"box": {"size": [0.6, 0, 0.3]}},
+                                        "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]})");
+  RunResult run = Pilesafe("overlaps " + bad);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(bad), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("\"B3\""), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("non-positive"), std::string::npos) << run.err;
+  EXPECT_TRUE(run.out.empty());
+
+  run = Pilesafe("overlaps /nonexistent.json");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("/nonexistent.json"), std::string::npos) << run.err;
+
+  EXPECT_EQ(Pilesafe("").exit_code, 2) << "a subcommand is required";
+  EXPECT_EQ(Pilesafe("overlaps").exit_code, 2) << "the scene is required";
+  EXPECT_EQ(Pilesafe("overlaps --bogus x.json").exit_code, 2);
+  EXPECT_EQ(Pilesafe("overlaps --tolerance -1 " + (kData / "stack_of_three.json").string()).exit_code, 2);
+}
+
+TEST(CliTest, HelpIsThereForEveryCommand) {
+  for (const char* args : {"--help", "overlaps --help"}) {
+    const RunResult run = Pilesafe(args);
+    EXPECT_EQ(run.exit_code, 0) << args;
+    EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;
+  }
+}
+
+}  // namespace
