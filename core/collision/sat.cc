@@ -44,11 +44,13 @@ std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const Conv
   for (const auto& n_W : b.unique_face_normals()) {
     if (!TestAxis(a, b, n_W, SatAxisKind::kFaceOfB, tolerance, &best)) return std::nullopt;
   }
-  for (const auto& u_W : a.unique_edge_directions()) {
-    for (const auto& v_W : b.unique_edge_directions()) {
-      const Eigen::Vector3d axis_W = u_W.cross(v_W);
+  for (const auto& family_a : a.edge_families()) {
+    for (const auto& family_b : b.edge_families()) {
+      const Eigen::Vector3d axis_W = family_a.u_W.cross(family_b.u_W);
       const double length = axis_W.norm();
       if (length < ConvexPolyhedron::kParallelTolerance) continue;
+      // Only normals of faces of the Minkowski difference can give the minimum.
+      if (!family_a.MayBeMinkowskiNormal(axis_W) || !family_b.MayBeMinkowskiNormal(axis_W)) continue;
       if (!TestAxis(a, b, axis_W / length, SatAxisKind::kEdgeEdge, tolerance, &best)) {
         return std::nullopt;
       }

@@ -23,10 +23,11 @@ struct Penetration {
 /// the separating-axis test.
 ///
 /// Both polyhedra are in the world frame. The fundamental axes are every unique face
-/// normal of both and the cross product of every unique edge direction of `a` with every
-/// unique edge direction of `b` (pairs that are parallel to within
+/// normal of both and the cross product of every edge family's direction of `a` with every
+/// edge family's direction of `b` (pairs that are parallel to within
 /// ConvexPolyhedron::kParallelTolerance are skipped: their axes are covered by the face
-/// normals). On each axis the overlap is the shorter of the two slides that pull the
+/// normals), and so are pairs whose edges' arcs on the Gauss map do not cross (their axis
+/// is no face normal of the Minkowski difference). On each axis the overlap is the shorter of the two slides that pull the
 /// projections apart; the depth is the least overlap over all axes.
 ///
 /// Returns std::nullopt when the polyhedra are separated or touching, i.e. when some axis

@@ -30,26 +30,38 @@ void AddUniqueDirection(const Eigen::Vector3d& d, std::vector<Eigen::Vector3d>* 
   set->push_back(d);
 }
 
-// Index of the ring vertex k whose angle 2πk/n is nearest to atan2(y, x), i.e. the one
-// maximising x cos θk + y sin θk.
-int NearestRingIndex(double x, double y, int n) {
-  const double angle = std::atan2(y, x);
+// atan2(y, x) to within 0.004 rad (a first-order correction of z·π/4), far cheaper than
+// std::atan2. Callers must tolerate that error.
+double RoughAtan2(double y, double x) {
+  constexpr double kPi = std::numbers::pi;
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / std::max(ax, ay);
+  double angle = z * (kPi / 4 + 0.273 * (1.0 - z));
+  if (ay > ax) angle = kPi / 2 - angle;
+  if (x < 0.0) angle = kPi - angle;
+  return y < 0.0 ? -angle : angle;
+}
+
+// max over the ring's unit vertices k of x cos θk + y sin θk.
+double RingMax(const internal::RingSupport& ring, double x, double y) {
+  const int n = ring.segments;
+  // The nearest vertex in angle maximises the dot product. A rough angle (error below
+  // half a segment) finds it to within one index; the neighbours settle it exactly.
+  const double angle = n <= 256 ? RoughAtan2(y, x) : std::atan2(y, x);
   int k = static_cast<int>(std::lround(angle * n / (2.0 * std::numbers::pi)));
-  k %= n;
-  return k < 0 ? k + n : k;
+  if (k < 0) k += n;
+  // The tables hold vertex k at index k + 1, with vertices −1 and n around them.
+  const double* c = ring.cos_k.data() + k;
+  const double* s = ring.sin_k.data() + k;
+  return std::max({x * c[0] + y * s[0], x * c[1] + y * s[1], x * c[2] + y * s[2]});
 }
 
 Interval ProjectRing(const internal::RingSupport& ring, const Eigen::Vector3d& axis_W) {
   const Eigen::Vector3d d_B = ring.R_WB.transpose() * axis_W;
-  const int n = ring.segments;
-  const auto ring_dot = [&](int k) {
-    const double angle = 2.0 * std::numbers::pi * k / n;
-    return d_B.x() * std::cos(angle) + d_B.y() * std::sin(angle);
-  };
-  // ring_dot(k) is the projection of the unit-radius vertex k; the extremes are the
-  // vertices nearest the axis direction and its opposite.
-  const double m_max = ring_dot(NearestRingIndex(d_B.x(), d_B.y(), n));
-  const double m_min = ring_dot(NearestRingIndex(-d_B.x(), -d_B.y(), n));
+  const double m_max = RingMax(ring, d_B.x(), d_B.y());
+  // A ring with an even number of vertices is centrally symmetric.
+  const double m_min = ring.segments % 2 == 0 ? -m_max : -RingMax(ring, -d_B.x(), -d_B.y());
   const double z_reach = ring.half_height * std::abs(d_B.z());
   Interval out{ring.end_radius * m_min - z_reach, ring.end_radius * m_max + z_reach};
   if (ring.mid_radius > 0.0) {
@@ -57,6 +69,18 @@ Interval ProjectRing(const internal::RingSupport& ring, const Eigen::Vector3d& a
     out.max = std::max(out.max, ring.mid_radius * m_max);
   }
   return out;
+}
+
+internal::RingSupport MakeRingSupport(const Eigen::Matrix3d& R_WB, int segments, double end_radius,
+                                      double mid_radius, double half_height) {
+  internal::RingSupport ring{R_WB, segments, end_radius, mid_radius, half_height, {}, {}};
+  for (int k = -1; k <= segments; ++k) {
+    const int wrapped = (k + segments) % segments;  // the same doubles as ShapePoints
+    const double angle = 2.0 * std::numbers::pi * wrapped / segments;
+    ring.cos_k.push_back(std::cos(angle));
+    ring.sin_k.push_back(std::sin(angle));
+  }
+  return ring;
 }
 
 }  // namespace
@@ -202,11 +226,11 @@ ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_W
   if (const auto* box = std::get_if<Box>(&shape)) {
     polyhedron.support_ = internal::BoxSupport{R_WB, box->size / 2.0};
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
-    polyhedron.support_ = internal::RingSupport{R_WB, cylinder->segments, cylinder->radius, 0.0,
-                                                cylinder->height / 2.0};
+    polyhedron.support_ =
+        MakeRingSupport(R_WB, cylinder->segments, cylinder->radius, 0.0, cylinder->height / 2.0);
   } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
-    polyhedron.support_ = internal::RingSupport{R_WB, barrel->segments, barrel->end_radius,
-                                                barrel->mid_radius, barrel->height / 2.0};
+    polyhedron.support_ = MakeRingSupport(R_WB, barrel->segments, barrel->end_radius,
+                                          barrel->mid_radius, barrel->height / 2.0);
   }
   return polyhedron;
 }
@@ -330,10 +354,28 @@ void ConvexPolyhedron::BuildFromLoops(const std::vector<Eigen::Vector3d>& points
 
   unique_normals_W_.clear();
   for (const auto& face : faces_) AddUniqueDirection(face.n_W, &unique_normals_W_);
-  unique_edges_W_.clear();
+  // Edge families, each with its edges' arcs on the Gauss map.
+  edge_families_.clear();
+  std::vector<double> covered;  // radians of great circle covered by each family's arcs
   for (const auto& edge : edges_) {
-    AddUniqueDirection((vertices_W_[edge.head] - vertices_W_[edge.tail]).normalized(),
-                       &unique_edges_W_);
+    const Eigen::Vector3d u = (vertices_W_[edge.head] - vertices_W_[edge.tail]).normalized();
+    const Eigen::Vector3d& f1 = faces_[edge.left_face].n_W;
+    const Eigen::Vector3d& f2 = faces_[edge.right_face].n_W;
+    const Eigen::Vector3d c = f1.cross(f2);
+    size_t family = 0;
+    while (family < edge_families_.size() && !IsParallel(edge_families_[family].u_W, u)) ++family;
+    if (family == edge_families_.size()) {
+      edge_families_.push_back(EdgeFamily{u, false, {}});
+      covered.push_back(0.0);
+    }
+    edge_families_[family].arcs.push_back({c.cross(f1), f2.cross(c)});
+    covered[family] += std::atan2(c.norm(), f1.dot(f2));
+  }
+  for (size_t family = 0; family < edge_families_.size(); ++family) {
+    if (covered[family] > 2.0 * std::numbers::pi - 1e-6) {
+      edge_families_[family].full_circle = true;
+      edge_families_[family].arcs.clear();
+    }
   }
 
   bounding_box_W_.setEmpty();

@@ -32,6 +32,8 @@ struct RingSupport {
   double end_radius = 0.0;
   double mid_radius = 0.0;  // 0 for a cylinder
   double half_height = 0.0;
+  std::vector<double> cos_k, sin_k;  // of vertex k's angle 2πk/segments at index k + 1,
+                                     // for k = −1 … segments (wrapping around)
 };
 
 /// Projection by scanning every vertex (hulls of arbitrary points).
@@ -53,14 +55,39 @@ void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices,
 
 }  // namespace internal
 
+/// A family of parallel edges of a polyhedron, with the arcs that its edges make on the
+/// Gauss map (the great-circle arc between the normals of an edge's two faces). An axis
+/// n = u × v from this family and another polyhedron's can only be the normal of a face
+/// of the Minkowski difference when ±n lies on one of the arcs (Gregorius, GDC 2013).
+struct EdgeFamily {
+  Eigen::Vector3d u_W;  ///< unit direction
+  /// The arcs cover the whole great circle ⟂ u_W (as for every box edge and every ring
+  /// edge of a prism): any n ⟂ u_W qualifies and `arcs` is left empty.
+  bool full_circle = false;
+  struct Arc {
+    Eigen::Vector3d g1_W, g2_W;  ///< n ⟂ u lies on the arc from f1 to f2 iff n·g1 ≥ 0 and n·g2 ≥ 0
+  };
+  std::vector<Arc> arcs;
+
+  /// Whether ±n_W (with n_W ⟂ u_W) lies on one of the arcs, with a slack of `slack`.
+  bool MayBeMinkowskiNormal(const Eigen::Vector3d& n_W, double slack = 1e-9) const {
+    if (full_circle) return true;
+    for (const auto& arc : arcs) {
+      const double s1 = n_W.dot(arc.g1_W), s2 = n_W.dot(arc.g2_W);
+      if ((s1 >= -slack && s2 >= -slack) || (s1 <= slack && s2 <= slack)) return true;
+    }
+    return false;
+  }
+};
+
 /// A closed convex polyhedron in the world frame W, with the features that the
 /// separating-axis test and the contact analysis need.
 ///
 /// Faces have outward unit normals and vertex loops counter-clockwise seen from outside;
 /// coplanar facets are merged. `unique_face_normals()` holds one normal per family of
-/// parallel faces (n and −n are one axis) and `unique_edge_directions()` one unit vector
-/// per family of parallel edges, both merged when the sine of the angle between them is
-/// below kParallelTolerance.
+/// parallel faces (n and −n are one axis) and `edge_families()` one entry per family of
+/// parallel edges, both merged when the sine of the angle between them is below
+/// kParallelTolerance.
 ///
 /// Right:  auto P = ConvexPolyhedron::FromShape(Box{{0.6, 0.4, 0.3}}, X_WB);
 /// Wrong:  building one per SAT query in a search loop; build once and Translate() it.
@@ -94,7 +121,7 @@ class ConvexPolyhedron {
   const std::vector<Face>& faces() const { return faces_; }
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<Eigen::Vector3d>& unique_face_normals() const { return unique_normals_W_; }
-  const std::vector<Eigen::Vector3d>& unique_edge_directions() const { return unique_edges_W_; }
+  const std::vector<EdgeFamily>& edge_families() const { return edge_families_; }
   const Eigen::Vector3d& centroid() const { return centroid_W_; }
   double volume() const { return volume_; }
   const Eigen::AlignedBox3d& bounding_box() const { return bounding_box_W_; }
@@ -117,7 +144,7 @@ class ConvexPolyhedron {
   std::vector<Face> faces_;
   std::vector<Edge> edges_;
   std::vector<Eigen::Vector3d> unique_normals_W_;
-  std::vector<Eigen::Vector3d> unique_edges_W_;
+  std::vector<EdgeFamily> edge_families_;
   Eigen::Vector3d centroid_W_ = Eigen::Vector3d::Zero();
   double volume_ = 0.0;
   Eigen::AlignedBox3d bounding_box_W_;

@@ -148,5 +148,58 @@ TEST(SatTest, InvariantUnderACommonRigidMotion) {
   }
 }
 
+// Least overlap over every face normal and the cross product of every edge with every
+// edge: no unique directions, no Gauss-map pruning, no closed-form projection.
+double BruteForceDepth(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
+  const auto project = [](const ConvexPolyhedron& p, const Eigen::Vector3d& axis) {
+    Interval out{1e300, -1e300};
+    for (const auto& v : p.vertices()) {
+      out.min = std::min(out.min, axis.dot(v));
+      out.max = std::max(out.max, axis.dot(v));
+    }
+    return out;
+  };
+  double depth = 1e300;
+  const auto test = [&](const Eigen::Vector3d& axis) {
+    const Interval ia = project(a, axis), ib = project(b, axis);
+    depth = std::min(depth, std::min(ia.max - ib.min, ib.max - ia.min));
+  };
+  for (const auto* p : {&a, &b}) {
+    for (const auto& face : p->faces()) test(face.n_W);
+  }
+  for (const auto& ea : a.edges()) {
+    for (const auto& eb : b.edges()) {
+      const Eigen::Vector3d axis = (a.vertices()[ea.head] - a.vertices()[ea.tail])
+                                       .cross(b.vertices()[eb.head] - b.vertices()[eb.tail]);
+      if (axis.norm() > 1e-9) test(axis.normalized());
+    }
+  }
+  return depth;
+}
+
+TEST(SatTest, PruningAndClosedFormsChangeNothing) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.3}}, Cylinder{0.25, 0.6, 36}, Barrel{0.2, 0.28, 0.7, 36},
+                                     Barrel{0.2, 0.2001, 0.5, 12}, Cylinder{0.2, 0.3, 7}};
+  int overlapping = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const auto a = Make(shapes[trial % 5], 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const auto b = Make(shapes[(trial / 5) % 5], Eigen::Vector3d::Zero(),
+                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const double expected = BruteForceDepth(a, b);
+    const auto p = CalcPenetration(a, b);
+    if (expected <= 0.0) {
+      EXPECT_FALSE(p.has_value()) << "trial " << trial;
+      continue;
+    }
+    ++overlapping;
+    ASSERT_TRUE(p.has_value()) << "trial " << trial;
+    EXPECT_NEAR(p->depth, expected, 1e-12) << "trial " << trial;
+  }
+  EXPECT_GT(overlapping, 50);
+}
+
 }  // namespace
 }  // namespace pilesafe

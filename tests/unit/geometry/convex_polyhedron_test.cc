@@ -54,7 +54,10 @@ TEST(ConvexPolyhedronTest, BoxFeatures) {
   EXPECT_EQ(p.edges().size(), 12u);
   EXPECT_EQ(p.faces().size(), 6u);
   EXPECT_EQ(p.unique_face_normals().size(), 3u);
-  EXPECT_EQ(p.unique_edge_directions().size(), 3u);
+  EXPECT_EQ(p.edge_families().size(), 3u);
+  for (const auto& family : p.edge_families()) {
+    EXPECT_TRUE(family.full_circle) << "four parallel edges, four quarter arcs";
+  }
   EXPECT_NEAR(p.volume(), 0.6 * 0.4 * 0.2, kTol);
   EXPECT_TRUE(VectorsNear(p.centroid(), Eigen::Vector3d::Zero(), kTol));
   ExpectWellFormed(p);
@@ -70,7 +73,7 @@ TEST(ConvexPolyhedronTest, CylinderFeaturesMatchTheRegularPrism) {
   EXPECT_EQ(p.edges().size(), 108u);
   // 18 pairs of opposite side faces and the two caps; one side direction and 18 cap ones.
   EXPECT_EQ(p.unique_face_normals().size(), 19u);
-  EXPECT_EQ(p.unique_edge_directions().size(), 19u);
+  EXPECT_EQ(p.edge_families().size(), 19u);
   EXPECT_NEAR(p.volume(), n / 2.0 * r * r * std::sin(2 * std::numbers::pi / n) * h, 1e-12);
   EXPECT_TRUE(VectorsNear(p.centroid(), pose.p_WB, 1e-12));
   ExpectWellFormed(p);
@@ -81,6 +84,16 @@ TEST(ConvexPolyhedronTest, BarrelFeatures) {
   EXPECT_EQ(p.vertices().size(), 108u);
   EXPECT_EQ(p.faces().size(), 74u);
   ExpectWellFormed(p);
+  // 18 ring-edge families (full circles) and 36 side-edge families of two short arcs each.
+  EXPECT_EQ(p.edge_families().size(), 54u);
+  int full = 0;
+  for (const auto& family : p.edge_families()) {
+    full += family.full_circle;
+    if (!family.full_circle) {
+      EXPECT_EQ(family.arcs.size(), 2u);
+    }
+  }
+  EXPECT_EQ(full, 18);
   // Barrel with equal radii is the cylinder: coplanar facets are merged.
   const auto straight = ConvexPolyhedron::FromShape(Barrel{0.3, 0.3, 1.0, 36}, Pose{});
   EXPECT_EQ(straight.faces().size(), 38u);
