@@ -4,7 +4,6 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

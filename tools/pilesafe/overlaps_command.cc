@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/collision/overlapping_pairs.h"
-#include "core/common/format.h"
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
 #include "tools/pilesafe/commands.h"
@@ -42,10 +41,10 @@ int RunOverlaps(const OverlapsOptions& options) {
   for (const auto& pair : pairs) {
     // Say which movable object to move: a, or b by the opposite translation.
     const bool move_b = scene.objects[pair.a].is_static;
-    fmt::print("  {} / {}: depth {:.6f} m; moving {} by {} m separates them\n",
+    const Eigen::Vector3d t = move_b ? Eigen::Vector3d(-pair.penetration.mtv_W) : pair.penetration.mtv_W;
+    fmt::print("  {} / {}: depth {:.6f} m; moving {} by [{:.6f}, {:.6f}, {:.6f}] m separates them\n",
                scene.objects[pair.a].id, scene.objects[pair.b].id, pair.penetration.depth,
-               scene.objects[move_b ? pair.b : pair.a].id,
-               FormatVector(move_b ? Eigen::Vector3d(-pair.penetration.mtv_W) : pair.penetration.mtv_W));
+               scene.objects[move_b ? pair.b : pair.a].id, t.x() + 0.0, t.y() + 0.0, t.z() + 0.0);
   }
   return 0;
 }
