@@ -15,7 +15,7 @@ enum class SatAxisKind { kFaceOfA, kFaceOfB, kEdgeEdge };
 struct Penetration {
   double depth = 0.0;              ///< depth of penetration (DOP), metres, > 0
   Eigen::Vector3d mtv_W;           ///< minimum translation that moves `a` out of `b`; |mtv| = depth
-  Eigen::Vector3d axis_W;          ///< unit axis of least overlap, mtv_W = ±depth · axis_W
+  Eigen::Vector3d axis_W;          ///< unit axis of least overlap from a towards b; mtv_W = −depth · axis_W
   SatAxisKind axis_kind = SatAxisKind::kFaceOfA;
 };
 
@@ -35,5 +35,19 @@ struct Penetration {
 /// Otherwise translating `a` by `mtv_W` leaves the two touching.
 std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
                                            double tolerance = 0.0);
+
+/// Signed distance of two convex polyhedra along their best fundamental axis.
+struct Separation {
+  /// > 0: the largest gap along any fundamental axis (a lower bound of the distance, equal
+  /// to it when the closest features are a face and a vertex, or two edges); < 0: minus the
+  /// depth of penetration, as CalcPenetration gives it.
+  double signed_distance = 0.0;
+  Eigen::Vector3d n_W;  ///< unit axis from a towards b: a lies on its negative side
+  SatAxisKind axis_kind = SatAxisKind::kFaceOfA;
+};
+
+/// The same axes as CalcPenetration, all of them visited: the separating plane of a pair
+/// in or near contact. Both polyhedra in the world frame.
+Separation CalcSeparation(const ConvexPolyhedron& a, const ConvexPolyhedron& b);
 
 }  // namespace pilesafe

@@ -148,6 +148,19 @@ TEST(SatTest, InvariantUnderACommonRigidMotion) {
   }
 }
 
+TEST(SatTest, SeparationIsSignedAndPointsFromAToB) {
+  const auto b = Make(Box{{1, 1, 1}}, {0, 0, 0});
+  const auto apart = CalcSeparation(Make(Box{{1, 1, 1}}, {0, 0, 1.01}), b);
+  EXPECT_NEAR(apart.signed_distance, 0.01, kTol);
+  EXPECT_TRUE(VectorsNear(apart.n_W, Eigen::Vector3d(0, 0, -1), kTol)) << "a is above b";
+  const auto into = CalcSeparation(Make(Box{{1, 1, 1}}, {0.98, 0, 0}), b);
+  EXPECT_NEAR(into.signed_distance, -0.02, kTol);
+  EXPECT_TRUE(VectorsNear(into.n_W, Eigen::Vector3d(-1, 0, 0), kTol));
+  const auto p = CalcPenetration(Make(Box{{1, 1, 1}}, {0.98, 0, 0}), b);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_TRUE(VectorsNear(p->mtv_W, Eigen::Vector3d(0.02, 0, 0), kTol)) << "same axis as the separation";
+}
+
 // Least overlap over every face normal and the cross product of every edge with every
 // edge: no unique directions, no Gauss-map pruning, no closed-form projection.
 double BruteForceDepth(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {

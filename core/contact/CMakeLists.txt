@@ -1,0 +1,4 @@
+pilesafe_module(contact
+  SOURCES contact.cc
+  PUBLIC_LINKS pilesafe::geometry
+  PRIVATE_LINKS pilesafe::collision)
