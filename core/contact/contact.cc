@@ -199,6 +199,8 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
   if (set.size() == 1 && smaller >= 2 && larger >= 3) return std::nullopt;
 
   Contact contact;
+  contact.a = 0;
+  contact.b = 1;
   contact.type = set.size() >= 3 ? ContactType::kPolygon
                                  : set.size() == 2 ? ContactType::kSegment : ContactType::kPoint;
   for (const auto& p : set) contact.points_W.push_back(p.x() * t1 + p.y() * t2 + offset * n);

@@ -15,3 +15,4 @@ pilesafe_unit_test(broad_phase_test collision/broad_phase_test.cc LINKS pilesafe
 pilesafe_unit_test(scene_io_test io/scene_io_test.cc LINKS pilesafe::io)
 pilesafe_unit_test(sat_fcl_oracle_test collision/sat_fcl_oracle_test.cc LINKS pilesafe::collision fcl fmt::fmt)
 pilesafe_unit_test(contact_test contact/contact_test.cc LINKS pilesafe::contact)
+pilesafe_unit_test(act_test support/act_test.cc LINKS pilesafe::support)

@@ -1,0 +1,3 @@
+pilesafe_module(support
+  SOURCES act.cc
+  PUBLIC_LINKS pilesafe::contact)
