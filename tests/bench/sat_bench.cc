@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "core/collision/sat.h"
+#include "tests/common/fcl_shapes.h"
 
 namespace pilesafe {
 namespace {
@@ -37,19 +38,7 @@ Shape RandomShape(Kind kind, std::mt19937_64& rng) {
   return {};
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> ToFcl(const Shape& shape) {
-  if (const auto* box = std::get_if<Box>(&shape)) {
-    return std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
-  }
-  const auto local = ConvexPolyhedron::FromShape(shape, Pose{});
-  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(local.vertices());
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& face : local.faces()) {
-    faces->push_back(static_cast<int>(face.loop.size()));
-    faces->insert(faces->end(), face.loop.begin(), face.loop.end());
-  }
-  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(local.faces().size()), faces);
-}
+using test::ToFcl;
 
 struct PairSet {
   std::vector<std::pair<ConvexPolyhedron, ConvexPolyhedron>> polyhedra;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "core/collision/sat.h"
+#include "tests/common/fcl_shapes.h"
 
 namespace pilesafe {
 namespace {
@@ -31,19 +32,7 @@ struct Body {
   Pose pose;
 };
 
-std::shared_ptr<fcl::CollisionGeometryd> ToFcl(const Shape& shape) {
-  if (const auto* box = std::get_if<Box>(&shape)) {
-    return std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
-  }
-  const auto local = ConvexPolyhedron::FromShape(shape, Pose{});
-  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(local.vertices());
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& face : local.faces()) {
-    faces->push_back(static_cast<int>(face.loop.size()));
-    faces->insert(faces->end(), face.loop.begin(), face.loop.end());
-  }
-  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(local.faces().size()), faces);
-}
+using test::ToFcl;
 
 class FclPair {
  public:
