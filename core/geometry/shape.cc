@@ -14,8 +14,8 @@ namespace {
 bool IsPositive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void CheckSegments(const char* kind, int segments) {
-  if (segments < 3) {
-    throw InputError(fmt::format("{} has {} segments; at least 3 are needed", kind, segments));
+  if (segments < 3 || segments > kMaxSegments) {
+    throw InputError(fmt::format("{} has {} segments; 3 to {} are allowed", kind, segments, kMaxSegments));
   }
 }
 
@@ -60,6 +60,10 @@ void ValidateShape(const Shape& shape) {
     CheckSegments("barrel", barrel->segments);
   } else {
     const auto& convex = std::get<Convex>(shape);
+    if (convex.vertices_B.size() > static_cast<size_t>(kMaxConvexVertices)) {
+      throw InputError(fmt::format("convex shape has {} vertices; at most {} are allowed",
+                                   convex.vertices_B.size(), kMaxConvexVertices));
+    }
     if (convex.vertices_B.size() < 4) {
       throw InputError(fmt::format("convex shape has {} vertices; at least 4 are needed",
                                    convex.vertices_B.size()));

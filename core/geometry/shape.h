@@ -44,12 +44,17 @@ struct Convex {
 
 using Shape = std::variant<Box, Cylinder, Barrel, Convex>;
 
+/// Limits that keep a malformed file from exhausting memory.
+constexpr int kMaxSegments = 1024;
+constexpr int kMaxConvexVertices = 10000;
+
 /// "box", "cylinder", "barrel" or "convex".
 std::string ShapeKindName(const Shape& shape);
 
 /// Throws InputError naming the problem ("box size [0.6, 0, 0.3] has a non-positive edge")
-/// when the shape's parameters are not finite and positive, a prism has fewer than 3
-/// segments, a barrel is not convex, or a convex shape has fewer than 4 points.
+/// when the shape's parameters are not finite and positive, a prism has fewer than 3 or
+/// more than kMaxSegments segments, a barrel is not convex, or a convex shape has fewer
+/// than 4 or more than kMaxConvexVertices points.
 void ValidateShape(const Shape& shape);
 
 /// The points whose convex hull is the shape, in B. For the parametric shapes these

@@ -49,6 +49,8 @@ TEST(ShapeTest, InvalidShapesAreRejectedWithTheValue) {
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, NAN, 0.3}}); }, {"box size"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{-0.1, 1.0, 36}); }, {"cylinder radius -0.1"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{0.1, 1.0, 2}); }, {"2 segments"}));
+  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Barrel{0.1, 0.2, 1.0, 1000000000}); },
+                               {"1000000000 segments", "3 to 1024"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Barrel{0.3, 0.2, 1.0, 36}); },
                                {"mid_radius 0.2", "end_radius 0.3", "not be convex"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}); },
