@@ -20,6 +20,7 @@ PACKAGES=(
 )
 
 log() { printf '[setup] %s\n' "$*" >&2; }
+usage() { sed -n '2,9p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 install_deps() {
   local missing=()
@@ -55,8 +56,9 @@ case "${1:-}" in
     build
     ctest --preset release
     ;;
+  -h | --help) usage ;;
   *)
-    sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+    usage >&2
     exit 2
     ;;
 esac
