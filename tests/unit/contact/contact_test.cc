@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +144,42 @@ TEST(ContactTest, SwappingThePairFlipsTheNormalOnly) {
   EXPECT_NEAR(std::abs(PolygonArea(*ab)), std::abs(PolygonArea(*ba)), kTol);
   EXPECT_GT(PolygonArea(*ab), 0.0) << "counter-clockwise about n";
   EXPECT_GT(PolygonArea(*ba), 0.0) << "counter-clockwise about n";
+}
+
+TEST(ContactTest, RandomRestingBoxesGiveTheirFootprintOrTheOverlap) {
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " (seed 20261213)");
+    const Eigen::Vector3d size(0.1 + 0.7 * u(rng), 0.1 + 0.7 * u(rng), 0.1 + 0.7 * u(rng));
+    const double gap = (2 * u(rng) - 1) * 0.95 * kEpsilon;
+    const double yaw = 2 * std::numbers::pi * u(rng);
+    // On the floor, any yaw: the whole bottom face.
+    const auto box = Make(Box{size}, {u(rng), u(rng), size.z() / 2 + gap}, Rotation(yaw, {0, 0, 1}));
+    const auto on_floor = FindContact(box, kFloor, kEpsilon);
+    ASSERT_TRUE(on_floor.has_value());
+    EXPECT_EQ(on_floor->type, ContactType::kPolygon);
+    EXPECT_NEAR(PolygonArea(*on_floor), size.x() * size.y(), 1e-9);
+    EXPECT_NEAR(on_floor->signed_distance, gap, 1e-12);
+    // On another axis-aligned box, shifted, with a gap (a penetration could make a side
+    // face the axis of least overlap when the boxes barely overlap): the overlap rectangle.
+    const Eigen::Vector3d below_size(0.1 + 0.7 * u(rng), 0.1 + 0.7 * u(rng), 0.3);
+    const Eigen::Vector2d shift(u(rng) - 0.5, u(rng) - 0.5);
+    const auto below = Make(Box{below_size}, {0, 0, 0.15});
+    const auto above = Make(Box{size}, {shift.x(), shift.y(), 0.3 + size.z() / 2 + std::abs(gap)});
+    const double wx = std::min(shift.x() + size.x() / 2, below_size.x() / 2) -
+                      std::max(shift.x() - size.x() / 2, -below_size.x() / 2);
+    const double wy = std::min(shift.y() + size.y() / 2, below_size.y() / 2) -
+                      std::max(shift.y() - size.y() / 2, -below_size.y() / 2);
+    const auto stacked = FindContact(above, below, kEpsilon);
+    if (wx > 1e-6 && wy > 1e-6) {
+      ASSERT_TRUE(stacked.has_value());
+      EXPECT_EQ(stacked->type, ContactType::kPolygon);
+      EXPECT_NEAR(PolygonArea(*stacked), wx * wy, 1e-9);
+    } else if (wx < -1e-6 || wy < -1e-6) {
+      EXPECT_FALSE(stacked.has_value() && stacked->type == ContactType::kPolygon) << "side by side, not on top";
+    }
+  }
 }
 
 TEST(ContactTest, NetworkOfAStackOfThree) {
