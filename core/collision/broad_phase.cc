@@ -36,4 +36,12 @@ std::vector<std::pair<int, int>> FindOverlappingBoxes(const std::vector<Eigen::A
   return pairs;
 }
 
+std::vector<std::pair<int, int>> FindNearbyPairs(const std::vector<ConvexPolyhedron>& polyhedra,
+                                                 double margin) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  boxes.reserve(polyhedra.size());
+  for (const auto& p : polyhedra) boxes.push_back(p.bounding_box());
+  return FindOverlappingBoxes(boxes, margin);
+}
+
 }  // namespace pilesafe

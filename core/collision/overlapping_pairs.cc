@@ -10,12 +10,8 @@ std::vector<OverlappingPair> FindOverlappingPairs(const std::vector<ConvexPolyhe
                                                   const std::vector<bool>& is_static,
                                                   double tolerance) {
   assert(is_static.size() == polyhedra.size());
-  std::vector<Eigen::AlignedBox3d> boxes;
-  boxes.reserve(polyhedra.size());
-  for (const auto& p : polyhedra) boxes.push_back(p.bounding_box());
-
   std::vector<OverlappingPair> out;
-  for (const auto& [a, b] : FindOverlappingBoxes(boxes)) {
+  for (const auto& [a, b] : FindNearbyPairs(polyhedra)) {
     if (is_static[a] && is_static[b]) continue;
     if (auto penetration = CalcPenetration(polyhedra[a], polyhedra[b], tolerance)) {
       out.push_back({a, b, *penetration});

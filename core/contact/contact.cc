@@ -171,9 +171,8 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
   const Eigen::Vector3d& n = separation.n_W;
 
   // The plane midway between a's extreme along n and b's extreme against it.
-  double top_a = -1e300, bottom_b = 1e300;
-  for (const auto& v : a.vertices()) top_a = std::max(top_a, n.dot(v));
-  for (const auto& v : b.vertices()) bottom_b = std::min(bottom_b, n.dot(v));
+  const double top_a = a.Project(n).max;
+  const double bottom_b = b.Project(n).min;
   const double offset = (top_a + bottom_b) / 2.0;
 
   // An orthonormal basis (t1, t2, n).
@@ -212,10 +211,8 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
 std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra,
                                   const std::vector<bool>& is_static, double tolerance) {
   assert(is_static.size() == polyhedra.size());
-  std::vector<Eigen::AlignedBox3d> boxes;
-  for (const auto& p : polyhedra) boxes.push_back(p.bounding_box());
   std::vector<Contact> contacts;
-  for (const auto& [i, j] : FindOverlappingBoxes(boxes, tolerance / 2.0)) {
+  for (const auto& [i, j] : FindNearbyPairs(polyhedra, tolerance / 2.0)) {
     if (is_static[i] && is_static[j]) continue;
     if (auto contact = FindContact(polyhedra[i], polyhedra[j], tolerance)) {
       contact->a = i;

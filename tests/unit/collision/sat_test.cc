@@ -26,6 +26,24 @@ ConvexPolyhedron Moved(ConvexPolyhedron p, const Eigen::Vector3d& t) {
   return p;
 }
 
+// Uniform components in [-1, 1], normalised: any 3D rotation.
+Eigen::Quaterniond RandomRotation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  return Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+}
+
+// Trial `trial`'s pair: shapes cycled by trial, b at the origin, a within `spread` of it
+// along each axis, both randomly rotated.
+std::pair<ConvexPolyhedron, ConvexPolyhedron> RandomPair(const std::vector<Shape>& shapes, int trial,
+                                                         double spread, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = static_cast<int>(shapes.size());
+  const Eigen::Vector3d p_a = spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const Eigen::Quaterniond q_a = RandomRotation(rng);
+  return {ConvexPolyhedron::FromShape(shapes[trial % n], Pose{p_a, q_a}),
+          ConvexPolyhedron::FromShape(shapes[(trial / n) % n], Pose{Eigen::Vector3d::Zero(), RandomRotation(rng)})};
+}
+
 Eigen::Quaterniond Rotation(double angle, const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()));
 }
@@ -106,14 +124,10 @@ TEST(SatTest, EveryAxisFamilyJustInsideAndJustOutsideContact) {
 
 TEST(SatTest, SwappingThePairNegatesTheTranslation) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
   const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.3}}, Cylinder{0.25, 0.6, 36}, Barrel{0.2, 0.28, 0.7, 36}};
   int overlapping = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const auto a = Make(shapes[trial % 3], 0.4 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
-                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
-    const auto b = Make(shapes[(trial / 3) % 3], Eigen::Vector3d::Zero(),
-                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const auto [a, b] = RandomPair(shapes, trial, 0.4, rng);
     const auto ab = CalcPenetration(a, b);
     const auto ba = CalcPenetration(b, a);
     ASSERT_EQ(ab.has_value(), ba.has_value()) << "trial " << trial;
@@ -133,10 +147,10 @@ TEST(SatTest, InvariantUnderACommonRigidMotion) {
   for (int trial = 0; trial < 200; ++trial) {
     const Shape sa = Cylinder{0.2, 0.5, 36};
     const Shape sb = Box{{0.5, 0.4, 0.3}};
-    const Pose pa{0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
-                  Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized()};
-    const Pose pb{Eigen::Vector3d::Zero(), Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized()};
-    const Eigen::Quaterniond q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Vector3d p_a = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Pose pa{p_a, RandomRotation(rng)};
+    const Pose pb{Eigen::Vector3d::Zero(), RandomRotation(rng)};
+    const Eigen::Quaterniond q = RandomRotation(rng);
     const Eigen::Vector3d t(u(rng), u(rng), u(rng));
     const auto moved = [&](const Pose& p) { return Pose{q * p.p_WB + t, q * p.q_WB}; };
     const auto before = CalcPenetration(ConvexPolyhedron::FromShape(sa, pa), ConvexPolyhedron::FromShape(sb, pb));
@@ -192,15 +206,11 @@ double BruteForceDepth(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
 
 TEST(SatTest, PruningAndClosedFormsChangeNothing) {
   std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-1, 1);
   const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.3}}, Cylinder{0.25, 0.6, 36}, Barrel{0.2, 0.28, 0.7, 36},
                                      Barrel{0.2, 0.2001, 0.5, 12}, Cylinder{0.2, 0.3, 7}};
   int overlapping = 0;
   for (int trial = 0; trial < 150; ++trial) {
-    const auto a = Make(shapes[trial % 5], 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)),
-                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
-    const auto b = Make(shapes[(trial / 5) % 5], Eigen::Vector3d::Zero(),
-                        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const auto [a, b] = RandomPair(shapes, trial, 0.3, rng);
     const double expected = BruteForceDepth(a, b);
     const auto p = CalcPenetration(a, b);
     if (expected <= 0.0) {
