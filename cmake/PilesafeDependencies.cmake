@@ -4,6 +4,7 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(fmt REQUIRED)
+find_package(NLopt REQUIRED)  # the C library's config; nlopt.hpp is a header-only wrapper over it
 find_package(Protobuf REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

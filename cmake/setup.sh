@@ -13,7 +13,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # Only what the build uses, each with --no-install-recommends.
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
-  libeigen3-dev libfcl-dev libfmt-dev
+  libeigen3-dev libfcl-dev libfmt-dev libnlopt-cxx-dev
   libprotobuf-dev protobuf-compiler
   libbullet-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,3 +1,4 @@
 pilesafe_module(support
-  SOURCES act.cc
-  PUBLIC_LINKS pilesafe::contact)
+  SOURCES act.cc statics.cc
+  PUBLIC_LINKS pilesafe::contact
+  PRIVATE_LINKS NLopt::nlopt)

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pilesafe {
+
+/// A point where a neighbour can push on the target object.
+struct ContactPoint {
+  Eigen::Vector3d p_W;          ///< where the force acts, world frame, metres
+  Eigen::Vector3d u_W;          ///< unit direction in which the neighbour pushes the target
+  bool normal_only = false;     ///< no friction (a (near-)vertical contact plane)
+};
+
+/// Whether the target can rest, and the evidence.
+struct EquilibriumResult {
+  bool at_rest = false;
+  /// Neither proof was found (the case lies within the pyramid's angular error of the
+  /// friction limit): `at_rest` is then false, the conservative answer for "does removing Z
+  /// let X fall", and callers that need the other side of the doubt say so.
+  bool marginal = false;
+  /// When at rest: one force per contact point (weight normalised to 1 N), each inside its
+  /// Coulomb cone, whose sum and torque about the centroid cancel the weight to `residual`.
+  std::vector<Eigen::Vector3d> forces_W;
+  double residual = 0.0;
+  /// When it falls: a unit y = (y_force, y_torque) with y_force.z < 0 and, at every contact
+  /// point, μ‖v_t‖ ≤ v·u (v·u ≥ 0 if normal only) for v = y_force + y_torque × (p − c)/L:
+  /// every admissible force then does work y·w ≥ 0 while the weight needs y·w < 0, so by
+  /// Farkas' lemma no contact forces can hold it. Check it with IsFallCertificate().
+  Eigen::Matrix<double, 6, 1> certificate = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+/// Static equilibrium of a rigid body of uniform density under gravity (0, 0, −g), held by
+/// pushing forces at `points`, each inside the Coulomb cone of coefficient `mu` about its
+/// direction u (or along u only when normal_only). The weight acts at `centroid_W`;
+/// `length_scale` (metres, e.g. the body's size) only scales torques for conditioning.
+/// Masses cannot change the answer: the problem is homogeneous in the forces.
+///
+/// "At rest" is proven by forces from an inscribed friction pyramid (non-negative least
+/// squares, exact active-set method), "falls" by a Farkas certificate found with NLopt
+/// (SLSQP) on the exact cones. Tolerances: residual ≤ kRestResidual (of a unit weight);
+/// a certificate needs y_force.z < −kCertificateLift·‖y‖ and must meet every cone
+/// condition to within kCertificateSlack·‖y‖ (exactly degenerate cases, such as pushes
+/// that are all horizontal, have zero slack).
+EquilibriumResult CheckEquilibrium(const Eigen::Vector3d& centroid_W, double length_scale,
+                                   const std::vector<ContactPoint>& points, double mu);
+
+/// Whether `y` proves that no admissible forces at `points` hold the body (see above).
+bool IsFallCertificate(const Eigen::Matrix<double, 6, 1>& y, const Eigen::Vector3d& centroid_W,
+                       double length_scale, const std::vector<ContactPoint>& points, double mu);
+
+constexpr double kRestResidual = 1e-9;
+constexpr double kCertificateSlack = 1e-12;
+constexpr double kCertificateLift = 1e-9;
+
+}  // namespace pilesafe
