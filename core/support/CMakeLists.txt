@@ -1,4 +1,4 @@
 pilesafe_module(support
-  SOURCES act.cc statics.cc
+  SOURCES act.cc statics.cc support_analyzer.cc
   PUBLIC_LINKS pilesafe::contact
-  PRIVATE_LINKS NLopt::nlopt)
+  PRIVATE_LINKS pilesafe::collision NLopt::nlopt fmt::fmt)

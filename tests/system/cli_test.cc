@@ -108,8 +108,54 @@ TEST(CliTest, BadInputExitsWithTwoAndNamesTheProblem) {
   EXPECT_EQ(Pilesafe("overlaps --tolerance -1 " + (kData / "stack_of_three.json").string()).exit_code, 2);
 }
 
+TEST(CliTest, SupportJsonHasContactsActAndSupp) {
+  const RunResult run = Pilesafe("support --json " + (kData / "plank_on_tall_box.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  ASSERT_EQ(json["contacts"].size(), 3u);
+  for (const auto& c : json["contacts"]) {
+    EXPECT_TRUE(c["type"] == "polygon" || c["type"] == "segment" || c["type"] == "point");
+    EXPECT_EQ(c["normal"].size(), 3u);
+  }
+  EXPECT_EQ(json["supp"], nlohmann::json::parse(R"([["tall", "plank"]])"));
+  EXPECT_EQ(json["act"].size(), 2u);
+  EXPECT_TRUE(json["time_ms"].is_number());
+}
+
+TEST(CliTest, DecideRanksSafestFirst) {
+  const RunResult run = Pilesafe("decide --json " + (kData / "stack_of_three.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["mode"], "cso");
+  EXPECT_EQ(json["safe"], true);
+  ASSERT_EQ(json["ranking"].size(), 3u);
+  EXPECT_EQ(json["ranking"][0]["id"], "top");
+  EXPECT_EQ(json["ranking"][0]["p_safe"], 1.0);
+  EXPECT_EQ(json["ranking"][2]["id"], "bottom");
+  EXPECT_EQ(json["ranking"][2]["would_move"], nlohmann::json::parse(R"(["middle", "top"])"));
+
+  const RunResult none = Pilesafe("decide " + (kData / "two_planks_leaning.json").string());
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.out.find("NO object"), std::string::npos) << none.out;
+  EXPECT_NE(none.out.find("remove A while holding B"), std::string::npos) << none.out;
+}
+
+TEST(CliTest, InconsistentAndIncompleteScenesAreRefusedByName) {
+  RunResult run = Pilesafe("decide " + (kData / "cannot_rest.json").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("\"box\" cannot rest"), std::string::npos) << run.err;
+  run = Pilesafe("support " + (kData / "overlapping_boxes.json").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("penetrates"), std::string::npos) << run.err;
+  const std::string incomplete = WriteTemp("pilesafe_incomplete.json", R"({"complete": false, "objects": [
+      {"id": "A", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0.5], "orientation": [1, 0, 0, 0]}}]})");
+  run = Pilesafe("decide " + incomplete);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("incomplete"), std::string::npos) << run.err;
+}
+
 TEST(CliTest, HelpIsThereForEveryCommand) {
-  for (const char* args : {"--help", "overlaps --help"}) {
+  for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;

@@ -17,3 +17,4 @@ pilesafe_unit_test(sat_fcl_oracle_test collision/sat_fcl_oracle_test.cc LINKS pi
 pilesafe_unit_test(contact_test contact/contact_test.cc LINKS pilesafe::contact)
 pilesafe_unit_test(act_test support/act_test.cc LINKS pilesafe::support)
 pilesafe_unit_test(statics_test support/statics_test.cc LINKS pilesafe::support)
+pilesafe_unit_test(cso_decision_test decide/cso_decision_test.cc LINKS pilesafe::decide pilesafe::io)

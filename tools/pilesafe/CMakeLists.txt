@@ -1,8 +1,11 @@
 # The `pilesafe` command-line tool. CLI11 is included by main.cc only (it is slow to compile).
 add_executable(pilesafe
   main.cc
-  overlaps_command.cc)
+  loaded_scene.cc
+  overlaps_command.cc
+  support_command.cc
+  decide_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
-  pilesafe::collision pilesafe::io
+  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -13,4 +13,13 @@ struct OverlapsOptions {
 };
 int RunOverlaps(const OverlapsOptions& options);
 
+struct SceneOptions {
+  std::string scene_path;
+  bool json = false;
+};
+/// Contacts, ACT and direct SUPP of a complete scene.
+int RunSupport(const SceneOptions& options);
+/// The ranking of safe-to-remove objects (CSO).
+int RunDecide(const SceneOptions& options);
+
 }  // namespace pilesafe::cli

@@ -36,6 +36,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   overlaps_cmd->add_flag("--json", overlaps.json, "Print one JSON document on stdout");
 
+  SceneOptions support;
+  CLI::App* support_cmd = app.add_subcommand(
+      "support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).");
+  support_cmd->add_option("scene", support.scene_path, "Scene file (JSON)")->required();
+  support_cmd->add_flag("--json", support.json, "Print one JSON document on stdout");
+
+  SceneOptions decide;
+  CLI::App* decide_cmd = app.add_subcommand(
+      "decide", "Rank the movable objects by the cost of removing them, safest first (CSO).");
+  decide_cmd->add_option("scene", decide.scene_path, "Scene file (JSON)")->required();
+  decide_cmd->add_flag("--json", decide.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +57,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*overlaps_cmd) return RunOverlaps(overlaps);
+    if (*support_cmd) return RunSupport(support);
+    if (*decide_cmd) return RunDecide(decide);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
     return kExitBadInput;

@@ -6,8 +6,8 @@
 
 #include "core/collision/overlapping_pairs.h"
 #include "core/common/input_error.h"
-#include "core/io/scene_io.h"
 #include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/loaded_scene.h"
 
 namespace pilesafe::cli {
 
@@ -16,11 +16,9 @@ int RunOverlaps(const OverlapsOptions& options) {
     throw InputError(fmt::format("--tolerance {} must be a non-negative number of metres",
                                  options.tolerance));
   }
-  const Scene scene = ReadSceneFile(options.scene_path);
-  const std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(scene.objects, options.scene_path);
-  std::vector<bool> is_static;
-  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-  const auto pairs = FindOverlappingPairs(polyhedra, is_static, options.tolerance);
+  const LoadedScene loaded = LoadScene(options.scene_path);
+  const Scene& scene = loaded.scene;
+  const auto pairs = FindOverlappingPairs(loaded.polyhedra, loaded.is_static, options.tolerance);
 
   if (options.json) {
     nlohmann::ordered_json out = {{"scene", options.scene_path},

@@ -1,0 +1,3 @@
+pilesafe_module(decide
+  SOURCES cso_decision.cc
+  PUBLIC_LINKS pilesafe::support)

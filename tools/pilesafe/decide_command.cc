@@ -1,0 +1,66 @@
+#include <chrono>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+#include "core/decide/cso_decision.h"
+#include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/loaded_scene.h"
+
+namespace pilesafe::cli {
+
+int RunDecide(const SceneOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const LoadedScene loaded = LoadScene(options.scene_path);
+  if (!loaded.scene.complete) {
+    throw InputError(fmt::format(
+        "{}: the scene is an incomplete detection (complete: false); deciding over possible worlds "
+        "needs a trained support classifier, which pilesafe does not have yet",
+        loaded.path));
+  }
+  const SupportAnalyzer analyzer = AnalyseConsistentScene(loaded);
+  const Decision decision = DecideCso(analyzer, loaded.ids);
+  const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto& ids = loaded.ids;
+  const auto names = [&](const std::vector<int>& objects) {
+    std::vector<std::string> out;
+    for (int o : objects) out.push_back(ids[o]);
+    return out;
+  };
+
+  if (options.json) {
+    nlohmann::ordered_json out = {{"scene", loaded.path}, {"mode", "cso"}, {"safe", decision.any_safe},
+                                  {"ranking", nlohmann::ordered_json::array()},
+                                  {"two_arm", nlohmann::ordered_json::array()}};
+    for (const auto& r : decision.ranking) {
+      out["ranking"].push_back({{"id", ids[r.object]}, {"expected_cost", r.expected_cost}, {"p_safe", r.p_safe},
+                                {"would_move", names(r.would_move)}});
+    }
+    for (const auto& pair : decision.two_arm) {
+      out["two_arm"].push_back({{"remove", ids[pair.remove]}, {"hold", ids[pair.hold]}});
+    }
+    out["time_ms"] = time_ms;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("{}: {} movable objects, complete set (CSO), {:.1f} ms\n", loaded.path, decision.ranking.size(), time_ms);
+  if (decision.any_safe) {
+    fmt::print("  safest: {} (removing it moves nothing)\n", ids[decision.ranking.front().object]);
+  } else {
+    fmt::print("  NO object can be removed without moving another\n");
+    for (const auto& pair : decision.two_arm) {
+      fmt::print("  two arms: remove {} while holding {}\n", ids[pair.remove], ids[pair.hold]);
+    }
+  }
+  for (size_t i = 0; i < decision.ranking.size(); ++i) {
+    const auto& r = decision.ranking[i];
+    fmt::print("  {:>3}. {}: cost {}, would move [{}]\n", i + 1, ids[r.object], r.expected_cost,
+               fmt::join(names(r.would_move), ", "));
+  }
+  return 0;
+}
+
+}  // namespace pilesafe::cli

@@ -1,0 +1,34 @@
+#include "tools/pilesafe/loaded_scene.h"
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "core/io/scene_io.h"
+
+namespace pilesafe::cli {
+
+LoadedScene LoadScene(const std::string& path) {
+  LoadedScene loaded;
+  loaded.path = path;
+  loaded.scene = ReadSceneFile(path);
+  loaded.polyhedra = BuildPolyhedra(loaded.scene.objects, path);
+  for (const auto& object : loaded.scene.objects) {
+    loaded.is_static.push_back(object.is_static);
+    loaded.ids.push_back(object.id);
+  }
+  return loaded;
+}
+
+SupportAnalyzer AnalyseConsistentScene(const LoadedScene& loaded) {
+  SupportAnalyzer analyzer(loaded.polyhedra, loaded.is_static,
+                           {loaded.scene.contact_tolerance, loaded.scene.friction_max});
+  if (const auto problem = analyzer.FindInconsistency()) {
+    const std::string other =
+        problem->other >= 0 ? fmt::format(" (\"{}\")", loaded.ids[problem->other]) : std::string();
+    throw InputError(fmt::format("{}: inconsistent scene: object \"{}\" {}{}", loaded.path,
+                                 loaded.ids[problem->object], problem->reason, other));
+  }
+  return analyzer;
+}
+
+}  // namespace pilesafe::cli
