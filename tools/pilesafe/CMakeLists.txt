@@ -4,8 +4,9 @@ add_executable(pilesafe
   loaded_scene.cc
   overlaps_command.cc
   support_command.cc
-  decide_command.cc)
+  decide_command.cc
+  oracle_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
-  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide
+  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

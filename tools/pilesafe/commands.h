@@ -21,5 +21,7 @@ struct SceneOptions {
 int RunSupport(const SceneOptions& options);
 /// The ranking of safe-to-remove objects (CSO).
 int RunDecide(const SceneOptions& options);
+/// Bullet physics' answer to what moves when each movable object is removed.
+int RunOracle(const SceneOptions& options);
 
 }  // namespace pilesafe::cli

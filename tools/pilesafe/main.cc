@@ -48,6 +48,12 @@ int main(int argc, char** argv) {
   decide_cmd->add_option("scene", decide.scene_path, "Scene file (JSON)")->required();
   decide_cmd->add_flag("--json", decide.json, "Print one JSON document on stdout");
 
+  SceneOptions oracle;
+  CLI::App* oracle_cmd = app.add_subcommand(
+      "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).");
+  oracle_cmd->add_option("scene", oracle.scene_path, "Scene file (JSON); its truth is used when present")->required();
+  oracle_cmd->add_flag("--json", oracle.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -59,6 +65,7 @@ int main(int argc, char** argv) {
     if (*overlaps_cmd) return RunOverlaps(overlaps);
     if (*support_cmd) return RunSupport(support);
     if (*decide_cmd) return RunDecide(decide);
+    if (*oracle_cmd) return RunOracle(oracle);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
     return kExitBadInput;

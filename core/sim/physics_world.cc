@@ -1,0 +1,146 @@
+#include "core/sim/physics_world.h"
+
+#include <cmath>
+
+#include <btBulletDynamicsCommon.h>
+#include <LinearMath/btConvexHullComputer.h>
+
+#include "core/geometry/convex_polyhedron.h"
+
+namespace pilesafe {
+
+struct PhysicsWorld::Impl {
+  PhysicsOptions options;
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<Eigen::Vector3d> p_BoCm_B;  // from the shape's frame origin to the body's centre of mass
+  std::vector<bool> present, movable;
+
+  ~Impl() {
+    for (auto& body : bodies) {
+      if (body && body->isInWorld()) world.removeRigidBody(body.get());
+    }
+  }
+};
+
+namespace {
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& objects, const PhysicsOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  impl_->world.setGravity(btVector3(0, 0, -9.81));
+  impl_->world.getSolverInfo().m_numIterations = options.solver_iterations;
+  impl_->world.getSolverInfo().m_splitImpulse = true;
+  for (const auto& object : objects) Add(object);
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+
+int PhysicsWorld::Add(const SceneObject& object) {
+  Impl& s = *impl_;
+  const double margin = s.options.margin;
+  std::unique_ptr<btCollisionShape> shape;
+  Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
+  double volume = 0.0;
+  if (const auto* box = std::get_if<Box>(&object.shape)) {
+    shape = std::make_unique<btBoxShape>(ToBt(box->size / 2.0));  // margin inside the box
+    shape->setMargin(std::min(margin, box->size.minCoeff() / 4.0));
+    volume = box->size.prod();
+  } else {
+    const auto local = ConvexPolyhedron::FromShape(object.shape, Pose{});
+    centre_B = local.centroid();
+    volume = local.volume();
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& v : local.vertices()) points.push_back(v - centre_B);
+    btConvexHullComputer shrunk;
+    shrunk.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), margin,
+                   margin / 2.0);
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (int i = 0; i < shrunk.vertices.size(); ++i) hull->addPoint(shrunk.vertices[i], false);
+    hull->recalcLocalAabb();
+    hull->setMargin(margin);
+    shape = std::move(hull);
+  }
+  const bool movable = !object.is_static;
+  const double mass = movable ? object.mass.value_or(s.options.density * volume) : 0.0;
+  btVector3 inertia(0, 0, 0);
+  if (movable) shape->calculateLocalInertia(mass, inertia);
+
+  const Eigen::Isometry3d X_WB = object.pose.ToIsometry();
+  btTransform X_WCm;
+  X_WCm.setOrigin(ToBt(X_WB * centre_B));
+  const Eigen::Quaterniond& q = object.pose.q_WB;
+  X_WCm.setRotation(btQuaternion(q.x(), q.y(), q.z(), q.w()));
+  auto motion = std::make_unique<btDefaultMotionState>(X_WCm);
+  btRigidBody::btRigidBodyConstructionInfo info(mass, motion.get(), shape.get(), inertia);
+  info.m_friction = std::sqrt(object.friction.value_or(s.options.friction));
+  info.m_rollingFriction = 0.0;
+  info.m_restitution = 0.0;
+  info.m_linearDamping = 0.05;
+  info.m_angularDamping = 0.05;
+  auto body = std::make_unique<btRigidBody>(info);
+  if (movable) body->setActivationState(DISABLE_DEACTIVATION);
+  s.world.addRigidBody(body.get());
+
+  s.shapes.push_back(std::move(shape));
+  s.motion_states.push_back(std::move(motion));
+  s.bodies.push_back(std::move(body));
+  s.p_BoCm_B.push_back(centre_B);
+  s.present.push_back(true);
+  s.movable.push_back(movable);
+  return static_cast<int>(s.bodies.size()) - 1;
+}
+
+void PhysicsWorld::Remove(int i) {
+  if (!impl_->present[i]) return;
+  impl_->world.removeRigidBody(impl_->bodies[i].get());
+  impl_->present[i] = false;
+}
+
+void PhysicsWorld::Step(double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / impl_->options.time_step));
+  for (int k = 0; k < steps; ++k) impl_->world.stepSimulation(impl_->options.time_step, 0, impl_->options.time_step);
+}
+
+Pose PhysicsWorld::pose(int i) const {
+  const btTransform& X_WCm = impl_->bodies[i]->getWorldTransform();
+  const btQuaternion r = X_WCm.getRotation();
+  Pose pose;
+  pose.q_WB = Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()).normalized();
+  pose.p_WB = FromBt(X_WCm.getOrigin()) - pose.q_WB * impl_->p_BoCm_B[i];
+  return pose;
+}
+
+double PhysicsWorld::linear_speed(int i) const { return impl_->bodies[i]->getLinearVelocity().length(); }
+double PhysicsWorld::angular_speed(int i) const { return impl_->bodies[i]->getAngularVelocity().length(); }
+int PhysicsWorld::size() const { return static_cast<int>(impl_->bodies.size()); }
+
+bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angular) {
+  const double dt = impl_->options.time_step;
+  const int quiet_steps_needed = static_cast<int>(std::lround(0.25 / dt));
+  int quiet = 0;
+  for (double t = 0.0; t < max_seconds; t += dt) {
+    impl_->world.stepSimulation(dt, 0, dt);
+    bool calm = true;
+    for (int i = 0; i < size() && calm; ++i) {
+      if (!impl_->present[i] || !impl_->movable[i]) continue;
+      calm = linear_speed(i) < max_linear && angular_speed(i) < max_angular;
+    }
+    quiet = calm ? quiet + 1 : 0;
+    if (quiet >= quiet_steps_needed) return true;
+  }
+  return false;
+}
+
+}  // namespace pilesafe

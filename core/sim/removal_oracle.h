@@ -1,0 +1,29 @@
+#pragma once
+
+#include <vector>
+
+#include "core/scene/scene.h"
+#include "core/sim/physics_world.h"
+
+namespace pilesafe {
+
+/// Physics' answer to "does removing X make Y move": independent of every pilesafe algorithm.
+struct OracleOptions {
+  double seconds = 2.0;           ///< simulated after each removal
+  double move_threshold = 0.02;   ///< metres of centre displacement that count as moving
+  double turn_threshold_deg = 5;  ///< degrees of rotation that count as moving
+  PhysicsOptions physics;
+};
+
+struct Removal {
+  int removed = -1;         ///< -1: nothing removed (the baseline)
+  std::vector<int> moved;   ///< sorted indices into the objects
+};
+
+/// For each index in `removals` (movable objects of `objects`): a fresh world, that object
+/// taken out, `seconds` simulated, and the objects that moved or turned past the
+/// thresholds. removed = -1 runs the baseline: what moves with nothing removed.
+std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, const std::vector<int>& removals,
+                                      const OracleOptions& options);
+
+}  // namespace pilesafe

@@ -1,0 +1,85 @@
+// Bullet's removal oracle on hand-built scenes with known answers, and pilesafe's cascade
+// checked against it on the same scenes.
+#include "core/sim/removal_oracle.h"
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/decide/cso_decision.h"
+#include "core/io/scene_io.h"
+
+namespace pilesafe {
+namespace {
+
+const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
+using Moves = std::map<std::string, std::vector<std::string>>;
+
+// removed id -> ids that Bullet moves, for every movable object of the scene.
+Moves OracleMoves(const Scene& scene) {
+  OracleOptions options;
+  options.physics.friction = scene.friction_max;
+  std::vector<int> removals;
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    if (!scene.objects[i].is_static) removals.push_back(i);
+  }
+  Moves out;
+  for (const auto& r : RunRemovalOracle(scene.objects, removals, options)) {
+    auto& moved = out[scene.objects[r.removed].id];
+    for (int i : r.moved) moved.push_back(scene.objects[i].id);
+  }
+  return out;
+}
+
+Moves PilesafeMoves(const Scene& scene) {
+  std::vector<bool> is_static;
+  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
+  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, scene.name), is_static,
+                                 {scene.contact_tolerance, scene.friction_max});
+  Moves out;
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    if (is_static[i]) continue;
+    auto& moved = out[scene.objects[i].id];
+    for (int x : analyzer.WouldMove(i)) moved.push_back(scene.objects[x].id);
+  }
+  return out;
+}
+
+TEST(RemovalOracleTest, StackOfThree) {
+  const Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  EXPECT_EQ(OracleMoves(scene), (Moves{{"bottom", {"middle", "top"}}, {"middle", {"top"}}, {"top", {}}}));
+}
+
+TEST(RemovalOracleTest, PlankAcrossTwoSupports) {
+  EXPECT_EQ(OracleMoves(ReadSceneFile(kData / "plank_across_gap.json")),
+            (Moves{{"left", {"plank"}}, {"right", {"plank"}}, {"plank", {}}}))
+      << "centre over the gap: either support brings it down";
+  EXPECT_EQ(OracleMoves(ReadSceneFile(kData / "plank_over_one_support.json")),
+            (Moves{{"left", {"plank"}}, {"right", {}}, {"plank", {}}}))
+      << "centre over the left support: the right one can go";
+}
+
+TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
+  for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
+                           "slope_stopper_mu05.json"}) {
+    const Scene scene = ReadSceneFile(kData / file);
+    OracleOptions options;
+    options.physics.friction = scene.friction_max;
+    EXPECT_TRUE(RunRemovalOracle(scene.objects, {-1}, options).front().moved.empty()) << file;
+  }
+}
+
+// The support analysis and physics agree on every hand-built scene.
+TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
+  for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
+                           "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
+                           "slope_stopper_mu05.json"}) {
+    const Scene scene = ReadSceneFile(kData / file);
+    EXPECT_EQ(PilesafeMoves(scene), OracleMoves(scene)) << file;
+  }
+}
+
+}  // namespace
+}  // namespace pilesafe
