@@ -41,7 +41,10 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& objects, const Physic
   impl_->options = options;
   impl_->world.setGravity(btVector3(0, 0, -9.81));
   impl_->world.getSolverInfo().m_numIterations = options.solver_iterations;
+  // Split impulse for every penetration (Bullet's default starts at 4 cm): positions are
+  // corrected without adding energy, so resting penetration stays well below a millimetre.
   impl_->world.getSolverInfo().m_splitImpulse = true;
+  impl_->world.getSolverInfo().m_splitImpulsePenetrationThreshold = -1e-5;
   for (const auto& object : objects) Add(object);
 }
 
@@ -64,8 +67,9 @@ int PhysicsWorld::Add(const SceneObject& object) {
     std::vector<Eigen::Vector3d> points;
     for (const auto& v : local.vertices()) points.push_back(v - centre_B);
     btConvexHullComputer shrunk;
-    shrunk.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), margin,
-                   margin / 2.0);
+    // shrinkClamp caps the shrink at that fraction of the distance from the centre to the
+    // nearest face, so that a thin shape keeps a core.
+    shrunk.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), margin, 0.25);
     auto hull = std::make_unique<btConvexHullShape>();
     for (int i = 0; i < shrunk.vertices.size(); ++i) hull->addPoint(shrunk.vertices[i], false);
     hull->recalcLocalAabb();
@@ -87,10 +91,12 @@ int PhysicsWorld::Add(const SceneObject& object) {
   info.m_friction = std::sqrt(object.friction.value_or(s.options.friction));
   info.m_rollingFriction = 0.0;
   info.m_restitution = 0.0;
-  info.m_linearDamping = 0.05;
-  info.m_angularDamping = 0.05;
+  info.m_linearDamping = s.options.linear_damping;
+  info.m_angularDamping = s.options.angular_damping;
+  info.m_linearSleepingThreshold = 0.05;
+  info.m_angularSleepingThreshold = 0.2;
   auto body = std::make_unique<btRigidBody>(info);
-  if (movable) body->setActivationState(DISABLE_DEACTIVATION);
+  if (movable && !s.options.allow_sleep) body->setActivationState(DISABLE_DEACTIVATION);
   s.world.addRigidBody(body.get());
 
   s.shapes.push_back(std::move(shape));
@@ -106,6 +112,9 @@ void PhysicsWorld::Remove(int i) {
   if (!impl_->present[i]) return;
   impl_->world.removeRigidBody(impl_->bodies[i].get());
   impl_->present[i] = false;
+  for (size_t k = 0; k < impl_->bodies.size(); ++k) {
+    if (impl_->present[k] && impl_->movable[k]) impl_->bodies[k]->activate(true);
+  }
 }
 
 void PhysicsWorld::Step(double seconds) {
@@ -125,8 +134,16 @@ Pose PhysicsWorld::pose(int i) const {
 double PhysicsWorld::linear_speed(int i) const { return impl_->bodies[i]->getLinearVelocity().length(); }
 double PhysicsWorld::angular_speed(int i) const { return impl_->bodies[i]->getAngularVelocity().length(); }
 int PhysicsWorld::size() const { return static_cast<int>(impl_->bodies.size()); }
+bool PhysicsWorld::present(int i) const { return impl_->present[i]; }
+
+Eigen::AlignedBox3d PhysicsWorld::bounding_box(int i) const {
+  btVector3 lo, hi;
+  impl_->bodies[i]->getAabb(lo, hi);
+  return Eigen::AlignedBox3d(FromBt(lo), FromBt(hi));
+}
 
 bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angular) {
+  // Sleeping bodies report zero velocity.
   const double dt = impl_->options.time_step;
   const int quiet_steps_needed = static_cast<int>(std::lround(0.25 / dt));
   int quiet = 0;

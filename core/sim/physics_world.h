@@ -13,14 +13,21 @@ namespace pilesafe {
 struct PhysicsOptions {
   double time_step = 1.0 / 240.0;  ///< seconds per fixed step
   int solver_iterations = 30;
-  /// Bullet's collision margin, metres. Hulls are shrunk by it, so the margin restores the
-  /// true faces (edges and corners end rounded by it); boxes keep their exact shape.
-  double margin = 0.004;
+  /// Bullet's collision margin, metres (Bullet's default is 4 cm). Hulls are shrunk by it
+  /// and boxes carry it inside, so faces are exact and only edges and corners end rounded
+  /// by it: a box corner then stands out of Bullet's shape by (√3 − 1)·margin, 0.7 mm here,
+  /// within DESIGN.md's ε/2 for settled piles.
+  double margin = 0.001;
   /// Coulomb coefficient of every body when the scene gives none. Bullet multiplies the two
   /// bodies' values, so each gets √μ to make every pair's combined coefficient μ. Bullet's
   /// friction model is a pyramid (two tangent directions), not the exact cone.
   double friction = 0.8;
   double density = 300.0;  ///< kg/m³, for objects without a mass
+  double linear_damping = 0.05;
+  double angular_damping = 0.05;
+  /// Let bodies slower than 5 cm/s and 0.2 rad/s for 2 s sleep (pile generation). Off, every
+  /// body stays awake, so that removing a support always lets its load move (the oracle).
+  bool allow_sleep = false;
 };
 
 /// A Bullet (double precision) world of a scene's objects: static ones fixed, movable ones
@@ -36,7 +43,8 @@ class PhysicsWorld {
 
   /// Adds a movable object (appended after the existing ones); returns its index.
   int Add(const SceneObject& object);
-  /// Takes object i out of the world (its index stays valid, it simply no longer collides).
+  /// Takes object i out of the world (its index stays valid, it simply no longer collides)
+  /// and wakes every body.
   void Remove(int i);
 
   /// Advances the simulation by `seconds` in fixed steps.
@@ -46,10 +54,13 @@ class PhysicsWorld {
   double linear_speed(int i) const;   ///< m/s
   double angular_speed(int i) const;  ///< rad/s
   int size() const;
+  bool present(int i) const;
+  /// Bullet's world-frame bounding box of body i (margin included).
+  Eigen::AlignedBox3d bounding_box(int i) const;
 
   /// Steps until every present movable body is slower than the thresholds for 0.25 s, or
   /// `max_seconds` elapse. Returns whether it came to rest.
-  bool Settle(double max_seconds, double max_linear = 2e-3, double max_angular = 2e-2);
+  bool Settle(double max_seconds, double max_linear = 5e-3, double max_angular = 5e-2);
 
  private:
   struct Impl;

@@ -5,7 +5,8 @@ add_executable(pilesafe
   overlaps_command.cc
   support_command.cc
   decide_command.cc
-  oracle_command.cc)
+  oracle_command.cc
+  generate_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim

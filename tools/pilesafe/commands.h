@@ -21,6 +21,16 @@ struct SceneOptions {
 int RunSupport(const SceneOptions& options);
 /// The ranking of safe-to-remove objects (CSO).
 int RunDecide(const SceneOptions& options);
+struct GenerateOptions {
+  std::string kind = "mix";
+  int objects = 10;
+  unsigned long long seed = 1;
+  std::string output;
+  bool json = false;
+};
+/// A physics-settled pile in the container, written as a scene file.
+int RunGenerate(const GenerateOptions& options);
+
 /// Bullet physics' answer to what moves when each movable object is removed.
 int RunOracle(const SceneOptions& options);
 

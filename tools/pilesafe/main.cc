@@ -54,6 +54,19 @@ int main(int argc, char** argv) {
   oracle_cmd->add_option("scene", oracle.scene_path, "Scene file (JSON); its truth is used when present")->required();
   oracle_cmd->add_flag("--json", oracle.json, "Print one JSON document on stdout");
 
+  GenerateOptions generate;
+  CLI::App* generate_cmd = app.add_subcommand(
+      "generate", "Drop objects into a 20-foot container with Bullet until they rest; write the scene.");
+  generate_cmd->add_option("--kind", generate.kind, "box, cylinder, barrel or mix")
+      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->capture_default_str();
+  generate_cmd->add_option("--objects", generate.objects, "Number of objects, 1 to 100")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  generate_cmd->add_option("--seed", generate.seed, "Random seed")->capture_default_str();
+  generate_cmd->add_option("-o,--output", generate.output, "Scene file to write")->required();
+  generate_cmd->add_flag("--json", generate.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +79,7 @@ int main(int argc, char** argv) {
     if (*support_cmd) return RunSupport(support);
     if (*decide_cmd) return RunDecide(decide);
     if (*oracle_cmd) return RunOracle(oracle);
+    if (*generate_cmd) return RunGenerate(generate);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
     return kExitBadInput;

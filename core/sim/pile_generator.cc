@@ -1,0 +1,215 @@
+#include "core/sim/pile_generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <variant>
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/collision/overlapping_pairs.h"
+#include "core/common/input_error.h"
+#include "core/sim/container.h"
+
+namespace pilesafe {
+namespace {
+
+struct Draw {
+  std::mt19937_64 rng;
+  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  Eigen::Quaterniond Rotation() {
+    std::normal_distribution<double> g;
+    return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+  }
+};
+
+SceneObject RandomObject(const std::string& kind, int index, double friction_max, Draw& draw) {
+  std::string chosen = kind;
+  if (kind == "mix") {
+    static const char* kKinds[] = {"box", "cylinder", "barrel"};
+    chosen = kKinds[std::uniform_int_distribution<int>(0, 2)(draw.rng)];
+  }
+  SceneObject o;
+  double density = 0.0;
+  if (chosen == "box") {
+    o.shape = Box{{draw.Uniform(0.2, 0.8), draw.Uniform(0.2, 0.8), draw.Uniform(0.2, 0.8)}};
+    density = draw.Uniform(50, 250);
+    o.surface = "carton";
+  } else if (chosen == "cylinder") {
+    o.shape = Cylinder{draw.Uniform(0.1, 0.4), draw.Uniform(0.2, 1.0), 36};
+    density = draw.Uniform(150, 600);
+    o.surface = draw.Uniform(0, 3) < 1 ? "rubber" : "metal";
+  } else {
+    const double end = draw.Uniform(0.1, 0.35);
+    o.shape = Barrel{end, end * draw.Uniform(1.05, 1.25), draw.Uniform(0.3, 1.0), 36};
+    density = draw.Uniform(150, 600);
+    o.surface = "metal";
+  }
+  o.id = fmt::format("{}{}", chosen == "box" ? "B" : chosen == "cylinder" ? "C" : "R", index);
+  o.mass = density * ConvexPolyhedron::FromShape(o.shape, Pose{}).volume();
+  o.friction = friction_max * draw.Uniform(0.75, 1.0);
+  return o;
+}
+
+// Objects are dropped from up to here, with the ceiling off and the walls raised to match.
+constexpr double kDropHeight = Container::kHeight + 1.5;
+
+// The container as it is while objects are dropped: no ceiling, walls and gate raised.
+std::vector<SceneObject> DropWalls() {
+  std::vector<SceneObject> walls;
+  for (SceneObject wall : Container::Walls()) {
+    if (wall.id == "ceiling") continue;
+    if (wall.id == "left" || wall.id == "right" || wall.id == "back") {
+      std::get<Box>(wall.shape).size.z() = kDropHeight;
+      wall.pose.p_WB.z() = kDropHeight / 2;
+    }
+    walls.push_back(wall);
+  }
+  return walls;
+}
+
+SceneObject Gate() {
+  SceneObject gate = Container::Walls().front();
+  gate.id = "gate";
+  gate.shape = Box{{Container::kWall, Container::kWidth + 2 * Container::kWall, kDropHeight}};
+  gate.pose.p_WB = {Container::kWall / 2, 0, kDropHeight / 2};
+  return gate;
+}
+
+// Drops `pending` into free space of the drop region, a few at a time. False when the
+// container has no room left.
+bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, PhysicsWorld& world,
+             std::vector<SceneObject>* placed, std::vector<int>* body) {
+  for (int stalls = 0; !pending.empty();) {
+    int added = 0;
+    for (auto it = pending.begin(); it != pending.end();) {
+      bool fits = false;
+      for (int attempt = 0; attempt < 100 && !fits; ++attempt) {
+        it->pose.q_WB = draw.Rotation();
+        it->pose.p_WB.setZero();
+        const Eigen::AlignedBox3d local = ConvexPolyhedron::FromShape(it->shape, it->pose).bounding_box();
+        const Eigen::Vector3d half = local.sizes() / 2 + Eigen::Vector3d::Constant(0.01);
+        const Eigen::Vector3d lo(-depth + half.x(), -Container::kWidth / 2 + half.y(), half.z());
+        const Eigen::Vector3d hi(-0.4 - half.x(), Container::kWidth / 2 - half.y(), kDropHeight - half.z());
+        if ((lo.array() > hi.array()).any()) break;
+        const Eigen::Vector3d p(draw.Uniform(lo.x(), hi.x()), draw.Uniform(lo.y(), hi.y()), draw.Uniform(lo.z(), hi.z()));
+        const Eigen::AlignedBox3d box(p - half, p + half);
+        fits = true;
+        for (int k : *body) fits = fits && (!world.present(k) || !world.bounding_box(k).intersects(box));
+        it->pose.p_WB = p;
+      }
+      if (!fits) {
+        ++it;
+        continue;
+      }
+      body->push_back(world.Add(*it));
+      placed->push_back(std::move(*it));
+      it = pending.erase(it);
+      ++added;
+    }
+    world.Step(0.5);  // let them fall, making room for the next ones
+    if (added == 0 && ++stalls > 20) return false;
+  }
+  return true;
+}
+
+// One attempt: the scene, or why it failed.
+std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
+  Draw draw{std::mt19937_64(seed)};
+  const std::vector<SceneObject> walls = Container::Walls();
+  std::vector<SceneObject> pending;
+  for (int i = 0; i < options.objects; ++i) pending.push_back(RandomObject(options.kind, i + 1, options.friction_max, draw));
+  // The drop region deepens with the number of objects, from the open end inwards.
+  const double depth = std::clamp(1.0 + 0.08 * options.objects, 1.4, Container::kLength - 0.05);
+
+  PhysicsOptions physics = options.physics;
+  physics.allow_sleep = true;
+  physics.angular_damping = std::max(physics.angular_damping, 0.3);
+  PhysicsWorld world(DropWalls(), physics);
+  std::vector<SceneObject> placed;
+  std::vector<int> body;
+  // A gate closes the open end while objects fall and settle, then is taken away; what
+  // rolls out is dropped in again.
+  for (int round = 0; round < 4 && !pending.empty(); ++round) {
+    const int gate = world.Add(Gate());
+    if (!DropAll(pending, depth, draw, world, &placed, &body)) return "no room left to drop objects";
+    if (!world.Settle(options.max_settle_seconds)) return "did not settle";
+    world.Remove(gate);
+    if (!world.Settle(options.max_settle_seconds)) return "did not settle with the front open";
+    for (size_t k = 0; k < placed.size();) {
+      if (Container::Contains(world.pose(body[k]).p_WB)) {  // in, or out over the front
+        ++k;
+        continue;
+      }
+      world.Remove(body[k]);
+      pending.push_back(std::move(placed[k]));
+      placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(k));
+      body.erase(body.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
+  if (!pending.empty()) return "objects kept rolling out of the open end";
+
+  for (int k : body) {
+    if (world.bounding_box(k).max().z() > Container::kHeight) return "the pile does not fit under the ceiling";
+  }
+
+  Scene scene;
+  scene.friction_max = options.friction_max;
+  scene.contact_tolerance = options.contact_tolerance;
+  scene.objects = walls;
+  for (size_t k = 0; k < placed.size(); ++k) {
+    placed[k].pose = world.pose(body[k]);
+    scene.objects.push_back(placed[k]);
+  }
+  // Objects in the order of their ids, whatever order they were dropped in.
+  std::sort(scene.objects.begin() + static_cast<std::ptrdiff_t>(walls.size()), scene.objects.end(),
+            [](const SceneObject& a, const SceneObject& b) {
+              return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1));
+            });
+  const double max_penetration = MaxPenetration(scene.objects);
+  if (max_penetration >= options.contact_tolerance / 2.0) {
+    return fmt::format("penetration {:.2e} m is not below ε/2", max_penetration);
+  }
+  scene.generator = GeneratorInfo{options.seed, 0, max_penetration, options.kind, options.objects, 0.0, 0.0, 0};
+  return scene;
+}
+
+}  // namespace
+
+double MaxPenetration(const std::vector<SceneObject>& objects) {
+  std::vector<bool> is_static;
+  for (const auto& o : objects) is_static.push_back(o.is_static);
+  double worst = 0.0;
+  for (const auto& pair : FindOverlappingPairs(BuildPolyhedra(objects, "pile"), is_static, 0.0)) {
+    worst = std::max(worst, pair.penetration.depth);
+  }
+  return worst;
+}
+
+Scene GeneratePile(const PileOptions& options) {
+  if (options.kind != "box" && options.kind != "cylinder" && options.kind != "barrel" && options.kind != "mix") {
+    throw InputError(fmt::format("kind \"{}\" is not one of box, cylinder, barrel, mix", options.kind));
+  }
+  if (options.objects < 1 || options.objects > 100) {
+    throw InputError(fmt::format("{} objects: a pile has 1 to 100", options.objects));
+  }
+  std::vector<std::string> failures;
+  for (int attempt = 1; attempt <= options.max_tries; ++attempt) {
+    // Each try has its own stream, so a pile is reproducible from (seed, tries) alone.
+    const std::uint64_t seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(attempt - 1);
+    auto result = TryPile(options, seed);
+    if (auto* scene = std::get_if<Scene>(&result)) {
+      scene->name = fmt::format("{}-{}-seed{}", options.kind, options.objects, options.seed);
+      scene->generator->tries = attempt;
+      return std::move(*scene);
+    }
+    failures.push_back(std::get<std::string>(result));
+  }
+  throw std::runtime_error(fmt::format("no settled pile of {} {} objects in {} tries (seed {}): {}", options.objects,
+                                       options.kind, options.max_tries, options.seed, fmt::join(failures, "; ")));
+}
+
+}  // namespace pilesafe

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/scene/scene.h"
+#include "core/sim/physics_world.h"
+
+namespace pilesafe {
+
+/// How to generate a pile (thesis §4.3, §5.5: objects dropped into the container with a
+/// physics engine until they rest).
+///
+/// Sizes, uniform: boxes 0.2–0.8 m edges; cylinders radius 0.1–0.4 m, height 0.2–1.0 m;
+/// barrels end radius 0.1–0.35 m, mid radius 1.05–1.25 × end, height 0.3–1.0 m; 36
+/// segments. Densities, uniform: boxes (carton) 50–250 kg/m³, cylinders and barrels 150–600
+/// kg/m³. Per-object friction uniform in [0.75, 1] × friction_max. Surfaces: boxes carton,
+/// barrels metal, cylinders metal or (one in three) rubber.
+struct PileOptions {
+  std::string kind = "mix";  ///< box, cylinder, barrel or mix (each kind equally likely)
+  int objects = 10;          ///< 1 to 100
+  std::uint64_t seed = 1;
+  double friction_max = 0.8;
+  double contact_tolerance = 0.002;  ///< ε; the settled pile must penetrate by less than ε/2
+  int max_tries = 8;                 ///< piles that do not settle or penetrate too much are redone
+  double max_settle_seconds = 30.0;
+  PhysicsOptions physics;
+};
+
+/// A settled pile inside the container's walls (which come first in `objects`, static).
+/// The same options give the same scene on the same binary and machine.
+/// @throws InputError for bad options; std::runtime_error when no try succeeds.
+Scene GeneratePile(const PileOptions& options);
+
+/// Largest penetration between any two objects (exact SAT), metres.
+double MaxPenetration(const std::vector<SceneObject>& objects);
+
+}  // namespace pilesafe
