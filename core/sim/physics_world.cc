@@ -133,6 +133,10 @@ Pose PhysicsWorld::pose(int i) const {
 
 double PhysicsWorld::linear_speed(int i) const { return impl_->bodies[i]->getLinearVelocity().length(); }
 double PhysicsWorld::angular_speed(int i) const { return impl_->bodies[i]->getAngularVelocity().length(); }
+void PhysicsWorld::SetDamping(double linear, double angular) {
+  for (auto& body : impl_->bodies) body->setDamping(linear, angular);
+}
+
 int PhysicsWorld::size() const { return static_cast<int>(impl_->bodies.size()); }
 bool PhysicsWorld::present(int i) const { return impl_->present[i]; }
 

@@ -58,6 +58,9 @@ class PhysicsWorld {
   /// Bullet's world-frame bounding box of body i (margin included).
   Eigen::AlignedBox3d bounding_box(int i) const;
 
+  /// Sets the damping of every body (a settled state is a valid rest whatever the damping).
+  void SetDamping(double linear, double angular);
+
   /// Steps until every present movable body is slower than the thresholds for 0.25 s, or
   /// `max_seconds` elapse. Returns whether it came to rest.
   bool Settle(double max_seconds, double max_linear = 5e-3, double max_angular = 5e-2);

@@ -5,7 +5,6 @@
 #include <random>
 #include <stdexcept>
 #include <variant>
-#include <cstdio>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -116,6 +115,16 @@ bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, Physic
   return true;
 }
 
+// Settles, and when the pile keeps rocking, settles again with heavy damping: the state
+// it comes to rest in is a valid rest whatever the damping was.
+bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics) {
+  if (world.Settle(max_seconds / 2)) return true;
+  world.SetDamping(0.9, 0.9);
+  const bool settled = world.Settle(max_seconds / 2);
+  world.SetDamping(physics.linear_damping, physics.angular_damping);
+  return settled;
+}
+
 // One attempt: the scene, or why it failed.
 std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
   Draw draw{std::mt19937_64(seed)};
@@ -136,9 +145,9 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   for (int round = 0; round < 4 && !pending.empty(); ++round) {
     const int gate = world.Add(Gate());
     if (!DropAll(pending, depth, draw, world, &placed, &body)) return "no room left to drop objects";
-    if (!world.Settle(options.max_settle_seconds)) return "did not settle";
+    if (!SettleDamped(world, options.max_settle_seconds, physics)) return "did not settle";
     world.Remove(gate);
-    if (!world.Settle(options.max_settle_seconds)) return "did not settle with the front open";
+    if (!SettleDamped(world, options.max_settle_seconds, physics)) return "did not settle with the front open";
     for (size_t k = 0; k < placed.size();) {
       if (Container::Contains(world.pose(body[k]).p_WB)) {  // in, or out over the front
         ++k;

@@ -1,0 +1,80 @@
+// Generated piles: determinism, containment, rest, contacts and penetrations (small piles,
+// to keep the suite fast; `pilesafe eval` covers the sizes of the thesis).
+#include "core/sim/pile_generator.h"
+
+#include <gtest/gtest.h>
+
+#include "core/collision/overlapping_pairs.h"
+#include "core/contact/contact.h"
+#include "core/io/scene_io.h"
+#include "core/common/input_error.h"
+#include "core/sim/container.h"
+
+namespace pilesafe {
+namespace {
+
+PileOptions Options(const std::string& kind, int objects, std::uint64_t seed) {
+  PileOptions options;
+  options.kind = kind;
+  options.objects = objects;
+  options.seed = seed;
+  return options;
+}
+
+TEST(PileGeneratorTest, SameSeedSameFileOtherSeedOtherPile) {
+  const Scene a = GeneratePile(Options("mix", 8, 5));
+  const Scene b = GeneratePile(Options("mix", 8, 5));
+  EXPECT_EQ(SceneToJson(a), SceneToJson(b)) << "byte for byte";
+  EXPECT_NE(SceneToJson(a), SceneToJson(GeneratePile(Options("mix", 8, 6))));
+}
+
+TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating) {
+  for (const char* kind : {"box", "cylinder", "barrel", "mix"}) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      SCOPED_TRACE(::testing::Message() << kind << " seed " << seed);
+      const Scene scene = GeneratePile(Options(kind, 10, seed));
+      ASSERT_TRUE(scene.generator.has_value());
+      EXPECT_GE(scene.generator->tries, 1);
+      int movable = 0;
+      std::vector<bool> is_static;
+      for (const auto& o : scene.objects) {
+        is_static.push_back(o.is_static);
+        if (o.is_static) continue;
+        ++movable;
+        EXPECT_TRUE(Container::Contains(o.pose.p_WB)) << o.id;
+        EXPECT_TRUE(o.mass && *o.mass > 0) << o.id;
+        EXPECT_TRUE(o.friction && *o.friction <= scene.friction_max) << o.id;
+        if (std::string(kind) != "mix") {
+          EXPECT_EQ(ShapeKindName(o.shape), kind);
+        }
+      }
+      EXPECT_EQ(movable, 10);
+      const auto polyhedra = BuildPolyhedra(scene.objects, "pile");
+      // Penetrations below ε/2 (exact SAT), recorded in the file.
+      double worst = 0.0;
+      for (const auto& pair : FindOverlappingPairs(polyhedra, is_static, 0.0)) worst = std::max(worst, pair.penetration.depth);
+      EXPECT_LT(worst, scene.contact_tolerance / 2);
+      EXPECT_DOUBLE_EQ(worst, scene.generator->max_penetration);
+      // Every object rests on something: in contact within ε.
+      std::vector<int> contacts(scene.objects.size(), 0);
+      for (const auto& c : FindContacts(polyhedra, is_static, scene.contact_tolerance)) {
+        ++contacts[c.a];
+        ++contacts[c.b];
+      }
+      for (size_t i = 0; i < scene.objects.size(); ++i) {
+        if (!is_static[i]) {
+          EXPECT_GT(contacts[i], 0) << scene.objects[i].id << " touches nothing";
+        }
+      }
+    }
+  }
+}
+
+TEST(PileGeneratorTest, BadOptionsAreRejected) {
+  EXPECT_THROW(GeneratePile(Options("tyre", 10, 1)), InputError);
+  EXPECT_THROW(GeneratePile(Options("box", 0, 1)), InputError);
+  EXPECT_THROW(GeneratePile(Options("box", 101, 1)), InputError);
+}
+
+}  // namespace
+}  // namespace pilesafe
