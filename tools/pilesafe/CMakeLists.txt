@@ -6,7 +6,8 @@ add_executable(pilesafe
   support_command.cc
   decide_command.cc
   oracle_command.cc
-  generate_command.cc)
+  generate_command.cc
+  eval_support_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 // One function per `pilesafe` subcommand. Each returns the process exit code and throws
 // InputError for bad input (main maps it to exit code 2).
@@ -30,6 +31,17 @@ struct GenerateOptions {
 };
 /// A physics-settled pile in the container, written as a scene file.
 int RunGenerate(const GenerateOptions& options);
+
+struct EvalSupportOptions {
+  std::vector<std::string> kinds = {"box", "cylinder", "barrel", "mix"};
+  std::vector<int> sizes = {10, 25, 50, 100};
+  int piles = 10;
+  int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
+  unsigned long long seed = 1;
+  bool json = false;
+};
+/// The support analysis against the Bullet removal oracle on generated piles.
+int RunEvalSupport(const EvalSupportOptions& options);
 
 /// Bullet physics' answer to what moves when each movable object is removed.
 int RunOracle(const SceneOptions& options);

@@ -67,6 +67,19 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("-o,--output", generate.output, "Scene file to write")->required();
   generate_cmd->add_flag("--json", generate.json, "Print one JSON document on stdout");
 
+  CLI::App* eval_cmd = app.add_subcommand("eval", "The thesis' evaluations on generated data.");
+  eval_cmd->require_subcommand(1);
+  EvalSupportOptions eval_support;
+  CLI::App* eval_support_cmd = eval_cmd->add_subcommand(
+      "support", "Support analysis against Bullet: precision and recall of would_move, dangerous errors, baselines.");
+  eval_support_cmd->add_option("--kinds", eval_support.kinds, "Kinds of pile")->capture_default_str();
+  eval_support_cmd->add_option("--sizes", eval_support.sizes, "Objects per pile")->capture_default_str();
+  eval_support_cmd->add_option("--piles", eval_support.piles, "Piles per kind and size")->capture_default_str();
+  eval_support_cmd->add_option("--max-removals", eval_support.max_removals, "Removals sampled per pile")
+      ->capture_default_str();
+  eval_support_cmd->add_option("--seed", eval_support.seed, "First seed")->capture_default_str();
+  eval_support_cmd->add_flag("--json", eval_support.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,6 +93,7 @@ int main(int argc, char** argv) {
     if (*decide_cmd) return RunDecide(decide);
     if (*oracle_cmd) return RunOracle(oracle);
     if (*generate_cmd) return RunGenerate(generate);
+    if (*eval_support_cmd) return RunEvalSupport(eval_support);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
     return kExitBadInput;

@@ -1,0 +1,152 @@
+// pilesafe eval support: the support analysis against Bullet physics on generated piles.
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/sim/pile_generator.h"
+#include "core/sim/removal_oracle.h"
+#include "core/support/support_analyzer.h"
+#include "tools/pilesafe/commands.h"
+
+namespace pilesafe::cli {
+namespace {
+
+// Counts for one decision maker over many removals.
+struct Score {
+  int removals = 0, dangerous = 0, called_safe = 0;
+  long true_moved = 0, false_moved = 0, missed = 0;
+  void Add(const std::set<int>& predicted, const std::set<int>& physics) {
+    ++removals;
+    for (int i : predicted) (physics.count(i) ? true_moved : false_moved)++;
+    for (int i : physics) missed += predicted.count(i) ? 0 : 1;
+    if (predicted.empty()) {
+      ++called_safe;
+      if (!physics.empty()) ++dangerous;
+    }
+  }
+  double precision() const { return true_moved + false_moved ? double(true_moved) / (true_moved + false_moved) : 1.0; }
+  double recall() const { return true_moved + missed ? double(true_moved) / (true_moved + missed) : 1.0; }
+  double dangerous_rate() const { return removals ? double(dangerous) / removals : 0.0; }
+  nlohmann::ordered_json Json() const {
+    return {{"removals", removals}, {"precision", precision()}, {"recall", recall()},
+            {"called_safe", called_safe}, {"dangerous", dangerous}, {"dangerous_rate", dangerous_rate()}};
+  }
+};
+
+// ACT-only reasoning: Z supports everything above it in the ACT graph, transitively.
+std::set<int> ActCascade(int z, const std::vector<std::pair<int, int>>& act, const std::vector<bool>& is_static) {
+  std::set<int> out;
+  std::vector<int> stack = {z};
+  while (!stack.empty()) {
+    const int lower = stack.back();
+    stack.pop_back();
+    for (const auto& [upper, below] : act) {
+      if (below == lower && !is_static[upper] && upper != z && out.insert(upper).second) stack.push_back(upper);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int RunEvalSupport(const EvalSupportOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  if (!options.json) {
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} | {:>10} {:>10} | {:>8}\n", "kind", "N", "piles",
+               "removals", "precision", "recall", "dangerous", "ACT-only", "topmost", "unstable");
+  }
+  for (const auto& kind : options.kinds) {
+    for (int n : options.sizes) {
+      Score pilesafe, act_only, topmost;
+      int unstable = 0, piles = 0;
+      for (int p = 0; p < options.piles; ++p) {
+        PileOptions pile;
+        pile.kind = kind;
+        pile.objects = n;
+        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+        Scene scene;
+        try {
+          scene = GeneratePile(pile);
+        } catch (const std::runtime_error& e) {
+          fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
+          continue;
+        }
+        ++piles;
+        // Physics with every pair at friction_max, the statics' assumption.
+        for (auto& o : scene.objects) o.friction.reset();
+        std::vector<bool> is_static;
+        for (const auto& o : scene.objects) is_static.push_back(o.is_static);
+        const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, scene.name), is_static,
+                                       {scene.contact_tolerance, scene.friction_max});
+        const auto act = analyzer.Act();
+        std::vector<int> movable;
+        for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
+          if (!is_static[i]) movable.push_back(i);
+        }
+        std::vector<int> removals = movable;
+        if (static_cast<int>(removals.size()) > options.max_removals) {
+          std::mt19937_64 rng(pile.seed);
+          std::shuffle(removals.begin(), removals.end(), rng);
+          removals.resize(options.max_removals);
+        }
+        const int top = *std::max_element(movable.begin(), movable.end(), [&](int a, int b) {
+          return analyzer.polyhedra()[a].centroid().z() < analyzer.polyhedra()[b].centroid().z();
+        });
+        std::vector<int> runs = {-1};
+        runs.insert(runs.end(), removals.begin(), removals.end());
+        if (std::find(removals.begin(), removals.end(), top) == removals.end()) runs.push_back(top);
+        OracleOptions oracle;
+        oracle.physics.friction = scene.friction_max;
+        const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
+        // Objects that move with nothing removed say nothing about support: left out.
+        const std::set<int> creeping(physics.front().moved.begin(), physics.front().moved.end());
+        unstable += static_cast<int>(creeping.size());
+        for (size_t k = 1; k < physics.size(); ++k) {
+          const int z = physics[k].removed;
+          std::set<int> moved;
+          for (int i : physics[k].moved) {
+            if (!creeping.count(i)) moved.insert(i);
+          }
+          if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
+          if (k > removals.size()) continue;     // the topmost run only served the baseline
+          std::set<int> predicted;
+          for (int i : analyzer.WouldMove(z)) {
+            if (!creeping.count(i)) predicted.insert(i);
+          }
+          pilesafe.Add(predicted, moved);
+          std::set<int> by_act;
+          for (int i : ActCascade(z, act, is_static)) {
+            if (!creeping.count(i)) by_act.insert(i);
+          }
+          act_only.Add(by_act, moved);
+        }
+      }
+      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"pilesafe", pilesafe.Json()},
+                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable}});
+      if (!options.json) {
+        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% | {:>9.1f}% {:>9.1f}% | {:>8}\n", kind, n,
+                   piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(),
+                   100 * act_only.dangerous_rate(), 100 * topmost.dangerous_rate(), unstable);
+        std::fflush(stdout);
+      }
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.json) {
+    std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
+  } else {
+    fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried\n"
+               "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
+               "left out of every count. {:.0f} s\n", seconds);
+  }
+  return 0;
+}
+
+}  // namespace pilesafe::cli
