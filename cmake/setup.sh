@@ -49,8 +49,11 @@ case "${1:-}" in
   build) build ;;
   demo)
     build
-    log "main job: pilesafe overlaps on the bundled example scene"
-    build/release/tools/pilesafe/pilesafe overlaps tests/data/overlapping_boxes.json
+    pilesafe=build/release/tools/pilesafe/pilesafe
+    log "main job: a 20-object pile settled with Bullet, the safest objects to take, and physics' verdict"
+    "$pilesafe" generate --kind mix --objects 20 --seed 7 -o build/demo_pile.json
+    "$pilesafe" decide build/demo_pile.json
+    "$pilesafe" oracle build/demo_pile.json
     ;;
   test)
     build

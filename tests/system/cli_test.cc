@@ -154,8 +154,26 @@ TEST(CliTest, InconsistentAndIncompleteScenesAreRefusedByName) {
   EXPECT_NE(run.err.find("incomplete"), std::string::npos) << run.err;
 }
 
+TEST(CliTest, GenerateThenOracleAndDecide) {
+  const std::string pile = (std::filesystem::temp_directory_path() / "pilesafe_cli_pile.json").string();
+  const RunResult generated = Pilesafe("generate --kind box --objects 4 --seed 3 --json -o " + pile);
+  ASSERT_EQ(generated.exit_code, 0) << generated.err;
+  const auto summary = nlohmann::json::parse(generated.out);
+  EXPECT_EQ(summary["objects"], 4);
+  EXPECT_LT(summary["max_penetration"].get<double>(), 0.001);
+  const RunResult oracle = Pilesafe("oracle --json " + pile);
+  ASSERT_EQ(oracle.exit_code, 0) << oracle.err;
+  EXPECT_EQ(nlohmann::json::parse(oracle.out)["removals"].size(), 4u);
+  const RunResult decide = Pilesafe("decide --json " + pile);
+  ASSERT_EQ(decide.exit_code, 0) << decide.err;
+  EXPECT_EQ(nlohmann::json::parse(decide.out)["ranking"].size(), 4u);
+  EXPECT_EQ(Pilesafe("generate --kind tyre --objects 4 -o " + pile).exit_code, 2);
+  EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
+}
+
 TEST(CliTest, HelpIsThereForEveryCommand) {
-  for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help"}) {
+  for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help", "generate --help",
+                           "oracle --help", "eval support --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;
