@@ -38,6 +38,7 @@ struct EvalSupportOptions {
   int piles = 10;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
   unsigned long long seed = 1;
+  bool analysis_only = false;  ///< thesis Table 5.4: counts and times, no physics
   bool json = false;
 };
 /// The support analysis against the Bullet removal oracle on generated piles.

@@ -55,7 +55,67 @@ std::set<int> ActCascade(int z, const std::vector<std::pair<int, int>>& act, con
 
 }  // namespace
 
+namespace {
+
+// Thesis Table 5.4: contacts by type, ACT and direct SUPP counts, geometric (GET) and static
+// (SET) analysis times, averaged over the piles of each kind and size. No physics.
+int RunAnalysisTable(const EvalSupportOptions& options) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  if (!options.json) {
+    fmt::print("{:<9} {:>4} {:>5} | {:>7} {:>8} {:>8} | {:>6} {:>6} | {:>9} {:>9}\n", "kind", "N", "piles", "points",
+               "segments", "polygons", "ACT", "SUPP", "GET ms", "SET ms");
+  }
+  for (const auto& kind : options.kinds) {
+    for (int n : options.sizes) {
+      double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, get_ms = 0, set_ms = 0;
+      int piles = 0;
+      for (int p = 0; p < options.piles; ++p) {
+        PileOptions pile;
+        pile.kind = kind;
+        pile.objects = n;
+        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+        Scene scene;
+        try {
+          scene = GeneratePile(pile);
+        } catch (const std::runtime_error& e) {
+          fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
+          continue;
+        }
+        ++piles;
+        std::vector<bool> is_static;
+        for (const auto& o : scene.objects) is_static.push_back(o.is_static);
+        auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+        const auto t0 = std::chrono::steady_clock::now();
+        const SupportAnalyzer analyzer(std::move(polyhedra), is_static, {scene.contact_tolerance, scene.friction_max});
+        act += static_cast<double>(analyzer.Act().size());
+        const auto t1 = std::chrono::steady_clock::now();
+        supp += static_cast<double>(analyzer.DirectSupport().size());
+        const auto t2 = std::chrono::steady_clock::now();
+        get_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+        set_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+        for (const auto& c : analyzer.contacts()) {
+          (c.type == ContactType::kPoint ? points : c.type == ContactType::kSegment ? segments : polygons) += 1;
+        }
+      }
+      const double k = std::max(piles, 1);
+      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"point", points / k}, {"segment", segments / k},
+                      {"polygon", polygons / k}, {"act", act / k}, {"supp", supp / k}, {"get_ms", get_ms / k},
+                      {"set_ms", set_ms / k}});
+      if (!options.json) {
+        fmt::print("{:<9} {:>4} {:>5} | {:>7.1f} {:>8.1f} {:>8.1f} | {:>6.1f} {:>6.1f} | {:>9.1f} {:>9.1f}\n", kind, n,
+                   piles, points / k, segments / k, polygons / k, act / k, supp / k, get_ms / k, set_ms / k);
+        std::fflush(stdout);
+      }
+    }
+  }
+  if (options.json) std::cout << nlohmann::ordered_json{{"rows", rows}}.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
 int RunEvalSupport(const EvalSupportOptions& options) {
+  if (options.analysis_only) return RunAnalysisTable(options);
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {

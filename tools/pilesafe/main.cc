@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   eval_support_cmd->add_option("--max-removals", eval_support.max_removals, "Removals sampled per pile")
       ->capture_default_str();
   eval_support_cmd->add_option("--seed", eval_support.seed, "First seed")->capture_default_str();
+  eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
+                             "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--json", eval_support.json, "Print one JSON document on stdout");
 
   try {
