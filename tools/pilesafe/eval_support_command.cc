@@ -57,6 +57,24 @@ std::set<int> ActCascade(int z, const std::vector<std::pair<int, int>>& act, con
 
 namespace {
 
+// The piles of one kind and size, seeds options.seed + 1000 p; a pile that cannot be made
+// is skipped with a message on stderr (and missing from the count of piles).
+std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects) {
+  std::vector<Scene> piles;
+  for (int p = 0; p < options.piles; ++p) {
+    PileOptions pile;
+    pile.kind = kind;
+    pile.objects = objects;
+    pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+    try {
+      piles.push_back(GeneratePile(pile));
+    } catch (const std::runtime_error& e) {
+      fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
+    }
+  }
+  return piles;
+}
+
 // Thesis Table 5.4: contacts by type, ACT and direct SUPP counts, geometric (GET) and static
 // (SET) analysis times, averaged over the piles of each kind and size. No physics.
 int RunAnalysisTable(const EvalSupportOptions& options) {
@@ -69,18 +87,7 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
     for (int n : options.sizes) {
       double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, get_ms = 0, set_ms = 0;
       int piles = 0;
-      for (int p = 0; p < options.piles; ++p) {
-        PileOptions pile;
-        pile.kind = kind;
-        pile.objects = n;
-        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-        Scene scene;
-        try {
-          scene = GeneratePile(pile);
-        } catch (const std::runtime_error& e) {
-          fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
-          continue;
-        }
+      for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
         std::vector<bool> is_static;
         for (const auto& o : scene.objects) is_static.push_back(o.is_static);
@@ -126,18 +133,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
     for (int n : options.sizes) {
       Score pilesafe, act_only, topmost;
       int unstable = 0, piles = 0;
-      for (int p = 0; p < options.piles; ++p) {
-        PileOptions pile;
-        pile.kind = kind;
-        pile.objects = n;
-        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-        Scene scene;
-        try {
-          scene = GeneratePile(pile);
-        } catch (const std::runtime_error& e) {
-          fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
-          continue;
-        }
+      for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
         // Physics with every pair at friction_max, the statics' assumption.
         for (auto& o : scene.objects) o.friction.reset();
@@ -152,7 +148,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         }
         std::vector<int> removals = movable;
         if (static_cast<int>(removals.size()) > options.max_removals) {
-          std::mt19937_64 rng(pile.seed);
+          std::mt19937_64 rng(scene.generator->seed);
           std::shuffle(removals.begin(), removals.end(), rng);
           removals.resize(options.max_removals);
         }

@@ -36,23 +36,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   overlaps_cmd->add_flag("--json", overlaps.json, "Print one JSON document on stdout");
 
-  SceneOptions support;
-  CLI::App* support_cmd = app.add_subcommand(
-      "support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).");
-  support_cmd->add_option("scene", support.scene_path, "Scene file (JSON)")->required();
-  support_cmd->add_flag("--json", support.json, "Print one JSON document on stdout");
-
-  SceneOptions decide;
-  CLI::App* decide_cmd = app.add_subcommand(
-      "decide", "Rank the movable objects by the cost of removing them, safest first (CSO).");
-  decide_cmd->add_option("scene", decide.scene_path, "Scene file (JSON)")->required();
-  decide_cmd->add_flag("--json", decide.json, "Print one JSON document on stdout");
-
-  SceneOptions oracle;
-  CLI::App* oracle_cmd = app.add_subcommand(
-      "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).");
-  oracle_cmd->add_option("scene", oracle.scene_path, "Scene file (JSON); its truth is used when present")->required();
-  oracle_cmd->add_flag("--json", oracle.json, "Print one JSON document on stdout");
+  // The commands that take one scene file and --json.
+  const auto add_scene_command = [&app](const char* name, const char* description, const char* scene_help,
+                                        SceneOptions* options) {
+    CLI::App* command = app.add_subcommand(name, description);
+    command->add_option("scene", options->scene_path, scene_help)->required();
+    command->add_flag("--json", options->json, "Print one JSON document on stdout");
+    return command;
+  };
+  SceneOptions support, decide, oracle;
+  CLI::App* support_cmd = add_scene_command(
+      "support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).", "Scene file (JSON)",
+      &support);
+  CLI::App* decide_cmd = add_scene_command(
+      "decide", "Rank the movable objects by the cost of removing them, safest first (CSO).", "Scene file (JSON)",
+      &decide);
+  CLI::App* oracle_cmd = add_scene_command(
+      "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).",
+      "Scene file (JSON); its truth is used when present", &oracle);
 
   GenerateOptions generate;
   CLI::App* generate_cmd = app.add_subcommand(
