@@ -11,7 +11,7 @@
 namespace pilesafe {
 namespace {
 
-bool IsPositive(double x) { return std::isfinite(x) && x > 0.0; }
+bool IsPositive(double x) { return std::isfinite(x) && x > 0.0 && x <= kMaxExtent; }
 
 void CheckSegments(const char* kind, int segments) {
   if (segments < 3 || segments > kMaxSegments) {
@@ -36,7 +36,7 @@ std::string ShapeKindName(const Shape& shape) {
 void ValidateShape(const Shape& shape) {
   if (const auto* box = std::get_if<Box>(&shape)) {
     if (!(IsPositive(box->size.x()) && IsPositive(box->size.y()) && IsPositive(box->size.z()))) {
-      throw InputError(fmt::format("box size {} has a non-positive or non-finite edge",
+      throw InputError(fmt::format("box size {} has a non-positive, non-finite or absurd (> 1 km) edge",
                                    FormatVector(box->size)));
     }
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
@@ -69,8 +69,8 @@ void ValidateShape(const Shape& shape) {
                                    convex.vertices_B.size()));
     }
     for (const auto& v : convex.vertices_B) {
-      if (!v.allFinite()) {
-        throw InputError(fmt::format("convex vertex {} is not finite", FormatVector(v)));
+      if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxExtent) {
+        throw InputError(fmt::format("convex vertex {} is not finite or beyond {} m", FormatVector(v), kMaxExtent));
       }
     }
   }

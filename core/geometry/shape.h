@@ -47,12 +47,13 @@ using Shape = std::variant<Box, Cylinder, Barrel, Convex>;
 /// Limits that keep a malformed file from exhausting memory.
 constexpr int kMaxSegments = 1024;
 constexpr int kMaxConvexVertices = 10000;
+constexpr double kMaxExtent = 1000.0;  ///< metres: no size or vertex coordinate beyond it
 
 /// "box", "cylinder", "barrel" or "convex".
 std::string ShapeKindName(const Shape& shape);
 
 /// Throws InputError naming the problem ("box size [0.6, 0, 0.3] has a non-positive edge")
-/// when the shape's parameters are not finite and positive, a prism has fewer than 3 or
+/// when the shape's parameters are not finite, positive and at most kMaxExtent, a prism has fewer than 3 or
 /// more than kMaxSegments segments, a barrel is not convex, or a convex shape has fewer
 /// than 4 or more than kMaxConvexVertices points.
 void ValidateShape(const Shape& shape);

@@ -28,8 +28,8 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
     } catch (const InputError& e) {
       fail(e.what());
     }
-    if (!object.pose.p_WB.allFinite()) {
-      fail(fmt::format("position {} is not finite", FormatVector(object.pose.p_WB)));
+    if (!object.pose.p_WB.allFinite() || object.pose.p_WB.cwiseAbs().maxCoeff() > kMaxExtent) {
+      fail(fmt::format("position {} is not finite or beyond {} m", FormatVector(object.pose.p_WB), kMaxExtent));
     }
     const double norm = object.pose.q_WB.norm();
     if (!object.pose.q_WB.coeffs().allFinite() || std::abs(norm - 1.0) > 1e-9) {

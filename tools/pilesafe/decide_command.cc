@@ -47,7 +47,9 @@ int RunDecide(const SceneOptions& options) {
     return 0;
   }
   fmt::print("{}: {} movable objects, complete set (CSO), {:.1f} ms\n", loaded.path, decision.ranking.size(), time_ms);
-  if (decision.any_safe) {
+  if (decision.ranking.empty()) {
+    fmt::print("  no movable objects: nothing to take\n");
+  } else if (decision.any_safe) {
     fmt::print("  safest: {} (removing it moves nothing)\n", ids[decision.ranking.front().object]);
   } else {
     fmt::print("  NO object can be removed without moving another\n");

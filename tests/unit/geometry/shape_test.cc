@@ -47,6 +47,9 @@ TEST(ShapeTest, InvalidShapesAreRejectedWithTheValue) {
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, 0.0, 0.3}}); },
                                {"box size [0.6, 0, 0.3]", "non-positive"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, NAN, 0.3}}); }, {"box size"}));
+  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, 1e300, 0.3}}); }, {"box size", "absurd"}));
+  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1e300}}}); },
+                               {"beyond 1000 m"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{-0.1, 1.0, 36}); }, {"cylinder radius -0.1"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{0.1, 1.0, 2}); }, {"2 segments"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Barrel{0.1, 0.2, 1.0, 1000000000}); },
