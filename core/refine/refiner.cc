@@ -1,0 +1,229 @@
+#include "core/refine/refiner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <queue>
+#include <set>
+
+#include "core/collision/overlapping_pairs.h"
+#include "core/collision/sat.h"
+
+namespace pilesafe {
+namespace {
+
+using PairKey = std::pair<int, int>;
+
+// A search state: translations and the penetrating pairs they leave.
+struct State {
+  std::vector<Eigen::Vector3d> t_W;
+  std::map<PairKey, Penetration> pairs;  // a < b; mtv moves a out of b
+  double total_dop = 0.0;
+  double g = 0.0;  // accumulated cost
+  int depth = 0;
+};
+
+struct Action {
+  int object;
+  Eigen::Vector3d t_W;
+  double cost;
+};
+
+class Search {
+ public:
+  Search(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+         const RefineOptions& options)
+      : base_(polyhedra), is_static_(is_static), options_(options) {}
+
+  State Initial() const {
+    State s;
+    s.t_W.assign(base_.size(), Eigen::Vector3d::Zero());
+    for (const auto& pair : FindOverlappingPairs(base_, is_static_, options_.goal_tolerance)) {
+      s.pairs.emplace(PairKey(pair.a, pair.b), pair.penetration);
+    }
+    s.total_dop = TotalDop(s);
+    return s;
+  }
+
+  std::vector<Action> Actions(const State& s) const {
+    std::vector<Action> actions;
+    for (const auto& [key, p] : s.pairs) {
+      if (!is_static_[key.first]) actions.push_back({key.first, p.mtv_W, p.depth});
+      if (!is_static_[key.second]) actions.push_back({key.second, -p.mtv_W, p.depth});
+    }
+    return actions;
+  }
+
+  // The state after `action`: only the moved object's pairs are recomputed.
+  State Apply(const State& s, const Action& action) const {
+    State next = s;
+    next.t_W[action.object] += action.t_W;
+    next.g += action.cost;
+    ++next.depth;
+    for (auto it = next.pairs.begin(); it != next.pairs.end();) {
+      it = (it->first.first == action.object || it->first.second == action.object) ? next.pairs.erase(it) : std::next(it);
+    }
+    const int i = action.object;
+    const Eigen::AlignedBox3d box_i = Moved(base_[i].bounding_box(), next.t_W[i]);
+    for (int j = 0; j < static_cast<int>(base_.size()); ++j) {
+      if (j == i || (is_static_[i] && is_static_[j])) continue;
+      if (!box_i.intersects(Moved(base_[j].bounding_box(), next.t_W[j]))) continue;
+      const ConvexPolyhedron& moved = Place(i, next.t_W[i]);
+      const ConvexPolyhedron& other = Place(j, next.t_W[j]);
+      const bool i_first = i < j;
+      if (auto p = i_first ? CalcPenetration(moved, other, options_.goal_tolerance)
+                           : CalcPenetration(other, moved, options_.goal_tolerance)) {
+        next.pairs.emplace(i_first ? PairKey(i, j) : PairKey(j, i), *p);
+      }
+    }
+    next.total_dop = TotalDop(next);
+    return next;
+  }
+
+  // Quantised translations identify a state.
+  std::vector<long long> Key(const State& s) const {
+    std::vector<long long> key;
+    for (const auto& t : s.t_W) {
+      for (int k = 0; k < 3; ++k) key.push_back(std::llround(t(k) / options_.state_quantum));
+    }
+    return key;
+  }
+
+  static double TotalDop(const State& s) {
+    double sum = 0.0;
+    for (const auto& [key, p] : s.pairs) sum += p.depth;
+    return sum;
+  }
+
+ private:
+  static Eigen::AlignedBox3d Moved(Eigen::AlignedBox3d box, const Eigen::Vector3d& t) { return box.translate(t); }
+
+  // Object j's polyhedron at translation t (a working copy moved in place, no allocation).
+  const ConvexPolyhedron& Place(int j, const Eigen::Vector3d& t) const {
+    if (placed_at_[j] != t) {
+      work_[j].Translate(t - placed_at_[j]);
+      placed_at_[j] = t;
+    }
+    return work_[j];
+  }
+
+  std::vector<ConvexPolyhedron> base_;
+  mutable std::vector<ConvexPolyhedron> work_ = base_;
+  mutable std::vector<Eigen::Vector3d> placed_at_ = std::vector<Eigen::Vector3d>(base_.size(), Eigen::Vector3d::Zero());
+  const std::vector<bool>& is_static_;
+  const RefineOptions& options_;
+};
+
+struct Outcome {
+  bool success = false;
+  std::string why;
+  State result;
+  int nodes = 0;
+};
+
+Outcome RunAStar(const Search& search, const State& initial, const RefineOptions& options) {
+  struct Node {
+    double f, h;
+    std::shared_ptr<const State> state;
+    bool operator<(const Node& other) const {  // priority_queue pops the largest
+      return f != other.f ? f > other.f : h > other.h;
+    }
+  };
+  std::priority_queue<Node> open;
+  std::set<std::vector<long long>> closed;
+  auto start = std::make_shared<const State>(initial);
+  const double w = options.heuristic_weight;
+  open.push({initial.g + w * initial.total_dop, initial.total_dop, start});
+  Outcome out{false, "", initial, 0};
+  while (!open.empty()) {
+    const Node node = open.top();
+    open.pop();
+    const State& s = *node.state;
+    if (s.pairs.empty()) return {true, "", s, out.nodes};
+    if (!closed.insert(search.Key(s)).second) continue;
+    if (s.total_dop < out.result.total_dop) out.result = s;
+    if (out.nodes >= options.max_nodes) {
+      out.why = "expanded-node limit reached";
+      return out;
+    }
+    ++out.nodes;
+    for (const auto& action : search.Actions(s)) {
+      auto child = std::make_shared<const State>(search.Apply(s, action));
+      if (closed.count(search.Key(*child))) continue;
+      open.push({child->g + w * child->total_dop, child->total_dop, child});
+    }
+  }
+  out.why = "no state left to expand";
+  return out;
+}
+
+Outcome RunDepthLimited(const Search& search, const State& initial, const RefineOptions& options) {
+  Outcome out{false, "", initial, 0};
+  std::set<std::vector<long long>> on_path;
+  bool cut_off = false;
+  // Depth first; returns true when a goal is found (left in out.result).
+  const std::function<bool(const State&)> visit = [&](const State& s) -> bool {
+    if (s.pairs.empty()) {
+      out.result = s;
+      return true;
+    }
+    if (s.total_dop < out.result.total_dop) out.result = s;
+    if (s.depth >= options.max_depth) {
+      cut_off = true;
+      return false;
+    }
+    if (out.nodes >= options.max_nodes) return false;
+    ++out.nodes;
+    on_path.insert(search.Key(s));
+    std::vector<State> children;
+    for (const auto& action : search.Actions(s)) {
+      State child = search.Apply(s, action);
+      if (!on_path.count(search.Key(child))) children.push_back(std::move(child));
+    }
+    std::sort(children.begin(), children.end(), [](const State& a, const State& b) {
+      return a.total_dop != b.total_dop ? a.total_dop < b.total_dop : a.g < b.g;
+    });
+    for (const auto& child : children) {
+      if (visit(child)) return true;
+      if (out.nodes >= options.max_nodes) break;
+    }
+    on_path.erase(search.Key(s));
+    return false;
+  };
+  const bool found = visit(initial);
+  if (found) {
+    out.success = true;
+    return out;
+  }
+  out.why = out.nodes >= options.max_nodes ? "expanded-node limit reached"
+            : cut_off                      ? "depth limit reached"
+                                           : "every path leads back to a visited state";
+  return out;
+}
+
+}  // namespace
+
+RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                    const RefineOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Search search(polyhedra, is_static, options);
+  const State initial = search.Initial();
+  const Outcome outcome = options.algorithm == RefineOptions::Algorithm::kAStar
+                              ? RunAStar(search, initial, options)
+                              : RunDepthLimited(search, initial, options);
+  RefineResult result;
+  result.success = outcome.success || initial.pairs.empty();
+  result.why = result.success ? "" : outcome.why;
+  result.nodes = outcome.nodes;
+  result.depth = outcome.result.depth;
+  result.initial_total_dop = initial.total_dop;
+  result.final_total_dop = outcome.result.total_dop;
+  result.translations_W = outcome.result.t_W;
+  result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace pilesafe

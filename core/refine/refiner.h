@@ -1,0 +1,56 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/convex_polyhedron.h"
+
+namespace pilesafe {
+
+/// Pose refinement by minimum translations (thesis §4.2): translations of the movable
+/// objects, orientations kept, that leave no pair penetrating by more than
+/// `goal_tolerance`, moving objects as little as the search finds.
+///
+/// A state is the set of translations. Each pair penetrating in a state gives the
+/// actions "move a by its MTV" and "move b by −MTV" (only the movable ones), each
+/// costing its depth; an MTV is exact, so a resolved pair is left touching.
+struct RefineOptions {
+  enum class Algorithm { kDepthLimited, kAStar };
+  Algorithm algorithm = Algorithm::kDepthLimited;
+  int max_nodes = 5000;   ///< expanded nodes (thesis: 5,000)
+  int max_depth = 1000;   ///< depth-limited search only (thesis: 1,000)
+  /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
+  double heuristic_weight = 1.0;
+  double goal_tolerance = 1e-6;  ///< metres of penetration a goal may keep
+  /// Metres: states are the same when their translations round alike. No coarser than the
+  /// smallest move (goal_tolerance): settled piles penetrate by micrometres.
+  double state_quantum = 1e-6;
+};
+
+struct RefineResult {
+  bool success = false;
+  std::string why;           ///< when not: the limit that stopped the search
+  int nodes = 0;             ///< expanded
+  int depth = 0;             ///< actions on the path to the result
+  double time_ms = 0.0;
+  double initial_total_dop = 0.0;  ///< sum of the depths of all penetrating pairs, metres
+  double final_total_dop = 0.0;
+  /// Displacement applied to each object (zero for static ones). On failure: the best
+  /// state found (least total depth).
+  std::vector<Eigen::Vector3d> translations_W;
+};
+
+/// Searches translations that resolve every inter-penetration.
+/// A* uses f = g + h with g the accumulated translation length (the actions' depths) and
+/// h the total depth of the state (thesis Eq. 4.2; not admissible), ties to the lower h;
+/// states already expanded are skipped (closed set on quantised translations).
+/// Depth-limited search (Algorithm 4.3) goes depth first, children in order of their
+/// total depth, never revisiting a state on its current path.
+/// Both recompute only the pairs of the moved object after each action.
+/// @pre is_static.size() == polyhedra.size().
+RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                    const RefineOptions& options);
+
+}  // namespace pilesafe

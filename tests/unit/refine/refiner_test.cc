@@ -1,0 +1,140 @@
+#include "core/refine/refiner.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/collision/overlapping_pairs.h"
+#include "core/sim/pile_generator.h"
+#include "tests/common/test_helpers.h"
+
+namespace pilesafe {
+namespace {
+
+using test::VectorsNear;
+using Algorithm = RefineOptions::Algorithm;
+
+constexpr double kTol = 1e-9;  // after exact MTV steps
+
+struct Body {
+  Shape shape;
+  Eigen::Vector3d p;
+  bool is_static = false;
+};
+
+struct Case {
+  std::vector<ConvexPolyhedron> polyhedra;
+  std::vector<bool> is_static;
+  explicit Case(const std::vector<Body>& bodies) {
+    for (const auto& b : bodies) {
+      polyhedra.push_back(ConvexPolyhedron::FromShape(b.shape, Pose{b.p, Eigen::Quaterniond::Identity()}));
+      is_static.push_back(b.is_static);
+    }
+  }
+  RefineResult Run(Algorithm algorithm, int max_nodes = 5000) const {
+    RefineOptions options;
+    options.algorithm = algorithm;
+    options.max_nodes = max_nodes;
+    return Refine(polyhedra, is_static, options);
+  }
+  // The refined configuration penetrates nowhere by more than 1 µm.
+  bool Clean(const RefineResult& r) const {
+    auto moved = polyhedra;
+    for (size_t i = 0; i < moved.size(); ++i) moved[i].Translate(r.translations_W[i]);
+    return FindOverlappingPairs(moved, is_static, 1e-6).empty();
+  }
+};
+
+const Body kFloor{Box{{4, 4, 0.2}}, {0, 0, -0.1}, true};
+
+class RefinerTest : public ::testing::TestWithParam<Algorithm> {};
+
+TEST_P(RefinerTest, CollisionFreeInputIsAGoalAtOnce) {
+  const Case c({kFloor, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.2}}, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.6}}});
+  const auto r = c.Run(GetParam());
+  EXPECT_TRUE(r.success) << r.why;
+  EXPECT_EQ(r.nodes, 0);
+  EXPECT_EQ(r.depth, 0);
+  EXPECT_EQ(r.initial_total_dop, 0.0);
+  for (const auto& t : r.translations_W) EXPECT_EQ(t, Eigen::Vector3d::Zero());
+}
+
+TEST_P(RefinerTest, BoxSunkIntoTheFloorIsPushedUpExactlyToIt) {
+  const Case c({kFloor, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.17}}});
+  const auto r = c.Run(GetParam());
+  ASSERT_TRUE(r.success) << r.why;
+  EXPECT_TRUE(VectorsNear(r.translations_W[1], Eigen::Vector3d(0, 0, 0.03), kTol));
+  EXPECT_EQ(r.translations_W[0], Eigen::Vector3d::Zero()) << "the floor never moves";
+  EXPECT_NEAR(r.initial_total_dop, 0.03, kTol);
+  EXPECT_EQ(r.final_total_dop, 0.0);
+  EXPECT_TRUE(c.Clean(r));
+}
+
+TEST_P(RefinerTest, ThesisFigure4_2PushesBAndThenC) {
+  // A touches a fixed wall; B overlaps A by 5 cm; C touches B. Moving A would push it
+  // into the wall, so B must move, and then C.
+  const Shape slab = Box{{0.5, 1.0, 1.0}};
+  const Case c({{Box{{0.1, 1.0, 1.0}}, {-0.05, 0, 0}, true},
+                {slab, {0.25, 0, 0}}, {slab, {0.70, 0, 0}}, {slab, {1.20, 0, 0}}});
+  const auto r = c.Run(GetParam());
+  ASSERT_TRUE(r.success) << r.why;
+  EXPECT_TRUE(VectorsNear(r.translations_W[1], Eigen::Vector3d::Zero(), kTol)) << "A stays";
+  EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0.05, 0, 0), kTol)) << "B moves out of A";
+  EXPECT_TRUE(VectorsNear(r.translations_W[3], Eigen::Vector3d(0.05, 0, 0), kTol)) << "then C out of B";
+  EXPECT_TRUE(c.Clean(r));
+}
+
+TEST_P(RefinerTest, TwoBoxesOverlappingInACorner) {
+  const Case c({kFloor, {Box{{0.1, 2, 1}}, {-0.55, 0, 0.5}, true}, {Box{{2, 0.1, 1}}, {0, -0.55, 0.5}, true},
+                {Box{{0.4, 0.4, 0.4}}, {-0.29, -0.29, 0.19}}, {Box{{0.4, 0.4, 0.4}}, {0.05, -0.25, 0.2}}});
+  const auto r = c.Run(GetParam());
+  ASSERT_TRUE(r.success) << r.why;
+  EXPECT_TRUE(c.Clean(r));
+  for (int i : {0, 1, 2}) EXPECT_EQ(r.translations_W[i], Eigen::Vector3d::Zero());
+}
+
+TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
+  const Case c({{Box{{0.1, 1, 1}}, {-0.25, 0, 0}, true}, {Box{{0.1, 1, 1}}, {0.25, 0, 0}, true},
+                {Box{{0.5, 0.5, 0.5}}, {0, 0, 0}}});
+  const auto r = c.Run(GetParam(), 200);
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.why.empty());
+  EXPECT_GT(r.final_total_dop, 0.0) << "the best state found still penetrates";
+  EXPECT_LE(r.final_total_dop, r.initial_total_dop + kTol);
+}
+
+// Depth-limited search on generated piles with 2 cm of position noise. (A* does not yet
+// solve these within 5,000 nodes: see the README.)
+TEST(RefinerDepthLimitedTest, NoisyGeneratedPilesComeOutClean) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    PileOptions pile;
+    pile.objects = 8;
+    pile.seed = seed;
+    const Scene scene = GeneratePile(pile);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    std::vector<ConvexPolyhedron> polyhedra;
+    std::vector<bool> is_static;
+    for (const auto& o : scene.objects) {
+      Pose pose = o.pose;
+      if (!o.is_static) pose.p_WB += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      polyhedra.push_back(ConvexPolyhedron::FromShape(o.shape, pose));
+      is_static.push_back(o.is_static);
+    }
+    const auto r = Refine(polyhedra, is_static, RefineOptions{});
+    ASSERT_TRUE(r.success) << "seed " << seed << ": " << r.why;
+    for (size_t i = 0; i < polyhedra.size(); ++i) {
+      if (is_static[i]) {
+        EXPECT_EQ(r.translations_W[i], Eigen::Vector3d::Zero());
+      }
+      polyhedra[i].Translate(r.translations_W[i]);
+    }
+    EXPECT_TRUE(FindOverlappingPairs(polyhedra, is_static, 1e-6).empty()) << "seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSearches, RefinerTest, ::testing::Values(Algorithm::kDepthLimited, Algorithm::kAStar),
+                         [](const auto& info) { return info.param == Algorithm::kAStar ? "AStar" : "DepthLimited"; });
+
+}  // namespace
+}  // namespace pilesafe
