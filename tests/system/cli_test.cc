@@ -171,9 +171,24 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
 }
 
+TEST(CliTest, RefineLeavesNoOverlap) {
+  const std::string out = (std::filesystem::temp_directory_path() / "pilesafe_cli_refined.json").string();
+  for (const char* algo : {"dls", "astar"}) {
+    const RunResult run =
+        Pilesafe(std::string("refine --json --algo ") + algo + " -o " + out + " " + (kData / "overlapping_boxes.json").string());
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const auto json = nlohmann::json::parse(run.out);
+    EXPECT_EQ(json["success"], true) << algo;
+    EXPECT_EQ(json["objects"][0]["translation"], nlohmann::json::parse("[0, 0, 0]")) << "the floor stays";
+    const RunResult check = Pilesafe("overlaps --json --tolerance 1e-6 " + out);
+    EXPECT_TRUE(nlohmann::json::parse(check.out)["pairs"].empty()) << algo;
+  }
+  EXPECT_EQ(Pilesafe("refine --algo bfs " + (kData / "overlapping_boxes.json").string()).exit_code, 2);
+}
+
 TEST(CliTest, HelpIsThereForEveryCommand) {
   for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help", "generate --help",
-                           "oracle --help", "eval support --help"}) {
+                           "oracle --help", "eval support --help", "refine --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;

@@ -7,8 +7,9 @@ add_executable(pilesafe
   decide_command.cc
   oracle_command.cc
   generate_command.cc
-  eval_support_command.cc)
+  eval_support_command.cc
+  refine_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
-  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim
+  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -22,6 +22,17 @@ struct SceneOptions {
 int RunSupport(const SceneOptions& options);
 /// The ranking of safe-to-remove objects (CSO).
 int RunDecide(const SceneOptions& options);
+struct RefineCommandOptions {
+  std::string scene_path;
+  std::string algorithm = "dls";  // dls or astar
+  int max_nodes = 5000;
+  int max_depth = 1000;
+  std::string output;
+  bool json = false;
+};
+/// Resolves inter-penetrations by minimum translations (thesis chapter 4).
+int RunRefine(const RefineCommandOptions& options);
+
 struct GenerateOptions {
   std::string kind = "mix";
   int objects = 10;

@@ -55,6 +55,18 @@ int main(int argc, char** argv) {
       "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).",
       "Scene file (JSON); its truth is used when present", &oracle);
 
+  RefineCommandOptions refine;
+  CLI::App* refine_cmd = app.add_subcommand(
+      "refine", "Resolve inter-penetrations by minimum translations of the movable objects (thesis ch. 4).");
+  refine_cmd->add_option("scene", refine.scene_path, "Scene file (JSON)")->required();
+  refine_cmd->add_option("--algo", refine.algorithm, "dls (depth-limited search) or astar")
+      ->check(CLI::IsMember({"dls", "astar"}))
+      ->capture_default_str();
+  refine_cmd->add_option("--max-nodes", refine.max_nodes, "Expanded-node limit")->capture_default_str();
+  refine_cmd->add_option("--max-depth", refine.max_depth, "Depth limit (dls)")->capture_default_str();
+  refine_cmd->add_option("-o,--output", refine.output, "Write the refined scene here");
+  refine_cmd->add_flag("--json", refine.json, "Print one JSON document on stdout");
+
   GenerateOptions generate;
   CLI::App* generate_cmd = app.add_subcommand(
       "generate", "Drop objects into a 20-foot container with Bullet until they rest; write the scene.");
@@ -96,6 +108,7 @@ int main(int argc, char** argv) {
     if (*decide_cmd) return RunDecide(decide);
     if (*oracle_cmd) return RunOracle(oracle);
     if (*generate_cmd) return RunGenerate(generate);
+    if (*refine_cmd) return RunRefine(refine);
     if (*eval_support_cmd) return RunEvalSupport(eval_support);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
