@@ -168,6 +168,12 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   ASSERT_EQ(decide.exit_code, 0) << decide.err;
   EXPECT_EQ(nlohmann::json::parse(decide.out)["ranking"].size(), 4u);
   EXPECT_EQ(Pilesafe("generate --kind tyre --objects 4 -o " + pile).exit_code, 2);
+  EXPECT_EQ(Pilesafe("generate --objects 4 --noise-t -0.1 -o " + pile).exit_code, 2);
+  const RunResult noisy = Pilesafe("generate --kind box --objects 4 --seed 3 --noise-t 0.05 --noise-r-deg 5 -o " + pile);
+  ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
+  const RunResult refined = Pilesafe("refine --json " + pile);
+  ASSERT_EQ(refined.exit_code, 0) << refined.err;
+  EXPECT_GT(nlohmann::json::parse(refined.out)["initial_total_dop"].get<double>(), 0.0) << "noise makes overlaps";
   EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
 }
 

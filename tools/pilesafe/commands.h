@@ -37,6 +37,8 @@ struct GenerateOptions {
   std::string kind = "mix";
   int objects = 10;
   unsigned long long seed = 1;
+  double noise_t = 0.0;      // metres
+  double noise_r_deg = 0.0;  // degrees
   std::string output;
   bool json = false;
 };

@@ -6,6 +6,7 @@
 
 #include "core/io/scene_io.h"
 #include "core/sim/pile_generator.h"
+#include "core/sim/pose_noise.h"
 #include "tools/pilesafe/commands.h"
 
 namespace pilesafe::cli {
@@ -16,7 +17,10 @@ int RunGenerate(const GenerateOptions& options) {
   pile.kind = options.kind;
   pile.objects = options.objects;
   pile.seed = options.seed;
-  const Scene scene = GeneratePile(pile);
+  Scene scene = GeneratePile(pile);
+  if (options.noise_t != 0.0 || options.noise_r_deg != 0.0) {  // ApplyPoseNoise rejects bad values
+    ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, options.seed);
+  }
   WriteSceneFile(scene, options.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const GeneratorInfo& g = *scene.generator;

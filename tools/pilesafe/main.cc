@@ -77,6 +77,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   generate_cmd->add_option("--seed", generate.seed, "Random seed")->capture_default_str();
+  generate_cmd->add_option("--noise-t", generate.noise_t,
+                            "Gaussian σ of each position component, metres (thesis: 0.05); truth keeps the rest poses")
+      ->capture_default_str();
+  generate_cmd->add_option("--noise-r-deg", generate.noise_r_deg,
+                            "Gaussian σ of each roll-pitch-yaw angle, degrees (thesis: 5)")
+      ->capture_default_str();
   generate_cmd->add_option("-o,--output", generate.output, "Scene file to write")->required();
   generate_cmd->add_flag("--json", generate.json, "Print one JSON document on stdout");
 
