@@ -194,7 +194,7 @@ TEST(CliTest, RefineLeavesNoOverlap) {
 
 TEST(CliTest, HelpIsThereForEveryCommand) {
   for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help", "generate --help",
-                           "oracle --help", "eval support --help", "refine --help"}) {
+                           "oracle --help", "eval support --help", "refine --help", "eval refine --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;

@@ -8,7 +8,8 @@ add_executable(pilesafe
   oracle_command.cc
   generate_command.cc
   eval_support_command.cc
-  refine_command.cc)
+  refine_command.cc
+  eval_refine_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine

@@ -57,6 +57,18 @@ struct EvalSupportOptions {
 /// The support analysis against the Bullet removal oracle on generated piles.
 int RunEvalSupport(const EvalSupportOptions& options);
 
+struct EvalRefineOptions {
+  std::vector<int> sizes = {10, 20, 30, 40, 50};
+  int piles = 40;
+  std::string kind = "mix";
+  double noise_t = 0.05;     // metres
+  double noise_r_deg = 5.0;  // degrees
+  unsigned long long seed = 1;
+  bool json = false;
+};
+/// Thesis §4.3: both searches on generated noisy piles.
+int RunEvalRefine(const EvalRefineOptions& options);
+
 /// Bullet physics' answer to what moves when each movable object is removed.
 int RunOracle(const SceneOptions& options);
 

@@ -101,6 +101,19 @@ int main(int argc, char** argv) {
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--json", eval_support.json, "Print one JSON document on stdout");
 
+  EvalRefineOptions eval_refine;
+  CLI::App* eval_refine_cmd = eval_cmd->add_subcommand(
+      "refine", "Both refinement searches on generated noisy piles: success, time, nodes, PER (thesis 4.3).");
+  eval_refine_cmd->add_option("--sizes", eval_refine.sizes, "Objects per pile")->capture_default_str();
+  eval_refine_cmd->add_option("--piles", eval_refine.piles, "Piles per size")->capture_default_str();
+  eval_refine_cmd->add_option("--kind", eval_refine.kind, "Kind of pile")
+      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->capture_default_str();
+  eval_refine_cmd->add_option("--noise-t", eval_refine.noise_t, "σ of positions, metres")->capture_default_str();
+  eval_refine_cmd->add_option("--noise-r-deg", eval_refine.noise_r_deg, "σ of angles, degrees")->capture_default_str();
+  eval_refine_cmd->add_option("--seed", eval_refine.seed, "First seed")->capture_default_str();
+  eval_refine_cmd->add_flag("--json", eval_refine.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -116,6 +129,7 @@ int main(int argc, char** argv) {
     if (*generate_cmd) return RunGenerate(generate);
     if (*refine_cmd) return RunRefine(refine);
     if (*eval_support_cmd) return RunEvalSupport(eval_support);
+    if (*eval_refine_cmd) return RunEvalRefine(eval_refine);
   } catch (const pilesafe::InputError& e) {
     fmt::print(stderr, "pilesafe: error: {}\n", e.what());
     return kExitBadInput;
