@@ -8,6 +8,9 @@ find_package(NLopt REQUIRED)  # the C library's config; nlopt.hpp is a header-on
 find_package(Protobuf REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)  # Fast DDS 2.9; targets fastrtps, fastcdr
 find_package(PkgConfig REQUIRED)
 # Double precision Bullet, to match the double geometry. Its CMake config is broken on Debian.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)

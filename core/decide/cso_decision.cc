@@ -5,22 +5,37 @@
 
 namespace pilesafe {
 
-Decision DecideCso(const SupportAnalyzer& analyzer, const std::vector<std::string>& ids) {
-  Decision decision;
-  const auto& polyhedra = analyzer.polyhedra();
-  for (size_t x = 0; x < polyhedra.size(); ++x) {
-    if (analyzer.is_static()[x]) continue;
+std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
+                                          const std::vector<double>& centroid_heights,
+                                          const std::vector<bool>& is_static,
+                                          const std::vector<std::string>& ids) {
+  std::vector<RankedObject> ranking;
+  for (size_t x = 0; x < would_move.size(); ++x) {
+    if (is_static[x]) continue;
     RankedObject ranked;
     ranked.object = static_cast<int>(x);
-    ranked.would_move = analyzer.WouldMove(ranked.object);
+    ranked.would_move = would_move[x];
     ranked.expected_cost = static_cast<double>(ranked.would_move.size());
     ranked.p_safe = ranked.would_move.empty() ? 1.0 : 0.0;
-    decision.ranking.push_back(std::move(ranked));
+    ranking.push_back(std::move(ranked));
   }
-  std::sort(decision.ranking.begin(), decision.ranking.end(), [&](const RankedObject& l, const RankedObject& r) {
-    const double zl = polyhedra[l.object].centroid().z(), zr = polyhedra[r.object].centroid().z();
+  std::sort(ranking.begin(), ranking.end(), [&](const RankedObject& l, const RankedObject& r) {
+    const double zl = centroid_heights[l.object], zr = centroid_heights[r.object];
     return std::tie(l.expected_cost, zr, ids[l.object]) < std::tie(r.expected_cost, zl, ids[r.object]);
   });
+  return ranking;
+}
+
+Decision DecideCso(const SupportAnalyzer& analyzer, const std::vector<std::string>& ids) {
+  const auto& polyhedra = analyzer.polyhedra();
+  std::vector<std::vector<int>> would_move(polyhedra.size());
+  std::vector<double> heights(polyhedra.size());
+  for (size_t x = 0; x < polyhedra.size(); ++x) {
+    heights[x] = polyhedra[x].centroid().z();
+    if (!analyzer.is_static()[x]) would_move[x] = analyzer.WouldMove(static_cast<int>(x));
+  }
+  Decision decision;
+  decision.ranking = RankByWouldMove(would_move, heights, analyzer.is_static(), ids);
   decision.any_safe = !decision.ranking.empty() && decision.ranking.front().expected_cost == 0.0;
   if (decision.any_safe) return decision;
   for (const auto& ranked : decision.ranking) {

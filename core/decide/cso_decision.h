@@ -27,6 +27,16 @@ struct Decision {
   std::vector<TwoArmPair> two_arm;    ///< filled only when no object is safe
 };
 
+/// The ranking of the CSO decision from each movable object's would_move set (indices into
+/// `ids`): cost |would_move|, p_safe 1 or 0; ties go to the higher centroid
+/// (`centroid_heights`, metres), then to the smaller id. Static objects (`is_static`) are
+/// not ranked.
+/// @pre would_move, centroid_heights, is_static and ids have one entry per object.
+std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
+                                          const std::vector<double>& centroid_heights,
+                                          const std::vector<bool>& is_static,
+                                          const std::vector<std::string>& ids);
+
 /// The decision with the complete set of objects (thesis §5.4, CSO): the cost of removing X
 /// is |would_move(X)| (Eq. 5.23 in the one, transitively closed, world), p_safe is 1 or 0.
 /// Ties go to the higher centroid, then to the smaller id (`ids` names the objects).

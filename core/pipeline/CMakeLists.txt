@@ -1,0 +1,4 @@
+pilesafe_module(pipeline
+  SOURCES pipeline.cc
+  PUBLIC_LINKS pilesafe::scene pilesafe::contact pilesafe::refine pilesafe::decide
+  PRIVATE_LINKS pilesafe::support fmt::fmt)

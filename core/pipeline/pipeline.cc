@@ -1,0 +1,153 @@
+#include "core/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "core/support/support_analyzer.h"
+
+namespace pilesafe {
+
+std::string_view StageStatusName(StageStatus status) {
+  switch (status) {
+    case StageStatus::kOk: return "OK";
+    case StageStatus::kNoSafeObject: return "NO_SAFE_OBJECT";
+    case StageStatus::kStale: return "STALE_INPUT";
+    case StageStatus::kInconsistent: return "INCONSISTENT_INPUT";
+    case StageStatus::kInvalid: return "INVALID_INPUT";
+  }
+  return "UNKNOWN";
+}
+
+RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options,
+                                 std::string_view source) {
+  RefineStageResult out;
+  out.scene = detected;
+  std::vector<ConvexPolyhedron> polyhedra;
+  try {
+    ValidateScene(detected, source);
+    polyhedra = BuildPolyhedra(detected.objects, source);
+  } catch (const InputError& e) {
+    out.status = StageStatus::kInvalid;
+    out.reason = e.what();
+    return out;
+  }
+  std::vector<bool> is_static;
+  for (const auto& object : detected.objects) is_static.push_back(object.is_static);
+  out.result = Refine(polyhedra, is_static, options);
+  for (size_t i = 0; i < out.scene.objects.size(); ++i) {
+    out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
+  }
+  return out;
+}
+
+SupportGraph RunSupportStage(const Scene& scene, std::string_view source) {
+  const auto start = std::chrono::steady_clock::now();
+  SupportGraph graph;
+  std::vector<ConvexPolyhedron> polyhedra;
+  try {
+    ValidateScene(scene, source);
+    polyhedra = BuildPolyhedra(scene.objects, source);
+  } catch (const InputError& e) {
+    graph.status = StageStatus::kInvalid;
+    graph.reason = e.what();
+    return graph;
+  }
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    graph.ids.push_back(scene.objects[i].id);
+    graph.is_static.push_back(scene.objects[i].is_static);
+    graph.centroids_W.push_back(polyhedra[i].centroid());
+  }
+  if (!scene.complete) {
+    graph.mode = "icso";
+    graph.status = StageStatus::kInvalid;
+    graph.reason = fmt::format(
+        "{}: the detection is incomplete and the incomplete-set analysis (ICSO) needs a trained "
+        "model, which this build does not have",
+        source);
+    return graph;
+  }
+  SupportAnalyzer analyzer(std::move(polyhedra), graph.is_static,
+                           {scene.contact_tolerance, scene.friction_max});
+  graph.contacts = analyzer.contacts();
+  if (const auto problem = analyzer.FindInconsistency()) {
+    graph.status = StageStatus::kInconsistent;
+    const std::string other =
+        problem->other >= 0 ? fmt::format(" (\"{}\")", graph.ids[problem->other]) : std::string();
+    graph.reason = fmt::format("{}: object \"{}\" {}{}", source, graph.ids[problem->object],
+                               problem->reason, other);
+    return graph;
+  }
+  graph.act = analyzer.Act();
+  const auto direct_pairs = analyzer.DirectSupport();
+  const std::set<std::pair<int, int>> direct(direct_pairs.begin(), direct_pairs.end());
+  for (size_t z = 0; z < scene.objects.size(); ++z) {
+    if (graph.is_static[z]) continue;
+    for (int x : analyzer.WouldMove(static_cast<int>(z))) {
+      const int a = static_cast<int>(z);
+      graph.supp.push_back({a, x, 1.0, direct.contains({a, x})});
+    }
+  }
+  graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return graph;
+}
+
+CandidateRanking RunDecisionStage(const SupportGraph& graph) {
+  CandidateRanking out;
+  out.mode = graph.mode;
+  if (graph.status != StageStatus::kOk) {
+    out.status = graph.status;
+    out.reason = graph.reason;
+    return out;
+  }
+  const size_t n = graph.ids.size();
+  if (graph.is_static.size() != n || graph.centroids_W.size() != n) {
+    throw InputError(fmt::format("support graph: {} ids but {} static flags and {} centroids", n,
+                                 graph.is_static.size(), graph.centroids_W.size()));
+  }
+  std::vector<std::vector<int>> would_move(n);
+  for (const auto& relation : graph.supp) {
+    if (relation.a < 0 || relation.b < 0 || static_cast<size_t>(relation.a) >= n ||
+        static_cast<size_t>(relation.b) >= n || relation.a == relation.b) {
+      throw InputError(fmt::format("support graph: relation ({}, {}) does not name two objects of {}",
+                                   relation.a, relation.b, n));
+    }
+    would_move[relation.a].push_back(relation.b);
+  }
+  std::vector<double> heights(n);
+  for (size_t i = 0; i < n; ++i) {
+    heights[i] = graph.centroids_W[i].z();
+    auto& w = would_move[i];
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+  }
+  out.ranking = RankByWouldMove(would_move, heights, graph.is_static, graph.ids);
+  if (out.ranking.empty()) {
+    out.status = StageStatus::kNoSafeObject;
+    out.reason = "no movable object in the scene";
+  } else if (out.ranking.front().expected_cost > 0.0) {
+    out.status = StageStatus::kNoSafeObject;
+    out.reason = fmt::format("removing any object moves another; the least: \"{}\" moves {}",
+                             graph.ids[out.ranking.front().object], out.ranking.front().would_move.size());
+  }
+  return out;
+}
+
+std::optional<std::string> ScanGate::Admit(std::uint64_t scan_id, Clock::time_point stamp,
+                                           Clock::time_point now) {
+  const std::chrono::duration<double> age = now - stamp;
+  if (age > max_age_) {
+    return fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id, age.count(),
+                       max_age_.count());
+  }
+  if (newest_ && scan_id <= *newest_) {
+    return fmt::format("scan {} is superseded: scan {} was already decided", scan_id, *newest_);
+  }
+  newest_ = scan_id;
+  return std::nullopt;
+}
+
+}  // namespace pilesafe

@@ -1,0 +1,107 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/contact/contact.h"
+#include "core/decide/cso_decision.h"
+#include "core/refine/refiner.h"
+#include "core/scene/scene.h"
+
+/// The stages of the services (DESIGN.md, "The pipeline") as plain functions on core types:
+/// the services convert messages and call these, `pilesafe unload` and the benchmarks call
+/// them directly. Each stage either produces its output or a status that says why not; the
+/// status travels down the pipeline with the scan id.
+namespace pilesafe {
+
+/// Values match idl/pilesafe_msgs/msg/Status.idl.
+enum class StageStatus : std::uint8_t {
+  kOk = 0,
+  kNoSafeObject = 1,   ///< ranked, but removing any object moves another
+  kStale = 2,          ///< older than allowed, or superseded by a newer scan
+  kInconsistent = 3,   ///< objects penetrate by more than ε, or one cannot rest at all
+  kInvalid = 4,        ///< the input breaks the scene rules (NaN, zero size, duplicate ids, ...)
+};
+
+/// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT".
+std::string_view StageStatusName(StageStatus status);
+
+struct RefineStageResult {
+  StageStatus status = StageStatus::kOk;
+  std::string reason;
+  Scene scene;          ///< refined poses (the best state found when the search failed)
+  RefineResult result;  ///< empty when the input was invalid
+};
+
+/// Validates `detected` (ValidateScene) and resolves its inter-penetrations by moving the
+/// movable objects (chapter 4). A search that fails keeps status kOk: the support stage
+/// decides whether what is left is consistent. `source` names the input in messages.
+RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options,
+                                 std::string_view source);
+
+/// A support relation a → b (SUPP(a, b): b would move if a were removed).
+struct SupportRelation {
+  int a = 0;
+  int b = 0;
+  double probability = 1.0;  ///< 1 in CSO mode
+  bool direct = false;       ///< b falls with only a removed, every other object held
+  bool operator==(const SupportRelation&) const = default;
+};
+
+/// Who holds up whom in one scene (thesis §5.2), indices into `ids`.
+struct SupportGraph {
+  StageStatus status = StageStatus::kOk;
+  std::string reason;
+  std::string mode = "cso";
+  std::vector<std::string> ids;
+  std::vector<bool> is_static;
+  std::vector<Eigen::Vector3d> centroids_W;  ///< metres
+  std::vector<Contact> contacts;
+  std::vector<std::pair<int, int>> act;  ///< (acts, acted on)
+  /// Transitively closed: (a, b) for every b in would_move(a); `direct` marks Algorithm 5.2's.
+  std::vector<SupportRelation> supp;
+  double time_ms = 0.0;
+};
+
+/// Validates the scene and analyses its support with the complete set of objects (CSO).
+/// Status kInvalid for a scene that breaks the rules, kInconsistent when objects penetrate by
+/// more than ε or one cannot rest at all, kInvalid for an incomplete scene (ICSO needs a
+/// trained model, which pilesafe does not have yet).
+SupportGraph RunSupportStage(const Scene& scene, std::string_view source);
+
+struct CandidateRanking {
+  StageStatus status = StageStatus::kOk;
+  std::string reason;
+  std::string mode = "cso";
+  std::vector<RankedObject> ranking;  ///< best first; empty unless kOk or kNoSafeObject
+};
+
+/// Ranks the movable objects of a graph by expected cost (CSO: |would_move|). A graph with a
+/// non-OK status is relayed with its reason and no ranking.
+/// @throws InputError when the graph's indices or sizes do not agree.
+CandidateRanking RunDecisionStage(const SupportGraph& graph);
+
+/// The staleness rule of the decision service: a scan is accepted when its stamp is at most
+/// `max_age` old and its id is newer than every scan accepted before.
+class ScanGate {
+ public:
+  using Clock = std::chrono::system_clock;
+  explicit ScanGate(std::chrono::duration<double> max_age) : max_age_(max_age) {}
+
+  /// The reason to refuse scan `scan_id` taken at `stamp`, judged at `now`; std::nullopt and
+  /// the scan recorded as the newest when it is accepted.
+  std::optional<std::string> Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now);
+
+ private:
+  std::chrono::duration<double> max_age_;
+  std::optional<std::uint64_t> newest_;
+};
+
+}  // namespace pilesafe

@@ -1,0 +1,150 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  pilesafe's DDS transports and QoS (Fast DDS 2.9 XML profiles), read by every service, driver
+  and tool through the `dds.qos_file` key of its config (DESIGN.md, "DDS").
+
+  Participants:
+    pilesafe_cell      shared memory + UDPv4 on every interface (the deployed cell: the arm
+                       controller may be on another machine)
+    pilesafe_loopback  shared memory + UDPv4 bound to 127.0.0.1 only (tests, demos, replay):
+                       nothing leaves this machine
+  Both use 32 MiB shared-memory segments: Fast DDS's default 512 KiB segment silently drops
+  any sample larger than it, and a 640×480 Kinect cloud with x, y, z and intensity is 4.9 MB.
+
+  Endpoints (data_writer / data_reader profiles of the same name):
+    sensor_data  best-effort, volatile, keep-last 2           rt/pilesafe/<sensor>/points
+    objects      reliable, volatile, keep-last 10             objects/detected, objects/refined,
+                                                              support/graph, cell/events
+    candidates   reliable, transient-local, keep-last 1       decision/candidates
+    health       best-effort, volatile, keep-last 1           health
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>pilesafe_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>33554432</segment_size>
+        <maxMessageSize>33554432</maxMessageSize>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>pilesafe_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>pilesafe_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="pilesafe_cell">
+      <rtps>
+        <userTransports>
+          <transport_id>pilesafe_shm</transport_id>
+          <transport_id>pilesafe_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="pilesafe_loopback">
+      <rtps>
+        <userTransports>
+          <transport_id>pilesafe_shm</transport_id>
+          <transport_id>pilesafe_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <data_writer profile_name="sensor_data">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="sensor_data">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="objects">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="objects">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="candidates">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="candidates">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="health">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="health">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,27 @@
+# The DDS services: thin layers that read topics, call core/pipeline and publish.
+
+# What every service shares: the DDS node, message conversions, config, health, process setup.
+add_library(pilesafe_service_common STATIC
+  common/dds_node.cc common/convert.cc common/service_config.cc common/health_reporter.cc common/process.cc)
+add_library(pilesafe::service_common ALIAS pilesafe_service_common)
+pilesafe_target_defaults(pilesafe_service_common)
+target_compile_definitions(pilesafe_service_common PRIVATE PILESAFE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+target_link_libraries(pilesafe_service_common
+  PUBLIC pilesafe::dds_types pilesafe::pipeline spdlog::spdlog
+  PRIVATE pilesafe::proto fmt::fmt)
+
+# The services as classes, so that pilesafed, the tests and the benchmarks run them in-process.
+add_library(pilesafe_services STATIC
+  refiner/refiner_service.cc support/support_service.cc decision/decision_service.cc)
+add_library(pilesafe::services ALIAS pilesafe_services)
+pilesafe_target_defaults(pilesafe_services)
+target_link_libraries(pilesafe_services PUBLIC pilesafe::service_common PRIVATE fmt::fmt)
+
+foreach(service refiner support decision)
+  add_executable(pilesafe-${service} ${service}/main.cc)
+  pilesafe_target_defaults(pilesafe-${service})
+  target_link_libraries(pilesafe-${service} PRIVATE pilesafe::services)
+endforeach()
+add_executable(pilesafed pilesafed/main.cc)
+pilesafe_target_defaults(pilesafed)
+target_link_libraries(pilesafed PRIVATE pilesafe::services)

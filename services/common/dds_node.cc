@@ -1,0 +1,72 @@
+#include "services/common/dds_node.h"
+
+#include <mutex>
+#include <set>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#ifndef PILESAFE_DEPLOY_DIR
+#error "PILESAFE_DEPLOY_DIR must name the deploy/ folder"
+#endif
+
+namespace pilesafe::services {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+
+std::string DefaultQosFile() { return std::string(PILESAFE_DEPLOY_DIR) + "/dds/pilesafe_qos.xml"; }
+
+std::string topics::Points(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/points"; }
+
+namespace {
+
+// Fast DDS keeps loaded profiles for the whole process; load each file once.
+void LoadProfiles(const std::string& path) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard lock(mutex);
+  if (loaded.contains(path)) return;
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load the DDS profiles of " + path);
+  }
+  loaded.insert(path);
+}
+
+}  // namespace
+
+Subscription::~Subscription() {
+  if (reader_ != nullptr) {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+  }
+}
+
+int Subscription::matched() const {
+  eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+  reader_->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+DdsNode::DdsNode(const DdsSettings& settings, const std::string& name) {
+  LoadProfiles(settings.qos_file);
+  auto* factory = DomainParticipantFactory::get_instance();
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(settings.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no participant profile \"" + settings.participant_profile + "\" in " + settings.qos_file);
+  }
+  qos.name(name);
+  participant_ = factory->create_participant(settings.domain_id, qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot join DDS domain " + std::to_string(settings.domain_id) + " with profile \"" +
+                   settings.participant_profile + "\"");
+  }
+  publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) throw DdsError("cannot create a publisher or subscriber");
+}
+
+DdsNode::~DdsNode() {
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace pilesafe::services

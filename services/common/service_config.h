@@ -1,0 +1,40 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "core/refine/refiner.h"
+#include "services/common/dds_node.h"
+
+namespace pilesafe::services {
+
+/// A service's configuration (the schema with every key and default is
+/// idl/proto/config.proto; examples in deploy/config/). SI units.
+struct ServiceConfig {
+  DdsSettings dds;
+  double health_period_s = 1.0;
+  std::string log_level = "info";
+  struct Refiner {
+    bool enabled = true;
+    std::string algorithm = "dls";  ///< "dls" or "astar"
+    RefineOptions options;
+  } refiner;
+  struct Support {
+    bool enabled = true;
+    bool input_refined = true;  ///< false: read objects/detected (refinement switched off)
+    std::string reference_sensor = "kinect";
+  } support;
+  struct Decision {
+    bool enabled = true;
+    double max_age_s = 10.0;
+  } decision;
+};
+
+/// Reads a JSON config. A relative qos_file is relative to the config file's folder.
+/// @throws InputError naming the file and the key (unknown keys included) that is wrong.
+ServiceConfig LoadServiceConfig(const std::string& path);
+
+/// The same from text; `source` names it in messages, `base_dir` resolves relative paths.
+ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source, const std::string& base_dir);
+
+}  // namespace pilesafe::services

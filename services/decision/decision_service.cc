@@ -1,0 +1,94 @@
+#include "services/decision/decision_service.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+#include "services/common/convert.h"
+
+namespace pilesafe::services {
+
+namespace msg = pilesafe_msgs::msg;
+
+DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger)
+    : logger_(std::move(logger)),
+      health_(node, "decision", std::chrono::duration<double>(config.health_period_s)),
+      writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
+      gate_(std::chrono::duration<double>(config.decision.max_age_s)),
+      worker_([this](msg::SupportGraph&& graph) { Process(std::move(graph)); }),
+      events_(node.Subscribe<msg::CellEventPubSubType>(topics::kCellEvents, profiles::kObjects,
+                                                       [this](msg::CellEvent&& event) { OnCellEvent(event); })),
+      graphs_(node.Subscribe<msg::SupportGraphPubSubType>(topics::kGraph, profiles::kObjects,
+                                                          [this](msg::SupportGraph&& graph) {
+                                                            health_.Received();
+                                                            worker_.Push(std::move(graph));
+                                                          })) {
+  health_.Ready();
+}
+
+void DecisionService::Publish(msg::Candidates&& candidates) {
+  candidates.decision_id(++decisions_);
+  writer_.Publish(candidates);
+  last_ = std::move(candidates);
+}
+
+void DecisionService::Process(msg::SupportGraph&& message) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string scan = ScanName(message.scan_id());
+  std::lock_guard lock(mutex_);
+  if (auto stale = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now())) {
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const bool superseded = last_ && message.scan_id() <= last_->scan_id();
+    logger_->warn("{}: STALE_INPUT: {}{}", scan, *stale, superseded ? " (not published)" : "");
+    if (!superseded) {
+      CandidateRanking ranking{StageStatus::kStale, *stale, message.mode(), {}};
+      Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
+    }
+    health_.Answered(message.scan_id(), ms, false, "STALE_INPUT: " + *stale);
+    return;
+  }
+  CandidateRanking ranking;
+  std::vector<std::string> ids;
+  try {
+    const SupportGraph graph = GraphFromMsg(message);
+    ids = graph.ids;
+    ranking = RunDecisionStage(graph);
+  } catch (const InputError& e) {
+    ranking = CandidateRanking{StageStatus::kInvalid, e.what(), message.mode(), {}};
+  } catch (const std::exception& e) {
+    ranking = CandidateRanking{StageStatus::kInvalid, scan + ": internal error in the decision: " + e.what(),
+                               message.mode(), {}};
+    logger_->error("{}", ranking.reason);
+  }
+  Publish(ToCandidatesMsg(ranking, ids, message.header(), message.scan_id()));
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const bool ok = ranking.status == StageStatus::kOk || ranking.status == StageStatus::kNoSafeObject;
+  if (ok && !ranking.ranking.empty()) {
+    const auto& best = ranking.ranking.front();
+    logger_->info("{}: {} candidates, best \"{}\" (expected cost {}, p_safe {}){}", scan, ranking.ranking.size(),
+                  ids[best.object], best.expected_cost, best.p_safe,
+                  ranking.status == StageStatus::kNoSafeObject ? ": NO_SAFE_OBJECT" : "");
+  } else {
+    logger_->warn("{}: {}: {}", scan, StageStatusName(ranking.status), ranking.reason);
+  }
+  health_.Answered(message.scan_id(), ms, ok, ok ? std::string() : ranking.reason);
+}
+
+void DecisionService::OnCellEvent(const msg::CellEvent& event) {
+  if (event.kind() != msg::CellEvent_Constants::OBJECT_REMOVED && event.kind() != msg::CellEvent_Constants::GRASP_FAILED) {
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  if (!last_ || last_->status().code() == msg::Status_Constants::STALE_INPUT || event.scan_id() < last_->scan_id()) {
+    return;
+  }
+  const std::string what = event.kind() == msg::CellEvent_Constants::OBJECT_REMOVED ? "removed" : "failed to grasp";
+  const std::string reason = fmt::format("{}: the arm {} \"{}\"; the pile has changed, waiting for a new scan",
+                                         ScanName(last_->scan_id()), what, event.object_id());
+  logger_->info("{}", reason);
+  CandidateRanking ranking{StageStatus::kStale, reason, last_->mode(), {}};
+  Publish(ToCandidatesMsg(ranking, {}, last_->header(), last_->scan_id()));
+}
+
+}  // namespace pilesafe::services

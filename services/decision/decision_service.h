@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include <spdlog/logger.h>
+
+#include "core/pipeline/pipeline.h"
+#include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
+#include "pilesafe_msgs/msg/SupportGraphPubSubTypes.h"
+#include "services/common/dds_node.h"
+#include "services/common/health_reporter.h"
+#include "services/common/latest_input_worker.h"
+#include "services/common/service_config.h"
+
+namespace pilesafe::services {
+
+/// support/graph → decision/candidates (reliable, transient-local, keep-last 1): the movable
+/// objects ranked by expected cost, best first, for the scan the graph was computed from.
+///
+/// Safety rules (DESIGN.md, "DDS"):
+/// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT;
+/// - a graph for a scan not newer than one already decided is superseded: logged and counted
+///   in health as STALE_INPUT, never published, so the topic keeps the newest decision;
+/// - a non-OK graph status (INCONSISTENT_INPUT, INVALID_INPUT, ...) is relayed without a ranking;
+/// - an unreadable graph gives INVALID_INPUT with the reason;
+/// - a cell event saying an object was removed (or a grasp failed) after the latest decision
+///   replaces it with STALE_INPUT: the pile has changed, the ranking no longer describes it.
+/// Destroy it before `node`.
+class DecisionService {
+ public:
+  DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger);
+  const HealthReporter& health() const { return health_; }
+
+ private:
+  void Process(pilesafe_msgs::msg::SupportGraph&& graph);
+  void OnCellEvent(const pilesafe_msgs::msg::CellEvent& event);
+  void Publish(pilesafe_msgs::msg::Candidates&& candidates);
+
+  std::shared_ptr<spdlog::logger> logger_;
+  HealthReporter health_;
+  Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
+  std::mutex mutex_;  // gate_, last_, decisions_: the worker and the event listener share them
+  ScanGate gate_;
+  std::optional<pilesafe_msgs::msg::Candidates> last_;
+  std::uint64_t decisions_ = 0;
+  LatestInputWorker<pilesafe_msgs::msg::SupportGraph> worker_;
+  std::unique_ptr<Subscription> events_;  // last: stop delivering first
+  std::unique_ptr<Subscription> graphs_;
+};
+
+}  // namespace pilesafe::services
