@@ -1,5 +1,6 @@
 if(PILESAFE_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(integration)
   add_subdirectory(system)
 endif()
 if(PILESAFE_BUILD_BENCH)

@@ -12,7 +12,7 @@ namespace pilesafe::services {
 namespace msg = pilesafe_msgs::msg;
 
 DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger)
-    : logger_(std::move(logger)),
+    : logger_(logger->clone(logger->name() + "/decision")),
       health_(node, "decision", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
       gate_(std::chrono::duration<double>(config.decision.max_age_s)),

@@ -11,7 +11,7 @@ namespace pilesafe::services {
 namespace msg = pilesafe_msgs::msg;
 
 RefinerService::RefinerService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger)
-    : logger_(std::move(logger)),
+    : logger_(logger->clone(logger->name() + "/refiner")),
       config_(config.refiner),
       health_(node, "refiner", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::RefinedObjectsPubSubType>(topics::kRefined, profiles::kObjects)),

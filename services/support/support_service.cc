@@ -11,7 +11,7 @@ namespace pilesafe::services {
 namespace msg = pilesafe_msgs::msg;
 
 SupportService::SupportService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger)
-    : logger_(std::move(logger)),
+    : logger_(logger->clone(logger->name() + "/support")),
       health_(node, "support", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::SupportGraphPubSubType>(topics::kGraph, profiles::kObjects)),
       worker_([this](Input&& input) { Process(std::move(input)); }) {

@@ -1,0 +1,12 @@
+# Tests of the services over real Fast DDS: loopback profile, one domain id per test.
+function(pilesafe_integration_test name source)
+  cmake_parse_arguments(ARG "" "" "LINKS" ${ARGN})
+  add_executable(${name} ${source})
+  pilesafe_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LINKS} pilesafe::io GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE PILESAFE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                                             PILESAFE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+endfunction()
+
+pilesafe_integration_test(services_test services_test.cc LINKS pilesafe::services pilesafe::support pilesafe::decide)

@@ -1,0 +1,305 @@
+// The services over real Fast DDS (loopback profile, a domain per test): a detection goes in,
+// candidates come out, and every safety rule of DESIGN.md's "DDS" section holds.
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/decide/cso_decision.h"
+#include "core/support/support_analyzer.h"
+#include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
+#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
+#include "pilesafe_msgs/msg/HealthPubSubTypes.h"
+#include "services/decision/decision_service.h"
+#include "services/refiner/refiner_service.h"
+#include "services/support/support_service.h"
+#include "tests/integration/dds_test_helpers.h"
+
+namespace pilesafe::test {
+namespace {
+
+namespace msg = pilesafe_msgs::msg;
+using services::Clock;
+
+/// The three services in one participant (as pilesafed runs them), and the cell's side: a
+/// detection writer, a candidates inbox, a cell-event writer and a health inbox.
+class Pipeline {
+ public:
+  explicit Pipeline(int domain, const std::string& sections = "")
+      : config_(LoopbackConfig(domain, sections)),
+        logger_(services::MakeLogger("test", "warn")),
+        services_node_(config_.dds, "test-services"),
+        cell_node_(config_.dds, "test-cell"),
+        detected_(cell_node_.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
+                                                                          services::profiles::kObjects)),
+        events_(cell_node_.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents,
+                                                                  services::profiles::kObjects)),
+        candidates_(cell_node_, services::topics::kCandidates, services::profiles::kCandidates),
+        health_(cell_node_, services::topics::kHealth, services::profiles::kHealth) {
+    if (config_.refiner.enabled) refiner_ = std::make_unique<services::RefinerService>(services_node_, config_, logger_);
+    support_ = std::make_unique<services::SupportService>(services_node_, config_, logger_);
+    decision_ = std::make_unique<services::DecisionService>(services_node_, config_, logger_);
+    EXPECT_TRUE(WaitMatched([&] { return detected_.matched(); }));
+    EXPECT_TRUE(WaitMatched([&] { return candidates_.matched(); }));
+  }
+  ~Pipeline() {
+    decision_.reset();
+    support_.reset();
+    refiner_.reset();
+  }
+
+  void Publish(const Scene& scene, std::uint64_t scan_id, Clock::time_point stamp = Clock::now()) {
+    ASSERT_TRUE(detected_.Publish(services::ToDetectedMsg(scene, scan_id, stamp)));
+  }
+  void Publish(const msg::DetectedObjects& message) { ASSERT_TRUE(detected_.Publish(message)); }
+  void PublishEvent(std::uint8_t kind, const std::string& object, std::uint64_t scan_id) {
+    msg::CellEvent event;
+    event.header().stamp(services::ToTime(Clock::now()));
+    event.kind(kind);
+    event.object_id(object);
+    event.scan_id(scan_id);
+    ASSERT_TRUE(events_.Publish(event));
+  }
+  /// The candidates for `scan_id` (the first that arrives), or nullopt after 10 s.
+  std::optional<msg::Candidates> CandidatesFor(std::uint64_t scan_id) {
+    return candidates_.WaitFor([&](const msg::Candidates& c) { return c.scan_id() == scan_id; });
+  }
+  Inbox<msg::CandidatesPubSubType>& candidates() { return candidates_; }
+  Inbox<msg::HealthPubSubType>& health() { return health_; }
+  services::DdsNode& cell_node() { return cell_node_; }
+
+ private:
+  services::ServiceConfig config_;
+  std::shared_ptr<spdlog::logger> logger_;
+  services::DdsNode services_node_;
+  services::DdsNode cell_node_;
+  services::Writer<msg::DetectedObjectsPubSubType> detected_;
+  services::Writer<msg::CellEventPubSubType> events_;
+  Inbox<msg::CandidatesPubSubType> candidates_;
+  Inbox<msg::HealthPubSubType> health_;
+  std::unique_ptr<services::RefinerService> refiner_;
+  std::unique_ptr<services::SupportService> support_;
+  std::unique_ptr<services::DecisionService> decision_;
+};
+
+std::vector<std::string> RankedIds(const msg::Candidates& candidates) {
+  std::vector<std::string> ids;
+  for (const auto& c : candidates.ranking()) ids.push_back(c.id());
+  return ids;
+}
+
+// The ranking the offline `pilesafe decide` computes on the same file, as the reference.
+std::vector<std::string> OfflineRanking(const Scene& scene) {
+  std::vector<bool> is_static;
+  std::vector<std::string> ids;
+  for (const auto& o : scene.objects) {
+    is_static.push_back(o.is_static);
+    ids.push_back(o.id);
+  }
+  SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "test"), is_static,
+                           {scene.contact_tolerance, scene.friction_max});
+  std::vector<std::string> out;
+  for (const auto& r : DecideCso(analyzer, ids).ranking) out.push_back(ids[r.object]);
+  return out;
+}
+
+TEST(ServicesTest, HandBuiltStackIsRankedTopFirstEndToEnd) {
+  Pipeline pipeline(101);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  const auto stamp = Clock::now() - 250ms;
+  pipeline.Publish(scene, 1, stamp);
+  const auto candidates = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::OK) << candidates->status().reason();
+  EXPECT_EQ(candidates->mode(), "cso");
+  EXPECT_EQ(RankedIds(*candidates), (std::vector<std::string>{"top", "middle", "bottom"}));
+  EXPECT_EQ(RankedIds(*candidates), OfflineRanking(scene));
+  ASSERT_EQ(candidates->ranking().size(), 3u);
+  EXPECT_EQ(candidates->ranking()[0].p_safe(), 1.0);
+  EXPECT_EQ(candidates->ranking()[2].would_move(), (std::vector<std::string>{"middle", "top"}));
+  // The scan's stamp travels with the decision, so the arm can judge its age.
+  EXPECT_EQ(services::FromTime(candidates->header().stamp()), std::chrono::time_point_cast<Clock::duration>(stamp));
+}
+
+TEST(ServicesTest, EveryHandBuiltSceneMatchesTheOfflineDecision) {
+  Pipeline pipeline(102);
+  std::uint64_t scan = 1;
+  for (const char* file : {"plank_across_gap.json", "plank_over_one_support.json", "plank_on_tall_box.json",
+                           "two_planks_leaning.json", "slope_stopper_mu08.json", "slope_stopper_mu05.json"}) {
+    SCOPED_TRACE(file);
+    const Scene scene = ReadTestScene(file);
+    pipeline.Publish(scene, scan);
+    const auto candidates = pipeline.CandidatesFor(scan);
+    ASSERT_TRUE(candidates);
+    EXPECT_EQ(RankedIds(*candidates), OfflineRanking(scene));
+    const bool safe = !candidates->ranking().empty() && candidates->ranking()[0].expected_cost() == 0.0;
+    EXPECT_EQ(candidates->status().code(), safe ? msg::Status_Constants::OK : msg::Status_Constants::NO_SAFE_OBJECT);
+    ++scan;
+  }
+}
+
+TEST(ServicesTest, ALateJoiningArmControllerGetsOnlyTheLatestCandidates) {
+  Pipeline pipeline(103);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  pipeline.Publish(scene, 1);
+  ASSERT_TRUE(pipeline.CandidatesFor(1));
+  pipeline.Publish(scene, 2);
+  ASSERT_TRUE(pipeline.CandidatesFor(2));
+
+  Inbox<msg::CandidatesPubSubType> late(pipeline.cell_node(), services::topics::kCandidates,
+                                        services::profiles::kCandidates);
+  const auto got = late.WaitFor([](const msg::Candidates&) { return true; });
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->scan_id(), 2u);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(late.messages().size(), 1u);
+}
+
+TEST(ServicesTest, AnOldScanIsStale) {
+  Pipeline pipeline(104, R"("decision": {"max_age_s": 1.0})");
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 7, Clock::now() - 30s);
+  const auto candidates = pipeline.CandidatesFor(7);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::STALE_INPUT);
+  EXPECT_NE(candidates->status().reason().find("more than the allowed 1.000 s"), std::string::npos)
+      << candidates->status().reason();
+  EXPECT_TRUE(candidates->ranking().empty());
+}
+
+TEST(ServicesTest, ASupersededScanIsNeverPublishedOverANewerDecision) {
+  Pipeline pipeline(105);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  pipeline.Publish(scene, 10);
+  ASSERT_TRUE(pipeline.CandidatesFor(10));
+  pipeline.Publish(scene, 9);  // arrives after scan 10 was decided
+  const auto health = pipeline.health().WaitFor([](const msg::Health& h) {
+    return h.service() == "decision" && h.last_scan_id() == 9 && h.detail().starts_with("STALE_INPUT");
+  });
+  ASSERT_TRUE(health) << "the decision service did not report scan 9 as stale";
+  EXPECT_EQ(health->rejected(), 1u);
+  for (const auto& c : pipeline.candidates().messages()) EXPECT_NE(c.scan_id(), 9u);
+}
+
+TEST(ServicesTest, PenetrationLeftAfterRefinementIsInconsistent) {
+  // Refinement off: the support service reads the detection as it is.
+  Pipeline pipeline(106, R"("support": {"input": "detected"}, "refiner": {"enabled": false})");
+  Scene scene = ReadTestScene("stack_of_three.json");
+  scene.objects[2].pose.p_WB.z() -= 0.05;  // "middle" sinks 5 cm into "bottom"
+  pipeline.Publish(scene, 3);
+  const auto candidates = pipeline.CandidatesFor(3);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INCONSISTENT_INPUT);
+  EXPECT_NE(candidates->status().reason().find("\"middle\""), std::string::npos) << candidates->status().reason();
+  EXPECT_TRUE(candidates->ranking().empty());
+}
+
+TEST(ServicesTest, TheRefinerResolvesThePenetrationItCan) {
+  Pipeline pipeline(107);
+  Scene scene = ReadTestScene("stack_of_three.json");
+  scene.objects[2].pose.p_WB.z() -= 0.05;
+  pipeline.Publish(scene, 3);
+  const auto candidates = pipeline.CandidatesFor(3);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::OK) << candidates->status().reason();
+  EXPECT_EQ(RankedIds(*candidates), (std::vector<std::string>{"top", "middle", "bottom"}));
+}
+
+TEST(ServicesTest, InvalidInputIsRejectedByNameAndTheServicesGoOn) {
+  Pipeline pipeline(108);
+  const Scene good = ReadTestScene("stack_of_three.json");
+  struct Case {
+    const char* what;
+    std::function<void(Scene*)> spoil;
+    const char* reason;
+  };
+  const std::vector<Case> cases = {
+      {"NaN position", [](Scene* s) { s->objects[1].pose.p_WB.x() = std::nan(""); }, "\"bottom\""},
+      {"zero size", [](Scene* s) { std::get<Box>(s->objects[2].shape).size.y() = 0.0; }, "\"middle\""},
+      {"duplicate id", [](Scene* s) { s->objects[3].id = "middle"; }, "\"middle\""},
+      {"zero quaternion", [](Scene* s) { s->objects[3].pose.q_WB.coeffs().setZero(); }, "\"top\""},
+  };
+  std::uint64_t scan = 1;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    Scene bad = good;
+    c.spoil(&bad);
+    pipeline.Publish(bad, scan);
+    const auto candidates = pipeline.CandidatesFor(scan);
+    ASSERT_TRUE(candidates);
+    EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INVALID_INPUT);
+    EXPECT_NE(candidates->status().reason().find(c.reason), std::string::npos) << candidates->status().reason();
+    EXPECT_TRUE(candidates->ranking().empty());
+    ++scan;
+  }
+  // An unknown shape kind and an absurd object count, straight in the message.
+  auto message = services::ToDetectedMsg(good, scan, Clock::now());
+  message.objects()[1].shape().kind(42);
+  pipeline.Publish(message);
+  auto candidates = pipeline.CandidatesFor(scan);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INVALID_INPUT);
+  EXPECT_NE(candidates->status().reason().find("unknown shape kind 42"), std::string::npos);
+  ++scan;
+  message = services::ToDetectedMsg(good, scan, Clock::now());
+  message.objects().resize(Scene::kMaxObjects + 1, message.objects()[1]);
+  pipeline.Publish(message);
+  candidates = pipeline.CandidatesFor(scan);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INVALID_INPUT);
+  EXPECT_NE(candidates->status().reason().find("10001 objects"), std::string::npos) << candidates->status().reason();
+  ++scan;
+  // And the services still answer a good scan.
+  pipeline.Publish(good, scan);
+  candidates = pipeline.CandidatesFor(scan);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::OK);
+}
+
+TEST(ServicesTest, AnIncompleteDetectionIsRefusedUntilThereIsAModel) {
+  Pipeline pipeline(109);
+  Scene scene = ReadTestScene("stack_of_three.json");
+  scene.complete = false;
+  pipeline.Publish(scene, 1);
+  const auto candidates = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(candidates);
+  EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INVALID_INPUT);
+  EXPECT_EQ(candidates->mode(), "icso");
+  EXPECT_NE(candidates->status().reason().find("incomplete"), std::string::npos);
+}
+
+TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
+  Pipeline pipeline(110);
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 4);
+  const auto first = pipeline.CandidatesFor(4);
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status().code(), msg::Status_Constants::OK);
+  pipeline.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "top", 4);
+  const auto withdrawn = pipeline.candidates().WaitFor([](const msg::Candidates& c) {
+    return c.scan_id() == 4 && c.status().code() == msg::Status_Constants::STALE_INPUT;
+  });
+  ASSERT_TRUE(withdrawn);
+  EXPECT_TRUE(withdrawn->ranking().empty());
+  EXPECT_GT(withdrawn->decision_id(), first->decision_id());
+  EXPECT_NE(withdrawn->status().reason().find("removed \"top\""), std::string::npos);
+}
+
+TEST(ServicesTest, EveryServiceReportsItsHealth) {
+  Pipeline pipeline(111);
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 5);
+  ASSERT_TRUE(pipeline.CandidatesFor(5));
+  for (const char* service : {"refiner", "support", "decision"}) {
+    SCOPED_TRACE(service);
+    const auto health = pipeline.health().WaitFor([&](const msg::Health& h) {
+      return h.service() == service && h.last_scan_id() == 5;
+    });
+    ASSERT_TRUE(health);
+    EXPECT_EQ(health->state(), msg::Health_Constants::OK);
+    EXPECT_EQ(health->received(), 1u);
+    EXPECT_EQ(health->published(), 1u);
+    EXPECT_EQ(health->rejected(), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace pilesafe::test
