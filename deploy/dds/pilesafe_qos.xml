@@ -7,7 +7,8 @@
     pilesafe_cell      shared memory + UDPv4 on every interface (the deployed cell: the arm
                        controller may be on another machine)
     pilesafe_loopback  shared memory + UDPv4 bound to 127.0.0.1 only (tests, demos, replay):
-                       nothing leaves this machine
+                       nothing leaves this machine; announcements every 0.5 s and a 2 s lease,
+                       so a killed process is noticed within 2 s
   Both use 32 MiB shared-memory segments: Fast DDS's default 512 KiB segment silently drops
   any sample larger than it, and a 640×480 Kinect cloud with x, y, z and intensity is 4.9 MB.
 
@@ -59,6 +60,9 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
+            <leaseDuration>
+              <sec>2</sec>
+            </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>
               <nanosec>500000000</nanosec>

@@ -42,14 +42,15 @@ int ServiceMain(int argc, char** argv, const std::string& name, const std::strin
   int exit_code = kExitOk;
   const std::string path = ParseCommandLine(argc, argv, name, description, &exit_code);
   if (path.empty()) return exit_code;
+  auto logger = MakeLogger(name, "info");
   ServiceConfig config;
   try {
     config = LoadServiceConfig(path);
   } catch (const std::exception& e) {
-    spdlog::error("{}: {}", name, e.what());
+    logger->error("{}", e.what());
     return kExitBadConfig;
   }
-  auto logger = MakeLogger(name, config.log_level);
+  logger->set_level(spdlog::level::from_str(config.log_level));
   try {
     auto running = run(config, logger);
     logger->info("running on DDS domain {} with profile {} ({})", config.dds.domain_id,

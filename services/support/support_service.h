@@ -28,6 +28,8 @@ class SupportService {
  public:
   SupportService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger);
   const HealthReporter& health() const { return health_; }
+  /// Readers matched on support/graph (the decision services listening).
+  int graph_readers() const { return writer_.matched(); }
   /// Points of the latest reference cloud received (0 before the first).
   std::uint64_t latest_cloud_points() const;
 

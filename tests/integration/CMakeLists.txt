@@ -10,3 +10,4 @@ function(pilesafe_integration_test name source)
 endfunction()
 
 pilesafe_integration_test(services_test services_test.cc LINKS pilesafe::services pilesafe::support pilesafe::decide)
+pilesafe_integration_test(process_test process_test.cc LINKS pilesafe::services)

@@ -66,6 +66,10 @@ class Inbox {
     return messages_;
   }
   int matched() const { return subscription_->matched(); }
+  void Clear() {
+    std::lock_guard lock(mutex_);
+    messages_.clear();
+  }
 
  private:
   mutable std::mutex mutex_;

@@ -1,6 +1,10 @@
 // The services over real Fast DDS (loopback profile, a domain per test): a detection goes in,
 // candidates come out, and every safety rule of DESIGN.md's "DDS" section holds.
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -299,6 +303,35 @@ TEST(ServicesTest, EveryServiceReportsItsHealth) {
     EXPECT_EQ(health->published(), 1u);
     EXPECT_EQ(health->rejected(), 0u);
   }
+}
+
+// Resident set size of this process, bytes.
+long ResidentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+TEST(ServicesTest, AThousandScansInARowDoNotLeakMemory) {
+  Pipeline pipeline(112);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  long after_warmup = 0;
+  for (std::uint64_t scan = 1; scan <= 1000; ++scan) {
+    pipeline.Publish(scene, scan);
+    const auto candidates = pipeline.CandidatesFor(scan);
+    ASSERT_TRUE(candidates) << "no candidates for scan " << scan;
+    ASSERT_EQ(candidates->status().code(), msg::Status_Constants::OK);
+    if (scan == 100) {
+      pipeline.candidates().Clear();
+      after_warmup = ResidentBytes();
+    }
+    if (scan % 100 == 0) pipeline.candidates().Clear();
+  }
+  const long growth = ResidentBytes() - after_warmup;
+  std::printf("resident memory growth from scan 100 to 1000: %.1f KiB\n", growth / 1024.0);
+  // 900 scans of ~20 KB of messages each: a leak of one message per scan would be ~18 MB.
+  EXPECT_LT(growth, 4l << 20);
 }
 
 }  // namespace

@@ -1,0 +1,208 @@
+// The service processes as a supervisor sees them: exit codes, clean stops on signals, and a
+// decision process killed and restarted mid-stream.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
+#include "services/refiner/refiner_service.h"
+#include "services/support/support_service.h"
+#include "tests/integration/dds_test_helpers.h"
+
+extern char** environ;
+
+namespace pilesafe::test {
+namespace {
+
+namespace msg = pilesafe_msgs::msg;
+namespace fs = std::filesystem;
+using services::Clock;
+
+std::string ServiceBinary(const std::string& name) {
+  return std::string(PILESAFE_BINARY_DIR) + "/services/" + name;
+}
+
+/// A child process with stderr captured in a file.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& log) : log_(log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Child() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool started() const { return pid_ > 0; }
+  void Signal(int signal) { kill(pid_, signal); }
+  /// The exit code, or -signal, or nullopt when it has not exited within `timeout`.
+  std::optional<int> Wait(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > end) return std::nullopt;
+      std::this_thread::sleep_for(5ms);
+    }
+    exited_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+  std::string log() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  fs::path log_;
+};
+
+class ProcessTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("pilesafe_{}_{}", ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path WriteConfig(const std::string& name, const std::string& json) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << json;
+    return path;
+  }
+  fs::path LoopbackConfigFile(int domain) {
+    return WriteConfig("config.json", fmt::format(R"({{"dds": {{"domain_id": {}, "qos_file": "{}",
+        "participant_profile": "pilesafe_loopback"}}, "health_period_s": 0.2}})",
+                                                  domain, services::DefaultQosFile()));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
+  const fs::path config = LoopbackConfigFile(121);
+  for (const char* service : {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision"}) {
+    for (int signal : {SIGINT, SIGTERM}) {
+      SCOPED_TRACE(fmt::format("{} signal {}", service, signal));
+      Child child({ServiceBinary(service), "--config", config.string()}, dir_ / "log.txt");
+      ASSERT_TRUE(child.started());
+      // Wait until it runs (it logs once its DDS entities exist).
+      const auto end = std::chrono::steady_clock::now() + 10s;
+      while (child.log().find("running on DDS domain 121") == std::string::npos) {
+        ASSERT_LT(std::chrono::steady_clock::now(), end) << child.log();
+        std::this_thread::sleep_for(10ms);
+      }
+      const auto start = std::chrono::steady_clock::now();
+      child.Signal(signal);
+      const auto code = child.Wait(5s);
+      const auto took = std::chrono::steady_clock::now() - start;
+      ASSERT_TRUE(code) << "did not stop";
+      EXPECT_EQ(*code, services::kExitOk) << child.log();
+      EXPECT_LT(took, 1s);
+      EXPECT_NE(child.log().find("stopped"), std::string::npos);
+    }
+  }
+}
+
+TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
+  const fs::path unknown = WriteConfig("unknown.json", R"({"decision": {"max_age": 3}})");
+  const fs::path bad_value = WriteConfig("bad.json", R"({"refiner": {"algorithm": "bfs"}})");
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {{"--config", unknown.string()}, "max_age"},
+      {{"--config", bad_value.string()}, "refiner.algorithm"},
+      {{"--config", (dir_ / "missing.json").string()}, "cannot open"},
+      {{}, "--config FILE is required"},
+      {{"--frobnicate"}, "unexpected argument"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.expected);
+    std::vector<std::string> argv = {ServiceBinary("pilesafed")};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    Child child(argv, dir_ / "log.txt");
+    const auto code = child.Wait(5s);
+    ASSERT_TRUE(code);
+    EXPECT_EQ(*code, services::kExitBadConfig);
+    EXPECT_NE(child.log().find(c.expected), std::string::npos) << child.log();
+  }
+  Child help({ServiceBinary("pilesafe-decision"), "--help"}, dir_ / "log.txt");
+  EXPECT_EQ(help.Wait(5s), std::optional<int>(services::kExitOk));
+}
+
+TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidates) {
+  constexpr int kDomain = 122;
+  const fs::path config_file = LoopbackConfigFile(kDomain);
+  const auto config = LoopbackConfig(kDomain);
+  auto logger = services::MakeLogger("process-test", "warn");
+  services::DdsNode services_node(config.dds, "test-services");
+  services::RefinerService refiner(services_node, config, logger);
+  services::SupportService support(services_node, config, logger);
+  services::DdsNode cell(config.dds, "test-cell");
+  auto detected = cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
+                                                                     services::profiles::kObjects);
+  Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  const auto decide = [&](std::uint64_t scan) {
+    detected.Publish(services::ToDetectedMsg(scene, scan, Clock::now()));
+    return candidates.WaitFor([&](const msg::Candidates& c) { return c.scan_id() == scan; });
+  };
+
+  auto first = std::make_unique<Child>(
+      std::vector<std::string>{ServiceBinary("pilesafe-decision"), "--config", config_file.string()},
+      dir_ / "first.txt");
+  ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
+  ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
+  for (std::uint64_t scan = 1; scan <= 3; ++scan) ASSERT_TRUE(decide(scan)) << first->log();
+  first->Signal(SIGKILL);
+  ASSERT_EQ(first->Wait(5s), std::optional<int>(-SIGKILL));
+  first.reset();
+  ASSERT_TRUE(WaitMatched([&] { return candidates.matched() == 0 && support.graph_readers() == 0 ? 1 : 0; }, 1, 15s))
+      << "the killed process's endpoints linger";
+  // A scan while no decision process runs: nobody decides it.
+  detected.Publish(services::ToDetectedMsg(scene, 4, Clock::now()));
+  std::this_thread::sleep_for(300ms);
+  candidates.Clear();
+
+  Child second({ServiceBinary("pilesafe-decision"), "--config", config_file.string()}, dir_ / "second.txt");
+  ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
+  ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
+  std::this_thread::sleep_for(300ms);  // anything the new process would publish unprompted
+  for (std::uint64_t scan = 5; scan <= 6; ++scan) ASSERT_TRUE(decide(scan)) << second.log();
+  const auto received = candidates.messages();
+  ASSERT_FALSE(received.empty());
+  for (const auto& c : received) {
+    EXPECT_GE(c.scan_id(), 5u) << "a restarted decision process published scan " << c.scan_id();
+    EXPECT_EQ(c.status().code(), msg::Status_Constants::OK);
+  }
+  EXPECT_EQ(received.front().decision_id(), 1u);
+  second.Signal(SIGTERM);
+  EXPECT_EQ(second.Wait(5s), std::optional<int>(services::kExitOk));
+}
+
+}  // namespace
+}  // namespace pilesafe::test
