@@ -11,3 +11,4 @@ endfunction()
 
 pilesafe_integration_test(services_test services_test.cc LINKS pilesafe::services pilesafe::support pilesafe::decide)
 pilesafe_integration_test(process_test process_test.cc LINKS pilesafe::services)
+pilesafe_integration_test(large_cloud_test large_cloud_test.cc LINKS pilesafe::services)

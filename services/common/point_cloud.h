@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sensor_msgs/msg/PointCloud2.h"
+#include "services/common/convert.h"
+
+namespace pilesafe::services {
+
+/// A ROS 2 PointCloud2 with fields x, y, z, intensity (FLOAT32, offsets 0, 4, 8, 12,
+/// point_step 16, little-endian), organised width × height when height > 1. Points are
+/// metres in `frame_id`; a NaN point marks no return (is_dense false then).
+/// @pre points.size() == width * height.
+sensor_msgs::msg::PointCloud2 ToPointCloud2(const std::vector<Eigen::Vector4f>& xyzi, std::uint32_t width,
+                                            std::uint32_t height, const std::string& frame_id,
+                                            Clock::time_point stamp);
+
+/// The x, y, z, intensity of each point of a cloud made as above.
+/// @throws InputError when the cloud lacks those fields as FLOAT32 or its sizes disagree.
+std::vector<Eigen::Vector4f> FromPointCloud2(const sensor_msgs::msg::PointCloud2& cloud);
+
+}  // namespace pilesafe::services
