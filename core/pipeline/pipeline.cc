@@ -136,18 +136,18 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph) {
   return out;
 }
 
-std::optional<std::string> ScanGate::Admit(std::uint64_t scan_id, Clock::time_point stamp,
-                                           Clock::time_point now) {
+ScanGate::Result ScanGate::Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now) {
   const std::chrono::duration<double> age = now - stamp;
   if (age > max_age_) {
-    return fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id, age.count(),
-                       max_age_.count());
+    return {Verdict::kTooOld, fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id,
+                                          age.count(), max_age_.count())};
   }
-  if (newest_ && scan_id <= *newest_) {
-    return fmt::format("scan {} is superseded: scan {} was already decided", scan_id, *newest_);
+  if (newest_ && std::pair(stamp, scan_id) <= *newest_) {
+    return {Verdict::kSuperseded,
+            fmt::format("scan {} is superseded: the later scan {} was already decided", scan_id, newest_->second)};
   }
-  newest_ = scan_id;
-  return std::nullopt;
+  newest_ = std::pair(stamp, scan_id);
+  return {};
 }
 
 }  // namespace pilesafe

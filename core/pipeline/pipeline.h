@@ -88,20 +88,26 @@ struct CandidateRanking {
 /// @throws InputError when the graph's indices or sizes do not agree.
 CandidateRanking RunDecisionStage(const SupportGraph& graph);
 
-/// The staleness rule of the decision service: a scan is accepted when its stamp is at most
-/// `max_age` old and its id is newer than every scan accepted before.
+/// The staleness rules of the decision service. A scan is too old when its stamp is more than
+/// `max_age` before now. It is superseded when a scan with a later stamp (or the same stamp and
+/// a higher id) was accepted before: scans are ordered by stamp, so that a sensor process
+/// that restarts its ids from 1 is not mistaken for a stream of old scans.
 class ScanGate {
  public:
   using Clock = std::chrono::system_clock;
+  enum class Verdict { kAccepted, kTooOld, kSuperseded };
+  struct Result {
+    Verdict verdict = Verdict::kAccepted;
+    std::string reason;  ///< empty when accepted
+  };
   explicit ScanGate(std::chrono::duration<double> max_age) : max_age_(max_age) {}
 
-  /// The reason to refuse scan `scan_id` taken at `stamp`, judged at `now`; std::nullopt and
-  /// the scan recorded as the newest when it is accepted.
-  std::optional<std::string> Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now);
+  /// Judges scan `scan_id` taken at `stamp` at time `now`; an accepted scan becomes the newest.
+  Result Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now);
 
  private:
   std::chrono::duration<double> max_age_;
-  std::optional<std::uint64_t> newest_;
+  std::optional<std::pair<Clock::time_point, std::uint64_t>> newest_;
 };
 
 }  // namespace pilesafe

@@ -12,6 +12,7 @@
 #include "core/collision/overlapping_pairs.h"
 #include "core/common/input_error.h"
 #include "core/sim/container.h"
+#include "core/sim/removal_oracle.h"
 
 namespace pilesafe {
 namespace {
@@ -178,6 +179,18 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
             [](const SceneObject& a, const SceneObject& b) {
               return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1));
             });
+  // Sleeping bodies can hide a pile that is not at rest. With every body awake, as the oracle
+  // and the simulated cell run it, nothing may move; when something does, the awake pile
+  // settles again and is checked again.
+  OracleOptions awake;
+  awake.physics = options.physics;
+  awake.physics.allow_sleep = false;
+  for (int round = 0; !RunRemovalOracle(scene.objects, {-1}, awake).front().moved.empty(); ++round) {
+    if (round == 2) return "keeps moving with every body awake";
+    PhysicsWorld resettle(scene.objects, awake.physics);
+    if (!SettleDamped(resettle, options.max_settle_seconds, awake.physics)) return "did not settle awake";
+    for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = resettle.pose(static_cast<int>(i));
+  }
   const double max_penetration = MaxPenetration(scene.objects);
   if (max_penetration >= options.contact_tolerance / 2.0) {
     return fmt::format("penetration {:.2e} m is not below ε/2", max_penetration);

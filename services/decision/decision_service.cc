@@ -37,15 +37,16 @@ void DecisionService::Process(msg::SupportGraph&& message) {
   const auto start = std::chrono::steady_clock::now();
   const std::string scan = ScanName(message.scan_id());
   std::lock_guard lock(mutex_);
-  if (auto stale = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now())) {
+  const auto admitted = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now());
+  if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const bool superseded = last_ && message.scan_id() <= last_->scan_id();
-    logger_->warn("{}: STALE_INPUT: {}{}", scan, *stale, superseded ? " (not published)" : "");
+    const bool superseded = admitted.verdict == ScanGate::Verdict::kSuperseded;
+    logger_->warn("{}: STALE_INPUT: {}{}", scan, admitted.reason, superseded ? " (not published)" : "");
     if (!superseded) {
-      CandidateRanking ranking{StageStatus::kStale, *stale, message.mode(), {}};
+      CandidateRanking ranking{StageStatus::kStale, admitted.reason, message.mode(), {}};
       Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
     }
-    health_.Answered(message.scan_id(), ms, false, "STALE_INPUT: " + *stale);
+    health_.Answered(message.scan_id(), ms, false, fmt::format("STALE_INPUT: {}", admitted.reason));
     return;
   }
   CandidateRanking ranking;

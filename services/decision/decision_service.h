@@ -23,8 +23,9 @@ namespace pilesafe::services {
 ///
 /// Safety rules (DESIGN.md, "DDS"):
 /// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT;
-/// - a graph for a scan not newer than one already decided is superseded: logged and counted
-///   in health as STALE_INPUT, never published, so the topic keeps the newest decision;
+/// - a graph for a scan older than one already decided (by stamp, see ScanGate) is superseded:
+///   logged and counted in health as STALE_INPUT, never published, so that the topic keeps
+///   the newest decision;
 /// - a non-OK graph status (INCONSISTENT_INPUT, INVALID_INPUT, ...) is relayed without a ranking;
 /// - an unreadable graph gives INVALID_INPUT with the reason;
 /// - a cell event saying an object was removed (or a grasp failed) after the latest decision

@@ -74,13 +74,17 @@ TEST(LargeCloudTest, KinectSizeCloudsCrossSharedMemoryAt30Hz) {
   for (std::uint32_t frame = 0; frame < 300 && !exited; ++frame) {
     for (std::uint32_t i = 0; i < points.size(); ++i) points[i] = Point(i, frame);
     const auto cloud = services::ToPointCloud2(points, kWidth, kHeight, "kinect", services::Clock::now());
-    if (frame == 0) EXPECT_EQ(cloud.data().size(), 640u * 480u * 16u);  // 4.9 MB
+    if (frame == 0) {
+      EXPECT_EQ(cloud.data().size(), 640u * 480u * 16u);  // 4.9 MB
+    }
     writer.Publish(cloud);
     next += std::chrono::microseconds(33333);
     std::this_thread::sleep_until(next);
     exited = waitpid(child, &status, WNOHANG) == child;
   }
-  if (!exited) ASSERT_EQ(waitpid(child, &status, 0), child);
+  if (!exited) {
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+  }
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0) << "the receiver missed clouds (see its line above)";
 }

@@ -174,15 +174,21 @@ TEST(ServicesTest, AnOldScanIsStale) {
 TEST(ServicesTest, ASupersededScanIsNeverPublishedOverANewerDecision) {
   Pipeline pipeline(105);
   const Scene scene = ReadTestScene("stack_of_three.json");
-  pipeline.Publish(scene, 10);
+  const auto now = Clock::now();
+  pipeline.Publish(scene, 10, now);
   ASSERT_TRUE(pipeline.CandidatesFor(10));
-  pipeline.Publish(scene, 9);  // arrives after scan 10 was decided
+  pipeline.Publish(scene, 9, now - 100ms);  // taken before scan 10, arrives after it was decided
   const auto health = pipeline.health().WaitFor([](const msg::Health& h) {
     return h.service() == "decision" && h.last_scan_id() == 9 && h.detail().starts_with("STALE_INPUT");
   });
   ASSERT_TRUE(health) << "the decision service did not report scan 9 as stale";
   EXPECT_EQ(health->rejected(), 1u);
   for (const auto& c : pipeline.candidates().messages()) EXPECT_NE(c.scan_id(), 9u);
+  // A sensor process that restarts counts from 1 again: its scans are new, not stale.
+  pipeline.Publish(scene, 1, Clock::now());
+  const auto restarted = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(restarted);
+  EXPECT_EQ(restarted->status().code(), msg::Status_Constants::OK);
 }
 
 TEST(ServicesTest, PenetrationLeftAfterRefinementIsInconsistent) {

@@ -9,8 +9,12 @@ add_executable(pilesafe
   generate_command.cc
   eval_support_command.cc
   refine_command.cc
-  eval_refine_command.cc)
+  eval_refine_command.cc
+  unload_loop.cc
+  unload_command.cc
+  cell_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
+  pilesafe::pipeline pilesafe::services
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

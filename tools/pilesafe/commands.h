@@ -3,6 +3,9 @@
 #include <string>
 #include <vector>
 
+#include "core/sim/simulated_cell.h"
+#include "tools/pilesafe/unload_loop.h"
+
 // One function per `pilesafe` subcommand. Each returns the process exit code and throws
 // InputError for bad input (main maps it to exit code 2).
 namespace pilesafe::cli {
@@ -68,6 +71,23 @@ struct EvalRefineOptions {
 };
 /// Thesis §4.3: both searches on generated noisy piles.
 int RunEvalRefine(const EvalRefineOptions& options);
+
+struct UnloadCommandOptions {
+  std::string scene_path;
+  CellOptions cell;
+  UnloadOptions loop;
+  bool json = false;
+};
+/// Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until empty.
+int RunUnload(const UnloadCommandOptions& options);
+
+struct CellCommandOptions {
+  UnloadCommandOptions unload;
+  std::string config_path;  ///< service config whose "dds" section says where pilesafed runs
+  double timeout_s = 30.0;  ///< per scan, and for finding the services
+};
+/// The same loop over DDS against running pilesafe services (pilesafed).
+int RunCell(const CellCommandOptions& options);
 
 /// Bullet physics' answer to what moves when each movable object is removed.
 int RunOracle(const SceneOptions& options);

@@ -1,4 +1,4 @@
-// pilesafe: the command-line tool over scene files. No DDS.
+// pilesafe: the command-line tool over scene files (DDS only in `pilesafe cell`).
 //
 // Exit codes: 0 success, 2 bad usage or bad input (message names the file and the
 // problem), 1 internal failure. Results go to stdout (text, or one JSON document with
@@ -54,6 +54,42 @@ int main(int argc, char** argv) {
   CLI::App* oracle_cmd = add_scene_command(
       "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).",
       "Scene file (JSON); its truth is used when present", &oracle);
+
+  // The closed loop: offline (unload) and over DDS (cell) share their options.
+  const auto add_unload_options = [](CLI::App* command, UnloadCommandOptions* o) {
+    command->add_option("scene", o->scene_path, "Scene file of a resting pile (pilesafe generate)")->required();
+    command->add_option("--policy", o->loop.policy, "pilesafe (best ranked), topmost (highest centroid) or random")
+        ->check(CLI::IsMember({"pilesafe", "topmost", "random"}))
+        ->capture_default_str();
+    command->add_option("--noise-t", o->cell.noise_t, "Detections' position noise sigma, metres")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--noise-r-deg", o->cell.noise_r_deg, "Detections' roll-pitch-yaw noise sigma, degrees")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--miss-rate", o->cell.miss_rate,
+                        "Probability that a detection misses an object (needs ICSO: not built yet)")
+        ->check(CLI::Range(0.0, 0.99))
+        ->capture_default_str();
+    command->add_option("--seed", o->cell.seed, "Seed of the detections' noise and the random policy")
+        ->capture_default_str();
+    command->add_option("--max-steps", o->loop.max_steps, "Stop after this many removals")->capture_default_str();
+    command->add_flag("--json", o->json, "Print one JSON document on stdout");
+  };
+  UnloadCommandOptions unload;
+  CLI::App* unload_cmd = app.add_subcommand(
+      "unload", "Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until the pile is empty.");
+  add_unload_options(unload_cmd, &unload);
+  CellCommandOptions cell;
+  CLI::App* cell_cmd = app.add_subcommand(
+      "cell", "The simulated cell over DDS: publishes detections, takes pilesafed's candidates, removes in Bullet.");
+  add_unload_options(cell_cmd, &cell.unload);
+  cell_cmd->add_option("--config", cell.config_path, "Service config naming the DDS domain and profile")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cell_cmd->add_option("--timeout-s", cell.timeout_s, "Seconds to wait for the services and for each decision")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   RefineCommandOptions refine;
   CLI::App* refine_cmd = app.add_subcommand(
@@ -126,6 +162,14 @@ int main(int argc, char** argv) {
     if (*support_cmd) return RunSupport(support);
     if (*decide_cmd) return RunDecide(decide);
     if (*oracle_cmd) return RunOracle(oracle);
+    if (*unload_cmd) {
+      unload.loop.seed = unload.cell.seed;
+      return RunUnload(unload);
+    }
+    if (*cell_cmd) {
+      cell.unload.loop.seed = cell.unload.cell.seed;
+      return RunCell(cell);
+    }
     if (*generate_cmd) return RunGenerate(generate);
     if (*refine_cmd) return RunRefine(refine);
     if (*eval_support_cmd) return RunEvalSupport(eval_support);

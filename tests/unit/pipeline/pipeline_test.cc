@@ -1,0 +1,106 @@
+#include "core/pipeline/pipeline.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/common/input_error.h"
+#include "core/io/scene_io.h"
+
+namespace pilesafe {
+namespace {
+
+using namespace std::chrono_literals;
+
+Scene Stack() { return ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
+
+std::vector<std::string> Ranked(const CandidateRanking& r, const std::vector<std::string>& ids) {
+  std::vector<std::string> out;
+  for (const auto& c : r.ranking) out.push_back(ids[c.object]);
+  return out;
+}
+
+TEST(PipelineTest, TheThreeStagesRankAStackTopFirst) {
+  const RefineStageResult refined = RunRefineStage(Stack(), {}, "stack");
+  ASSERT_EQ(refined.status, StageStatus::kOk);
+  EXPECT_TRUE(refined.result.success);
+  EXPECT_EQ(refined.result.nodes, 0);  // nothing penetrates
+  const SupportGraph graph = RunSupportStage(refined.scene, "stack");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  // Cascade SUPP: bottom holds middle and top, middle holds top; the direct ones are marked.
+  const std::vector<SupportRelation> expected = {{1, 2, 1.0, true}, {1, 3, 1.0, false}, {2, 3, 1.0, true}};
+  EXPECT_EQ(graph.supp, expected);
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  EXPECT_EQ(ranking.status, StageStatus::kOk);
+  EXPECT_EQ(Ranked(ranking, graph.ids), (std::vector<std::string>{"top", "middle", "bottom"}));
+}
+
+TEST(PipelineTest, RefinementMovesASunkObjectOutAndKeepsItsOrientation) {
+  Scene scene = Stack();
+  scene.objects[3].pose.p_WB.z() -= 0.03;  // top sinks 3 cm into middle
+  const RefineStageResult refined = RunRefineStage(scene, {}, "stack");
+  ASSERT_TRUE(refined.result.success);
+  EXPECT_NEAR(refined.scene.objects[3].pose.p_WB.z(), 0.8, 1e-6);
+  EXPECT_EQ(refined.scene.objects[3].pose.q_WB.coeffs(), scene.objects[3].pose.q_WB.coeffs());
+  EXPECT_EQ(RunSupportStage(refined.scene, "stack").status, StageStatus::kOk);
+  EXPECT_EQ(RunSupportStage(scene, "stack").status, StageStatus::kInconsistent);
+}
+
+TEST(PipelineTest, InvalidAndIncompleteScenesGetTheirStatusAndReason) {
+  Scene nan = Stack();
+  nan.objects[2].pose.p_WB.y() = std::nan("");
+  const auto refined = RunRefineStage(nan, {}, "scan 3");
+  EXPECT_EQ(refined.status, StageStatus::kInvalid);
+  EXPECT_NE(refined.reason.find("scan 3: object \"middle\""), std::string::npos) << refined.reason;
+  EXPECT_EQ(RunSupportStage(nan, "scan 3").status, StageStatus::kInvalid);
+
+  Scene incomplete = Stack();
+  incomplete.complete = false;
+  const SupportGraph graph = RunSupportStage(incomplete, "scan 4");
+  EXPECT_EQ(graph.status, StageStatus::kInvalid);
+  EXPECT_EQ(graph.mode, "icso");
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  EXPECT_EQ(ranking.status, StageStatus::kInvalid);  // relayed
+  EXPECT_EQ(ranking.reason, graph.reason);
+  EXPECT_TRUE(ranking.ranking.empty());
+}
+
+TEST(PipelineTest, NothingSafeIsSaidSoWithTheRankingKept) {
+  const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
+  const SupportGraph graph = RunSupportStage(scene, "planks");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject);
+  EXPECT_FALSE(ranking.ranking.empty());
+  EXPECT_GT(ranking.ranking.front().expected_cost, 0.0);
+}
+
+TEST(PipelineTest, AGraphWhoseRelationsNameNoObjectIsRefused) {
+  SupportGraph graph = RunSupportStage(Stack(), "stack");
+  graph.supp.push_back({1, 7, 1.0, true});
+  EXPECT_THROW(RunDecisionStage(graph), InputError);
+  graph.supp.back() = {2, 2, 1.0, true};
+  EXPECT_THROW(RunDecisionStage(graph), InputError);
+  graph.supp.pop_back();
+  graph.centroids_W.pop_back();
+  EXPECT_THROW(RunDecisionStage(graph), InputError);
+}
+
+TEST(ScanGateTest, OldScansAreTooOldAndEarlierScansAreSuperseded) {
+  ScanGate gate(2s);
+  const auto now = ScanGate::Clock::now();
+  EXPECT_EQ(gate.Admit(5, now - 3s, now).verdict, ScanGate::Verdict::kTooOld);
+  EXPECT_EQ(gate.Admit(5, now - 1s, now).verdict, ScanGate::Verdict::kAccepted);
+  EXPECT_EQ(gate.Admit(5, now - 1s, now).verdict, ScanGate::Verdict::kSuperseded);  // the same scan again
+  EXPECT_EQ(gate.Admit(4, now - 1500ms, now).verdict, ScanGate::Verdict::kSuperseded);
+  EXPECT_EQ(gate.Admit(6, now, now).verdict, ScanGate::Verdict::kAccepted);
+  // A restarted sensor: ids from 1 again, but later stamps.
+  const auto later = now + 100ms;
+  EXPECT_EQ(gate.Admit(1, later, later).verdict, ScanGate::Verdict::kAccepted);
+  const auto too_old = gate.Admit(2, later - 5s, later);
+  EXPECT_NE(too_old.reason.find("scan 2 is 5.000 s old, more than the allowed 2.000 s"), std::string::npos)
+      << too_old.reason;
+}
+
+}  // namespace
+}  // namespace pilesafe

@@ -1,0 +1,103 @@
+#include "tools/pilesafe/unload_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace pilesafe::cli {
+
+nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide, const UnloadOptions& options,
+                                     const std::function<void(const std::string&, std::uint64_t)>& on_removed) {
+  std::mt19937_64 rng(options.seed);
+  nlohmann::ordered_json steps = nlohmann::ordered_json::array();
+  const int initial = cell.remaining();
+  int disturbing_steps = 0, disturbed = 0, unsettled = 0, rescans = 0;
+  std::vector<double> latencies;
+  std::string stopped;
+  std::uint64_t scan = 0;
+  if (options.print) fmt::print("unloading {} objects, policy {}\n", initial, options.policy);
+  for (int step = 1; cell.remaining() > 0; ++step) {
+    if (step > options.max_steps) {
+      stopped = fmt::format("stopped after {} steps", options.max_steps);
+      break;
+    }
+    std::optional<ScanDecision> decision;
+    for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
+      decision = decide(cell.Detect(), ++scan);
+      if (decision && (decision->status == "OK" || decision->status == "NO_SAFE_OBJECT")) break;
+      if (options.print) {
+        fmt::print("  scan {}: {} {}; rescanning\n", scan, decision ? decision->status : "NO ANSWER",
+                   decision ? decision->reason : "");
+      }
+      ++rescans;
+      decision.reset();
+    }
+    if (!decision) {
+      stopped = fmt::format("no ranking after {} scans in a row", options.max_rescans + 1);
+      break;
+    }
+    latencies.push_back(decision->latency_ms);
+
+    std::string choice;
+    if (options.policy == "pilesafe") {
+      choice = decision->ranking.front().id;
+    } else if (options.policy == "topmost") {
+      choice = *TopmostObject(cell.scene());
+    } else {
+      std::vector<std::string> movable;
+      for (const auto& o : cell.scene().objects) {
+        if (!o.is_static) movable.push_back(o.id);
+      }
+      choice = movable[std::uniform_int_distribution<size_t>(0, movable.size() - 1)(rng)];
+    }
+    const auto ranked = std::find_if(decision->ranking.begin(), decision->ranking.end(),
+                                     [&](const auto& c) { return c.id == choice; });
+    const CellRemoval removal = cell.Remove(choice);
+    if (on_removed) on_removed(choice, scan);
+    disturbing_steps += removal.moved.empty() ? 0 : 1;
+    disturbed += static_cast<int>(removal.moved.size());
+    unsettled += removal.settled ? 0 : 1;
+
+    nlohmann::ordered_json line = {{"step", step}, {"scan", scan}, {"removed", choice}};
+    line["expected_cost"] = ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->expected_cost)
+                                                              : nlohmann::ordered_json(nullptr);
+    line["expected_to_move"] = ranked != decision->ranking.end() ? ranked->would_move : std::vector<std::string>{};
+    line["moved"] = removal.moved;
+    line["settled"] = removal.settled;
+    line["latency_ms"] = decision->latency_ms;
+    steps.push_back(line);
+    if (options.print) {
+      fmt::print("  step {:3}  scan {:3}  remove {:<6} expected cost {:<4} physics: {}  latency {:.1f} ms\n", step,
+                 scan, choice, ranked != decision->ranking.end() ? fmt::format("{:g}", ranked->expected_cost) : "-",
+                 removal.moved.empty() ? std::string("nothing moved")
+                                       : fmt::format("moved [{}]", fmt::join(removal.moved, ", ")),
+                 decision->latency_ms);
+    }
+  }
+  std::sort(latencies.begin(), latencies.end());
+  const auto percentile = [&](double p) {
+    return latencies.empty() ? 0.0 : latencies[std::min(latencies.size() - 1, static_cast<size_t>(p * latencies.size()))];
+  };
+  nlohmann::ordered_json totals = {{"policy", options.policy},
+                                   {"objects", initial},
+                                   {"removed", initial - cell.remaining()},
+                                   {"steps_that_moved_something", disturbing_steps},
+                                   {"objects_disturbed", disturbed},
+                                   {"unsettled_steps", unsettled},
+                                   {"rescans", rescans},
+                                   {"latency_ms_p50", percentile(0.5)},
+                                   {"latency_ms_max", latencies.empty() ? 0.0 : latencies.back()},
+                                   {"stopped", stopped.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(stopped)}};
+  if (options.print) {
+    fmt::print("{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; "
+               "decision latency p50 {:.1f} ms, max {:.1f} ms{}\n",
+               options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed, percentile(0.5),
+               latencies.empty() ? 0.0 : latencies.back(), stopped.empty() ? std::string() : fmt::format("; {}", stopped));
+  }
+  return {{"steps", steps}, {"totals", totals}};
+}
+
+}  // namespace pilesafe::cli

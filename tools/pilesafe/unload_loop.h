@@ -1,0 +1,46 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scene/scene.h"
+#include "core/sim/simulated_cell.h"
+
+namespace pilesafe::cli {
+
+/// pilesafe's answer for one scan, however it was obtained (direct call or over DDS).
+struct ScanDecision {
+  std::string status;  ///< "OK", "NO_SAFE_OBJECT", "STALE_INPUT", ...
+  std::string reason;
+  struct Candidate {
+    std::string id;
+    double expected_cost = 0.0;
+    std::vector<std::string> would_move;
+  };
+  std::vector<Candidate> ranking;  ///< best first
+  double latency_ms = 0.0;         ///< from the detection to the decision
+};
+
+/// Decides one detection; std::nullopt when no answer came (the message says why).
+using Decider = std::function<std::optional<ScanDecision>(const Scene& detection, std::uint64_t scan_id)>;
+
+struct UnloadOptions {
+  std::string policy = "pilesafe";  ///< pilesafe (best ranked), topmost, random
+  int max_steps = 1000;
+  int max_rescans = 3;  ///< per step, when a scan gets no ranking
+  std::uint64_t seed = 1;  ///< the random policy's choices
+  bool print = true;       ///< one line per step on stdout, and the totals
+};
+
+/// Unloads the cell's pile until it is empty: scan, decide, remove the policy's choice in
+/// physics, report, repeat. `on_removed(id, scan_id)` runs after each removal (the DDS loop
+/// publishes its cell event there). Returns the steps and totals as JSON.
+nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide, const UnloadOptions& options,
+                                     const std::function<void(const std::string&, std::uint64_t)>& on_removed = {});
+
+}  // namespace pilesafe::cli
