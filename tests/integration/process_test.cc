@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
@@ -35,11 +36,11 @@ std::string ServiceBinary(const std::string& name) {
 /// A child process with stderr captured in a file.
 class Child {
  public:
-  Child(const std::vector<std::string>& argv, const fs::path& log) : log_(log) {
+  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& out = "/dev/null") : log_(log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -202,6 +203,31 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
   EXPECT_EQ(received.front().decision_id(), 1u);
   second.Signal(SIGTERM);
   EXPECT_EQ(second.Wait(5s), std::optional<int>(services::kExitOk));
+}
+
+TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
+  const fs::path config = LoopbackConfigFile(123);
+  Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");
+  const fs::path out = dir_ / "cell.json";
+  Child cell({std::string(PILESAFE_BINARY_DIR) + "/tools/pilesafe/pilesafe", "cell", "--json", "--config",
+              config.string(), "--timeout-s", "20", std::string(PILESAFE_TEST_DATA_DIR) + "/plank_on_tall_box.json"},
+             dir_ / "cell.txt", out);
+  const auto code = cell.Wait(60s);
+  ASSERT_TRUE(code) << cell.log();
+  ASSERT_EQ(*code, 0) << cell.log() << daemon.log();
+  std::ifstream in(out);
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["totals"]["removed"], 2);
+  EXPECT_EQ(json["totals"]["objects_disturbed"], 0);
+  ASSERT_EQ(json["steps"].size(), 2u);
+  EXPECT_EQ(json["steps"][0]["removed"], "plank");
+  EXPECT_EQ(json["steps"][0]["scan"], 1);
+  EXPECT_EQ(json["steps"][1]["removed"], "tall");
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.Wait(5s), std::optional<int>(services::kExitOk));
+  // pilesafed logged each scan's decision, and the withdrawal after each removal.
+  EXPECT_NE(daemon.log().find("scan 1: 2 candidates, best \"plank\""), std::string::npos) << daemon.log();
+  EXPECT_NE(daemon.log().find("the arm removed \"plank\""), std::string::npos) << daemon.log();
 }
 
 }  // namespace

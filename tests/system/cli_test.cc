@@ -202,3 +202,36 @@ TEST(CliTest, HelpIsThereForEveryCommand) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, UnloadEmptiesThePileAndPhysicsConfirmsNothingMoved) {
+  const RunResult run = Pilesafe("unload --json " + (kData / "plank_on_tall_box.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["totals"]["removed"], 2);
+  EXPECT_EQ(json["totals"]["objects_disturbed"], 0) << run.out;
+  ASSERT_EQ(json["steps"].size(), 2u);
+  EXPECT_EQ(json["steps"][0]["removed"], "plank");
+  EXPECT_EQ(json["steps"][0]["expected_cost"], 0.0);
+  EXPECT_TRUE(json["totals"]["stopped"].is_null());
+}
+
+TEST(CliTest, UnloadTopmostKnocksThePlankOverWherePilesafeDoesNot) {
+  const RunResult run = Pilesafe("unload --json --policy topmost " + (kData / "plank_on_tall_box.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  ASSERT_GE(json["steps"].size(), 1u);
+  EXPECT_EQ(json["steps"][0]["removed"], "tall");
+  EXPECT_EQ(json["steps"][0]["moved"], nlohmann::json::parse(R"(["plank"])"));
+  EXPECT_EQ(json["steps"][0]["expected_to_move"], nlohmann::json::parse(R"(["plank"])")) << "pilesafe foresaw it";
+  EXPECT_EQ(json["totals"]["removed"], 2);
+}
+
+TEST(CliTest, UnloadRejectsAnUnknownPolicy) {
+  const RunResult run = Pilesafe("unload --policy greedy " + (kData / "stack_of_three.json").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("greedy"), std::string::npos) << run.err;
+}
+
+}  // namespace

@@ -1,0 +1,72 @@
+#include "core/sim/simulated_cell.h"
+
+#include <gtest/gtest.h>
+
+#include "core/common/input_error.h"
+#include "core/io/scene_io.h"
+
+namespace pilesafe {
+namespace {
+
+Scene Stack() { return ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
+
+TEST(SimulatedCellTest, RemovingTheBottomOfAStackMovesTheRest) {
+  SimulatedCell cell(Stack(), {});
+  EXPECT_EQ(cell.remaining(), 3);
+  const CellRemoval removal = cell.Remove("bottom");
+  EXPECT_EQ(removal.removed, "bottom");
+  EXPECT_EQ(removal.moved, (std::vector<std::string>{"middle", "top"}));
+  EXPECT_TRUE(removal.settled);
+  EXPECT_EQ(cell.remaining(), 2);
+  EXPECT_FALSE(cell.scene().FindObject("bottom"));
+  // They fell on the floor: middle rests on it now, top on middle.
+  EXPECT_NEAR(cell.scene().objects[*cell.scene().FindObject("middle")].pose.p_WB.z(), 0.15, 0.01);
+}
+
+TEST(SimulatedCellTest, RemovingTheTopMovesNothingAndLeavesThePoses) {
+  SimulatedCell cell(Stack(), {});
+  const Scene before = cell.scene();
+  const CellRemoval removal = cell.Remove("top");
+  EXPECT_TRUE(removal.moved.empty());
+  for (const char* id : {"bottom", "middle"}) {
+    const auto& a = before.objects[*before.FindObject(id)].pose.p_WB;
+    const auto& b = cell.scene().objects[*cell.scene().FindObject(id)].pose.p_WB;
+    EXPECT_LT((a - b).norm(), 2e-3) << id;
+  }
+}
+
+TEST(SimulatedCellTest, DetectionsCarryNoiseAndMissesWithTheTruthKept) {
+  CellOptions options;
+  const Scene exact = SimulatedCell(Stack(), options).Detect();
+  EXPECT_TRUE(exact.complete);
+  EXPECT_EQ(exact.objects, Stack().objects);
+  EXPECT_EQ(exact.truth, Stack().objects);
+
+  options.noise_t = 0.05;
+  options.miss_rate = 0.5;
+  SimulatedCell cell(Stack(), options);
+  int missed = 0, complete = 0;
+  for (int scan = 0; scan < 200; ++scan) {
+    const Scene d = cell.Detect();
+    missed += 4 - static_cast<int>(d.objects.size());
+    complete += d.complete ? 1 : 0;
+    EXPECT_TRUE(d.FindObject("floor")) << "static objects are never missed";
+    EXPECT_EQ(d.complete, d.objects.size() == 4);
+    EXPECT_EQ(d.truth.size(), 4u);
+  }
+  EXPECT_NEAR(missed / 600.0, 0.5, 0.08);   // 3 movable objects per scan
+  EXPECT_NEAR(complete / 200.0, 0.125, 0.06);  // all three kept: 0.5³
+}
+
+TEST(SimulatedCellTest, OnlyMovableObjectsOfThePileCanBeRemoved) {
+  SimulatedCell cell(Stack(), {});
+  EXPECT_THROW(cell.Remove("floor"), InputError);
+  EXPECT_THROW(cell.Remove("nope"), InputError);
+  CellOptions always_missed;
+  always_missed.miss_rate = 1.0;
+  EXPECT_THROW(SimulatedCell(Stack(), always_missed), InputError);
+  EXPECT_EQ(TopmostObject(cell.scene()), std::optional<std::string>("top"));
+}
+
+}  // namespace
+}  // namespace pilesafe
