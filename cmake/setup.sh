@@ -51,10 +51,19 @@ case "${1:-}" in
   demo)
     build
     pilesafe=build/release/tools/pilesafe/pilesafe
-    log "main job: a 20-object pile settled with Bullet, the safest objects to take, and physics' verdict"
+    config=deploy/config/loopback.json  # DDS domain 42, shared memory + UDP on 127.0.0.1 only
+    log "main job: a 20-object pile settled with Bullet, unloaded through pilesafed over DDS"
     "$pilesafe" generate --kind mix --objects 20 --seed 7 -o build/demo_pile.json
-    "$pilesafe" decide build/demo_pile.json
-    "$pilesafe" oracle build/demo_pile.json
+    build/release/services/pilesafed --config "$config" 2>build/demo_pilesafed.log &
+    daemon=$!
+    trap 'kill "$daemon" 2>/dev/null || true' EXIT
+    log "pilesafed running (pid $daemon, log build/demo_pilesafed.log); the simulated cell takes pilesafe's best candidate"
+    "$pilesafe" cell build/demo_pile.json --config "$config"
+    log "the same pile, the arm taking the topmost object instead"
+    "$pilesafe" cell build/demo_pile.json --config "$config" --policy topmost
+    kill -TERM "$daemon"
+    wait "$daemon"
+    trap - EXIT
     ;;
   test)
     build

@@ -2,3 +2,7 @@
 add_executable(sat_bench sat_bench.cc)
 pilesafe_target_defaults(sat_bench)
 target_link_libraries(sat_bench PRIVATE pilesafe::collision fcl fmt::fmt benchmark::benchmark)
+
+add_executable(pipeline_bench pipeline_bench.cc)
+pilesafe_target_defaults(pipeline_bench)
+target_link_libraries(pipeline_bench PRIVATE pilesafe::services fmt::fmt benchmark::benchmark)
