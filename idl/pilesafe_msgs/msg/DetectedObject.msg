@@ -1,0 +1,7 @@
+# One detected object, or a static part of the container. Pose: object to world.
+string id
+string object_class
+pilesafe_msgs/Shape shape
+geometry_msgs/Pose pose
+float64 confidence
+bool is_static

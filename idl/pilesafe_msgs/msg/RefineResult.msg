@@ -1,0 +1,10 @@
+# How the refiner's search went (thesis chapter 4).
+string algorithm
+bool success
+string why
+uint32 nodes
+uint32 depth
+float64 time_ms
+float64 initial_total_dop
+float64 final_total_dop
+geometry_msgs/Vector3[] translations

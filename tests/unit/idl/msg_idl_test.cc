@@ -1,0 +1,103 @@
+// The ROS 2 .msg definitions in idl/pilesafe_msgs/msg must describe the same types as the IDL
+// that fastddsgen compiles: same fields, same order, same types, same constants.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kMsgDir = fs::path(PILESAFE_IDL_DIR) / "pilesafe_msgs" / "msg";
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// "type name" for each field, and "NAME=value" for each constant, in order.
+struct Definition {
+  std::vector<std::string> fields;
+  std::vector<std::string> constants;
+};
+
+// ROS 2 field type → IDL type.
+std::string IdlType(std::string type) {
+  static const std::map<std::string, std::string> kPrimitives = {
+      {"float64", "double"}, {"bool", "boolean"}, {"string", "string"}, {"uint8", "uint8"},
+      {"uint32", "uint32"}, {"uint64", "uint64"}, {"int32", "int32"}};
+  const bool sequence = type.ends_with("[]");
+  if (sequence) type.resize(type.size() - 2);
+  std::string idl;
+  if (const auto it = kPrimitives.find(type); it != kPrimitives.end()) {
+    idl = it->second;
+  } else {
+    const auto slash = type.find('/');
+    idl = type.substr(0, slash) + "::msg::" + type.substr(slash + 1);
+  }
+  return sequence ? "sequence<" + idl + ">" : idl;
+}
+
+Definition ParseMsg(const fs::path& path) {
+  Definition d;
+  std::istringstream in(Slurp(path));
+  std::string line;
+  const std::regex constant(R"(^\s*(\w+)\s+(\w+)\s*=\s*(\S+))"), field(R"(^\s*(\S+)\s+(\w+)\s*$)");
+  std::smatch m;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    if (std::regex_search(line, m, constant)) {
+      d.constants.push_back(m[2].str() + "=" + m[3].str());
+    } else if (std::regex_search(line, m, field)) {
+      d.fields.push_back(IdlType(m[1]) + " " + m[2].str());
+    }
+  }
+  return d;
+}
+
+Definition ParseIdl(const fs::path& path, const std::string& name) {
+  Definition d;
+  std::string text = Slurp(path);
+  text = std::regex_replace(text, std::regex("//[^\n]*"), "");
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex("module " + name + "_Constants\\s*\\{([^}]*)\\}"))) {
+    const std::string body = m[1];
+    const std::regex constant(R"(const\s+\w+\s+(\w+)\s*=\s*([^;]+);)");
+    for (auto it = std::sregex_iterator(body.begin(), body.end(), constant); it != std::sregex_iterator(); ++it) {
+      d.constants.push_back((*it)[1].str() + "=" + (*it)[2].str());
+    }
+  }
+  if (std::regex_search(text, m, std::regex("struct " + name + "\\s*\\{([^}]*)\\}"))) {
+    const std::string body = m[1];
+    const std::regex field(R"(([\w:<>]+)\s+(\w+)\s*;)");
+    for (auto it = std::sregex_iterator(body.begin(), body.end(), field); it != std::sregex_iterator(); ++it) {
+      d.fields.push_back((*it)[1].str() + " " + (*it)[2].str());
+    }
+  }
+  return d;
+}
+
+TEST(MsgIdlTest, EveryMsgMatchesItsIdl) {
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kMsgDir)) {
+    if (entry.path().extension() != ".idl") continue;
+    const std::string name = entry.path().stem();
+    SCOPED_TRACE(name);
+    const fs::path msg = kMsgDir / (name + ".msg");
+    ASSERT_TRUE(fs::exists(msg)) << "no " << msg;
+    const Definition from_idl = ParseIdl(entry.path(), name);
+    const Definition from_msg = ParseMsg(msg);
+    EXPECT_FALSE(from_idl.fields.empty());
+    EXPECT_EQ(from_msg.fields, from_idl.fields);
+    EXPECT_EQ(from_msg.constants, from_idl.constants);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 14);
+}
+
+}  // namespace
