@@ -168,9 +168,11 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
                                                                      services::profiles::kObjects);
   Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
   const Scene scene = ReadTestScene("stack_of_three.json");
+  // Candidates for this scan or a later one: the decision's writer may match our reader only
+  // after it published, and then (keep-last 1) we receive just its newest decision.
   const auto decide = [&](std::uint64_t scan) {
     detected.Publish(services::ToDetectedMsg(scene, scan, Clock::now()));
-    return candidates.WaitFor([&](const msg::Candidates& c) { return c.scan_id() == scan; });
+    return candidates.WaitFor([&](const msg::Candidates& c) { return c.scan_id() >= scan; });
   };
 
   auto first = std::make_unique<Child>(
@@ -200,7 +202,7 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
     EXPECT_GE(c.scan_id(), 5u) << "a restarted decision process published scan " << c.scan_id();
     EXPECT_EQ(c.status().code(), msg::Status_Constants::OK);
   }
-  EXPECT_EQ(received.front().decision_id(), 1u);
+  EXPECT_LE(received.front().decision_id(), 2u) << "a restarted process counts its decisions from 1";
   second.Signal(SIGTERM);
   EXPECT_EQ(second.Wait(5s), std::optional<int>(services::kExitOk));
 }
