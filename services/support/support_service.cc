@@ -77,9 +77,10 @@ void SupportService::Process(Input&& input) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const bool ok = graph.status == StageStatus::kOk;
   if (ok) {
-    logger_->info("{}: {} objects, {} contacts, {} ACT, {} SUPP ({} direct), {:.1f} ms", scan, graph.ids.size(),
-                  graph.contacts.size(), graph.act.size(), graph.supp.size(),
-                  std::count_if(graph.supp.begin(), graph.supp.end(), [](const auto& s) { return s.direct; }), ms);
+    logger_->info("{}: {} objects, {} contacts, {} ACT, {} SUPP ({} direct), {:.1f} ms; latest cloud {} points", scan,
+                  graph.ids.size(), graph.contacts.size(), graph.act.size(), graph.supp.size(),
+                  std::count_if(graph.supp.begin(), graph.supp.end(), [](const auto& s) { return s.direct; }), ms,
+                  latest_cloud_points());
   } else {
     logger_->warn("{}: {}: {}", scan, StageStatusName(graph.status), graph.reason);
   }

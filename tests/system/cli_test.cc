@@ -235,3 +235,27 @@ TEST(CliTest, UnloadRejectsAnUnknownPolicy) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
+  const std::string pcd = (std::filesystem::temp_directory_path() / ("scan_" + std::to_string(getpid()) + ".pcd")).string();
+  // The stack seen from 3 m away along −x, 0.6 m up, looking back at it.
+  const RunResult run = Pilesafe("scan --json --sensor sr4000 --pose 3 0 0.6 0 0 180 -o " + pcd + " " +
+                                 (kData / "stack_of_three.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["width"], 176);
+  EXPECT_EQ(json["height"], 144);
+  EXPECT_GT(json["points"].get<int>(), 1000);
+  for (const char* id : {"bottom", "middle", "top"}) EXPECT_GT(json["visible"][id].get<double>(), 0.9) << id;
+  EXPECT_FALSE(json["visible"].contains("floor")) << "static objects are not listed";
+  EXPECT_GT(std::filesystem::file_size(pcd), 176u * 144u * 20u);
+  std::filesystem::remove(pcd);
+
+  const RunResult bad = Pilesafe("scan --sensor radar -o " + pcd + " " + (kData / "stack_of_three.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("radar"), std::string::npos);
+}
+
+}  // namespace

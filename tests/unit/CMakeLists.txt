@@ -26,3 +26,5 @@ pilesafe_unit_test(pipeline_test pipeline/pipeline_test.cc LINKS pilesafe::pipel
 pilesafe_unit_test(simulated_cell_test sim/simulated_cell_test.cc LINKS pilesafe::sim pilesafe::io)
 pilesafe_unit_test(msg_idl_test idl/msg_idl_test.cc)
 target_compile_definitions(msg_idl_test PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
+pilesafe_unit_test(range_sensor_test sim/range_sensor_test.cc LINKS pilesafe::sim)
+pilesafe_unit_test(pcd_io_test io/pcd_io_test.cc LINKS pilesafe::io)

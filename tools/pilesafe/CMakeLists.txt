@@ -12,7 +12,8 @@ add_executable(pilesafe
   eval_refine_command.cc
   unload_loop.cc
   unload_command.cc
-  cell_command.cc)
+  cell_command.cc
+  scan_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine

@@ -16,7 +16,10 @@
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "services/common/convert.h"
+#include "core/sim/range_sensor.h"
+#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "services/common/dds_node.h"
+#include "services/common/point_cloud.h"
 #include "services/common/service_config.h"
 #include "tools/pilesafe/commands.h"
 
@@ -63,6 +66,9 @@ int RunCell(const CellCommandOptions& options) {
   auto detected = node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
                                                                      services::profiles::kObjects);
   auto events = node.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
+  auto points = node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
+                                                                          services::profiles::kSensorData);
+  const RangeSensor kinect = SensorByName("kinect");
   CandidatesInbox inbox;
   auto subscription = node.Subscribe<msg::CandidatesPubSubType>(
       services::topics::kCandidates, services::profiles::kCandidates,
@@ -82,8 +88,16 @@ int RunCell(const CellCommandOptions& options) {
   std::fprintf(stderr, "pilesafe cell: pilesafe services found on DDS domain %u\n", config.dds.domain_id);
 
   const Decider decide = [&](const Scene& detection, std::uint64_t scan_id) -> std::optional<ScanDecision> {
+    // The sensor stand-in: a Kinect cloud of the pile as it stands, then the detection.
+    const auto stamp = Clock::now();
+    if (options.publish_cloud) {
+      const RangeScan scan = SimulateScan(cell.scene(), kinect, DefaultSensorPose(), scan_id);
+      std::vector<Eigen::Vector4f> xyzi(scan.points_S.size());
+      for (size_t k = 0; k < xyzi.size(); ++k) xyzi[k] << scan.points_S[k], scan.intensity[k];
+      points.Publish(services::ToPointCloud2(xyzi, kinect.width, kinect.height, "kinect", stamp));
+    }
     const auto start = std::chrono::steady_clock::now();
-    detected.Publish(services::ToDetectedMsg(detection, scan_id, Clock::now()));
+    detected.Publish(services::ToDetectedMsg(detection, scan_id, stamp));
     const auto candidates = inbox.WaitFor(scan_id, timeout);
     if (!candidates) {
       std::fprintf(stderr, "pilesafe cell: no candidates for scan %llu within %.1f s\n",

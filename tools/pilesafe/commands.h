@@ -85,9 +85,21 @@ struct CellCommandOptions {
   UnloadCommandOptions unload;
   std::string config_path;  ///< service config whose "dds" section says where pilesafed runs
   double timeout_s = 30.0;  ///< per scan, and for finding the services
+  bool publish_cloud = true;  ///< a simulated Kinect cloud on rt/pilesafe/kinect/points per scan
 };
 /// The same loop over DDS against running pilesafe services (pilesafed).
 int RunCell(const CellCommandOptions& options);
+
+struct ScanOptions {
+  std::string scene_path;
+  std::string sensor = "kinect";
+  std::vector<double> pose;  ///< x y z (m) roll pitch yaw (deg); empty: the default mounting
+  unsigned long long seed = 1;
+  std::string output;
+  bool json = false;
+};
+/// A simulated scan of a scene, written as a PCD file (points in the sensor frame).
+int RunScan(const ScanOptions& options);
 
 /// Bullet physics' answer to what moves when each movable object is removed.
 int RunOracle(const SceneOptions& options);

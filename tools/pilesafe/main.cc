@@ -87,9 +87,25 @@ int main(int argc, char** argv) {
   cell_cmd->add_option("--config", cell.config_path, "Service config naming the DDS domain and profile")
       ->required()
       ->check(CLI::ExistingFile);
+  cell_cmd->add_flag("!--no-cloud", cell.publish_cloud, "Do not publish a simulated Kinect cloud with each scan");
   cell_cmd->add_option("--timeout-s", cell.timeout_s, "Seconds to wait for the services and for each decision")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+
+  ScanOptions scan;
+  CLI::App* scan_cmd = app.add_subcommand(
+      "scan", "A simulated range scan of a scene (kinect, sr4000, fotonic, sick_lms200), written as PCD.");
+  scan_cmd->add_option("scene", scan.scene_path, "Scene file (JSON)")->required();
+  scan_cmd->add_option("--sensor", scan.sensor, "kinect, sr4000, fotonic or sick_lms200")
+      ->check(CLI::IsMember({"kinect", "sr4000", "fotonic", "sick_lms200"}))
+      ->capture_default_str();
+  scan_cmd->add_option("--pose", scan.pose,
+                       "Sensor pose X Y Z ROLL PITCH YAW (metres, degrees about fixed x, y, z; sensor x forward, "
+                       "z up); default 1.5 m in front of the open end, 1.6 m high, looking in, 20 degrees down")
+      ->expected(6);
+  scan_cmd->add_option("--seed", scan.seed, "Seed of the range noise")->capture_default_str();
+  scan_cmd->add_option("-o,--output", scan.output, "PCD file to write (x, y, z, intensity, label)")->required();
+  scan_cmd->add_flag("--json", scan.json, "Print one JSON document on stdout");
 
   RefineCommandOptions refine;
   CLI::App* refine_cmd = app.add_subcommand(
@@ -162,6 +178,7 @@ int main(int argc, char** argv) {
     if (*support_cmd) return RunSupport(support);
     if (*decide_cmd) return RunDecide(decide);
     if (*oracle_cmd) return RunOracle(oracle);
+    if (*scan_cmd) return RunScan(scan);
     if (*unload_cmd) {
       unload.loop.seed = unload.cell.seed;
       return RunUnload(unload);

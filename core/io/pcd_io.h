@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/pose.h"
+
+namespace pilesafe {
+
+/// An organised point cloud as PCL's PCD v0.7 stores it: fields x, y, z, intensity (float)
+/// and label (the index of the object each point lies on, −1 for none), row-major; NaN
+/// points mark no return. `viewpoint` is the sensor pose (PCD VIEWPOINT).
+struct PcdCloud {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> intensity;
+  std::vector<std::int32_t> label;
+  Pose viewpoint;
+};
+
+/// Writes a binary PCD file, readable by PCL (pcl::io::loadPCDFile, pcl_viewer).
+/// @throws InputError when the sizes disagree or the file cannot be written.
+void WritePcdFile(const PcdCloud& cloud, const std::filesystem::path& path);
+
+/// Reads what WritePcdFile writes (binary, these five fields).
+/// @throws InputError naming the file and what is wrong with it.
+PcdCloud ReadPcdFile(const std::filesystem::path& path);
+
+}  // namespace pilesafe
