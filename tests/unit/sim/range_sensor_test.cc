@@ -18,10 +18,48 @@ SceneObject BoxAt(const std::string& id, const Eigen::Vector3d& p, const Eigen::
   return o;
 }
 
+// The sensor's geometry without its range errors.
 RangeSensor Exact(std::string name) {
   RangeSensor s = SensorByName(name);
-  s.sigma_a = s.sigma_b = 0.0;
+  s.model = RangeSensor::Model::kTimeOfFlight;
+  s.sigma = s.bias = 0.0;
   return s;
+}
+
+// A wall facing the sensor (at the origin, looking along +x) at distance x.
+Scene Wall(double x, const std::string& surface = "") {
+  Scene scene;
+  scene.objects = {BoxAt("wall", {x + 0.1, 0, 0}, {0.2, 40, 40})};
+  scene.objects[0].surface = surface;
+  return scene;
+}
+
+// Range errors of the returns on a wall at distance x: measured range − true range.
+std::vector<double> WallErrors(const RangeScan& scan, double x) {
+  std::vector<double> errors;
+  for (const auto& p : scan.points_S) {
+    if (!std::isfinite(p.x())) continue;
+    const Eigen::Vector3d d = p.cast<double>().normalized();
+    errors.push_back(p.cast<double>().norm() - x / d.x());
+  }
+  return errors;
+}
+
+// Equal point for point, no return where the other has none.
+bool SameCloud(const RangeScan& a, const RangeScan& b) {
+  if (a.points_S.size() != b.points_S.size()) return false;
+  for (size_t k = 0; k < a.points_S.size(); ++k) {
+    const bool fa = std::isfinite(a.points_S[k].x()), fb = std::isfinite(b.points_S[k].x());
+    if (fa != fb || (fa && a.points_S[k] != b.points_S[k])) return false;
+  }
+  return true;
+}
+
+std::pair<double, double> MeanStd(const std::vector<double>& v) {
+  double sum = 0, sum2 = 0;
+  for (double x : v) sum += x, sum2 += x * x;
+  const double mean = sum / v.size();
+  return {mean, std::sqrt(sum2 / v.size() - mean * mean)};
 }
 
 // The sensor at the origin looking along +x (identity pose).
@@ -62,30 +100,93 @@ TEST(RangeSensorTest, AnObjectBehindAnotherIsPartlyOrWhollyHidden) {
   EXPECT_LT(scan.visible_fraction[2], 1.0);
 }
 
-TEST(RangeSensorTest, NoiseFollowsTheSensorsModelAndTheSeed) {
-  Scene scene;
-  scene.objects = {BoxAt("wall", {3.0, 0, 0}, {0.2, 20, 20})};
-  const RangeSensor kinect = SensorByName("kinect");
-  const RangeScan a = SimulateScan(scene, kinect, Pose{}, 7), b = SimulateScan(scene, kinect, Pose{}, 7);
-  EXPECT_EQ(a.points_S, b.points_S);
-  // Along the central row the wall is at x = 2.9: ranges scatter by σ(r) = 1.5 mm + 2.85e-3·r².
-  double sum = 0, sum2 = 0;
-  int n = 0;
-  for (int c = 300; c < 340; ++c) {
-    const auto& p = a.points_S[240 * 640 + c];
-    const double along = p.norm() - 2.9 / (p.x() / p.norm());
-    sum += along;
-    sum2 += along * along;
-    ++n;
+TEST(RangeSensorTest, KinectDepthIsNoisyAndQuantisedAsPublished) {
+  const RangeScan a = SimulateScan(Wall(2.0), SensorByName("kinect"), Pose{}, 7);
+  EXPECT_TRUE(SameCloud(a, SimulateScan(Wall(2.0), SensorByName("kinect"), Pose{}, 7))) << "same seed";
+  EXPECT_FALSE(SameCloud(a, SimulateScan(Wall(2.0), SensorByName("kinect"), Pose{}, 8)));
+  // Depth z (along the optical axis) comes in steps of 2.85e-3·z² = 11.4 mm at 2 m, around
+  // 2 m with σ_z = 0.0012 + 0.0019·1.6² = 6.1 mm before quantisation.
+  const double step = 2.85e-3 * 4.0;
+  std::vector<double> z;
+  for (const auto& p : a.points_S) {
+    if (!std::isfinite(p.x())) continue;
+    z.push_back(p.x());
+    ASSERT_NEAR(std::remainder(p.x(), step), 0.0, 1e-4) << p.x();
   }
-  const double sigma = std::sqrt(sum2 / n - (sum / n) * (sum / n));
-  EXPECT_NEAR(sigma, 1.5e-3 + 2.85e-3 * 2.9 * 2.9, 0.01);
+  ASSERT_GT(z.size(), 300000u * 9 / 10);
+  const auto [mean, std] = MeanStd(z);
+  EXPECT_NEAR(mean, 2.0, 1e-3);
+  EXPECT_GT(std, 0.006);  // σ_z and the quantisation's own spread (step/√12 = 3.3 mm)
+  EXPECT_LT(std, 0.008);
 }
 
-TEST(RangeSensorTest, TheFourSensorsAndTheirErrors) {
-  EXPECT_EQ(SensorByName("kinect").width * SensorByName("kinect").height, 640 * 480);
-  EXPECT_EQ(SensorByName("sr4000").width, 176);
-  EXPECT_EQ(SensorByName("fotonic").height, 120);
+TEST(RangeSensorTest, TimeOfFlightAndLaserErrorsHaveTheirSigmaAndBias) {
+  for (const char* name : {"sr4000", "fotonic"}) {
+    SCOPED_TRACE(name);
+    const auto [mean, std] = MeanStd(WallErrors(SimulateScan(Wall(3.0), SensorByName(name), Pose{}, 3), 3.0));
+    EXPECT_NEAR(mean, 0.0, 1e-3);
+    EXPECT_NEAR(std, 0.01, 5e-4);
+  }
+  std::vector<double> biases;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto [mean, std] = MeanStd(WallErrors(SimulateScan(Wall(3.0), SensorByName("sick_lms200"), Pose{}, seed), 3.0));
+    EXPECT_NEAR(std, 0.005, 5e-4);
+    EXPECT_LE(std::abs(mean), 0.015 + 1e-3) << "systematic error within ±15 mm";
+    biases.push_back(mean);
+  }
+  const auto [bias_mean, bias_spread] = MeanStd(biases);
+  EXPECT_GT(bias_spread, 0.004) << "the systematic error changes from scan to scan";
+}
+
+TEST(RangeSensorTest, DarkRubberLosesReturnsWhereCartonDoesNot) {
+  const RangeSensor sensor = SensorByName("sr4000");
+  const double rays = sensor.width * sensor.height;
+  const double rubber = SimulateScan(Wall(3.0, "rubber"), sensor, Pose{}, 1).returns() / rays;
+  const double carton = SimulateScan(Wall(3.0, "carton"), sensor, Pose{}, 1).returns() / rays;
+  EXPECT_LT(rubber, 0.5);
+  EXPECT_GT(rubber, 0.2);
+  EXPECT_GT(carton, 0.99);
+}
+
+TEST(RangeSensorTest, TimeOfFlightMixesPixelsAtDepthEdgesAndKinectDoesNot) {
+  Scene scene = Wall(3.0);
+  scene.objects.push_back(BoxAt("box", {1.5, 0, 0}, {0.2, 0.5, 0.5}));
+  const auto floating = [&](const RangeSensor& sensor) {
+    int n = 0;
+    for (const auto& p : SimulateScan(scene, sensor, Pose{}, 5).points_S) n += p.x() > 1.7 && p.x() < 2.8 ? 1 : 0;
+    return n;
+  };
+  RangeSensor sr4000 = SensorByName("sr4000");
+  sr4000.sigma = 0.0;
+  EXPECT_GT(floating(sr4000), 20);  // along the box's outline, about half its edge pixels
+  EXPECT_EQ(floating(SensorByName("kinect")), 0);
+}
+
+TEST(RangeSensorTest, TheFourSensorsMatchThesisTable31) {
+  struct Row {
+    const char* name;
+    int width, height;
+    double h_deg, v_deg, max_range;
+  };
+  for (const Row& row : {Row{"kinect", 640, 480, 57, 43, 3.5}, Row{"sr4000", 176, 144, 43, 34, 5},
+                         Row{"fotonic", 160, 120, 70, 50, 7}, Row{"sick_lms200", 181, 850, 180, 45, 8}}) {
+    SCOPED_TRACE(row.name);
+    const RangeSensor s = SensorByName(row.name);
+    EXPECT_EQ(s.width, row.width);
+    EXPECT_EQ(s.height, row.height);
+    EXPECT_NEAR(s.h_fov, row.h_deg * std::numbers::pi / 180, 1e-12);
+    EXPECT_NEAR(s.v_fov, row.v_deg * std::numbers::pi / 180, 1e-12);
+    EXPECT_EQ(s.max_range, row.max_range);
+    // The field of view as the rays see it: a wall 1 m ahead, the outermost returns.
+    const RangeScan scan = SimulateScan(Wall(1.0), Exact(row.name), Pose{}, 1);
+    double widest = 0;
+    for (const auto& p : scan.points_S) {
+      if (std::isfinite(p.x())) widest = std::max(widest, std::atan2(std::abs(double(p.y())), double(p.x())));
+    }
+    // (The wall ends at ±20 m, and rays beyond the maximum range, 1 / cos θ > max_range, return nothing.)
+    EXPECT_NEAR(widest, std::min({s.h_fov / 2, std::atan(20.0), std::acos(1.0 / s.max_range)}), s.h_fov / s.width)
+        << "half-width of the view";
+  }
   EXPECT_TRUE(SensorByName("sick_lms200").spherical);
   try {
     SensorByName("lidar");
