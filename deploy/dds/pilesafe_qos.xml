@@ -9,8 +9,14 @@
     pilesafe_loopback  shared memory + UDPv4 bound to 127.0.0.1 only (tests, demos, replay):
                        nothing leaves this machine; announcements every 0.5 s and a 2 s lease,
                        so a killed process is noticed within 2 s
-  Both use 32 MiB shared-memory segments: Fast DDS's default 512 KiB segment silently drops
-  any sample larger than it, and a 640×480 Kinect cloud with x, y, z and intensity is 4.9 MB.
+    pilesafe_loopback_udp  UDPv4 on 127.0.0.1 only, no shared memory, otherwise as above
+  The shared-memory profiles use 32 MiB segments: Fast DDS's default 512 KiB segment silently
+  drops any sample larger than it, and a 640×480 Kinect cloud with x, y, z and intensity is
+  4.9 MB.
+  Known Fast DDS 2.9 problem: when a process that exchanges data over shared memory is killed
+  and started again, its peers may match it but never deliver to it (eProsima/Fast-DDS#5053,
+  fixed upstream by #4728, not in Debian 12's 2.9.1). Where processes may crash and restart,
+  run the services in one pilesafed process, or use pilesafe_loopback_udp between processes.
 
   Endpoints (data_writer / data_reader profiles of the same name):
     sensor_data  best-effort, volatile, keep-last 2           rt/pilesafe/<sensor>/points
@@ -35,6 +41,8 @@
       <transport_descriptor>
         <transport_id>pilesafe_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>16777216</sendBufferSize>
+        <receiveBufferSize>16777216</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
@@ -55,6 +63,26 @@
       <rtps>
         <userTransports>
           <transport_id>pilesafe_shm</transport_id>
+          <transport_id>pilesafe_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>2</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="pilesafe_loopback_udp">
+      <rtps>
+        <userTransports>
           <transport_id>pilesafe_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -38,12 +38,14 @@ using namespace std::chrono_literals;
 namespace msg = pilesafe_msgs::msg;
 using services::Clock;
 
-services::ServiceConfig BenchConfig(int domain) {
+services::ServiceConfig BenchConfig(int domain, const std::string& profile = "pilesafe_loopback") {
   return services::ParseServiceConfig(
-      fmt::format(R"({{"dds": {{"domain_id": {}, "participant_profile": "pilesafe_loopback"}}, "log_level": "warn"}})",
-                  domain),
+      fmt::format(R"({{"dds": {{"domain_id": {}, "participant_profile": "{}"}}, "log_level": "warn"}})", domain,
+                  profile),
       "bench config", ".");
 }
+
+const char* const kCloudProfiles[] = {"pilesafe_loopback", "pilesafe_loopback_udp"};
 
 // n / 2 columns of two boxes (0.4 × 0.4 × 0.3 m), 5 cm apart, on a floor.
 Scene Columns(int n) {
@@ -126,12 +128,12 @@ constexpr std::uint32_t kCloudWidth = 640, kCloudHeight = 480;
 constexpr int kClouds = 90;
 constexpr int kCloudDomain = 139;
 
-// The receiving process (this program run with --receive-clouds FD): counts the intact clouds
-// that arrive within 10 s and writes the count to FD.
-int ReceiveCloudsFrom(int fd) {
+// The receiving process (this program run with --receive-clouds FD PROFILE): counts the intact
+// clouds that arrive within 10 s and writes the count to FD.
+int ReceiveCloudsFrom(int fd, const std::string& profile) {
   std::atomic<int> count{0};
   {
-    services::DdsNode node(BenchConfig(kCloudDomain).dds, "cloud-receiver");
+    services::DdsNode node(BenchConfig(kCloudDomain, profile).dds, "cloud-receiver");
     auto sub = node.Subscribe<sensor_msgs::msg::PointCloud2PubSubType>(
         services::topics::Points("kinect"), services::profiles::kSensorData, [&](sensor_msgs::msg::PointCloud2&& c) {
           count += c.data().size() == kCloudWidth * kCloudHeight * 16u ? 1 : 0;
@@ -144,7 +146,8 @@ int ReceiveCloudsFrom(int fd) {
   return write(fd, &received, sizeof received) == sizeof received ? 0 : 1;
 }
 
-// Clouds at 30 Hz to another process (shared memory); counts what arrives intact.
+// Clouds at 30 Hz to another process, with shared memory (arg 0) or over UDP only (arg 1);
+// counts what arrives intact.
 void BM_KinectCloudsAt30Hz(benchmark::State& state) {
   for (auto _ : state) {
     int pipe_fd[2];
@@ -153,15 +156,16 @@ void BM_KinectCloudsAt30Hz(benchmark::State& state) {
       return;
     }
     const std::string fd = std::to_string(pipe_fd[1]);
+    const std::string profile = kCloudProfiles[state.range(0)];
     char* argv[] = {const_cast<char*>("pipeline_bench"), const_cast<char*>("--receive-clouds"),
-                    const_cast<char*>(fd.c_str()), nullptr};
+                    const_cast<char*>(fd.c_str()), const_cast<char*>(profile.c_str()), nullptr};
     pid_t child = 0;
     if (posix_spawn(&child, "/proc/self/exe", nullptr, nullptr, argv, environ) != 0) {
       state.SkipWithError("cannot start the receiving process");
       return;
     }
     close(pipe_fd[1]);
-    services::DdsNode node(BenchConfig(kCloudDomain).dds, "cloud-sender");
+    services::DdsNode node(BenchConfig(kCloudDomain, profile).dds, "cloud-sender");
     auto writer = node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
                                                                             services::profiles::kSensorData);
     const auto give_up = std::chrono::steady_clock::now() + 10s;
@@ -189,16 +193,16 @@ void BM_KinectCloudsAt30Hz(benchmark::State& state) {
 
 BENCHMARK(BM_DirectCall)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ThroughDds)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_KinectCloudsAt30Hz)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KinectCloudsAt30Hz)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int ReceiveClouds(int fd) { return ReceiveCloudsFrom(fd); }
+int ReceiveClouds(int fd, const std::string& profile) { return ReceiveCloudsFrom(fd, profile); }
 
 }  // namespace pilesafe
 
 int main(int argc, char** argv) {
-  if (argc == 3 && std::string(argv[1]) == "--receive-clouds") return pilesafe::ReceiveClouds(std::stoi(argv[2]));
+  if (argc == 4 && std::string(argv[1]) == "--receive-clouds") return pilesafe::ReceiveClouds(std::stoi(argv[2]), argv[3]);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -79,6 +79,13 @@ class Child {
   fs::path log_;
 };
 
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 class ProcessTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -93,10 +100,10 @@ class ProcessTest : public ::testing::Test {
     std::ofstream(path) << json;
     return path;
   }
-  fs::path LoopbackConfigFile(int domain) {
+  fs::path LoopbackConfigFile(int domain, const std::string& profile = "pilesafe_loopback") {
     return WriteConfig("config.json", fmt::format(R"({{"dds": {{"domain_id": {}, "qos_file": "{}",
-        "participant_profile": "pilesafe_loopback"}}, "health_period_s": 0.2}})",
-                                                  domain, services::DefaultQosFile()));
+        "participant_profile": "{}"}}, "health_period_s": 0.2}})",
+                                                  domain, services::DefaultQosFile(), profile));
   }
 
   fs::path dir_;
@@ -155,10 +162,13 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
   EXPECT_EQ(help.Wait(5s), std::optional<int>(services::kExitOk));
 }
 
+// Over UDP (loopback): with shared memory, Fast DDS 2.9 may never deliver to a restarted
+// process (see deploy/dds/pilesafe_qos.xml).
 TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidates) {
   constexpr int kDomain = 122;
-  const fs::path config_file = LoopbackConfigFile(kDomain);
-  const auto config = LoopbackConfig(kDomain);
+  const fs::path config_file = LoopbackConfigFile(kDomain, "pilesafe_loopback_udp");
+  auto config = LoopbackConfig(kDomain);
+  config.dds.participant_profile = "pilesafe_loopback_udp";
   auto logger = services::MakeLogger("process-test", "warn");
   services::DdsNode services_node(config.dds, "test-services");
   services::RefinerService refiner(services_node, config, logger);
@@ -191,11 +201,14 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
   std::this_thread::sleep_for(300ms);
   candidates.Clear();
 
-  Child second({ServiceBinary("pilesafe-decision"), "--config", config_file.string()}, dir_ / "second.txt");
+  Child second({ServiceBinary("pilesafe-decision"), "--config", config_file.string()}, dir_ / "second.txt",
+               dir_ / "second_stdout.txt");
   ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
   ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
   std::this_thread::sleep_for(300ms);  // anything the new process would publish unprompted
-  for (std::uint64_t scan = 5; scan <= 6; ++scan) ASSERT_TRUE(decide(scan)) << second.log();
+  for (std::uint64_t scan = 5; scan <= 6; ++scan) {
+    ASSERT_TRUE(decide(scan)) << second.log() << "stdout:\n" << Slurp(dir_ / "second_stdout.txt");
+  }
   const auto received = candidates.messages();
   ASSERT_FALSE(received.empty());
   for (const auto& c : received) {

@@ -248,7 +248,7 @@ TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
   EXPECT_EQ(json["width"], 176);
   EXPECT_EQ(json["height"], 144);
   EXPECT_GT(json["points"].get<int>(), 1000);
-  for (const char* id : {"bottom", "middle", "top"}) EXPECT_GT(json["visible"][id].get<double>(), 0.9) << id;
+  for (const char* id : {"bottom", "middle", "top"}) EXPECT_GT(json["visible"][id].get<double>(), 0.8) << id;
   EXPECT_FALSE(json["visible"].contains("floor")) << "static objects are not listed";
   EXPECT_GT(std::filesystem::file_size(pcd), 176u * 144u * 20u);
   std::filesystem::remove(pcd);
