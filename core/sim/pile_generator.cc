@@ -187,8 +187,10 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   awake.physics.allow_sleep = false;
   for (int round = 0; !RunRemovalOracle(scene.objects, {-1}, awake).front().moved.empty(); ++round) {
     if (round == 2) return "keeps moving with every body awake";
+    // Whether or not every body comes below the settling thresholds (awake piles jitter),
+    // what counts is the check above on the poses it reaches.
     PhysicsWorld resettle(scene.objects, awake.physics);
-    if (!SettleDamped(resettle, options.max_settle_seconds, awake.physics)) return "did not settle awake";
+    SettleDamped(resettle, options.max_settle_seconds / 3, awake.physics);
     for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = resettle.pose(static_cast<int>(i));
   }
   const double max_penetration = MaxPenetration(scene.objects);

@@ -187,10 +187,16 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
 
   auto first = std::make_unique<Child>(
       std::vector<std::string>{ServiceBinary("pilesafe-decision"), "--config", config_file.string()},
-      dir_ / "first.txt");
+      dir_ / "first.txt", dir_ / "first_stdout.txt");
+  ASSERT_TRUE(WaitMatched([&] { return detected.matched(); }));
   ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
   ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
-  for (std::uint64_t scan = 1; scan <= 3; ++scan) ASSERT_TRUE(decide(scan)) << first->log();
+  for (std::uint64_t scan = 1; scan <= 3; ++scan) {
+    ASSERT_TRUE(decide(scan)) << first->log() << Slurp(dir_ / "first_stdout.txt") << "refiner published "
+                              << refiner.health().Snapshot().published() << ", support published "
+                              << support.health().Snapshot().published() << ", graph readers "
+                              << support.graph_readers() << ", candidates writers " << candidates.matched();
+  }
   first->Signal(SIGKILL);
   ASSERT_EQ(first->Wait(5s), std::optional<int>(-SIGKILL));
   first.reset();
