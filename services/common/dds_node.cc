@@ -61,7 +61,11 @@ DdsNode::DdsNode(const DdsSettings& settings, const std::string& name) {
   }
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
-  if (publisher_ == nullptr || subscriber_ == nullptr) throw DdsError("cannot create a publisher or subscriber");
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create a publisher or subscriber");
+  }
 }
 
 DdsNode::~DdsNode() {

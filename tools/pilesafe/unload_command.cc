@@ -7,6 +7,7 @@
 #include "tools/pilesafe/unload_loop.h"
 
 namespace pilesafe::cli {
+namespace {
 
 ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<std::string>& ids) {
   ScanDecision out;
@@ -35,6 +36,8 @@ std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t
   decision.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return decision;
 }
+
+}  // namespace
 
 int RunUnload(const UnloadCommandOptions& options) {
   SimulatedCell cell(ReadSceneFile(options.scene_path), options.cell);
