@@ -259,3 +259,28 @@ TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, GenerateDetectKeepsVisibleObjectsAndSavesTheScan) {
+  const auto dir = std::filesystem::temp_directory_path() / ("detect_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene = (dir / "pile.json").string();
+  const RunResult run = Pilesafe("generate --json --kind box --objects 8 --seed 4 --detect 3 -o " + scene);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(Slurp(scene));
+  EXPECT_EQ(json["complete"], false);
+  EXPECT_EQ(json["points"], "pile.pcd");
+  EXPECT_TRUE(std::filesystem::exists(dir / "pile.pcd"));
+  int movable = 0;
+  for (const auto& o : json["objects"]) movable += o.contains("static") && o["static"] == true ? 0 : 1;
+  EXPECT_EQ(movable, 3);
+  EXPECT_EQ(json["truth"]["objects"].size(), 14u) << "8 objects and the 6 static parts";
+  EXPECT_EQ(json["generator"]["detect"], 3);
+  // pilesafe decide says it needs the classifier for an incomplete detection.
+  const RunResult decide = Pilesafe("decide " + scene);
+  EXPECT_EQ(decide.exit_code, 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -42,6 +42,7 @@ struct GenerateOptions {
   unsigned long long seed = 1;
   double noise_t = 0.0;      // metres
   double noise_r_deg = 0.0;  // degrees
+  int detect = 0;            // > 0: keep this many objects of the visible layer (incomplete)
   std::string output;
   bool json = false;
 };

@@ -135,6 +135,10 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--noise-r-deg", generate.noise_r_deg,
                             "Gaussian σ of each roll-pitch-yaw angle, degrees (thesis: 5)")
       ->capture_default_str();
+  generate_cmd->add_option("--detect", generate.detect,
+                           "Keep only M objects drawn from what a Kinect at the open end sees (complete: false); "
+                           "the scan goes beside the scene as FILE.pcd")
+      ->check(CLI::PositiveNumber);
   generate_cmd->add_option("-o,--output", generate.output, "Scene file to write")->required();
   generate_cmd->add_flag("--json", generate.json, "Print one JSON document on stdout");
 

@@ -1,0 +1,47 @@
+#include "core/sim/detection.h"
+
+#include <algorithm>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "core/common/input_error.h"
+
+namespace pilesafe {
+
+Scene SelectDetection(const Scene& pile, const RangeScan& scan, int m, std::uint64_t seed, const VisibleLayer& layer) {
+  if (m < 1) throw InputError(fmt::format("--detect {}: at least one object must be detected", m));
+  std::vector<int> returns(pile.objects.size(), 0);
+  for (int label : scan.object) {
+    if (label >= 0) ++returns[label];
+  }
+  std::vector<int> visible;
+  for (size_t i = 0; i < pile.objects.size(); ++i) {
+    if (!pile.objects[i].is_static && scan.visible_fraction[i] >= layer.min_visible_fraction &&
+        returns[i] >= layer.min_returns) {
+      visible.push_back(static_cast<int>(i));
+    }
+  }
+  if (static_cast<int>(visible.size()) < m) {
+    throw InputError(fmt::format("cannot detect {} objects: only {} are in the visible layer (≥ {:.0f} % seen, ≥ {} returns)",
+                                 m, visible.size(), 100 * layer.min_visible_fraction, layer.min_returns));
+  }
+  std::mt19937_64 rng(seed);
+  std::shuffle(visible.begin(), visible.end(), rng);
+  visible.resize(m);
+  std::sort(visible.begin(), visible.end());
+
+  Scene detection = pile;
+  if (detection.truth.empty()) detection.truth = pile.objects;
+  detection.objects.clear();
+  for (size_t i = 0, next = 0; i < pile.objects.size(); ++i) {
+    const bool chosen = next < visible.size() && visible[next] == static_cast<int>(i);
+    if (chosen) ++next;
+    if (pile.objects[i].is_static || chosen) detection.objects.push_back(pile.objects[i]);
+  }
+  detection.complete = false;
+  if (detection.generator) detection.generator->detect = m;
+  return detection;
+}
+
+}  // namespace pilesafe
