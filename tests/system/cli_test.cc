@@ -284,3 +284,25 @@ TEST(CliTest, GenerateDetectKeepsVisibleObjectsAndSavesTheScan) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, GenerateCountMakesTheSamePilesOnTwoThreadsAsOneByOne) {
+  const auto dir = std::filesystem::temp_directory_path() / ("batch_" + std::to_string(getpid()));
+  const RunResult run = Pilesafe("generate --json --kind box --objects 4 --seed 20 --count 3 --jobs 2 -o " + dir.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["piles"], 3);
+  EXPECT_TRUE(json["failed"].empty());
+  EXPECT_NE(run.err.find("[3/3]"), std::string::npos) << "progress on stderr";
+  for (int seed = 20; seed < 23; ++seed) {
+    const auto single = dir / ("single_" + std::to_string(seed) + ".json");
+    ASSERT_EQ(Pilesafe("generate --kind box --objects 4 --seed " + std::to_string(seed) + " -o " + single.string())
+                  .exit_code,
+              0);
+    EXPECT_EQ(Slurp(dir / ("box_4_" + std::to_string(seed) + ".json")), Slurp(single)) << seed;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -43,6 +43,8 @@ struct GenerateOptions {
   double noise_t = 0.0;      // metres
   double noise_r_deg = 0.0;  // degrees
   int detect = 0;            // > 0: keep this many objects of the visible layer (incomplete)
+  int count = 1;             // > 1: this many piles, seeds seed…seed+count−1, into the folder `output`
+  int jobs = 2;              // threads for count > 1
   std::string output;
   bool json = false;
 };

@@ -1,4 +1,10 @@
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <iostream>
 
@@ -14,7 +20,9 @@
 
 namespace pilesafe::cli {
 
-int RunGenerate(const GenerateOptions& options) {
+namespace {
+
+int GenerateOne(const GenerateOptions& options, bool quiet) {
   const auto start = std::chrono::steady_clock::now();
   PileOptions pile;
   pile.kind = options.kind;
@@ -41,6 +49,7 @@ int RunGenerate(const GenerateOptions& options) {
   WriteSceneFile(scene, options.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const GeneratorInfo& g = *scene.generator;
+  if (quiet) return 0;
   if (options.json) {
     nlohmann::ordered_json out = {{"objects", g.objects}, {"tries", g.tries}, {"max_penetration", g.max_penetration},
                                   {"file", options.output}, {"seconds", seconds}};
@@ -58,6 +67,68 @@ int RunGenerate(const GenerateOptions& options) {
     }
   }
   return 0;
+}
+
+// Many piles, seeds seed … seed + count − 1, on `jobs` threads (each Bullet world is its
+// own), into the folder `output`, with progress on stderr.
+int GenerateBatch(const GenerateOptions& options) {
+  const std::filesystem::path dir = options.output;
+  std::filesystem::create_directories(dir);
+  const int jobs = std::max(1, std::min(options.jobs, options.count));
+  std::atomic<int> next{0}, done{0};
+  std::mutex mutex;
+  std::vector<std::string> failures;
+  const auto start = std::chrono::steady_clock::now();
+  const bool terminal = isatty(fileno(stderr));
+  const auto work = [&] {
+    for (int k; (k = next++) < options.count;) {
+      GenerateOptions one = options;
+      one.seed = options.seed + static_cast<unsigned long long>(k);
+      one.output = (dir / fmt::format("{}_{}_{}.json", options.kind, options.objects, one.seed)).string();
+      one.json = false;
+      std::string failure;
+      try {
+        GenerateOne(one, /*quiet=*/true);
+      } catch (const std::exception& e) {
+        failure = fmt::format("seed {}: {}", one.seed, e.what());
+      }
+      std::lock_guard lock(mutex);
+      if (!failure.empty()) failures.push_back(failure);
+      const int n = ++done;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = elapsed / n * (options.count - n);
+      if (terminal) {
+        fmt::print(stderr, "\r[{}/{}] {} failed, {:.0f} s elapsed, about {:.0f} s left   ", n, options.count,
+                   failures.size(), elapsed, eta);
+      } else {
+        fmt::print(stderr, "[{}/{}] {}{}\n", n, options.count, one.output,
+                   failure.empty() ? std::string() : fmt::format(" FAILED: {}", failure));
+      }
+    }
+  };
+  std::vector<std::jthread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(work);
+  threads.clear();  // joins
+  if (terminal) fmt::print(stderr, "\n");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.json) {
+    std::cout << nlohmann::ordered_json{{"piles", options.count - static_cast<int>(failures.size())},
+                                        {"failed", failures}, {"folder", dir.string()}, {"jobs", jobs},
+                                        {"seconds", seconds}}
+                     .dump(2)
+              << "\n";
+  } else {
+    fmt::print("{}: {} piles of {} {} objects on {} threads in {:.1f} s, {} failed\n", dir.string(),
+               options.count - failures.size(), options.objects, options.kind, jobs, seconds, failures.size());
+    for (const auto& f : failures) fmt::print("  {}\n", f);
+  }
+  return failures.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+int RunGenerate(const GenerateOptions& options) {
+  return options.count > 1 ? GenerateBatch(options) : GenerateOne(options, false);
 }
 
 }  // namespace pilesafe::cli

@@ -4,7 +4,9 @@
 // problem), 1 internal failure. Results go to stdout (text, or one JSON document with
 // --json); logs and errors go to stderr.
 #include <cstdio>
+#include <algorithm>
 #include <exception>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -139,7 +141,15 @@ int main(int argc, char** argv) {
                            "Keep only M objects drawn from what a Kinect at the open end sees (complete: false); "
                            "the scan goes beside the scene as FILE.pcd")
       ->check(CLI::PositiveNumber);
-  generate_cmd->add_option("-o,--output", generate.output, "Scene file to write")->required();
+  generate_cmd->add_option("--count", generate.count,
+                           "Generate this many piles (seeds SEED, SEED+1, ...) into the folder given by -o, "
+                           "named KIND_N_SEED.json, with progress on stderr")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  generate_cmd->add_option("--jobs", generate.jobs, "Threads for --count (one Bullet world each)")
+      ->check(CLI::Range(1, 64))
+      ->default_val(std::max(1u, std::thread::hardware_concurrency()));
+  generate_cmd->add_option("-o,--output", generate.output, "Scene file to write (a folder with --count)")->required();
   generate_cmd->add_flag("--json", generate.json, "Print one JSON document on stdout");
 
   CLI::App* eval_cmd = app.add_subcommand("eval", "The thesis' evaluations on generated data.");
