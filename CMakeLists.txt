@@ -19,6 +19,7 @@ include(PilesafeDependencies)
 add_subdirectory(idl)
 add_subdirectory(core)
 add_subdirectory(services)
+add_subdirectory(drivers)
 add_subdirectory(tools)
 
 if(PILESAFE_BUILD_TESTS OR PILESAFE_BUILD_BENCH)

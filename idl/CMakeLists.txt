@@ -16,6 +16,7 @@ set(PILESAFE_IDL_FILES
   geometry_msgs/msg/Vector3.idl
   geometry_msgs/msg/Quaternion.idl
   geometry_msgs/msg/Pose.idl
+  geometry_msgs/msg/PoseStamped.idl
   sensor_msgs/msg/PointField.idl
   sensor_msgs/msg/PointCloud2.idl
   pilesafe_msgs/msg/Status.idl

@@ -23,6 +23,7 @@
     objects      reliable, volatile, keep-last 10             objects/detected, objects/refined,
                                                               support/graph, cell/events
     candidates   reliable, transient-local, keep-last 1       decision/candidates
+    latched      reliable, transient-local, keep-last 1       <sensor>/mounting (a late reader gets it)
     health       best-effort, volatile, keep-last 1           health
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -151,6 +152,25 @@
       </qos>
     </data_writer>
     <data_reader profile_name="candidates">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="latched">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="latched">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>

@@ -16,6 +16,7 @@ using eprosima::fastdds::dds::DomainParticipantFactory;
 std::string DefaultQosFile() { return std::string(PILESAFE_DEPLOY_DIR) + "/dds/pilesafe_qos.xml"; }
 
 std::string topics::Points(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/points"; }
+std::string topics::Mounting(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/mounting"; }
 
 namespace {
 

@@ -46,6 +46,8 @@ inline constexpr const char* kCellEvents = "rt/pilesafe/cell/events";
 inline constexpr const char* kHealth = "rt/pilesafe/health";
 /// rt/pilesafe/<sensor>/points for sensor kinect, sr4000, fotonic or sick_lms200.
 std::string Points(const std::string& sensor);
+/// rt/pilesafe/<sensor>/mounting: the sensor's pose in the world frame (PoseStamped, latched).
+std::string Mounting(const std::string& sensor);
 }  // namespace topics
 
 /// Endpoint profile names of deploy/dds/pilesafe_qos.xml.
@@ -54,6 +56,7 @@ inline constexpr const char* kSensorData = "sensor_data";
 inline constexpr const char* kObjects = "objects";
 inline constexpr const char* kCandidates = "candidates";
 inline constexpr const char* kHealth = "health";
+inline constexpr const char* kLatched = "latched";
 }  // namespace profiles
 
 /// A typed writer. Non-owning view of a DataWriter that its DdsNode deletes.

@@ -11,5 +11,6 @@ endfunction()
 
 pilesafe_integration_test(services_test services_test.cc LINKS pilesafe::services pilesafe::support pilesafe::decide)
 pilesafe_integration_test(process_test process_test.cc LINKS pilesafe::services nlohmann_json::nlohmann_json)
-add_dependencies(process_test pilesafe pilesafed pilesafe-refiner pilesafe-support pilesafe-decision)
+add_dependencies(process_test pilesafe pilesafed pilesafe-refiner pilesafe-support pilesafe-decision
+  pilesafe-driver-kinect pilesafe-driver-sr4000)
 pilesafe_integration_test(large_cloud_test large_cloud_test.cc LINKS pilesafe::services)

@@ -14,7 +14,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/HealthPubSubTypes.h"
+#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "services/common/point_cloud.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "services/refiner/refiner_service.h"
 #include "services/support/support_service.h"
@@ -249,6 +253,68 @@ TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
   // pilesafed logged each scan's decision, and the withdrawal after each removal.
   EXPECT_NE(daemon.log().find("scan 1: 2 candidates, best \"plank\""), std::string::npos) << daemon.log();
   EXPECT_NE(daemon.log().find("the arm removed \"plank\""), std::string::npos) << daemon.log();
+}
+
+}  // namespace
+}  // namespace pilesafe::test
+
+namespace pilesafe::test {
+namespace {
+
+TEST_F(ProcessTest, ASimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
+  constexpr int kDomain = 124;
+  const fs::path config = WriteConfig("driver.json", fmt::format(R"({{
+      "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback"}},
+      "frame_id": "sr4000_left", "mounting_xyz": [3.0, 0.0, 0.6], "mounting_rpy_deg": [0, 0, 180],
+      "scene": "{}/stack_of_three.json", "health_period_s": 0.2}})",
+                                                                   kDomain, services::DefaultQosFile(),
+                                                                   PILESAFE_TEST_DATA_DIR));
+  Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-sr4000", "--config", config.string()},
+               dir_ / "driver.txt");
+  auto settings = LoopbackConfig(kDomain);
+  services::DdsNode node(settings.dds, "test-arm");
+  Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(node, services::topics::Points("sr4000"),
+                                                        services::profiles::kSensorData);
+  Inbox<geometry_msgs::msg::PoseStampedPubSubType> mounting(node, services::topics::Mounting("sr4000"),
+                                                            services::profiles::kLatched);
+  Inbox<pilesafe_msgs::msg::HealthPubSubType> health(node, services::topics::kHealth, services::profiles::kHealth);
+
+  const auto cloud = clouds.WaitFor([](const auto&) { return true; });
+  ASSERT_TRUE(cloud) << driver.log();
+  EXPECT_EQ(cloud->header().frame_id(), "sr4000_left");
+  EXPECT_EQ(cloud->width(), 176u);
+  EXPECT_EQ(cloud->height(), 144u);
+  const auto points = services::FromPointCloud2(*cloud);
+  int returns = 0;
+  for (const auto& p : points) returns += std::isfinite(p.x()) ? 1 : 0;
+  EXPECT_GT(returns, 1000) << "the stack is in view";
+  const auto pose = mounting.WaitFor([](const auto&) { return true; });
+  ASSERT_TRUE(pose) << "the mounting is latched for late readers";
+  EXPECT_EQ(pose->header().frame_id(), "world");
+  EXPECT_DOUBLE_EQ(pose->pose().position().x(), 3.0);
+  EXPECT_NEAR(std::abs(pose->pose().orientation().z()), 1.0, 1e-12) << "yaw 180°";
+  const auto h = health.WaitFor([](const pilesafe_msgs::msg::Health& m) {
+    return m.service() == "driver/sr4000" && m.published() > 0;
+  });
+  ASSERT_TRUE(h);
+  EXPECT_NE(h->detail().find("Hz of 35.0"), std::string::npos) << h->detail();
+  driver.Signal(SIGTERM);
+  EXPECT_EQ(driver.Wait(5s), std::optional<int>(services::kExitOk)) << driver.log();
+}
+
+TEST_F(ProcessTest, ADriverRefusesABackendItDoesNotHave) {
+  const fs::path config = WriteConfig("device.json", fmt::format(R"({{"dds": {{"domain_id": 125, "qos_file": "{}",
+      "participant_profile": "pilesafe_loopback"}}, "backend": "device"}})",
+                                                                 services::DefaultQosFile()));
+  Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-kinect", "--config", config.string()},
+               dir_ / "driver.txt");
+  EXPECT_EQ(driver.Wait(10s), std::optional<int>(services::kExitBadConfig));
+  EXPECT_NE(driver.log().find("backend \"device\" for kinect: not built yet"), std::string::npos) << driver.log();
+  const fs::path no_scene = WriteConfig("noscene.json", R"({"backend": "sim"})");
+  Child again({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-kinect", "--config", no_scene.string()},
+              dir_ / "driver.txt");
+  EXPECT_EQ(again.Wait(10s), std::optional<int>(services::kExitBadConfig));
+  EXPECT_NE(again.log().find("scene: the sim backend needs"), std::string::npos) << again.log();
 }
 
 }  // namespace
