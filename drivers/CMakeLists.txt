@@ -10,3 +10,10 @@ foreach(sensor kinect sr4000 fotonic sick_lms200)
   pilesafe_target_defaults(${executable})
   target_link_libraries(${executable} PRIVATE pilesafe::driver)
 endforeach()
+
+# The LMS2xx serial protocol, the LMS-200 serial link, and an emulator of the sensor on a pty.
+add_library(pilesafe_lms200 STATIC sick_lms200/lms2xx_protocol.cc sick_lms200/lms200_link.cc
+                                   sick_lms200/lms200_emulator.cc)
+add_library(pilesafe::lms200 ALIAS pilesafe_lms200)
+pilesafe_target_defaults(pilesafe_lms200)
+target_link_libraries(pilesafe_lms200 PRIVATE fmt::fmt)

@@ -29,3 +29,4 @@ target_compile_definitions(msg_idl_test PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOUR
 pilesafe_unit_test(range_sensor_test sim/range_sensor_test.cc LINKS pilesafe::sim)
 pilesafe_unit_test(pcd_io_test io/pcd_io_test.cc LINKS pilesafe::io)
 pilesafe_unit_test(detection_test sim/detection_test.cc LINKS pilesafe::sim)
+pilesafe_unit_test(lms2xx_protocol_test drivers/lms2xx_protocol_test.cc LINKS pilesafe::lms200)
