@@ -24,9 +24,16 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       stopped = fmt::format("stopped after {} steps", options.max_steps);
       break;
     }
+    // The baselines do not need pilesafe's ranking to choose; they take what pilesafe said
+    // (for the expected cost) whatever its status.
+    const bool needs_ranking = options.policy == "pilesafe";
     std::optional<ScanDecision> decision;
     for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
       decision = decide(cell.Detect(), ++scan);
+      if (!needs_ranking) {
+        if (!decision) decision = ScanDecision{"NO ANSWER", "", {}, 0.0};
+        break;
+      }
       if (decision && (decision->status == "OK" || decision->status == "NO_SAFE_OBJECT")) break;
       if (options.print) {
         fmt::print("  scan {}: {} {}; rescanning\n", scan, decision ? decision->status : "NO ANSWER",
