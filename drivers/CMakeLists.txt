@@ -17,3 +17,9 @@ add_library(pilesafe_lms200 STATIC sick_lms200/lms2xx_protocol.cc sick_lms200/lm
 add_library(pilesafe::lms200 ALIAS pilesafe_lms200)
 pilesafe_target_defaults(pilesafe_lms200)
 target_link_libraries(pilesafe_lms200 PRIVATE fmt::fmt)
+
+# The Kinect's depth images to points (the device backend's conversion; libfreenect not yet).
+add_library(pilesafe_kinect_depth STATIC kinect/depth_to_points.cc)
+add_library(pilesafe::kinect_depth ALIAS pilesafe_kinect_depth)
+pilesafe_target_defaults(pilesafe_kinect_depth)
+target_link_libraries(pilesafe_kinect_depth PUBLIC Eigen3::Eigen)
