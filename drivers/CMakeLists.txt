@@ -13,10 +13,10 @@ endforeach()
 
 # The LMS2xx serial protocol, the LMS-200 serial link, and an emulator of the sensor on a pty.
 add_library(pilesafe_lms200 STATIC sick_lms200/lms2xx_protocol.cc sick_lms200/lms200_link.cc
-                                   sick_lms200/lms200_emulator.cc)
+                                   sick_lms200/lms200_emulator.cc sick_lms200/tilt_assembly.cc)
 add_library(pilesafe::lms200 ALIAS pilesafe_lms200)
 pilesafe_target_defaults(pilesafe_lms200)
-target_link_libraries(pilesafe_lms200 PRIVATE fmt::fmt)
+target_link_libraries(pilesafe_lms200 PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 
 # The Kinect's depth images to points (the device backend's conversion; libfreenect not yet).
 add_library(pilesafe_kinect_depth STATIC kinect/depth_to_points.cc)

@@ -1,0 +1,50 @@
+#include "drivers/sick_lms200/tilt_assembly.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+namespace pilesafe::drivers {
+
+int RemoveMixedMeasurements(std::vector<float>* ranges_m, double jump) {
+  std::vector<float>& r = *ranges_m;
+  std::vector<bool> mixed(r.size(), false);
+  for (size_t i = 1; i + 1 < r.size(); ++i) {
+    if (!std::isfinite(r[i]) || !std::isfinite(r[i - 1]) || !std::isfinite(r[i + 1])) continue;
+    const double before = r[i] - r[i - 1], after = r[i + 1] - r[i];
+    // Between a near and a far surface: farther than one neighbour and nearer than the other,
+    // by more than `jump` each way.
+    mixed[i] = std::abs(before) > jump && std::abs(after) > jump && (before > 0) == (after > 0);
+  }
+  int removed = 0;
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (mixed[i]) {
+      r[i] = std::numeric_limits<float>::quiet_NaN();
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+std::vector<Eigen::Vector3f> AssembleSweep(const std::vector<ScanLine>& lines, const TiltGeometry& geometry) {
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& line : lines) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(line.tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const size_t n = line.ranges_m.size();
+    for (size_t i = 0; i < n; ++i) {
+      const float r = line.ranges_m[i];
+      if (!std::isfinite(r)) {
+        points.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+        continue;
+      }
+      // Beam i of n spans the field from the right (−range/2) to the left (+range/2).
+      const double azimuth = n == 1 ? 0.0 : -geometry.angle_range / 2 + geometry.angle_range * i / (n - 1);
+      const Eigen::Vector3d in_plane(r * std::cos(azimuth), r * std::sin(azimuth), 0.0);
+      points.push_back((R * (geometry.offset_S + in_plane)).cast<float>());
+    }
+  }
+  return points;
+}
+
+}  // namespace pilesafe::drivers
