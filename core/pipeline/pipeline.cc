@@ -22,22 +22,32 @@ std::string_view StageStatusName(StageStatus status) {
   return "UNKNOWN";
 }
 
+namespace {
+
+// The scene's polyhedra when it keeps the scene rules; otherwise kInvalid and the reason.
+std::optional<std::vector<ConvexPolyhedron>> ValidPolyhedra(const Scene& scene, std::string_view source,
+                                                            StageStatus* status, std::string* reason) {
+  try {
+    ValidateScene(scene, source);
+    return BuildPolyhedra(scene.objects, source);
+  } catch (const InputError& e) {
+    *status = StageStatus::kInvalid;
+    *reason = e.what();
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
 RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options,
                                  std::string_view source) {
   RefineStageResult out;
   out.scene = detected;
-  std::vector<ConvexPolyhedron> polyhedra;
-  try {
-    ValidateScene(detected, source);
-    polyhedra = BuildPolyhedra(detected.objects, source);
-  } catch (const InputError& e) {
-    out.status = StageStatus::kInvalid;
-    out.reason = e.what();
-    return out;
-  }
+  const auto polyhedra = ValidPolyhedra(detected, source, &out.status, &out.reason);
+  if (!polyhedra) return out;
   std::vector<bool> is_static;
   for (const auto& object : detected.objects) is_static.push_back(object.is_static);
-  out.result = Refine(polyhedra, is_static, options);
+  out.result = Refine(*polyhedra, is_static, options);
   for (size_t i = 0; i < out.scene.objects.size(); ++i) {
     out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
   }
@@ -47,19 +57,12 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& opt
 SupportGraph RunSupportStage(const Scene& scene, std::string_view source) {
   const auto start = std::chrono::steady_clock::now();
   SupportGraph graph;
-  std::vector<ConvexPolyhedron> polyhedra;
-  try {
-    ValidateScene(scene, source);
-    polyhedra = BuildPolyhedra(scene.objects, source);
-  } catch (const InputError& e) {
-    graph.status = StageStatus::kInvalid;
-    graph.reason = e.what();
-    return graph;
-  }
+  auto polyhedra = ValidPolyhedra(scene, source, &graph.status, &graph.reason);
+  if (!polyhedra) return graph;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     graph.ids.push_back(scene.objects[i].id);
     graph.is_static.push_back(scene.objects[i].is_static);
-    graph.centroids_W.push_back(polyhedra[i].centroid());
+    graph.centroids_W.push_back((*polyhedra)[i].centroid());
   }
   if (!scene.complete) {
     graph.mode = "icso";
@@ -70,7 +73,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source) {
         source);
     return graph;
   }
-  SupportAnalyzer analyzer(std::move(polyhedra), graph.is_static,
+  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static,
                            {scene.contact_tolerance, scene.friction_max});
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {

@@ -195,7 +195,9 @@ RangeScan SimulateScan(const Scene& scene, const RangeSensor& sensor, const Pose
   scan.intensity.assign(rays, 0.0f);
   scan.object.assign(rays, -1);
   std::vector<long> seen(n, 0);
-  for (size_t k = 0; k < rays; ++k) seen[hit[k] < 0 ? 0 : hit[k]] += hit[k] < 0 ? 0 : 1;
+  for (int i : hit) {
+    if (i >= 0) ++seen[i];
+  }
   scan.visible_fraction.resize(n);
   for (size_t i = 0; i < n; ++i) {
     scan.visible_fraction[i] = unoccluded[i] == 0 ? 0.0 : static_cast<double>(seen[i]) / unoccluded[i];

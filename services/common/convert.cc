@@ -12,21 +12,18 @@ namespace {
 
 namespace msg = pilesafe_msgs::msg;
 
-geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& v) {
-  geometry_msgs::msg::Point p;
-  p.x(v.x());
-  p.y(v.y());
-  p.z(v.z());
-  return p;
+// geometry_msgs Point or Vector3 from a vector.
+template <class Message>
+Message ToXyz(const Eigen::Vector3d& v) {
+  Message m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
 }
 
-geometry_msgs::msg::Vector3 ToVector3(const Eigen::Vector3d& v) {
-  geometry_msgs::msg::Vector3 p;
-  p.x(v.x());
-  p.y(v.y());
-  p.z(v.z());
-  return p;
-}
+geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& v) { return ToXyz<geometry_msgs::msg::Point>(v); }
+geometry_msgs::msg::Vector3 ToVector3(const Eigen::Vector3d& v) { return ToXyz<geometry_msgs::msg::Vector3>(v); }
 
 template <class V>
 Eigen::Vector3d FromXyz(const V& v) {

@@ -37,6 +37,13 @@ std::string ServiceBinary(const std::string& name) {
   return std::string(PILESAFE_BINARY_DIR) + "/services/" + name;
 }
 
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// A child process with stderr captured in a file.
 class Child {
  public:
@@ -70,25 +77,13 @@ class Child {
     exited_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
   }
-  std::string log() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  std::string log() const { return Slurp(log_); }
 
  private:
   pid_t pid_ = -1;
   bool exited_ = false;
   fs::path log_;
 };
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class ProcessTest : public ::testing::Test {
  protected:
