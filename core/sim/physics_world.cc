@@ -164,4 +164,12 @@ bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angu
   return false;
 }
 
+bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics) {
+  if (world.Settle(max_seconds / 2)) return true;
+  world.SetDamping(0.9, 0.9);
+  const bool settled = world.Settle(max_seconds / 2);
+  world.SetDamping(physics.linear_damping, physics.angular_damping);
+  return settled;
+}
+
 }  // namespace pilesafe

@@ -70,4 +70,9 @@ class PhysicsWorld {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Settles for up to half of `max_seconds`; when the pile keeps rocking, settles again for the
+/// other half with heavy damping (a state it comes to rest in is a valid rest whatever the
+/// damping), then restores `physics`' damping. Returns whether it came to rest.
+bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics);
+
 }  // namespace pilesafe

@@ -116,16 +116,6 @@ bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, Physic
   return true;
 }
 
-// Settles, and when the pile keeps rocking, settles again with heavy damping: the state
-// it comes to rest in is a valid rest whatever the damping was.
-bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics) {
-  if (world.Settle(max_seconds / 2)) return true;
-  world.SetDamping(0.9, 0.9);
-  const bool settled = world.Settle(max_seconds / 2);
-  world.SetDamping(physics.linear_damping, physics.angular_damping);
-  return settled;
-}
-
 // One attempt: the scene, or why it failed.
 std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
   Draw draw{std::mt19937_64(seed)};

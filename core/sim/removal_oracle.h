@@ -20,6 +20,11 @@ struct Removal {
   std::vector<int> moved;   ///< sorted indices into the objects
 };
 
+/// The movable objects of `before` (other than `skip`) that `world`, simulated from them,
+/// has moved or turned past the thresholds of `options`. Sorted indices.
+std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const PhysicsWorld& world, int skip,
+                              const OracleOptions& options);
+
 /// For each index in `removals` (movable objects of `objects`): a fresh world, that object
 /// taken out, `seconds` simulated, and the objects that moved or turned past the
 /// thresholds. removed = -1 runs the baseline: what moves with nothing removed.

@@ -1,7 +1,6 @@
 #include "core/sim/simulated_cell.h"
 
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
@@ -55,22 +54,8 @@ CellRemoval SimulatedCell::Remove(const std::string& id) {
   world.Step(options_.physics.seconds);
   CellRemoval removal;
   removal.removed = id;
-  const double turn_threshold = options_.physics.turn_threshold_deg * std::numbers::pi / 180.0;
-  for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
-    const auto& object = scene_.objects[i];
-    if (i == *index || object.is_static) continue;
-    const Pose after = world.pose(i);
-    if ((after.p_WB - object.pose.p_WB).norm() > options_.physics.move_threshold ||
-        object.pose.q_WB.angularDistance(after.q_WB) > turn_threshold) {
-      removal.moved.push_back(object.id);
-    }
-  }
-  // A rocking pile comes to rest sooner with heavy damping, and its rest is as valid.
-  removal.settled = world.Settle(options_.max_settle_seconds / 2);
-  if (!removal.settled) {
-    world.SetDamping(0.9, 0.9);
-    removal.settled = world.Settle(options_.max_settle_seconds / 2);
-  }
+  for (int i : MovedObjects(scene_.objects, world, *index, options_.physics)) removal.moved.push_back(scene_.objects[i].id);
+  removal.settled = SettleDamped(world, options_.max_settle_seconds, options_.physics.physics);
   std::vector<SceneObject> left;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     if (i == *index) continue;
