@@ -22,9 +22,7 @@ void ApplyPoseNoise(Scene* scene, double sigma_t, double sigma_r_deg, std::uint6
     if (object.is_static) continue;
     object.pose.p_WB += Eigen::Vector3d(translation(rng), translation(rng), translation(rng));
     const double roll = angle(rng), pitch = angle(rng), yaw = angle(rng);
-    const Eigen::Quaterniond error = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                                     Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                     Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+    const Eigen::Quaterniond error = RollPitchYaw(roll, pitch, yaw);
     object.pose.q_WB = (error * object.pose.q_WB).normalized();
   }
   if (scene->generator) {

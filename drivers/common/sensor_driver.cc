@@ -56,9 +56,7 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
     }
     const double deg = std::numbers::pi / 180.0;
     c.X_WS.p_WB = Eigen::Vector3d(p.mounting_xyz(0), p.mounting_xyz(1), p.mounting_xyz(2));
-    c.X_WS.q_WB = Eigen::AngleAxisd(p.mounting_rpy_deg(2) * deg, Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(p.mounting_rpy_deg(1) * deg, Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(p.mounting_rpy_deg(0) * deg, Eigen::Vector3d::UnitX());
+    c.X_WS.q_WB = RollPitchYaw(p.mounting_rpy_deg(0) * deg, p.mounting_rpy_deg(1) * deg, p.mounting_rpy_deg(2) * deg);
     if (!c.X_WS.p_WB.allFinite() || !c.X_WS.q_WB.coeffs().allFinite()) fail("mounting", "is not finite");
   }
   c.rate_hz = p.has_rate_hz() ? p.rate_hz() : sensor.frame_rate_hz;

@@ -23,9 +23,7 @@ Pose SensorPose(const std::vector<double>& xyz_rpy_deg) {
   const double deg = std::numbers::pi / 180.0;
   Pose X_WS;
   X_WS.p_WB = Eigen::Vector3d(xyz_rpy_deg[0], xyz_rpy_deg[1], xyz_rpy_deg[2]);
-  X_WS.q_WB = Eigen::AngleAxisd(xyz_rpy_deg[5] * deg, Eigen::Vector3d::UnitZ()) *
-              Eigen::AngleAxisd(xyz_rpy_deg[4] * deg, Eigen::Vector3d::UnitY()) *
-              Eigen::AngleAxisd(xyz_rpy_deg[3] * deg, Eigen::Vector3d::UnitX());
+  X_WS.q_WB = RollPitchYaw(xyz_rpy_deg[3] * deg, xyz_rpy_deg[4] * deg, xyz_rpy_deg[5] * deg);
   if (!X_WS.p_WB.allFinite() || !X_WS.q_WB.coeffs().allFinite()) throw InputError("--pose has non-finite numbers");
   return X_WS;
 }
