@@ -122,9 +122,8 @@ void SensorDriver::Run(std::stop_token stop) {
     const auto begin = std::chrono::steady_clock::now();
     const std::uint64_t frame = frames_;
     const RangeScan scan = SimulateScan(scene_, sensor_, config_.X_WS, config_.seed + frame);
-    std::vector<Eigen::Vector4f> xyzi(scan.points_S.size());
-    for (size_t k = 0; k < xyzi.size(); ++k) xyzi[k] << scan.points_S[k], scan.intensity[k];
-    points_.Publish(services::ToPointCloud2(xyzi, sensor_.width, sensor_.height, config_.frame_id, Clock::now()));
+    points_.Publish(services::ToPointCloud2(scan.points_S, scan.intensity, sensor_.width, sensor_.height,
+                                            config_.frame_id, Clock::now()));
     ++frames_;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

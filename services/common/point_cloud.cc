@@ -15,8 +15,8 @@ constexpr const char* kFields[] = {"x", "y", "z", "intensity"};
 constexpr std::uint32_t kPointStep = 16;
 }  // namespace
 
-sensor_msgs::msg::PointCloud2 ToPointCloud2(const std::vector<Eigen::Vector4f>& xyzi, std::uint32_t width,
-                                            std::uint32_t height, const std::string& frame_id,
+sensor_msgs::msg::PointCloud2 ToPointCloud2(std::span<const Eigen::Vector3f> points, std::span<const float> intensity,
+                                            std::uint32_t width, std::uint32_t height, const std::string& frame_id,
                                             Clock::time_point stamp) {
   sensor_msgs::msg::PointCloud2 cloud;
   cloud.header().stamp(ToTime(stamp));
@@ -34,11 +34,13 @@ sensor_msgs::msg::PointCloud2 ToPointCloud2(const std::vector<Eigen::Vector4f>& 
   cloud.is_bigendian(false);
   cloud.point_step(kPointStep);
   cloud.row_step(kPointStep * width);
-  cloud.data().resize(xyzi.size() * kPointStep);
+  cloud.data().resize(points.size() * kPointStep);
   bool dense = true;
-  for (size_t i = 0; i < xyzi.size(); ++i) {
-    std::memcpy(cloud.data().data() + i * kPointStep, xyzi[i].data(), kPointStep);
-    dense = dense && xyzi[i].head<3>().allFinite();
+  for (size_t i = 0; i < points.size(); ++i) {
+    std::uint8_t* at = cloud.data().data() + i * kPointStep;
+    std::memcpy(at, points[i].data(), 12);
+    std::memcpy(at + 12, &intensity[i], 4);
+    dense = dense && points[i].allFinite();
   }
   cloud.is_dense(dense);
   return cloud;

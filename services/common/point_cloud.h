@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,9 @@ namespace pilesafe::services {
 /// A ROS 2 PointCloud2 with fields x, y, z, intensity (FLOAT32, offsets 0, 4, 8, 12,
 /// point_step 16, little-endian), organised width × height when height > 1. Points are
 /// metres in `frame_id`; a NaN point marks no return (is_dense false then).
-/// @pre points.size() == width * height.
-sensor_msgs::msg::PointCloud2 ToPointCloud2(const std::vector<Eigen::Vector4f>& xyzi, std::uint32_t width,
-                                            std::uint32_t height, const std::string& frame_id,
+/// @pre points.size() == intensity.size() == width * height.
+sensor_msgs::msg::PointCloud2 ToPointCloud2(std::span<const Eigen::Vector3f> points, std::span<const float> intensity,
+                                            std::uint32_t width, std::uint32_t height, const std::string& frame_id,
                                             Clock::time_point stamp);
 
 /// The x, y, z, intensity of each point of a cloud made as above.

@@ -171,11 +171,12 @@ void BM_KinectCloudsAt30Hz(benchmark::State& state) {
     const auto give_up = std::chrono::steady_clock::now() + 10s;
     while (writer.matched() == 0 && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(5ms);
     std::this_thread::sleep_for(300ms);
-    std::vector<Eigen::Vector4f> points(kCloudWidth * kCloudHeight, Eigen::Vector4f(0.1f, 0.2f, 1.5f, 100.0f));
+    const std::vector<Eigen::Vector3f> points(kCloudWidth * kCloudHeight, Eigen::Vector3f(0.1f, 0.2f, 1.5f));
+    const std::vector<float> intensity(kCloudWidth * kCloudHeight, 100.0f);
     auto next = std::chrono::steady_clock::now();
     const auto start = next;
     for (int i = 0; i < kClouds; ++i) {
-      writer.Publish(services::ToPointCloud2(points, kCloudWidth, kCloudHeight, "kinect", Clock::now()));
+      writer.Publish(services::ToPointCloud2(points, intensity, kCloudWidth, kCloudHeight, "kinect", Clock::now()));
       next += std::chrono::microseconds(33333);
       std::this_thread::sleep_until(next);
     }

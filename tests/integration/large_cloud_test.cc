@@ -67,13 +67,18 @@ TEST(LargeCloudTest, KinectSizeCloudsCrossSharedMemoryAt30Hz) {
                                                                           services::profiles::kSensorData);
   ASSERT_TRUE(WaitMatched([&] { return writer.matched(); }));
   std::this_thread::sleep_for(200ms);  // let the reader's side of discovery settle too
-  std::vector<Eigen::Vector4f> points(kWidth * kHeight);
+  std::vector<Eigen::Vector3f> points(kWidth * kHeight);
+  std::vector<float> intensity(kWidth * kHeight);
   int status = 0;
   bool exited = false;
   auto next = std::chrono::steady_clock::now();
   for (std::uint32_t frame = 0; frame < 300 && !exited; ++frame) {
-    for (std::uint32_t i = 0; i < points.size(); ++i) points[i] = Point(i, frame);
-    const auto cloud = services::ToPointCloud2(points, kWidth, kHeight, "kinect", services::Clock::now());
+    for (std::uint32_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector4f p = Point(i, frame);
+      points[i] = p.head<3>();
+      intensity[i] = p.w();
+    }
+    const auto cloud = services::ToPointCloud2(points, intensity, kWidth, kHeight, "kinect", services::Clock::now());
     if (frame == 0) {
       EXPECT_EQ(cloud.data().size(), 640u * 480u * 16u);  // 4.9 MB
     }

@@ -92,9 +92,7 @@ int RunCell(const CellCommandOptions& options) {
     const auto stamp = Clock::now();
     if (options.publish_cloud) {
       const RangeScan scan = SimulateScan(cell.scene(), kinect, DefaultSensorPose(), scan_id);
-      std::vector<Eigen::Vector4f> xyzi(scan.points_S.size());
-      for (size_t k = 0; k < xyzi.size(); ++k) xyzi[k] << scan.points_S[k], scan.intensity[k];
-      points.Publish(services::ToPointCloud2(xyzi, kinect.width, kinect.height, "kinect", stamp));
+      points.Publish(services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp));
     }
     const auto start = std::chrono::steady_clock::now();
     detected.Publish(services::ToDetectedMsg(detection, scan_id, stamp));
