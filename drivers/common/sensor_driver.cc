@@ -3,12 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include <fmt/format.h>
-#include <google/protobuf/util/json_util.h>
 
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
@@ -23,28 +20,15 @@ namespace fs = std::filesystem;
 using services::Clock;
 
 DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the config file", path));
-  std::stringstream text;
-  text << in.rdbuf();
   proto::DriverConfig p;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
-  if (const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &p, options); !status.ok()) {
-    throw InputError(fmt::format("{}: {}", path, status.message().as_string()));
-  }
+  services::config::ParseJson(services::config::ReadFile(path), path, &p);
   const auto fail = [&](std::string_view key, std::string_view problem) {
     throw InputError(fmt::format("{}: {}: {}", path, key, problem));
   };
   const fs::path dir = fs::absolute(path).parent_path();
-  const auto resolve = [&](const std::string& file) { return fs::path(file).is_relative() ? (dir / file).string() : file; };
 
   DriverConfig c;
-  if (p.dds().domain_id() > 230) fail("dds.domain_id", fmt::format("{} is above 230", p.dds().domain_id()));
-  c.dds.domain_id = p.dds().domain_id();
-  c.dds.qos_file = p.dds().has_qos_file() ? resolve(p.dds().qos_file()) : services::DefaultQosFile();
-  if (!fs::exists(c.dds.qos_file)) fail("dds.qos_file", fmt::format("{} does not exist", c.dds.qos_file));
-  c.dds.participant_profile = p.dds().has_participant_profile() ? p.dds().participant_profile() : "pilesafe_cell";
+  c.dds = services::config::Dds(p.dds(), path, dir.string());
   if (p.has_backend()) c.backend = p.backend();
   if (c.backend != "sim" && c.backend != "device") fail("backend", fmt::format("\"{}\" is not \"sim\" or \"device\"", c.backend));
   c.frame_id = p.has_frame_id() ? p.frame_id() : sensor.name;
@@ -61,15 +45,12 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   }
   c.rate_hz = p.has_rate_hz() ? p.rate_hz() : sensor.frame_rate_hz;
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1000.0)) fail("rate_hz", fmt::format("{} is not in (0, 1000] Hz", c.rate_hz));
-  if (p.has_scene()) c.scene = resolve(p.scene());
+  if (p.has_scene()) c.scene = fs::path(p.scene()).is_relative() ? (dir / p.scene()).string() : p.scene();
   if (c.backend == "sim" && c.scene.empty()) fail("scene", "the sim backend needs the scene file it looks at");
   if (p.has_seed()) c.seed = p.seed();
   if (p.has_health_period_s()) c.health_period_s = p.health_period_s();
-  if (!(c.health_period_s > 0.0 && c.health_period_s <= 3600.0)) fail("health_period_s", "is not in (0, 3600] s");
   if (p.has_log_level()) c.log_level = p.log_level();
-  if (spdlog::level::from_str(c.log_level) == spdlog::level::off && c.log_level != "off") {
-    fail("log_level", fmt::format("\"{}\" is not a spdlog level", c.log_level));
-  }
+  services::config::CheckHealthAndLogLevel(c.health_period_s, c.log_level, path);
   c.device = p.device();
   return c;
 }

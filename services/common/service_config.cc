@@ -1,5 +1,6 @@
 #include "services/common/service_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,35 +14,65 @@
 
 namespace pilesafe::services {
 
-ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source, const std::string& base_dir) {
-  proto::ServiceConfig p;
+namespace config {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the config file", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void ParseJson(std::string_view json, std::string_view source, google::protobuf::Message* message) {
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
-  const auto status = google::protobuf::util::JsonStringToMessage(std::string(json), &p, options);
+  const auto status = google::protobuf::util::JsonStringToMessage(std::string(json), message, options);
   if (!status.ok()) throw InputError(fmt::format("{}: {}", source, status.message().as_string()));
+}
+
+DdsSettings Dds(const proto::DdsConfig& dds, std::string_view source, const std::string& base_dir) {
+  if (dds.domain_id() > 230) {
+    throw InputError(fmt::format("{}: dds.domain_id: {} is above 230", source, dds.domain_id()));
+  }
+  DdsSettings settings;
+  settings.domain_id = dds.domain_id();
+  settings.qos_file = dds.has_qos_file() ? dds.qos_file() : DefaultQosFile();
+  if (std::filesystem::path(settings.qos_file).is_relative()) {
+    settings.qos_file = (std::filesystem::path(base_dir) / settings.qos_file).string();
+  }
+  if (!std::filesystem::exists(settings.qos_file)) {
+    throw InputError(fmt::format("{}: dds.qos_file: {} does not exist", source, settings.qos_file));
+  }
+  settings.participant_profile = dds.has_participant_profile() ? dds.participant_profile() : "pilesafe_cell";
+  return settings;
+}
+
+void CheckHealthAndLogLevel(double health_period_s, const std::string& log_level, std::string_view source) {
+  if (!(health_period_s > 0.0 && health_period_s <= 3600.0)) {
+    throw InputError(fmt::format("{}: health_period_s: {} is not in (0, 3600] s", source, health_period_s));
+  }
+  static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+  if (std::find(std::begin(kLevels), std::end(kLevels), log_level) == std::end(kLevels)) {
+    throw InputError(fmt::format("{}: log_level: \"{}\" is not one of trace, debug, info, warn, error, critical, off",
+                                 source, log_level));
+  }
+}
+
+}  // namespace config
+
+ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source, const std::string& base_dir) {
+  proto::ServiceConfig p;
+  config::ParseJson(json, source, &p);
   const auto fail = [&](std::string_view key, std::string_view problem) {
     throw InputError(fmt::format("{}: {}: {}", source, key, problem));
   };
 
   ServiceConfig c;
-  if (p.dds().domain_id() > 230) fail("dds.domain_id", fmt::format("{} is above 230", p.dds().domain_id()));
-  c.dds.domain_id = p.dds().domain_id();
-  c.dds.qos_file = p.dds().has_qos_file() ? p.dds().qos_file() : DefaultQosFile();
-  if (std::filesystem::path(c.dds.qos_file).is_relative()) {
-    c.dds.qos_file = (std::filesystem::path(base_dir) / c.dds.qos_file).string();
-  }
-  if (!std::filesystem::exists(c.dds.qos_file)) fail("dds.qos_file", fmt::format("{} does not exist", c.dds.qos_file));
-  c.dds.participant_profile = p.dds().has_participant_profile() ? p.dds().participant_profile() : "pilesafe_cell";
-
+  c.dds = config::Dds(p.dds(), source, base_dir);
   if (p.has_health_period_s()) c.health_period_s = p.health_period_s();
-  if (!(c.health_period_s > 0.0 && c.health_period_s <= 3600.0)) {
-    fail("health_period_s", fmt::format("{} is not in (0, 3600] s", c.health_period_s));
-  }
   if (p.has_log_level()) c.log_level = p.log_level();
-  static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
-  if (std::find(std::begin(kLevels), std::end(kLevels), c.log_level) == std::end(kLevels)) {
-    fail("log_level", fmt::format("\"{}\" is not one of trace, debug, info, warn, error, critical, off", c.log_level));
-  }
+  config::CheckHealthAndLogLevel(c.health_period_s, c.log_level, source);
 
   const auto& r = p.refiner();
   if (r.has_enabled()) c.refiner.enabled = r.enabled();
@@ -87,12 +118,8 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
 }
 
 ServiceConfig LoadServiceConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the config file", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto dir = std::filesystem::absolute(path).parent_path().string();
-  return ParseServiceConfig(text.str(), path, dir);
+  const std::string text = config::ReadFile(path);
+  return ParseServiceConfig(text, path, std::filesystem::absolute(path).parent_path().string());
 }
 
 }  // namespace pilesafe::services

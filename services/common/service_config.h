@@ -6,7 +6,28 @@
 #include "core/refine/refiner.h"
 #include "services/common/dds_node.h"
 
+namespace google::protobuf {
+class Message;
+}
+namespace pilesafe::proto {
+class DdsConfig;
+}
+
 namespace pilesafe::services {
+
+/// What every pilesafe process config (services, drivers) shares. Each throws InputError
+/// whose message starts with `source` and names the key.
+namespace config {
+/// The text of a config file.
+std::string ReadFile(const std::string& path);
+/// JSON into a Protobuf message of idl/proto/config.proto; unknown keys are an error.
+void ParseJson(std::string_view json, std::string_view source, google::protobuf::Message* message);
+/// The "dds" section: domain ≤ 230, qos_file (relative to `base_dir`; default
+/// DefaultQosFile()) must exist, participant_profile (default "pilesafe_cell").
+DdsSettings Dds(const proto::DdsConfig& dds, std::string_view source, const std::string& base_dir);
+/// "health_period_s" in (0, 3600] s and "log_level" a spdlog level name.
+void CheckHealthAndLogLevel(double health_period_s, const std::string& log_level, std::string_view source);
+}  // namespace config
 
 /// A service's configuration (the schema with every key and default is
 /// idl/proto/config.proto; examples in deploy/config/). SI units.
