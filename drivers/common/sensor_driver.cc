@@ -92,6 +92,7 @@ SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, 
 SensorDriver::~SensorDriver() {
   thread_.request_stop();
   if (thread_.joinable()) thread_.join();
+  logger_->info("{}: {} frames published, {} dropped", sensor_.name, frames_.load(), dropped_.load());
 }
 
 void SensorDriver::Run(std::stop_token stop) {
@@ -128,45 +129,24 @@ void SensorDriver::Run(std::stop_token stop) {
 }
 
 int DriverMain(int argc, char** argv, const std::string& sensor_name) {
-  services::BlockShutdownSignals();
   const std::string name = "pilesafe-driver-" + sensor_name;
-  int exit_code = services::kExitOk;
   const RangeSensor sensor = SensorByName(sensor_name == "sick-lms200" ? "sick_lms200" : sensor_name);
-  const std::string path = services::ParseCommandLine(
+  struct Running {
+    std::unique_ptr<services::DdsNode> node;
+    std::unique_ptr<SensorDriver> driver;  // destroyed before the node
+  };
+  return services::ProcessMain(
       argc, argv, name,
       fmt::format("{}: publishes {} point clouds on {} (backend \"sim\": a simulated {} looking at a scene file; "
                   "config keys: DriverConfig in idl/proto/config.proto, example deploy/config/driver_{}.json).",
                   name, sensor.name, services::topics::Points(sensor.name), sensor.name, sensor.name),
-      &exit_code);
-  if (path.empty()) return exit_code;
-  auto logger = services::MakeLogger(name, "info");
-  DriverConfig config;
-  try {
-    config = LoadDriverConfig(path, sensor);
-  } catch (const std::exception& e) {
-    logger->error("{}", e.what());
-    return services::kExitBadConfig;
-  }
-  logger->set_level(spdlog::level::from_str(config.log_level));
-  try {
-    services::DdsNode node(config.dds, name);
-    std::unique_ptr<SensorDriver> driver;
-    try {
-      driver = std::make_unique<SensorDriver>(node, config, sensor, logger);
-    } catch (const InputError& e) {
-      logger->error("{}", e.what());
-      return services::kExitBadConfig;
-    }
-    logger->info("running on DDS domain {} with profile {}", config.dds.domain_id, config.dds.participant_profile);
-    const int signal = services::WaitForShutdownSignal();
-    logger->info("signal {} received after {} frames ({} dropped), stopping", signal, driver->frames(),
-                 driver->dropped());
-  } catch (const std::exception& e) {
-    logger->critical("{}", e.what());
-    return services::kExitFailure;
-  }
-  logger->info("stopped");
-  return services::kExitOk;
+      [&](const std::string& path) { return LoadDriverConfig(path, sensor); },
+      [&](const DriverConfig& config, std::shared_ptr<spdlog::logger> logger) {
+        auto running = std::make_unique<Running>();
+        running->node = std::make_unique<services::DdsNode>(config.dds, name);
+        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, logger);
+        return running;
+      });
 }
 
 }  // namespace pilesafe::drivers

@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/common/input_error.h"
+#include "services/common/dds_node.h"
 #include "services/common/service_config.h"
 
 /// What every service process shares: its command line, logging and signal handling.
@@ -24,28 +26,27 @@ void BlockShutdownSignals();
 /// Waits for SIGINT or SIGTERM; returns its number.
 int WaitForShutdownSignal();
 
-/// The common `main` of a service process: parses `--config FILE` and `--help`, loads and
-/// validates the config, sets up logging and signals, calls `run(config, logger)` (which
-/// starts the services and returns an object that stops them when destroyed), waits for a
-/// signal and stops. `description` is the first line of --help.
-template <class Run>
-int ServiceMain(int argc, char** argv, const std::string& name, const std::string& description, Run run);
-
 /// Parses the command line; on --help prints usage and returns kExitOk through `exit_code`.
 /// Returns the config path, or empty with `exit_code` set.
 std::string ParseCommandLine(int argc, char** argv, const std::string& name, const std::string& description,
                              int* exit_code);
 
-template <class Run>
-int ServiceMain(int argc, char** argv, const std::string& name, const std::string& description, Run run) {
+/// The common `main` of a pilesafe process: parses `--config FILE` and `--help` (with
+/// `description` as the first line), loads the config with `load(path)` (any type with `dds`
+/// and `log_level`), sets up logging and signals, calls `run(config, logger)`, which starts the
+/// work and returns an object that stops it when destroyed, waits for SIGINT or SIGTERM and
+/// stops. A config that does not load, or an InputError from `run`, exits kExitBadConfig;
+/// any other failure kExitFailure.
+template <class Load, class Run>
+int ProcessMain(int argc, char** argv, const std::string& name, const std::string& description, Load load, Run run) {
   BlockShutdownSignals();
   int exit_code = kExitOk;
   const std::string path = ParseCommandLine(argc, argv, name, description, &exit_code);
   if (path.empty()) return exit_code;
   auto logger = MakeLogger(name, "info");
-  ServiceConfig config;
+  decltype(load(path)) config;
   try {
-    config = LoadServiceConfig(path);
+    config = load(path);
   } catch (const std::exception& e) {
     logger->error("{}", e.what());
     return kExitBadConfig;
@@ -57,12 +58,38 @@ int ServiceMain(int argc, char** argv, const std::string& name, const std::strin
                  config.dds.participant_profile, config.dds.qos_file);
     const int signal = WaitForShutdownSignal();
     logger->info("signal {} received, stopping", signal);
+  } catch (const InputError& e) {
+    logger->error("{}", e.what());
+    return kExitBadConfig;
   } catch (const std::exception& e) {
     logger->critical("{}", e.what());
     return kExitFailure;
   }
   logger->info("stopped");
   return kExitOk;
+}
+
+/// ProcessMain for the services' config (idl/proto/config.proto ServiceConfig).
+template <class Run>
+int ServiceMain(int argc, char** argv, const std::string& name, const std::string& description, Run run) {
+  return ProcessMain(argc, argv, name, description, LoadServiceConfig, run);
+}
+
+/// The `main` of a process that runs one service class (constructed from the node, the
+/// config and the logger) on a participant of its own.
+template <class Service>
+int SingleServiceMain(int argc, char** argv, const std::string& name, const std::string& description) {
+  struct Running {
+    std::unique_ptr<DdsNode> node;
+    std::unique_ptr<Service> service;  // destroyed before the node
+  };
+  return ServiceMain(argc, argv, name, description,
+                     [&](const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger) {
+                       auto running = std::make_unique<Running>();
+                       running->node = std::make_unique<DdsNode>(config.dds, name);
+                       running->service = std::make_unique<Service>(*running->node, config, logger);
+                       return running;
+                     });
 }
 
 }  // namespace pilesafe::services
