@@ -137,13 +137,6 @@ msg::Status ToStatus(StageStatus status, const std::string& reason) {
   return out;
 }
 
-StageStatus FromStatus(const msg::Status& status, const std::string& where) {
-  if (status.code() > static_cast<uint8_t>(StageStatus::kInvalid)) {
-    throw InputError(fmt::format("{}: unknown status code {}", where, static_cast<int>(status.code())));
-  }
-  return static_cast<StageStatus>(status.code());
-}
-
 }  // namespace
 
 builtin_interfaces::msg::Time ToTime(Clock::time_point t) {
@@ -160,6 +153,13 @@ Clock::time_point FromTime(const builtin_interfaces::msg::Time& t) {
 }
 
 std::string ScanName(std::uint64_t scan_id) { return fmt::format("scan {}", scan_id); }
+
+StageStatus FromStatus(const msg::Status& status, const std::string& where) {
+  if (status.code() > static_cast<uint8_t>(StageStatus::kInvalid)) {
+    throw InputError(fmt::format("{}: unknown status code {}", where, static_cast<int>(status.code())));
+  }
+  return static_cast<StageStatus>(status.code());
+}
 
 Scene SceneFromDetected(const msg::DetectedObjects& message) { return SceneFromObjects(message); }
 Scene SceneFromRefined(const msg::RefinedObjects& message) { return SceneFromObjects(message); }

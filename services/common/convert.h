@@ -24,6 +24,9 @@ Clock::time_point FromTime(const builtin_interfaces::msg::Time& t);
 /// "scan 42": how messages about a scan name it.
 std::string ScanName(std::uint64_t scan_id);
 
+/// The stage status a message carries. @throws InputError for an unknown code.
+StageStatus FromStatus(const pilesafe_msgs::msg::Status& status, const std::string& where);
+
 /// The scene a detection describes. contact_tolerance and friction_max of 0 mean the defaults.
 /// @throws InputError for an unknown shape kind or a non-finite tolerance; the scene rules
 /// themselves (sizes, ids, quaternions) are checked by the pipeline's stages.

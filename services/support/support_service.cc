@@ -50,9 +50,7 @@ void SupportService::Process(Input&& input) {
   try {
     if (const auto* refined = std::get_if<msg::RefinedObjects>(&input);
         refined != nullptr && refined->status().code() != msg::Status_Constants::OK) {
-      graph.status = refined->status().code() <= static_cast<uint8_t>(StageStatus::kInvalid)
-                         ? static_cast<StageStatus>(refined->status().code())
-                         : StageStatus::kInvalid;
+      graph.status = FromStatus(refined->status(), scan);  // relayed
       graph.reason = refined->status().reason();
     } else {
       const Scene scene = std::visit(
