@@ -35,7 +35,8 @@ std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, cons
   std::vector<bool> is_static;
   for (const auto& o : pile.objects) is_static.push_back(o.is_static);
   std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(pile.objects, pile.name);
-  const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max});
+  const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max},
+                                 ObjectMasses(pile.objects, polyhedra));
   if (const auto bad = analyzer.FindInconsistency()) {
     throw InputError(fmt::format("{}: pile is inconsistent at {}: {}", pile.name, pile.objects[bad->object].id,
                                  bad->reason));

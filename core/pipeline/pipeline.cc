@@ -85,8 +85,9 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return graph;
   }
-  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static,
-                           {scene.contact_tolerance, scene.friction_max});
+  std::vector<double> masses = ObjectMasses(scene.objects, *polyhedra);
+  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static, {scene.contact_tolerance, scene.friction_max},
+                           std::move(masses));
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {
     graph.status = StageStatus::kInconsistent;

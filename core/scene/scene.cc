@@ -91,4 +91,19 @@ std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& obj
   return polyhedra;
 }
 
+std::vector<double> ObjectMasses(const std::vector<SceneObject>& objects,
+                                 const std::vector<ConvexPolyhedron>& polyhedra) {
+  double given_mass = 0.0, given_volume = 0.0;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].mass) {
+      given_mass += *objects[i].mass;
+      given_volume += polyhedra[i].volume();
+    }
+  }
+  const double density = given_volume > 0.0 ? given_mass / given_volume : kDefaultDensity;
+  std::vector<double> masses;
+  for (size_t i = 0; i < objects.size(); ++i) masses.push_back(objects[i].mass.value_or(density * polyhedra[i].volume()));
+  return masses;
+}
+
 }  // namespace pilesafe

@@ -67,4 +67,12 @@ void ValidateScene(const Scene& scene, std::string_view source);
 std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects,
                                              std::string_view source);
 
+/// Each object's mass, kg: its `mass` where given, else its volume (from `polyhedra`, in
+/// the same order) times the mean density of the objects whose mass is given, or times
+/// kDefaultDensity when none is.
+std::vector<double> ObjectMasses(const std::vector<SceneObject>& objects,
+                                 const std::vector<ConvexPolyhedron>& polyhedra);
+
+constexpr double kDefaultDensity = 200.0;  ///< kg/m³, a loaded carton
+
 }  // namespace pilesafe

@@ -1,9 +1,19 @@
 #include "core/sim/removal_oracle.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numbers>
+#include <thread>
 
 namespace pilesafe {
+
+PhysicsOptions OraclePhysics() {
+  PhysicsOptions physics;
+  physics.time_step = 1e-3;
+  physics.solver_iterations = 50;
+  return physics;
+}
 
 std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const PhysicsWorld& world, int skip,
                               const OracleOptions& options) {
@@ -22,12 +32,29 @@ std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const Phys
 
 std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, const std::vector<int>& removals,
                                       const OracleOptions& options) {
-  std::vector<Removal> out;
-  for (int removed : removals) {
-    PhysicsWorld world(objects, options.physics);
-    if (removed >= 0) world.Remove(removed);
-    world.Step(options.seconds);
-    out.push_back({removed, MovedObjects(objects, world, removed, options)});
+  std::vector<Removal> out(removals.size());
+  // Each removal has its own world: split them over the cores.
+  const unsigned workers = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), removals.size()));
+  std::vector<std::exception_ptr> errors(workers);
+  const auto work = [&](unsigned worker) {
+    try {
+      for (size_t k = worker; k < removals.size(); k += workers) {
+        PhysicsWorld world(objects, options.physics);
+        if (removals[k] >= 0) world.Remove(removals[k]);
+        world.Step(options.seconds);
+        out[k] = {removals[k], MovedObjects(objects, world, removals[k], options)};
+      }
+    } catch (...) {
+      errors[worker] = std::current_exception();
+    }
+  };
+  {
+    std::vector<std::jthread> threads;
+    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work, w);
+    work(0);
+  }
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
   }
   return out;
 }

@@ -7,12 +7,18 @@
 
 namespace pilesafe {
 
+/// Physics fine enough to judge a removal: 1 kHz steps and 50 solver iterations. At the
+/// generator's 240 Hz and 30 iterations, a loaded pile creeps at about 1 cm/s after a
+/// removal although nothing loses its support (the creep shrinks with the time step, a real
+/// fall does not), and the 2 cm threshold takes that creep for motion.
+PhysicsOptions OraclePhysics();
+
 /// Physics' answer to "does removing X make Y move": independent of every pilesafe algorithm.
 struct OracleOptions {
   double seconds = 2.0;           ///< simulated after each removal
   double move_threshold = 0.02;   ///< metres of centre displacement that count as moving
   double turn_threshold_deg = 5;  ///< degrees of rotation that count as moving
-  PhysicsOptions physics;
+  PhysicsOptions physics = OraclePhysics();
 };
 
 struct Removal {
@@ -27,7 +33,8 @@ std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const Phys
 
 /// For each index in `removals` (movable objects of `objects`): a fresh world, that object
 /// taken out, `seconds` simulated, and the objects that moved or turned past the
-/// thresholds. removed = -1 runs the baseline: what moves with nothing removed.
+/// thresholds. removed = -1 runs the baseline: what moves with nothing removed. The
+/// removals run in parallel over the cores; results are in the order of `removals`.
 std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, const std::vector<int>& removals,
                                       const OracleOptions& options);
 

@@ -13,9 +13,6 @@ namespace {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-// Unit wrench that the contacts must supply: lift the unit weight, no torque about the centroid.
-const Vector6 kLift = (Vector6() << 0, 0, 1, 0, 0, 0).finished();
-
 // Two unit vectors completing u to an orthonormal basis.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Tangents(const Eigen::Vector3d& u) {
   const Eigen::Vector3d t1 =
@@ -23,8 +20,31 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> Tangents(const Eigen::Vector3d& u) {
   return {t1, u.cross(t1)};
 }
 
+// The wrenches the contacts must supply: lift each body's weight (the heaviest normalised
+// to 1), no torque about the centroids. Six rows per body: force, then torque / L.
+Eigen::VectorXd Lift(const std::vector<Body>& bodies) {
+  double heaviest = 0.0;
+  for (const Body& body : bodies) heaviest = std::max(heaviest, body.weight);
+  Eigen::VectorXd lift = Eigen::VectorXd::Zero(6 * static_cast<Eigen::Index>(bodies.size()));
+  for (size_t i = 0; i < bodies.size(); ++i) lift(6 * static_cast<Eigen::Index>(i) + 2) = bodies[i].weight / heaviest;
+  return lift;
+}
+
+// The wrench rows of a force f at `point` on body i: (f, (p − c_i)/L_i × f).
+Vector6 WrenchOn(const Body& body, const Eigen::Vector3d& p_W, const Eigen::Vector3d& f) {
+  return (Vector6() << f, ((p_W - body.centroid_W) / body.length_scale).cross(f)).finished();
+}
+
+// Adds the wrench of force f at `point` to the bodies it pushes (its body, and minus it to
+// the reaction).
+void AddWrench(const std::vector<Body>& bodies, const ContactPoint& point, const Eigen::Vector3d& f,
+               Eigen::Ref<Eigen::VectorXd> wrench) {
+  wrench.segment<6>(6 * point.body) += WrenchOn(bodies[point.body], point.p_W, f);
+  if (point.reaction >= 0) wrench.segment<6>(6 * point.reaction) -= WrenchOn(bodies[point.reaction], point.p_W, f);
+}
+
 // Lawson–Hanson non-negative least squares: argmin ‖A x − b‖ over x ≥ 0.
-Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Vector6& b) {
+Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   const Eigen::Index n = A.cols();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<bool> passive(n, false);
@@ -74,14 +94,14 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Vector6& b) {
 // y·a ≥ 0 for every pyramid edge's wrench a and y·lift = −‖r‖² < 0: a Farkas certificate
 // for the exact cones too.
 // Returns true when it decided (and filled `result`).
-bool TryPyramid(const Eigen::Vector3d& c, double L, const std::vector<ContactPoint>& points, double mu,
-                int sides, bool circumscribed, EquilibriumResult* result) {
-  const double reach = circumscribed ? mu / std::cos(std::numbers::pi / sides) : mu;
+bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu, int sides,
+                bool circumscribed, EquilibriumResult* result) {
+  const double reach = circumscribed ? mu / std::cos(std::numbers::pi / sides) : mu;  // per unit friction_scale
   std::vector<Eigen::Vector3d> generators;
   std::vector<size_t> owner;
   for (size_t i = 0; i < points.size(); ++i) {
     const ContactPoint& point = points[i];
-    if (point.normal_only || mu == 0.0) {
+    if (point.normal_only || mu * point.friction_scale == 0.0) {
       generators.push_back(point.u_W);
       owner.push_back(i);
       continue;
@@ -89,25 +109,20 @@ bool TryPyramid(const Eigen::Vector3d& c, double L, const std::vector<ContactPoi
     const auto [t1, t2] = Tangents(point.u_W);
     for (int k = 0; k < sides; ++k) {
       const double angle = 2.0 * std::numbers::pi * k / sides;
-      generators.push_back(point.u_W + reach * (std::cos(angle) * t1 + std::sin(angle) * t2));
+      generators.push_back(point.u_W + point.friction_scale * reach * (std::cos(angle) * t1 + std::sin(angle) * t2));
       owner.push_back(i);
     }
   }
-  Eigen::MatrixXd A(6, static_cast<Eigen::Index>(generators.size()));
-  for (size_t j = 0; j < generators.size(); ++j) {
-    const Eigen::Vector3d r = (points[owner[j]].p_W - c) / L;
-    A.col(j) << generators[j], r.cross(generators[j]);
-  }
-  const Eigen::VectorXd lambda = SolveNnls(A, kLift);
-  // Recompute the wrench from the forces themselves, not from the solver.
+  const Eigen::VectorXd lift = Lift(bodies);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(lift.size(), static_cast<Eigen::Index>(generators.size()));
+  for (size_t j = 0; j < generators.size(); ++j) AddWrench(bodies, points[owner[j]], generators[j], A.col(j));
+  const Eigen::VectorXd lambda = SolveNnls(A, lift);
+  // Recompute the wrenches from the forces themselves, not from the solver.
   std::vector<Eigen::Vector3d> forces(points.size(), Eigen::Vector3d::Zero());
   for (size_t j = 0; j < generators.size(); ++j) forces[owner[j]] += lambda(j) * generators[j];
-  Vector6 wrench = Vector6::Zero();
-  for (size_t i = 0; i < points.size(); ++i) {
-    wrench.head<3>() += forces[i];
-    wrench.tail<3>() += ((points[i].p_W - c) / L).cross(forces[i]);
-  }
-  const Vector6 residual = wrench - kLift;
+  Eigen::VectorXd wrench = Eigen::VectorXd::Zero(lift.size());
+  for (size_t i = 0; i < points.size(); ++i) AddWrench(bodies, points[i], forces[i], wrench);
+  const Eigen::VectorXd residual = wrench - lift;
   if (!circumscribed) {
     if (residual.norm() > kRestResidual) return false;
     result->at_rest = true;
@@ -116,17 +131,23 @@ bool TryPyramid(const Eigen::Vector3d& c, double L, const std::vector<ContactPoi
     return true;
   }
   if (residual.norm() <= kRestResidual) return false;
-  if (!IsFallCertificate(residual, c, L, points, mu)) return false;
+  if (!IsJointFallCertificate(residual, bodies, points, mu)) return false;
   result->at_rest = false;
   result->certificate = residual.normalized();
   return true;
 }
 
 // The cone condition at one point for a dual vector y; ≥ 0 means v lies in the dual cone.
-double DualSlack(const Vector6& y, const Eigen::Vector3d& c, double L, const ContactPoint& point, double mu,
-                 double smoothing, Eigen::Matrix<double, 6, 1>* gradient) {
-  const Eigen::Vector3d r = (point.p_W - c) / L;
-  const Eigen::Vector3d v = y.head<3>() + y.tail<3>().cross(r);
+// The gradient, when asked for, is written to the entries of the point's body and reaction.
+double DualSlack(const Eigen::VectorXd& y, const std::vector<Body>& bodies, const ContactPoint& point,
+                 double scene_mu, double smoothing, Eigen::VectorXd* gradient) {
+  const double mu = scene_mu * point.friction_scale;
+  const auto lever = [&](int i) { return Eigen::Vector3d((point.p_W - bodies[i].centroid_W) / bodies[i].length_scale); };
+  const auto motion = [&](int i) {
+    return Eigen::Vector3d(y.segment<3>(6 * i) + y.segment<3>(6 * i + 3).cross(lever(i)));
+  };
+  Eigen::Vector3d v = motion(point.body);
+  if (point.reaction >= 0) v -= motion(point.reaction);
   const Eigen::Vector3d& u = point.u_W;
   const double along = v.dot(u);
   double slack = along;
@@ -137,94 +158,113 @@ double DualSlack(const Vector6& y, const Eigen::Vector3d& c, double L, const Con
     slack -= mu * norm;
     dv -= mu * tangential / norm;
   }
-  if (gradient) *gradient << dv, r.cross(dv);  // ∂(dv·(y_τ × r))/∂y_τ = r × dv
+  if (gradient) {
+    gradient->setZero();
+    // ∂(dv·(y_τ × r))/∂y_τ = r × dv
+    gradient->segment<6>(6 * point.body) << dv, lever(point.body).cross(dv);
+    if (point.reaction >= 0) gradient->segment<6>(6 * point.reaction) << -dv, -lever(point.reaction).cross(dv);
+  }
   return slack;
 }
 
 struct DualProblem {
-  const Eigen::Vector3d& c;
-  double L;
+  const std::vector<Body>& bodies;
   const std::vector<ContactPoint>& points;
   double mu;
+  Eigen::VectorXd lift;
 };
 
-// Constraints on y ∈ R⁶: −slack_i(y) ≤ 0 for every point, then ‖y‖² − 1 ≤ 0.
+// Constraints on y: −slack_i(y) ≤ 0 for every point, then ‖y‖² − 1 ≤ 0.
 void DualConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
   const auto& problem = *static_cast<const DualProblem*>(data);
-  const Vector6 y = Eigen::Map<const Vector6>(x);
+  const Eigen::Map<const Eigen::VectorXd> y(x, n);
+  Eigen::VectorXd g(n);
   for (unsigned i = 0; i + 1 < m; ++i) {
-    Vector6 g;
-    result[i] = -DualSlack(y, problem.c, problem.L, problem.points[i], problem.mu, 1e-12, &g);
-    if (grad) Eigen::Map<Vector6>(grad + i * n) = -g;
+    result[i] = -DualSlack(y, problem.bodies, problem.points[i], problem.mu, 1e-12, grad ? &g : nullptr);
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad + i * n, n) = -g;
   }
   result[m - 1] = y.squaredNorm() - 1.0;
-  if (grad) Eigen::Map<Vector6>(grad + (m - 1) * n) = 2.0 * y;
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad + (m - 1) * n, n) = 2.0 * y;
 }
 
-// Objective y·lift = y_z: negative at a certificate.
-double DualObjective(unsigned, const double* x, double* grad, void*) {
-  if (grad) {
-    std::fill(grad, grad + 6, 0.0);
-    grad[2] = 1.0;
-  }
-  return x[2];
+// Objective y·lift: negative at a certificate.
+double DualObjective(unsigned n, const double* x, double* grad, void* data) {
+  const auto& lift = static_cast<const DualProblem*>(data)->lift;
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = lift;
+  return Eigen::Map<const Eigen::VectorXd>(x, n).dot(lift);
 }
 
 // Searches a Farkas certificate on the exact cones: the least y·lift over the unit ball
 // with every y in the dual cones.
-bool TryCertificate(const Eigen::Vector3d& c, double L, const std::vector<ContactPoint>& points, double mu,
+bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu,
                     EquilibriumResult* result) {
-  DualProblem problem{c, L, points, mu};
-  nlopt::opt opt(nlopt::LD_SLSQP, 6);
-  opt.set_lower_bounds(std::vector<double>(6, -1.0));
-  opt.set_upper_bounds(std::vector<double>(6, 1.0));
-  opt.set_min_objective(DualObjective, nullptr);
+  DualProblem problem{bodies, points, mu, Lift(bodies)};
+  const unsigned n = static_cast<unsigned>(problem.lift.size());
+  nlopt::opt opt(nlopt::LD_SLSQP, n);
+  opt.set_lower_bounds(std::vector<double>(n, -1.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_min_objective(DualObjective, &problem);
   opt.add_inequality_mconstraint(DualConstraints, &problem, std::vector<double>(points.size() + 1, 1e-14));
   opt.set_xtol_abs(1e-14);
   opt.set_maxeval(500);
-  std::vector<double> x = {0, 0, -1, 0, 0, 0};
+  const Eigen::VectorXd start = -problem.lift.normalized();
+  std::vector<double> x(start.data(), start.data() + n);
   double value = 0.0;
   try {
     opt.optimize(x, value);
   } catch (const std::exception&) {
     // NLopt gives up with an exception on round-off; the point it reached is still checked.
   }
-  const Vector6 y = Eigen::Map<const Vector6>(x.data());
-  if (!IsFallCertificate(y, c, L, points, mu)) return false;
+  const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  if (!IsJointFallCertificate(y, bodies, points, mu)) return false;
   result->at_rest = false;
   result->certificate = y.normalized();
   return true;
 }
 
+std::vector<Body> OneBody(const Eigen::Vector3d& centroid_W, double length_scale) {
+  return {Body{centroid_W, length_scale, 1.0}};
+}
+
 }  // namespace
 
-bool IsFallCertificate(const Vector6& y, const Eigen::Vector3d& centroid_W, double length_scale,
-                       const std::vector<ContactPoint>& points, double mu) {
-  if (!y.allFinite() || !(y(2) < -kCertificateLift * y.norm())) return false;
+bool IsJointFallCertificate(const Eigen::VectorXd& y, const std::vector<Body>& bodies,
+                            const std::vector<ContactPoint>& points, double mu) {
+  if (y.size() != 6 * static_cast<Eigen::Index>(bodies.size()) || !y.allFinite()) return false;
+  const Eigen::VectorXd lift = Lift(bodies);
+  if (!(y.dot(lift) < -kCertificateLift * y.norm() * lift.norm())) return false;
   for (const auto& point : points) {
-    if (DualSlack(y, centroid_W, length_scale, point, mu, 0.0, nullptr) < -kCertificateSlack * y.norm()) {
-      return false;
-    }
+    if (DualSlack(y, bodies, point, mu, 0.0, nullptr) < -kCertificateSlack * y.norm()) return false;
   }
   return true;
 }
 
-EquilibriumResult CheckEquilibrium(const Eigen::Vector3d& centroid_W, double length_scale,
-                                   const std::vector<ContactPoint>& points, double mu) {
+bool IsFallCertificate(const Vector6& y, const Eigen::Vector3d& centroid_W, double length_scale,
+                       const std::vector<ContactPoint>& points, double mu) {
+  return IsJointFallCertificate(y, OneBody(centroid_W, length_scale), points, mu);
+}
+
+EquilibriumResult CheckJointEquilibrium(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points,
+                                        double mu) {
   EquilibriumResult result;
   if (points.empty()) {
-    result.certificate << 0, 0, -1, 0, 0, 0;  // nothing pushes: it falls
+    result.certificate = -Lift(bodies).normalized();  // nothing pushes: everything falls
     return result;
   }
   // Coarse pyramids first, finer ones near the friction limit, and in the last band (within
   // 0.1 % of μ) a certificate on the exact cones.
   for (int sides : {8, 64}) {
-    if (TryPyramid(centroid_W, length_scale, points, mu, sides, false, &result)) return result;
-    if (TryPyramid(centroid_W, length_scale, points, mu, sides, true, &result)) return result;
+    if (TryPyramid(bodies, points, mu, sides, false, &result)) return result;
+    if (TryPyramid(bodies, points, mu, sides, true, &result)) return result;
   }
-  if (TryCertificate(centroid_W, length_scale, points, mu, &result)) return result;
+  if (TryCertificate(bodies, points, mu, &result)) return result;
   result.marginal = true;
   return result;
+}
+
+EquilibriumResult CheckEquilibrium(const Eigen::Vector3d& centroid_W, double length_scale,
+                                   const std::vector<ContactPoint>& points, double mu) {
+  return CheckJointEquilibrium(OneBody(centroid_W, length_scale), points, mu);
 }
 
 }  // namespace pilesafe

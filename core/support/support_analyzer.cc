@@ -12,15 +12,44 @@
 
 namespace pilesafe {
 
+namespace {
+
+double LengthScale(const ConvexPolyhedron& body) { return std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6); }
+
+bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
+  return std::any_of(objects.begin(), objects.end(), [&](int y) { return flag[y]; });
+}
+
+}  // namespace
+
 SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static,
-                                 SupportOptions options)
-    : polyhedra_(std::move(polyhedra)), is_static_(std::move(is_static)), options_(options) {
+                                 SupportOptions options, std::vector<double> masses)
+    : polyhedra_(std::move(polyhedra)), is_static_(std::move(is_static)), options_(options), masses_(std::move(masses)) {
   assert(is_static_.size() == polyhedra_.size());
+  assert(masses_.empty() || masses_.size() == polyhedra_.size());
+  if (masses_.empty()) {
+    for (const auto& body : polyhedra_) masses_.push_back(body.volume());
+  }
   contacts_ = FindContacts(polyhedra_, is_static_, options_.contact_tolerance);
   contacts_of_.resize(polyhedra_.size());
   for (size_t k = 0; k < contacts_.size(); ++k) {
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
+  }
+  // What each object needs with nothing removed: the friction its cascade checks use.
+  const double margin = options_.friction_margin;
+  alone_friction_.assign(polyhedra_.size(), 1.0);
+  jointly_friction_.assign(polyhedra_.size(), 0.0);
+  const std::vector<bool> none(polyhedra_.size(), false);
+  for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
+    if (is_static_[x]) continue;
+    if (Alone(x, none, margin).at_rest) alone_friction_[x] = margin;
+    if (options_.joint_hops == 0) continue;
+    if (Jointly(x, none, is_static_, margin).at_rest) {
+      jointly_friction_[x] = margin;
+    } else if (Jointly(x, none, is_static_, 1.0).at_rest) {
+      jointly_friction_[x] = 1.0;
+    }
   }
 }
 
@@ -57,6 +86,15 @@ std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
 }
 
 EquilibriumResult SupportAnalyzer::CheckObject(int x, const std::vector<bool>& gone) const {
+  return Alone(x, gone, 1.0);
+}
+
+EquilibriumResult SupportAnalyzer::CheckNeighbourhood(int x, const std::vector<bool>& gone,
+                                                      const std::vector<bool>& fixed) const {
+  return Jointly(x, gone, fixed, 1.0);
+}
+
+EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, double movable_friction) const {
   std::vector<ContactPoint> points;
   for (int k : contacts_of_[x]) {
     const Contact& contact = contacts_[k];
@@ -65,11 +103,59 @@ EquilibriumResult SupportAnalyzer::CheckObject(int x, const std::vector<bool>& g
     // n points from a to b: the other object pushes x away from itself.
     const Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
     const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
-    for (const auto& p : contact.points_W) points.push_back({p, push, normal_only});
+    const double scale = is_static_[other] ? 1.0 : movable_friction;
+    for (const auto& p : contact.points_W) points.push_back({p, push, normal_only, 0, -1, scale});
   }
-  const ConvexPolyhedron& body = polyhedra_[x];
-  const double length_scale = std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6);
-  return CheckEquilibrium(body.centroid(), length_scale, points, options_.friction_max);
+  return CheckEquilibrium(polyhedra_[x].centroid(), LengthScale(polyhedra_[x]), points, options_.friction_max);
+}
+
+std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>& gone,
+                                                  const std::vector<bool>& fixed) const {
+  std::vector<int> members = {x};
+  for (size_t begin = 0, hop = 0; hop < static_cast<size_t>(options_.joint_hops); ++hop) {
+    const size_t end = members.size();
+    for (size_t m = begin; m < end; ++m) {
+      for (int y : Neighbours(members[m])) {
+        if (!gone[y] && !fixed[y] && std::find(members.begin(), members.end(), y) == members.end()) {
+          members.push_back(y);
+        }
+      }
+    }
+    begin = end;
+  }
+  return members;
+}
+
+EquilibriumResult SupportAnalyzer::Jointly(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed,
+                                           double movable_friction) const {
+  const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
+  std::vector<int> body_of(polyhedra_.size(), -1);
+  std::vector<Body> bodies;
+  for (int m : members) {
+    body_of[m] = static_cast<int>(bodies.size());
+    bodies.push_back({polyhedra_[m].centroid(), LengthScale(polyhedra_[m]), masses_[m]});
+  }
+  std::vector<ContactPoint> points;
+  std::vector<bool> seen(contacts_.size(), false);
+  for (int m : members) {
+    for (int k : contacts_of_[m]) {
+      const Contact& contact = contacts_[k];
+      if (seen[k] || gone[contact.a] || gone[contact.b]) continue;
+      seen[k] = true;
+      // n points from a to b: a pushes b along n, and b pushes a back.
+      const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
+      const int on_b = body_of[contact.b], on_a = body_of[contact.a];
+      const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : movable_friction;
+      for (const auto& p : contact.points_W) {
+        if (on_b >= 0) {
+          points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale});
+        } else {
+          points.push_back({p, -contact.n_W, normal_only, on_a, -1, scale});
+        }
+      }
+    }
+  }
+  return CheckJointEquilibrium(bodies, points, options_.friction_max);
 }
 
 std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
@@ -106,15 +192,27 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
   for (int h : held) fixed[h] = true;
   gone[z] = true;
   std::vector<int> moved;
+  const auto move = [&](int x) {
+    gone[x] = true;
+    moved.push_back(x);
+  };
   for (bool changed = true; changed;) {
     changed = false;
     for (int x = 0; x < n; ++x) {
-      if (gone[x] || fixed[x]) continue;
-      const auto neighbours = Neighbours(x);
-      const bool touches_gone = std::any_of(neighbours.begin(), neighbours.end(), [&](int y) { return gone[y]; });
-      if (touches_gone && !CheckObject(x, gone).at_rest) {
-        gone[x] = true;
-        moved.push_back(x);
+      if (gone[x] || fixed[x] || !AnyOf(Neighbours(x), gone)) continue;
+      if (!Alone(x, gone, alone_friction_[x]).at_rest) {
+        move(x);
+        changed = true;
+      }
+    }
+    if (changed || options_.joint_hops == 0) continue;
+    // Every object can rest alone: now each with its neighbourhood, one failure at a time.
+    for (int x = 0; x < n && !changed; ++x) {
+      if (gone[x] || fixed[x] || jointly_friction_[x] == 0.0) continue;
+      const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
+      const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
+      if (near_gone && !Jointly(x, gone, fixed, jointly_friction_[x]).at_rest) {
+        move(x);
         changed = true;
       }
     }

@@ -14,6 +14,18 @@ namespace pilesafe {
 struct SupportOptions {
   double contact_tolerance = 0.002;  ///< ε of DESIGN.md, metres
   double friction_max = 0.8;         ///< μ of every contact's Coulomb cone
+  /// How far the cascade looks for joint equilibrium. 0: each object alone, every other
+  /// object held where it is with unbounded forces (thesis Algorithm 5.2). k ≥ 1: an object
+  /// that can rest alone must also rest jointly with its movable neighbours up to k
+  /// contacts away, each of which then pushes only as hard as its own weight and
+  /// equilibrium allow (objects further out are held).
+  int joint_hops = 1;
+  /// A removal is not quasi-static: the arm pulls, neighbours give way, contacts slip. So
+  /// the cascade asks an object that could rest before the removal with friction up to
+  /// friction_margin·μ on its contacts with movable objects (μ on static ones) to rest with
+  /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
+  /// Chosen on generated piles against the removal oracle (README).
+  double friction_margin = 0.5;
 };
 
 /// Why a scene cannot be analysed: two objects penetrating by more than ε (refine first),
@@ -33,9 +45,11 @@ struct Inconsistency {
 /// several threads at once.
 class SupportAnalyzer {
  public:
-  /// Finds the contact network. @pre is_static.size() == polyhedra.size().
+  /// Finds the contact network. `masses` (kg, one per object) weigh the objects in joint
+  /// equilibria; empty: uniform density, mass proportional to volume.
+  /// @pre is_static.size() == polyhedra.size(), masses empty or of the same size and > 0.
   SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static,
-                  SupportOptions options);
+                  SupportOptions options, std::vector<double> masses = {});
 
   const std::vector<ConvexPolyhedron>& polyhedra() const { return polyhedra_; }
   const std::vector<bool>& is_static() const { return is_static_; }
@@ -55,6 +69,11 @@ class SupportAnalyzer {
   /// every other object is held where it is.
   EquilibriumResult CheckObject(int x, const std::vector<bool>& gone) const;
 
+  /// Whether movable object x can rest jointly with its movable neighbours up to
+  /// options.joint_hops contacts away (none gone or fixed), the objects flagged in `gone`
+  /// removed and those flagged in `fixed` (static or held) held where they are.
+  EquilibriumResult CheckNeighbourhood(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
+
   /// Direct SUPP(Z, X) (thesis Algorithm 5.2): with Z removed and every other object held,
   /// X cannot rest. Pairs (Z, X) sorted; analyses run in parallel over X.
   std::vector<std::pair<int, int>> DirectSupport() const;
@@ -62,14 +81,35 @@ class SupportAnalyzer {
   /// would_move(z): the objects that lose equilibrium when z is removed, then when those
   /// are removed too, until nothing changes. Objects in `held` never move (a second arm
   /// holds them). Sorted indices.
+  ///
+  /// An object loses equilibrium when it cannot rest alone (CheckObject) or, with
+  /// options.joint_hops ≥ 1, when it cannot rest jointly with its neighbourhood
+  /// (CheckNeighbourhood) although that neighbourhood could with nothing removed (where our
+  /// contact model cannot hold a neighbourhood even then, the object is judged alone).
+  /// Both checks use the friction margin of SupportOptions. Objects alone are settled
+  /// first; a neighbourhood that fails then is blamed on the object it was built around.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
 
  private:
+  // CheckObject and CheckNeighbourhood with friction movable_friction·μ on contacts between
+  // movable objects.
+  EquilibriumResult Alone(int x, const std::vector<bool>& gone, double movable_friction) const;
+  EquilibriumResult Jointly(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed,
+                            double movable_friction) const;
+
+  // x and its movable neighbours up to options_.joint_hops contacts away, x first.
+  std::vector<int> NeighbourhoodOf(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
+
   std::vector<ConvexPolyhedron> polyhedra_;
   std::vector<bool> is_static_;
   SupportOptions options_;
+  std::vector<double> masses_;
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
+  // The movable_friction the cascade gives each object alone and jointly with its
+  // neighbourhood: friction_margin where it rests with that much with nothing removed, else
+  // 1, else (jointly) 0 for "not checked" (see WouldMove).
+  std::vector<double> alone_friction_, jointly_friction_;
 };
 
 }  // namespace pilesafe

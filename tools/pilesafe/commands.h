@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/sim/simulated_cell.h"
+#include "core/support/support_analyzer.h"
 #include "services/capture/capture.h"
 #include "tools/pilesafe/unload_loop.h"
 
@@ -63,6 +64,8 @@ struct EvalSupportOptions {
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
   unsigned long long seed = 1;
   bool analysis_only = false;  ///< thesis Table 5.4: counts and times, no physics
+  int joint_hops = SupportOptions{}.joint_hops;  ///< the cascade's joint equilibrium (SupportOptions)
+  double friction_margin = SupportOptions{}.friction_margin;  ///< the cascade's friction margin
   bool json = false;
 };
 /// The support analysis against the Bullet removal oracle on generated piles.

@@ -107,7 +107,8 @@ int RunEvalDecide(const EvalDecideOptions& options) {
           const std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(pile.objects, pile.name);
           std::vector<bool> is_static;
           for (const auto& o : pile.objects) is_static.push_back(o.is_static);
-          const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max});
+          const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max},
+                                         ObjectMasses(pile.objects, polyhedra));
           if (const auto bad = analyzer.FindInconsistency()) {
             throw InputError(fmt::format("inconsistent pile at {}: {}", pile.objects[bad->object].id, bad->reason));
           }

@@ -126,12 +126,12 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} | {:>10} {:>10} | {:>8}\n", "kind", "N", "piles",
-               "removals", "precision", "recall", "dangerous", "ACT-only", "topmost", "unstable");
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} | {:>10} {:>10} {:>10} | {:>8}\n", "kind", "N",
+               "piles", "removals", "precision", "recall", "dangerous", "alone", "ACT-only", "topmost", "unstable");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
-      Score pilesafe, act_only, topmost;
+      Score pilesafe, alone, act_only, topmost;
       int unstable = 0, piles = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
@@ -139,8 +139,14 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         for (auto& o : scene.objects) o.friction.reset();
         std::vector<bool> is_static;
         for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-        const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, scene.name), is_static,
-                                       {scene.contact_tolerance, scene.friction_max});
+        const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+        const auto masses = ObjectMasses(scene.objects, polyhedra);
+        const SupportAnalyzer analyzer(polyhedra, is_static,
+                                       {scene.contact_tolerance, scene.friction_max, options.joint_hops, options.friction_margin},
+                                       masses);
+        // The thesis' statics: each object alone, its neighbours held with unbounded forces.
+        const SupportAnalyzer analyzer_alone(polyhedra, is_static,
+                                             {scene.contact_tolerance, scene.friction_max, 0, 1.0}, masses);
         const auto act = analyzer.Act();
         std::vector<int> movable;
         for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
@@ -172,24 +178,27 @@ int RunEvalSupport(const EvalSupportOptions& options) {
           }
           if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
           if (k > removals.size()) continue;     // the topmost run only served the baseline
-          std::set<int> predicted;
-          for (int i : analyzer.WouldMove(z)) {
-            if (!creeping.count(i)) predicted.insert(i);
-          }
-          pilesafe.Add(predicted, moved);
-          std::set<int> by_act;
-          for (int i : ActCascade(z, act, is_static)) {
-            if (!creeping.count(i)) by_act.insert(i);
-          }
-          act_only.Add(by_act, moved);
+          const auto add = [&](Score& score, const std::vector<int>& predicted) {
+            std::set<int> kept;
+            for (int i : predicted) {
+              if (!creeping.count(i)) kept.insert(i);
+            }
+            score.Add(kept, moved);
+          };
+          add(pilesafe, analyzer.WouldMove(z));
+          add(alone, analyzer_alone.WouldMove(z));
+          const auto by_act = ActCascade(z, act, is_static);
+          add(act_only, std::vector<int>(by_act.begin(), by_act.end()));
         }
       }
-      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"pilesafe", pilesafe.Json()},
-                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable}});
+      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
+                      {"friction_margin", options.friction_margin},
+                      {"pilesafe", pilesafe.Json()}, {"alone", alone.Json()}, {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% | {:>9.1f}% {:>9.1f}% | {:>8}\n", kind, n,
-                   piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(),
-                   100 * act_only.dangerous_rate(), 100 * topmost.dangerous_rate(), unstable);
+        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% | {:>9.1f}% {:>9.1f}% {:>9.1f}% | {:>8}\n",
+                   kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
+                   100 * pilesafe.dangerous_rate(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
+                   100 * topmost.dangerous_rate(), unstable);
         std::fflush(stdout);
       }
     }
@@ -199,6 +208,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
     std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
   } else {
     fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried\n"
+               "(alone: the thesis' statics, each object with its neighbours held).\n"
                "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
                "left out of every count. {:.0f} s\n", seconds);
   }

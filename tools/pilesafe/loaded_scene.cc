@@ -36,7 +36,8 @@ std::vector<Eigen::Vector3f> LoadSceneCloud(const LoadedScene& loaded) {
 
 SupportAnalyzer AnalyseConsistentScene(const LoadedScene& loaded) {
   SupportAnalyzer analyzer(loaded.polyhedra, loaded.is_static,
-                           {loaded.scene.contact_tolerance, loaded.scene.friction_max});
+                           {loaded.scene.contact_tolerance, loaded.scene.friction_max},
+                           ObjectMasses(loaded.scene.objects, loaded.polyhedra));
   if (const auto problem = analyzer.FindInconsistency()) {
     const std::string other =
         problem->other >= 0 ? fmt::format(" (\"{}\")", loaded.ids[problem->other]) : std::string();

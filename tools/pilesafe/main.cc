@@ -248,6 +248,16 @@ int main(int argc, char** argv) {
   eval_support_cmd->add_option("--max-removals", eval_support.max_removals, "Removals sampled per pile")
       ->capture_default_str();
   eval_support_cmd->add_option("--seed", eval_support.seed, "First seed")->capture_default_str();
+  eval_support_cmd
+      ->add_option("--joint-hops", eval_support.joint_hops,
+                   "Joint equilibrium of each object with its neighbours up to K contacts away (0: each alone)")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+  eval_support_cmd
+      ->add_option("--friction-margin", eval_support.friction_margin,
+                   "After a removal, an object must rest with this fraction of friction_max if it could before (1: none)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--json", eval_support.json, "Print one JSON document on stdout");

@@ -194,5 +194,143 @@ TEST(StaticsTest, EveryRandomAnswerIsProven) {
   EXPECT_LE(marginal, trials / 50);
 }
 
+// The forces of a joint "at rest" answer are admissible and hold every body, each point
+// pushing its body along u and its reaction back.
+void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>& bodies,
+                            const std::vector<ContactPoint>& points, double mu) {
+  ASSERT_TRUE(r.at_rest);
+  ASSERT_EQ(r.forces_W.size(), points.size());
+  double heaviest = 0.0;
+  for (const auto& b : bodies) heaviest = std::max(heaviest, b.weight);
+  std::vector<Eigen::Vector3d> force(bodies.size(), Eigen::Vector3d::Zero()), torque(force);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& f = r.forces_W[i];
+    const double along = f.dot(points[i].u_W);
+    EXPECT_GE(along, -1e-12);
+    EXPECT_LE((f - along * points[i].u_W).norm(), (points[i].normal_only ? 0.0 : mu * points[i].friction_scale) * along + 1e-12);
+    for (const auto& [body, sign] : {std::pair{points[i].body, 1.0}, std::pair{points[i].reaction, -1.0}}) {
+      if (body < 0) continue;
+      force[body] += sign * f;
+      torque[body] += sign * ((points[i].p_W - bodies[body].centroid_W) / bodies[body].length_scale).cross(f);
+    }
+  }
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    EXPECT_TRUE(VectorsNear(force[b], bodies[b].weight / heaviest * kUp, 1e-8)) << "body " << b;
+    EXPECT_TRUE(VectorsNear(torque[b], Eigen::Vector3d::Zero(), 1e-8)) << "body " << b;
+  }
+}
+
+// A board (body 0) stands on one floor point and leans its top on the vertical face of a
+// box (body 1) standing on the floor: the board needs a horizontal push of 0.15 of its
+// weight from the box, which the box gives only if it is heavy enough not to tip over its
+// far edge (0.75 of the board's weight) or slide (0.3 at μ = 0.5).
+std::vector<ContactPoint> BoardOnBox() {
+  std::vector<ContactPoint> points;
+  points.push_back({Eigen::Vector3d(0, 0, 0), kUp, false, 0, -1});                               // board on the floor
+  points.push_back({Eigen::Vector3d(0.3, 0, 1.0), -Eigen::Vector3d::UnitX(), true, 0, 1});       // box pushes the board
+  for (auto p : Square(0.5, 0, 0, 0.4)) {
+    p.body = 1;
+    points.push_back(p);  // box on the floor
+  }
+  return points;
+}
+
+std::vector<Body> BoardAndBox(double box_weight) {
+  return {Body{Eigen::Vector3d(0.15, 0, 0.5), 0.5, 1.0}, Body{Eigen::Vector3d(0.5, 0, 0.5), 0.5, box_weight}};
+}
+
+TEST(StaticsTest, JointEquilibriumBoundsTheNeighboursPush) {
+  const auto points = BoardOnBox();
+  // Alone, with the box held, the board rests.
+  std::vector<ContactPoint> board_alone(points.begin(), points.begin() + 2);
+  board_alone[1].reaction = -1;
+  ExpectValidForces(CheckEquilibrium(Eigen::Vector3d(0.15, 0, 0.5), 0.5, board_alone, 0.5),
+                    Eigen::Vector3d(0.15, 0, 0.5), 0.5, board_alone, 0.5);
+  for (double box_weight : {0.5, 0.7, 0.8, 2.0}) {
+    SCOPED_TRACE(::testing::Message() << "box weight " << box_weight);
+    const auto bodies = BoardAndBox(box_weight);
+    const auto r = CheckJointEquilibrium(bodies, points, 0.5);
+    EXPECT_FALSE(r.marginal);
+    if (box_weight >= 0.75) {
+      ExpectValidJointForces(r, bodies, points, 0.5);
+    } else {
+      EXPECT_FALSE(r.at_rest) << "the box tips over, and the board with it";
+      EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, 0.5));
+    }
+  }
+}
+
+TEST(StaticsTest, JointEquilibriumOfOneBodyIsTheSingleCheck) {
+  const Eigen::Vector3d c(0.05, 0, 0.1);
+  const auto points = Square(0, 0, 0, 0.4);
+  const auto joint = CheckJointEquilibrium({Body{c, 0.3, 42.0}}, points, 0.5);
+  const auto single = CheckEquilibrium(c, 0.3, points, 0.5);
+  ASSERT_TRUE(joint.at_rest);
+  ASSERT_TRUE(single.at_rest);
+  for (size_t i = 0; i < points.size(); ++i) EXPECT_TRUE(VectorsNear(joint.forces_W[i], single.forces_W[i], 1e-12));
+}
+
+TEST(StaticsTest, FrictionScaleNarrowsOnePointsCone) {
+  // A box on a 20° slope at μ = 0.5 rests (tan 20° = 0.36); with its contacts' friction
+  // halved (0.25) it slides.
+  const double angle = 20.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d n(-std::sin(angle), 0, std::cos(angle));
+  auto points = Square(0, 0, 0, 0.3);
+  for (auto& p : points) {
+    p.p_W = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).inverse() * p.p_W;
+    p.u_W = n;
+  }
+  ExpectValidForces(CheckEquilibrium(0.1 * n, 0.2, points, 0.5), 0.1 * n, 0.2, points, 0.5);
+  for (auto& p : points) p.friction_scale = 0.5;
+  const auto r = CheckEquilibrium(0.1 * n, 0.2, points, 0.5);
+  EXPECT_FALSE(r.at_rest);
+  EXPECT_TRUE(IsFallCertificate(r.certificate, 0.1 * n, 0.2, points, 0.5));
+}
+
+// Random joint problems of two or three bodies: every answer carries its proof.
+TEST(StaticsTest, EveryRandomJointAnswerIsProven) {
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int marginal = 0, rest = 0, falls = 0;
+  const int trials = 300;
+  for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " (seed 20261214)");
+    std::vector<Body> bodies;
+    const int count = 2 + trial % 2;
+    for (int b = 0; b < count; ++b) {
+      bodies.push_back({Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.2 + 0.4 * b), 0.3, 1.0 + 0.9 * u(rng)});
+    }
+    std::vector<ContactPoint> points;
+    for (int b = 0; b < count; ++b) {
+      // Each body on the floor or on the one below, sometimes touching another from the side.
+      const int below = b == 0 ? -1 : b - 1;
+      const Eigen::Vector3d n = Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 1.0).normalized();
+      const Eigen::Vector3d base = bodies[b].centroid_W + Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), -0.2);
+      for (int j = 0; j < 3 + trial % 3; ++j) {
+        points.push_back({base + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0), n, false, b, below});
+      }
+      if (u(rng) > 0) {
+        const Eigen::Vector3d h = Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng)).normalized();
+        points.push_back({bodies[b].centroid_W + 0.2 * h, -h, std::abs(h.z()) < 0.01, b, (b + 1) % count});
+      }
+    }
+    const double mu = 0.4 + 0.4 * (u(rng) + 1) / 2;
+    const auto r = CheckJointEquilibrium(bodies, points, mu);
+    if (r.marginal) {
+      ++marginal;
+    } else if (r.at_rest) {
+      ++rest;
+      ExpectValidJointForces(r, bodies, points, mu);
+    } else {
+      ++falls;
+      EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, mu));
+    }
+  }
+  std::cout << rest << " at rest, " << falls << " fall, " << marginal << " marginal of " << trials << "\n";
+  EXPECT_GT(rest, trials / 10);
+  EXPECT_GT(falls, trials / 10);
+  EXPECT_LE(marginal, trials / 50);
+}
+
 }  // namespace
 }  // namespace pilesafe
