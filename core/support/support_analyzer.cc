@@ -36,21 +36,35 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
-  // What each object needs with nothing removed: the friction its cascade checks use.
-  const double margin = options_.friction_margin;
-  alone_friction_.assign(polyhedra_.size(), 1.0);
-  jointly_friction_.assign(polyhedra_.size(), 0.0);
-  const std::vector<bool> none(polyhedra_.size(), false);
-  for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
-    if (is_static_[x]) continue;
-    if (Alone(x, none, margin).at_rest) alone_friction_[x] = margin;
-    if (options_.joint_hops == 0) continue;
-    if (Jointly(x, none, is_static_, margin).at_rest) {
-      jointly_friction_[x] = margin;
-    } else if (Jointly(x, none, is_static_, 1.0).at_rest) {
-      jointly_friction_[x] = 1.0;
+}
+
+const SupportAnalyzer::CascadeFriction& SupportAnalyzer::FindCascadeFriction() const {
+  CascadeFriction& friction = *cascade_friction_;
+  std::call_once(friction.found, [&] {
+    // What each object needs with nothing removed: the friction its cascade checks use.
+    const double margin = options_.friction_margin;
+    friction.alone.assign(polyhedra_.size(), 1.0);
+    friction.jointly.assign(polyhedra_.size(), 0.0);
+    const std::vector<bool> none(polyhedra_.size(), false);
+    for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
+      if (is_static_[x]) continue;
+      if (Alone(x, none, margin).at_rest) friction.alone[x] = margin;
+      if (options_.joint_hops == 0) continue;
+      if (Jointly(x, none, is_static_, margin).at_rest) {
+        friction.jointly[x] = margin;
+      } else if (Jointly(x, none, is_static_, 1.0).at_rest) {
+        friction.jointly[x] = 1.0;
+      }
     }
-  }
+  });
+  return friction;
+}
+
+std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& contact) const {
+  if (!options_.single_point_of_action) return contact.points_W;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : contact.points_W) centroid += p;
+  return {centroid / static_cast<double>(contact.points_W.size())};
 }
 
 std::vector<int> SupportAnalyzer::Neighbours(int x) const {
@@ -104,7 +118,7 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, d
     const Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
     const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
     const double scale = is_static_[other] ? 1.0 : movable_friction;
-    for (const auto& p : contact.points_W) points.push_back({p, push, normal_only, 0, -1, scale});
+    for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
   return CheckEquilibrium(polyhedra_[x].centroid(), LengthScale(polyhedra_[x]), points, options_.friction_max);
 }
@@ -146,7 +160,7 @@ EquilibriumResult SupportAnalyzer::Jointly(int x, const std::vector<bool>& gone,
       const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
       const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : movable_friction;
-      for (const auto& p : contact.points_W) {
+      for (const auto& p : PointsOfAction(contact)) {
         if (on_b >= 0) {
           points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale});
         } else {
@@ -187,6 +201,7 @@ std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
 }
 
 std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held) const {
+  const CascadeFriction& friction = FindCascadeFriction();
   const int n = static_cast<int>(polyhedra_.size());
   std::vector<bool> gone(n, false), fixed(is_static_);
   for (int h : held) fixed[h] = true;
@@ -200,22 +215,23 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
     changed = false;
     for (int x = 0; x < n; ++x) {
       if (gone[x] || fixed[x] || !AnyOf(Neighbours(x), gone)) continue;
-      if (!Alone(x, gone, alone_friction_[x]).at_rest) {
+      if (!Alone(x, gone, friction.alone[x]).at_rest) {
         move(x);
         changed = true;
       }
     }
     if (changed || options_.joint_hops == 0) continue;
-    // Every object can rest alone: now each with its neighbourhood, one failure at a time.
-    for (int x = 0; x < n && !changed; ++x) {
-      if (gone[x] || fixed[x] || jointly_friction_[x] == 0.0) continue;
+    // Every object can rest alone: now each with its neighbourhood. All are judged on the
+    // same objects gone, so the answer does not depend on the order of the objects.
+    std::vector<int> failed;
+    for (int x = 0; x < n; ++x) {
+      if (gone[x] || fixed[x] || friction.jointly[x] == 0.0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
-      if (near_gone && !Jointly(x, gone, fixed, jointly_friction_[x]).at_rest) {
-        move(x);
-        changed = true;
-      }
+      if (near_gone && !Jointly(x, gone, fixed, friction.jointly[x]).at_rest) failed.push_back(x);
     }
+    for (int x : failed) move(x);
+    changed = !failed.empty();
   }
   std::sort(moved.begin(), moved.end());
   return moved;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -26,6 +28,9 @@ struct SupportOptions {
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
   /// Chosen on generated piles against the removal oracle (README).
   double friction_margin = 0.5;
+  /// The thesis' model instead of DESIGN.md's: each contact pushes at one point, the centroid
+  /// of its point-set, so no contact resists twisting (for comparison; off by default).
+  bool single_point_of_action = false;
 };
 
 /// Why a scene cannot be analysed: two objects penetrating by more than ε (refine first),
@@ -87,13 +92,16 @@ class SupportAnalyzer {
   /// (CheckNeighbourhood) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
   /// Both checks use the friction margin of SupportOptions. Objects alone are settled
-  /// first; a neighbourhood that fails then is blamed on the object it was built around.
+  /// first; then every object whose neighbourhood fails moves, all judged on the same
+  /// objects gone (so the order of the objects does not matter), and so on.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
 
  private:
   // CheckObject and CheckNeighbourhood with friction movable_friction·μ on contacts between
   // movable objects.
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, double movable_friction) const;
+  // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
+  std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
   EquilibriumResult Jointly(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed,
                             double movable_friction) const;
 
@@ -108,8 +116,13 @@ class SupportAnalyzer {
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
   // The movable_friction the cascade gives each object alone and jointly with its
   // neighbourhood: friction_margin where it rests with that much with nothing removed, else
-  // 1, else (jointly) 0 for "not checked" (see WouldMove).
-  std::vector<double> alone_friction_, jointly_friction_;
+  // 1, else (jointly) 0 for "not checked" (see WouldMove). Found on the first WouldMove.
+  struct CascadeFriction {
+    std::once_flag found;
+    std::vector<double> alone, jointly;
+  };
+  const CascadeFriction& FindCascadeFriction() const;
+  std::unique_ptr<CascadeFriction> cascade_friction_ = std::make_unique<CascadeFriction>();
 };
 
 }  // namespace pilesafe

@@ -17,6 +17,7 @@ pilesafe_unit_test(sat_fcl_oracle_test collision/sat_fcl_oracle_test.cc LINKS pi
 pilesafe_unit_test(contact_test contact/contact_test.cc LINKS pilesafe::contact)
 pilesafe_unit_test(act_test support/act_test.cc LINKS pilesafe::support)
 pilesafe_unit_test(statics_test support/statics_test.cc LINKS pilesafe::support)
+pilesafe_unit_test(support_analyzer_test support/support_analyzer_test.cc LINKS pilesafe::support pilesafe::io)
 pilesafe_unit_test(cso_decision_test decide/cso_decision_test.cc LINKS pilesafe::decide pilesafe::io)
 pilesafe_unit_test(possible_worlds_test decide/possible_worlds_test.cc LINKS pilesafe::decide)
 pilesafe_unit_test(pair_features_test learn/pair_features_test.cc LINKS pilesafe::learn)

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -80,24 +81,35 @@ std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::s
 int RunAnalysisTable(const EvalSupportOptions& options) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} | {:>7} {:>8} {:>8} | {:>6} {:>6} | {:>9} {:>9}\n", "kind", "N", "piles", "points",
-               "segments", "polygons", "ACT", "SUPP", "GET ms", "SET ms");
+    fmt::print("{:<9} {:>4} {:>5} | {:>7} {:>8} {:>8} | {:>6} {:>6} {:>7} {:>8} | {:>9} {:>9}\n", "kind", "N", "piles",
+               "points", "segments", "polygons", "ACT", "SUPP", "thesis", "disagree", "GET ms", "SET ms");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
-      double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, get_ms = 0, set_ms = 0;
+      double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, thesis_supp = 0, disagree = 0, get_ms = 0,
+             set_ms = 0;
       int piles = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
         std::vector<bool> is_static;
         for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-        auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+        const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
         const auto t0 = std::chrono::steady_clock::now();
-        const SupportAnalyzer analyzer(std::move(polyhedra), is_static, {scene.contact_tolerance, scene.friction_max});
+        const SupportAnalyzer analyzer(polyhedra, is_static, {scene.contact_tolerance, scene.friction_max});
         act += static_cast<double>(analyzer.Act().size());
         const auto t1 = std::chrono::steady_clock::now();
-        supp += static_cast<double>(analyzer.DirectSupport().size());
+        const auto direct = analyzer.DirectSupport();
         const auto t2 = std::chrono::steady_clock::now();
+        supp += static_cast<double>(direct.size());
+        // The thesis' model: one point of action per contact.
+        SupportOptions thesis{scene.contact_tolerance, scene.friction_max};
+        thesis.single_point_of_action = true;
+        const auto by_thesis = SupportAnalyzer(polyhedra, is_static, thesis).DirectSupport();
+        thesis_supp += static_cast<double>(by_thesis.size());
+        std::vector<std::pair<int, int>> differ;
+        std::set_symmetric_difference(direct.begin(), direct.end(), by_thesis.begin(), by_thesis.end(),
+                                      std::back_inserter(differ));
+        disagree += static_cast<double>(differ.size());
         get_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
         set_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
         for (const auto& c : analyzer.contacts()) {
@@ -106,11 +118,13 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
       }
       const double k = std::max(piles, 1);
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"point", points / k}, {"segment", segments / k},
-                      {"polygon", polygons / k}, {"act", act / k}, {"supp", supp / k}, {"get_ms", get_ms / k},
+                      {"polygon", polygons / k}, {"act", act / k}, {"supp", supp / k},
+                      {"supp_single_point_of_action", thesis_supp / k}, {"disagree", disagree / k}, {"get_ms", get_ms / k},
                       {"set_ms", set_ms / k}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} | {:>7.1f} {:>8.1f} {:>8.1f} | {:>6.1f} {:>6.1f} | {:>9.1f} {:>9.1f}\n", kind, n,
-                   piles, points / k, segments / k, polygons / k, act / k, supp / k, get_ms / k, set_ms / k);
+        fmt::print("{:<9} {:>4} {:>5} | {:>7.1f} {:>8.1f} {:>8.1f} | {:>6.1f} {:>6.1f} {:>7.1f} {:>8.1f} | {:>9.1f} {:>9.1f}\n",
+                   kind, n, piles, points / k, segments / k, polygons / k, act / k, supp / k, thesis_supp / k,
+                   disagree / k, get_ms / k, set_ms / k);
         std::fflush(stdout);
       }
     }

@@ -36,8 +36,9 @@ Moves OracleMoves(const Scene& scene) {
 Moves PilesafeMoves(const Scene& scene) {
   std::vector<bool> is_static;
   for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, scene.name), is_static,
-                                 {scene.contact_tolerance, scene.friction_max});
+  const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+  const SupportAnalyzer analyzer(polyhedra, is_static, {scene.contact_tolerance, scene.friction_max},
+                                 ObjectMasses(scene.objects, polyhedra));
   Moves out;
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
     if (is_static[i]) continue;
@@ -63,7 +64,8 @@ TEST(RemovalOracleTest, PlankAcrossTwoSupports) {
 
 TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
   for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
-                           "slope_stopper_mu05.json"}) {
+                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
+                           "board_on_mat_with_stopper.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
@@ -75,7 +77,7 @@ TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
-                           "slope_stopper_mu05.json"}) {
+                           "slope_stopper_mu05.json", "board_on_braced_light_box.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     EXPECT_EQ(PilesafeMoves(scene), OracleMoves(scene)) << file;
   }

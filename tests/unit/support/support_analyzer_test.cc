@@ -1,0 +1,105 @@
+// The cascade of the support analysis on hand-built scenes: joint equilibrium, the friction
+// margin, the thesis' point of action, and independence of the order of the objects.
+#include "core/support/support_analyzer.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/io/scene_io.h"
+
+namespace pilesafe {
+namespace {
+
+const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
+using Moves = std::map<std::string, std::vector<std::string>>;
+
+SupportAnalyzer Analyse(const Scene& scene, SupportOptions options) {
+  std::vector<bool> is_static;
+  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
+  auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+  auto masses = ObjectMasses(scene.objects, polyhedra);
+  return SupportAnalyzer(std::move(polyhedra), is_static, options, std::move(masses));
+}
+
+SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
+
+// The thesis' statics: each object alone, its neighbours held, no margin.
+SupportOptions Thesis(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max, 0, 1.0}; }
+
+int Index(const Scene& scene, const std::string& id) { return *scene.FindObject(id); }
+
+// removed id -> sorted ids of its cascade, for every movable object.
+Moves Cascades(const Scene& scene, const SupportOptions& options) {
+  const SupportAnalyzer analyzer = Analyse(scene, options);
+  Moves out;
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    if (scene.objects[i].is_static) continue;
+    auto& moved = out[scene.objects[i].id];
+    for (int x : analyzer.WouldMove(i)) moved.push_back(scene.objects[x].id);
+    std::sort(moved.begin(), moved.end());
+  }
+  return out;
+}
+
+TEST(SupportAnalyzerTest, JointEquilibriumSeesALightBoxPushedOver) {
+  // A 10 kg board leans on a 1 kg box, braced by a 50 kg one. Alone, each object rests
+  // once the brace goes (the board on the held box, the box with nothing pushing it);
+  // together the board pushes the light box over (Bullet agrees: removal_oracle_test).
+  const Scene scene = ReadSceneFile(kData / "board_on_braced_light_box.json");
+  EXPECT_EQ(Cascades(scene, Defaults(scene)),
+            (Moves{{"board", {}}, {"light_box", {"board"}}, {"brace", {"board", "light_box"}}}));
+  EXPECT_EQ(Cascades(scene, Thesis(scene))["brace"], std::vector<std::string>{})
+      << "the thesis' statics calls the brace safe";
+}
+
+TEST(SupportAnalyzerTest, JointEquilibriumDependsOnTheMasses) {
+  // The same scene with the light box as heavy as the brace: nothing tips.
+  Scene scene = ReadSceneFile(kData / "board_on_braced_light_box.json");
+  scene.objects[Index(scene, "light_box")].mass = 50.0;
+  EXPECT_EQ(Cascades(scene, Defaults(scene))["brace"], std::vector<std::string>{});
+}
+
+TEST(SupportAnalyzerTest, FrictionMarginAppliesToContactsWithMovableObjects) {
+  // A board leaning at 50° needs friction 0.6 at its foot, on a movable mat, once the
+  // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet); with the default margin the
+  // cascade asks for 0.4 on movable contacts, since the board needed no more before.
+  const Scene scene = ReadSceneFile(kData / "board_on_mat_with_stopper.json");
+  const int stopper = Index(scene, "stopper"), board = Index(scene, "board");
+  EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{board});
+  SupportOptions no_margin = Defaults(scene);
+  no_margin.friction_margin = 1.0;
+  EXPECT_EQ(Analyse(scene, no_margin).WouldMove(stopper), std::vector<int>{});
+  // On a static slope the margin does not apply: the hand-built slope scenes keep their
+  // exact friction answers (removal_oracle_test).
+}
+
+TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
+  for (const char* file : {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json",
+                           "board_on_braced_light_box.json", "board_on_mat_with_stopper.json"}) {
+    Scene scene = ReadSceneFile(kData / file);
+    const Moves forward = Cascades(scene, Defaults(scene));
+    std::reverse(scene.objects.begin(), scene.objects.end());
+    EXPECT_EQ(Cascades(scene, Defaults(scene)), forward) << file;
+  }
+}
+
+TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
+  // The top box (0.4 m) of the stack shifted by 0.1 m on the middle one (0.5 m): its weight
+  // acts at x = 0.1, inside the contact rectangle x ∈ [−0.1, 0.25] but not over its centre
+  // (0.075), where the thesis puts the one force.
+  Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  const int top = Index(scene, "top");
+  scene.objects[top].pose.p_WB.x() += 0.1;
+  const std::vector<bool> none(scene.objects.size(), false);
+  EXPECT_TRUE(Analyse(scene, Defaults(scene)).CheckObject(top, none).at_rest);
+  SupportOptions thesis = Defaults(scene);
+  thesis.single_point_of_action = true;
+  EXPECT_FALSE(Analyse(scene, thesis).CheckObject(top, none).at_rest);
+}
+
+}  // namespace
+}  // namespace pilesafe
