@@ -28,12 +28,9 @@ std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& w
 
 Decision DecideCso(const SupportAnalyzer& analyzer, const std::vector<std::string>& ids) {
   const auto& polyhedra = analyzer.polyhedra();
-  std::vector<std::vector<int>> would_move(polyhedra.size());
-  std::vector<double> heights(polyhedra.size());
-  for (size_t x = 0; x < polyhedra.size(); ++x) {
-    heights[x] = polyhedra[x].centroid().z();
-    if (!analyzer.is_static()[x]) would_move[x] = analyzer.WouldMove(static_cast<int>(x));
-  }
+  const std::vector<std::vector<int>> would_move = analyzer.WouldMoveAll();
+  std::vector<double> heights;
+  for (const auto& body : polyhedra) heights.push_back(body.centroid().z());
   Decision decision;
   decision.ranking = RankByWouldMove(would_move, heights, analyzer.is_static(), ids);
   decision.any_safe = !decision.ranking.empty() && decision.ranking.front().expected_cost == 0.0;

@@ -43,9 +43,9 @@ std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, cons
   }
   const int n = static_cast<int>(pile.objects.size());
   std::vector<std::vector<bool>> moves(n, std::vector<bool>(n, false));  // moves[x][y]: y ∈ would_move(x)
+  const auto would_move = analyzer.WouldMoveAll();
   for (int x = 0; x < n; ++x) {
-    if (is_static[x]) continue;
-    for (int y : analyzer.WouldMove(x)) moves[x][y] = true;
+    for (int y : would_move[x]) moves[x][y] = true;
   }
   const auto descriptors =
       DescribeObjects(polyhedra, ScanPointsInWorld(scan.points_S, X_WS), FloorHeight(pile), options.features);

@@ -100,12 +100,9 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
   graph.act = analyzer.Act();
   const auto direct_pairs = analyzer.DirectSupport();
   const std::set<std::pair<int, int>> direct(direct_pairs.begin(), direct_pairs.end());
-  for (size_t z = 0; z < scene.objects.size(); ++z) {
-    if (graph.is_static[z]) continue;
-    for (int x : analyzer.WouldMove(static_cast<int>(z))) {
-      const int a = static_cast<int>(z);
-      graph.supp.push_back({a, x, 1.0, direct.contains({a, x})});
-    }
+  const auto would_move = analyzer.WouldMoveAll();
+  for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {
+    for (int x : would_move[z]) graph.supp.push_back({z, x, 1.0, direct.contains({z, x})});
   }
   graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return graph;

@@ -43,30 +43,29 @@ void AddWrench(const std::vector<Body>& bodies, const ContactPoint& point, const
   if (point.reaction >= 0) wrench.segment<6>(6 * point.reaction) -= WrenchOn(bodies[point.reaction], point.p_W, f);
 }
 
-// Lawson–Hanson non-negative least squares: argmin ‖A x − b‖ over x ≥ 0.
+// Lawson–Hanson non-negative least squares: argmin ‖A x − b‖ over x ≥ 0. Only the passive
+// columns (at most about as many as A has rows) enter the products but one: Aᵀ r per step.
 Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   const Eigen::Index n = A.cols();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<bool> passive(n, false);
+  std::vector<Eigen::Index> set;  // the passive columns
+  Eigen::VectorXd residual = b;   // b − A x
   constexpr double kTol = 1e-13;
   for (int outer = 0; outer < 3 * n + 10; ++outer) {
-    const Eigen::VectorXd w = A.transpose() * (b - A * x);
+    const Eigen::VectorXd w = A.transpose() * residual;
     Eigen::Index best = -1;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (!passive[j] && w(j) > kTol && (best < 0 || w(j) > w(best))) best = j;
     }
     if (best < 0) break;
     passive[best] = true;
+    set.push_back(best);
     for (int inner = 0; inner < 3 * n + 10; ++inner) {
-      std::vector<Eigen::Index> set;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (passive[j]) set.push_back(j);
-      }
       Eigen::MatrixXd As(A.rows(), static_cast<Eigen::Index>(set.size()));
       for (size_t k = 0; k < set.size(); ++k) As.col(k) = A.col(set[k]);
       const Eigen::VectorXd s_set = As.completeOrthogonalDecomposition().solve(b);
       if ((s_set.array() > 0).all()) {
-        x.setZero();
         for (size_t k = 0; k < set.size(); ++k) x(set[k]) = s_set(k);
         break;
       }
@@ -75,14 +74,20 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
       for (size_t k = 0; k < set.size(); ++k) {
         if (s_set(k) <= 0) alpha = std::min(alpha, x(set[k]) / (x(set[k]) - s_set(k)));
       }
+      std::vector<Eigen::Index> kept;
       for (size_t k = 0; k < set.size(); ++k) {
         x(set[k]) += alpha * (s_set(k) - x(set[k]));
         if (x(set[k]) <= kTol) {
           x(set[k]) = 0.0;
           passive[set[k]] = false;
+        } else {
+          kept.push_back(set[k]);
         }
       }
+      set = std::move(kept);
     }
+    residual = b;
+    for (Eigen::Index j : set) residual -= x(j) * A.col(j);
   }
   return x;
 }

@@ -16,6 +16,20 @@ namespace {
 
 double LengthScale(const ConvexPolyhedron& body) { return std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6); }
 
+unsigned Workers() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 8u)); }
+
+// Runs work(worker, x) for every x in [0, n), split over Workers() threads.
+template <typename Work>
+void ParallelFor(int n, Work work) {
+  const unsigned workers = Workers();
+  const auto run = [&](unsigned worker) {
+    for (int x = static_cast<int>(worker); x < n; x += static_cast<int>(workers)) work(worker, x);
+  };
+  std::vector<std::jthread> threads;
+  for (unsigned w = 1; w < workers; ++w) threads.emplace_back(run, w);
+  run(0);
+}  // the threads join here
+
 bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
   return std::any_of(objects.begin(), objects.end(), [&](int y) { return flag[y]; });
 }
@@ -175,29 +189,31 @@ EquilibriumResult SupportAnalyzer::Jointly(int x, const std::vector<bool>& gone,
 std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
   const int n = static_cast<int>(polyhedra_.size());
   // Each target X is independent: split the targets over the cores.
-  const unsigned workers = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  std::vector<std::vector<std::pair<int, int>>> found(workers);
-  const auto work = [&](unsigned worker) {
+  std::vector<std::vector<std::pair<int, int>>> found(Workers());
+  ParallelFor(n, [&](unsigned worker, int x) {
+    if (is_static_[x]) return;
     std::vector<bool> gone(n, false);
-    for (int x = static_cast<int>(worker); x < n; x += static_cast<int>(workers)) {
-      if (is_static_[x]) continue;
-      for (int z : Neighbours(x)) {
-        if (is_static_[z]) continue;  // a static object cannot be removed
-        gone[z] = true;
-        if (!CheckObject(x, gone).at_rest) found[worker].emplace_back(z, x);
-        gone[z] = false;
-      }
+    for (int z : Neighbours(x)) {
+      if (is_static_[z]) continue;  // a static object cannot be removed
+      gone[z] = true;
+      if (!CheckObject(x, gone).at_rest) found[worker].emplace_back(z, x);
+      gone[z] = false;
     }
-  };
-  std::vector<std::jthread> threads;
-  for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work, w);
-  work(0);
-  threads.clear();  // joins
+  });
   std::vector<std::pair<int, int>> supp;
   for (const auto& part : found) supp.insert(supp.end(), part.begin(), part.end());
   std::sort(supp.begin(), supp.end());
   supp.erase(std::unique(supp.begin(), supp.end()), supp.end());
   return supp;
+}
+
+std::vector<std::vector<int>> SupportAnalyzer::WouldMoveAll() const {
+  FindCascadeFriction();  // once, before the threads share it
+  std::vector<std::vector<int>> would_move(polyhedra_.size());
+  ParallelFor(static_cast<int>(polyhedra_.size()), [&](unsigned, int z) {
+    if (!is_static_[z]) would_move[z] = WouldMove(z);
+  });
+  return would_move;
 }
 
 std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held) const {

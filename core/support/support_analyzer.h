@@ -96,6 +96,9 @@ class SupportAnalyzer {
   /// objects gone (so the order of the objects does not matter), and so on.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
 
+  /// WouldMove(z) of every object (empty for static ones), in parallel over z.
+  std::vector<std::vector<int>> WouldMoveAll() const;
+
  private:
   // CheckObject and CheckNeighbourhood with friction movable_friction·μ on contacts between
   // movable objects.

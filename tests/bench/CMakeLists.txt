@@ -14,3 +14,7 @@ target_link_libraries(icso_bench PRIVATE pilesafe::decide pilesafe::learn benchm
 add_executable(capture_bench capture_bench.cc)
 pilesafe_target_defaults(capture_bench)
 target_link_libraries(capture_bench PRIVATE pilesafe::capture fmt::fmt benchmark::benchmark)
+
+add_executable(support_bench support_bench.cc)
+pilesafe_target_defaults(support_bench)
+target_link_libraries(support_bench PRIVATE pilesafe::decide pilesafe::sim fmt::fmt benchmark::benchmark)

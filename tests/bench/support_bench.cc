@@ -1,0 +1,112 @@
+// Full support analysis of a complete scene — contacts, ACT, direct SUPP, cascades of every
+// movable object and the CSO ranking (DecideCso) — with pilesafe's cascade (joint
+// equilibrium, friction margin) and, as the reference in the same run, the thesis' statics
+// (each object alone with its neighbours held).
+//
+// Scenes: generated barrel piles of 10, 25 and 50 (Bullet, seeds 1; the generator cannot
+// fit 100 of its barrels in the container yet), and a hand-built stack of 100 standing
+// barrels (two layers of 10 × 5, touching their neighbours flat face to flat face and the
+// layer below end to end): the 100-barrel target, on a regular rather than chaotic
+// pile.
+//
+//   build/release/tests/bench/support_bench [--benchmark_repetitions=3]
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include "core/decide/cso_decision.h"
+#include "core/sim/pile_generator.h"
+#include "core/support/support_analyzer.h"
+
+namespace pilesafe {
+namespace {
+
+Scene BarrelStack() {
+  Scene scene;
+  scene.name = "100 stacked barrels";
+  SceneObject floor;
+  floor.id = "floor";
+  floor.is_static = true;
+  floor.shape = Box{Eigen::Vector3d(8, 4, 0.2)};
+  floor.pose.p_WB = Eigen::Vector3d(0, 0, -0.1);
+  scene.objects.push_back(floor);
+  const Barrel barrel{0.18, 0.2, 0.6, 36};
+  // Turned by half a segment, a ring has flat faces towards ±x and ±y, at the apothem.
+  const double apothem = barrel.mid_radius * std::cos(std::numbers::pi / barrel.segments);
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(std::numbers::pi / barrel.segments, Eigen::Vector3d::UnitZ()));
+  for (int layer = 0; layer < 2; ++layer) {
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        SceneObject o;
+        o.id = fmt::format("B{}", scene.objects.size());
+        o.shape = barrel;
+        o.pose.q_WB = turn;
+        o.pose.p_WB = Eigen::Vector3d(2 * apothem * (i - 4.5), 2 * apothem * (j - 2), barrel.height * (layer + 0.5));
+        o.mass = 40.0;
+        scene.objects.push_back(o);
+      }
+    }
+  }
+  return scene;
+}
+
+const Scene& CachedScene(int objects) {
+  static std::map<int, Scene> scenes;
+  auto [it, added] = scenes.try_emplace(objects);
+  if (added) {
+    if (objects == 100) {
+      it->second = BarrelStack();
+    } else {
+      PileOptions options;
+      options.kind = "barrel";
+      options.objects = objects;
+      it->second = GeneratePile(options);
+    }
+  }
+  return it->second;
+}
+
+void FullAnalysis(benchmark::State& state, bool thesis) {
+  const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
+  std::vector<bool> is_static;
+  std::vector<std::string> ids;
+  for (const auto& o : scene.objects) {
+    is_static.push_back(o.is_static);
+    ids.push_back(o.id);
+  }
+  const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+  const auto masses = ObjectMasses(scene.objects, polyhedra);
+  SupportOptions options{scene.contact_tolerance, scene.friction_max};
+  if (thesis) {
+    options.joint_hops = 0;
+    options.friction_margin = 1.0;
+  }
+  size_t contacts = 0, supp = 0, unsafe = 0;
+  for (auto _ : state) {
+    const SupportAnalyzer analyzer(polyhedra, is_static, options, masses);
+    benchmark::DoNotOptimize(analyzer.Act());
+    supp = analyzer.DirectSupport().size();
+    const Decision decision = DecideCso(analyzer, ids);
+    contacts = analyzer.contacts().size();
+    unsafe = 0;
+    for (const auto& ranked : decision.ranking) unsafe += ranked.would_move.empty() ? 0 : 1;
+  }
+  state.counters["contacts"] = static_cast<double>(contacts);
+  state.counters["supp"] = static_cast<double>(supp);
+  state.counters["unsafe"] = static_cast<double>(unsafe);
+}
+
+void BM_FullAnalysis(benchmark::State& state) { FullAnalysis(state, false); }
+void BM_FullAnalysisThesisStatics(benchmark::State& state) { FullAnalysis(state, true); }
+
+BENCHMARK(BM_FullAnalysis)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FullAnalysisThesisStatics)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pilesafe
+
+BENCHMARK_MAIN();
