@@ -17,4 +17,5 @@ target_link_libraries(capture_bench PRIVATE pilesafe::capture fmt::fmt benchmark
 
 add_executable(support_bench support_bench.cc)
 pilesafe_target_defaults(support_bench)
-target_link_libraries(support_bench PRIVATE pilesafe::decide pilesafe::sim fmt::fmt benchmark::benchmark)
+target_link_libraries(support_bench PRIVATE pilesafe::decide pilesafe::sim pilesafe::io benchmark::benchmark)
+target_compile_definitions(support_bench PRIVATE PILESAFE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -4,62 +4,32 @@
 // (each object alone with its neighbours held).
 //
 // Scenes: generated barrel piles of 10, 25 and 50 (Bullet, seeds 1; the generator cannot
-// fit 100 of its barrels in the container yet), and a hand-built stack of 100 standing
-// barrels (two layers of 10 × 5, touching their neighbours flat face to flat face and the
-// layer below end to end): the 100-barrel target, on a regular rather than chaotic
-// pile.
+// fit 100 of its barrels in the container yet), and tests/data/barrel_stack_100.json, 100
+// standing barrels (two layers of 10 × 5, turned by half a segment so that neighbours touch
+// bulge to bulge and each top barrel stands end to end on the one below): the issue's
+// 100-barrel target, on a regular rather than chaotic pile.
 //
 //   build/release/tests/bench/support_bench [--benchmark_repetitions=3]
-#include <cmath>
+#include <filesystem>
 #include <map>
-#include <numbers>
 #include <string>
 
 #include <benchmark/benchmark.h>
-#include <fmt/format.h>
 
 #include "core/decide/cso_decision.h"
+#include "core/io/scene_io.h"
 #include "core/sim/pile_generator.h"
 #include "core/support/support_analyzer.h"
 
 namespace pilesafe {
 namespace {
 
-Scene BarrelStack() {
-  Scene scene;
-  scene.name = "100 stacked barrels";
-  SceneObject floor;
-  floor.id = "floor";
-  floor.is_static = true;
-  floor.shape = Box{Eigen::Vector3d(8, 4, 0.2)};
-  floor.pose.p_WB = Eigen::Vector3d(0, 0, -0.1);
-  scene.objects.push_back(floor);
-  const Barrel barrel{0.18, 0.2, 0.6, 36};
-  // Turned by half a segment, a ring has flat faces towards ±x and ±y, at the apothem.
-  const double apothem = barrel.mid_radius * std::cos(std::numbers::pi / barrel.segments);
-  const Eigen::Quaterniond turn(Eigen::AngleAxisd(std::numbers::pi / barrel.segments, Eigen::Vector3d::UnitZ()));
-  for (int layer = 0; layer < 2; ++layer) {
-    for (int i = 0; i < 10; ++i) {
-      for (int j = 0; j < 5; ++j) {
-        SceneObject o;
-        o.id = fmt::format("B{}", scene.objects.size());
-        o.shape = barrel;
-        o.pose.q_WB = turn;
-        o.pose.p_WB = Eigen::Vector3d(2 * apothem * (i - 4.5), 2 * apothem * (j - 2), barrel.height * (layer + 0.5));
-        o.mass = 40.0;
-        scene.objects.push_back(o);
-      }
-    }
-  }
-  return scene;
-}
-
 const Scene& CachedScene(int objects) {
   static std::map<int, Scene> scenes;
   auto [it, added] = scenes.try_emplace(objects);
   if (added) {
     if (objects == 100) {
-      it->second = BarrelStack();
+      it->second = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "barrel_stack_100.json");
     } else {
       PileOptions options;
       options.kind = "barrel";
