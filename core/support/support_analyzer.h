@@ -44,7 +44,9 @@ struct Inconsistency {
 /// Support analysis of a complete set of objects (thesis §5.2) under DESIGN.md's statics
 /// model: uniform density, forces at the vertices of each contact polygon or segment (or at
 /// its point) inside Coulomb cones of μ = friction_max, pushing only, normal-only on
-/// (near-)vertical planes (|n_z| < kVerticalPlaneBound). Static objects never move.
+/// (near-)vertical planes (|n_z| < kVerticalPlaneBound). Static objects never move. The
+/// direct relation (CheckObject, DirectSupport) is exactly that model; the cascade
+/// (WouldMove) adds joint equilibria and a friction margin (SupportOptions).
 ///
 /// The analyzer owns its polyhedra and contact network; queries are const and may run on
 /// several threads at once.
