@@ -117,11 +117,6 @@ EquilibriumResult SupportAnalyzer::CheckObject(int x, const std::vector<bool>& g
   return Alone(x, gone, 1.0);
 }
 
-EquilibriumResult SupportAnalyzer::CheckNeighbourhood(int x, const std::vector<bool>& gone,
-                                                      const std::vector<bool>& fixed) const {
-  return Jointly(x, gone, fixed, 1.0);
-}
-
 EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, double movable_friction) const {
   std::vector<ContactPoint> points;
   for (int k : contacts_of_[x]) {

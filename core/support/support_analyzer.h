@@ -76,11 +76,6 @@ class SupportAnalyzer {
   /// every other object is held where it is.
   EquilibriumResult CheckObject(int x, const std::vector<bool>& gone) const;
 
-  /// Whether movable object x can rest jointly with its movable neighbours up to
-  /// options.joint_hops contacts away (none gone or fixed), the objects flagged in `gone`
-  /// removed and those flagged in `fixed` (static or held) held where they are.
-  EquilibriumResult CheckNeighbourhood(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
-
   /// Direct SUPP(Z, X) (thesis Algorithm 5.2): with Z removed and every other object held,
   /// X cannot rest. Pairs (Z, X) sorted; analyses run in parallel over X.
   std::vector<std::pair<int, int>> DirectSupport() const;
@@ -90,8 +85,9 @@ class SupportAnalyzer {
   /// holds them). Sorted indices.
   ///
   /// An object loses equilibrium when it cannot rest alone (CheckObject) or, with
-  /// options.joint_hops ≥ 1, when it cannot rest jointly with its neighbourhood
-  /// (CheckNeighbourhood) although that neighbourhood could with nothing removed (where our
+  /// options.joint_hops ≥ 1, when it cannot rest jointly with its neighbourhood (its
+  /// movable neighbours up to joint_hops contacts away, none gone or held, those further
+  /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
   /// Both checks use the friction margin of SupportOptions. Objects alone are settled
   /// first; then every object whose neighbourhood fails moves, all judged on the same
@@ -102,8 +98,8 @@ class SupportAnalyzer {
   std::vector<std::vector<int>> WouldMoveAll() const;
 
  private:
-  // CheckObject and CheckNeighbourhood with friction movable_friction·μ on contacts between
-  // movable objects.
+  // CheckObject, and the joint equilibrium of x's neighbourhood (`fixed`: static or held),
+  // with friction movable_friction·μ on contacts between movable objects.
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, double movable_friction) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
