@@ -45,7 +45,8 @@ using RawPublish = std::function<bool(const RawSample&)>;
 
 // How to read and write one DDS type as raw bytes.
 struct TypeBinding {
-  std::string idl_file;  // relative to idl/
+  std::string type_name;  // the DDS (ROS 2) type name
+  std::string idl_file;   // relative to idl/
   std::function<std::unique_ptr<Subscription>(DdsNode&, const std::string&, const std::string&, RawCallback)> subscribe;
   std::function<RawPublish(DdsNode&, const std::string&, const std::string&)> writer;
 };
@@ -53,7 +54,7 @@ struct TypeBinding {
 template <class PubSubType>
 TypeBinding Bind(std::string idl_file) {
   using Raw = RawPubSubType<PubSubType>;
-  return {std::move(idl_file),
+  return {PubSubType().getName(), std::move(idl_file),
           [](DdsNode& node, const std::string& topic, const std::string& profile, RawCallback on_sample) {
             return node.Subscribe<Raw>(topic, profile, std::move(on_sample));
           },
@@ -66,34 +67,30 @@ TypeBinding Bind(std::string idl_file) {
 // Topic name → (binding, profile).
 struct TopicEntry {
   TypeBinding binding;
-  std::string type_name;
   std::string profile;
 };
 
 const std::map<std::string, TopicEntry>& Table() {
   static const std::map<std::string, TopicEntry> table = [] {
     std::map<std::string, TopicEntry> t;
-    const auto add = [&](const std::string& name, TypeBinding binding, std::string type_name, const char* profile) {
-      t.emplace(name, TopicEntry{std::move(binding), std::move(type_name), profile});
+    const auto add = [&](const std::string& name, TypeBinding binding, const char* profile) {
+      t.emplace(name, TopicEntry{std::move(binding), profile});
     };
-    const auto name_of = [](auto type) { return type.getName(); };
-    add(topics::kDetected, Bind<pilesafe_msgs::msg::DetectedObjectsPubSubType>("pilesafe_msgs/msg/DetectedObjects.idl"),
-        name_of(pilesafe_msgs::msg::DetectedObjectsPubSubType()), profiles::kObjects);
-    add(topics::kRefined, Bind<pilesafe_msgs::msg::RefinedObjectsPubSubType>("pilesafe_msgs/msg/RefinedObjects.idl"),
-        name_of(pilesafe_msgs::msg::RefinedObjectsPubSubType()), profiles::kObjects);
-    add(topics::kGraph, Bind<pilesafe_msgs::msg::SupportGraphPubSubType>("pilesafe_msgs/msg/SupportGraph.idl"),
-        name_of(pilesafe_msgs::msg::SupportGraphPubSubType()), profiles::kObjects);
-    add(topics::kCandidates, Bind<pilesafe_msgs::msg::CandidatesPubSubType>("pilesafe_msgs/msg/Candidates.idl"),
-        name_of(pilesafe_msgs::msg::CandidatesPubSubType()), profiles::kCandidates);
-    add(topics::kCellEvents, Bind<pilesafe_msgs::msg::CellEventPubSubType>("pilesafe_msgs/msg/CellEvent.idl"),
-        name_of(pilesafe_msgs::msg::CellEventPubSubType()), profiles::kObjects);
-    add(topics::kHealth, Bind<pilesafe_msgs::msg::HealthPubSubType>("pilesafe_msgs/msg/Health.idl"),
-        name_of(pilesafe_msgs::msg::HealthPubSubType()), profiles::kHealth);
+    namespace msg = pilesafe_msgs::msg;
+    add(topics::kDetected, Bind<msg::DetectedObjectsPubSubType>("pilesafe_msgs/msg/DetectedObjects.idl"),
+        profiles::kObjects);
+    add(topics::kRefined, Bind<msg::RefinedObjectsPubSubType>("pilesafe_msgs/msg/RefinedObjects.idl"),
+        profiles::kObjects);
+    add(topics::kGraph, Bind<msg::SupportGraphPubSubType>("pilesafe_msgs/msg/SupportGraph.idl"), profiles::kObjects);
+    add(topics::kCandidates, Bind<msg::CandidatesPubSubType>("pilesafe_msgs/msg/Candidates.idl"),
+        profiles::kCandidates);
+    add(topics::kCellEvents, Bind<msg::CellEventPubSubType>("pilesafe_msgs/msg/CellEvent.idl"), profiles::kObjects);
+    add(topics::kHealth, Bind<msg::HealthPubSubType>("pilesafe_msgs/msg/Health.idl"), profiles::kHealth);
     for (const char* sensor : {"kinect", "sr4000", "fotonic", "sick_lms200"}) {
       add(topics::Points(sensor), Bind<sensor_msgs::msg::PointCloud2PubSubType>("sensor_msgs/msg/PointCloud2.idl"),
-          name_of(sensor_msgs::msg::PointCloud2PubSubType()), profiles::kSensorData);
+          profiles::kSensorData);
       add(topics::Mounting(sensor), Bind<geometry_msgs::msg::PoseStampedPubSubType>("geometry_msgs/msg/PoseStamped.idl"),
-          name_of(geometry_msgs::msg::PoseStampedPubSubType()), profiles::kLatched);
+          profiles::kLatched);
     }
     return t;
   }();
@@ -126,7 +123,7 @@ std::int64_t NowNs() {
 
 std::vector<CaptureTopic> KnownTopics() {
   std::vector<CaptureTopic> out;
-  for (const auto& [name, entry] : Table()) out.push_back({name, entry.type_name, ReadIdl(entry.binding.idl_file), entry.profile});
+  for (const auto& [name, entry] : Table()) out.push_back({name, entry.binding.type_name, ReadIdl(entry.binding.idl_file), entry.profile});
   return out;
 }
 
@@ -180,7 +177,7 @@ CaptureRecorder::CaptureRecorder(DdsNode& node, const std::filesystem::path& pat
     entries.push_back(&entry);
     auto* t = header.add_topics();
     t->set_name(name);
-    t->set_type_name(entry.type_name);
+    t->set_type_name(entry.binding.type_name);
     t->set_idl(ReadIdl(entry.binding.idl_file));
     t->set_profile(entry.profile);
   }
@@ -329,9 +326,9 @@ std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, con
   for (size_t i = 0; i < topics.size(); ++i) {
     if (!wanted[i]) continue;
     const TopicEntry& entry = Entry(topics[i].name);
-    if (entry.type_name != topics[i].type_name) {
+    if (entry.binding.type_name != topics[i].type_name) {
       throw InputError(fmt::format("{} was recorded as type {}, this pilesafe publishes it as {}", topics[i].name,
-                                   topics[i].type_name, entry.type_name));
+                                   topics[i].type_name, entry.binding.type_name));
     }
     writers[i] = entry.binding.writer(node, topics[i].name, topics[i].profile);
   }
