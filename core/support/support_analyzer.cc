@@ -50,6 +50,13 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
+  neighbours_.resize(polyhedra_.size());
+  for (size_t x = 0; x < polyhedra_.size(); ++x) {
+    auto& out = neighbours_[x];
+    for (int k : contacts_of_[x]) out.push_back(contacts_[k].a == static_cast<int>(x) ? contacts_[k].b : contacts_[k].a);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
 }
 
 const SupportAnalyzer::CascadeFriction& SupportAnalyzer::FindCascadeFriction() const {
@@ -64,9 +71,10 @@ const SupportAnalyzer::CascadeFriction& SupportAnalyzer::FindCascadeFriction() c
       if (is_static_[x]) continue;
       if (Alone(x, none, margin).at_rest) friction.alone[x] = margin;
       if (options_.joint_hops == 0) continue;
-      if (Jointly(x, none, is_static_, margin).at_rest) {
+      const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
+      if (Jointly(members, none, margin).at_rest) {
         friction.jointly[x] = margin;
-      } else if (Jointly(x, none, is_static_, 1.0).at_rest) {
+      } else if (Jointly(members, none, 1.0).at_rest) {
         friction.jointly[x] = 1.0;
       }
     }
@@ -81,13 +89,6 @@ std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& cont
   return {centroid / static_cast<double>(contact.points_W.size())};
 }
 
-std::vector<int> SupportAnalyzer::Neighbours(int x) const {
-  std::vector<int> out;
-  for (int k : contacts_of_[x]) out.push_back(contacts_[k].a == x ? contacts_[k].b : contacts_[k].a);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
 
 std::vector<std::pair<int, int>> SupportAnalyzer::Act() const { return FindActRelations(contacts_); }
 
@@ -149,9 +150,8 @@ std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>
   return members;
 }
 
-EquilibriumResult SupportAnalyzer::Jointly(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed,
+EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
                                            double movable_friction) const {
-  const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
   std::vector<int> body_of(polyhedra_.size(), -1);
   std::vector<Body> bodies;
   for (int m : members) {
@@ -239,7 +239,7 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       if (gone[x] || fixed[x] || friction.jointly[x] == 0.0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
-      if (near_gone && !Jointly(x, gone, fixed, friction.jointly[x]).at_rest) failed.push_back(x);
+      if (near_gone && !Jointly(members, gone, friction.jointly[x]).at_rest) failed.push_back(x);
     }
     for (int x : failed) move(x);
     changed = !failed.empty();

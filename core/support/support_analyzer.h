@@ -63,7 +63,7 @@ class SupportAnalyzer {
   const std::vector<Contact>& contacts() const { return contacts_; }
 
   /// The objects in contact with x, sorted, each once.
-  std::vector<int> Neighbours(int x) const;
+  const std::vector<int>& Neighbours(int x) const { return neighbours_[x]; }
 
   /// ACT(upper, lower) pairs (Proposition 5.1), sorted.
   std::vector<std::pair<int, int>> Act() const;
@@ -98,12 +98,12 @@ class SupportAnalyzer {
   std::vector<std::vector<int>> WouldMoveAll() const;
 
  private:
-  // CheckObject, and the joint equilibrium of x's neighbourhood (`fixed`: static or held),
-  // with friction movable_friction·μ on contacts between movable objects.
+  // CheckObject, and the joint equilibrium of a neighbourhood (NeighbourhoodOf; objects
+  // outside it held), with friction movable_friction·μ on contacts between movable objects.
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, double movable_friction) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
-  EquilibriumResult Jointly(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed,
+  EquilibriumResult Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
                             double movable_friction) const;
 
   // x and its movable neighbours up to options_.joint_hops contacts away, x first.
@@ -115,6 +115,7 @@ class SupportAnalyzer {
   std::vector<double> masses_;
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
+  std::vector<std::vector<int>> neighbours_;   // Neighbours(x)
   // The movable_friction the cascade gives each object alone and jointly with its
   // neighbourhood: friction_margin where it rests with that much with nothing removed, else
   // 1, else (jointly) 0 for "not checked" (see WouldMove). Found on the first WouldMove.
