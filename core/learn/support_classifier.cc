@@ -322,7 +322,10 @@ SupportClassifier SupportClassifier::Load(const std::filesystem::path& path) {
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not a JSON model file: {}", source, e.what()));
+    // The parser quotes what it last read, which can be most of a damaged file.
+    const std::string what = e.what();
+    throw InputError(fmt::format("{}: not a JSON model file: {}", source,
+                                 what.size() > 300 ? what.substr(0, 300) + "…" : what));
   }
   try {
     if (!j.is_object() || j.value("format", "") != kFormat) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -46,7 +47,8 @@ TEST_P(ClassifierTest, LearnsARuleAndSurvivesSaveAndLoad) {
   }
   EXPECT_GT(right, 0.85 * test.size()) << ClassifierName(GetParam());
 
-  const auto path = std::filesystem::path(::testing::TempDir()) / "model.json";
+  // One file per classifier: ctest runs the three in parallel.
+  const auto path = std::filesystem::path(::testing::TempDir()) / fmt::format("model_{}.json", ClassifierName(GetParam()));
   model.Save(path);
   const SupportClassifier loaded = SupportClassifier::Load(path);
   EXPECT_EQ(loaded.kind(), GetParam());
