@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/geometry/rough_atan2.h"
 
 namespace pilesafe {
 namespace {
@@ -28,19 +29,6 @@ void AddUniqueDirection(const Eigen::Vector3d& d, std::vector<Eigen::Vector3d>* 
     if (IsParallel(u, d)) return;
   }
   set->push_back(d);
-}
-
-// atan2(y, x) to within 0.004 rad (a first-order correction of z·π/4), far cheaper than
-// std::atan2. Callers must tolerate that error.
-double RoughAtan2(double y, double x) {
-  constexpr double kPi = std::numbers::pi;
-  const double ax = std::abs(x), ay = std::abs(y);
-  if (ax == 0.0 && ay == 0.0) return 0.0;
-  const double z = std::min(ax, ay) / std::max(ax, ay);
-  double angle = z * (kPi / 4 + 0.273 * (1.0 - z));
-  if (ay > ax) angle = kPi / 2 - angle;
-  if (x < 0.0) angle = kPi - angle;
-  return y < 0.0 ? -angle : angle;
 }
 
 // max over the ring's unit vertices k of x cos θk + y sin θk.

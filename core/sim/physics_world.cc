@@ -6,6 +6,7 @@
 #include <LinearMath/btConvexHullComputer.h>
 
 #include "core/geometry/convex_polyhedron.h"
+#include "core/sim/ring_hull_shape.h"
 
 namespace pilesafe {
 
@@ -60,6 +61,23 @@ int PhysicsWorld::Add(const SceneObject& object) {
     shape = std::make_unique<btBoxShape>(ToBt(box->size / 2.0));  // margin inside the box
     shape->setMargin(std::min(margin, box->size.minCoeff() / 4.0));
     volume = box->size.prod();
+  } else if (!std::holds_alternative<Convex>(object.shape)) {  // a cylinder or a barrel
+    const auto local = ConvexPolyhedron::FromShape(object.shape, Pose{});
+    volume = local.volume();  // centred on its frame's origin by symmetry
+    std::vector<RingHullShape::Ring> rings;
+    int segments = 0;
+    if (const auto* cylinder = std::get_if<Cylinder>(&object.shape)) {
+      segments = cylinder->segments;
+      rings = {{cylinder->radius, -cylinder->height / 2}, {cylinder->radius, cylinder->height / 2}};
+    } else {
+      const auto& barrel = std::get<Barrel>(object.shape);
+      segments = barrel.segments;
+      rings = {{barrel.end_radius, -barrel.height / 2}, {barrel.mid_radius, 0.0}, {barrel.end_radius, barrel.height / 2}};
+    }
+    auto hull = std::make_unique<RingHullShape>(rings, segments, margin, ToBt(InertiaDiagonalPerKg(local, centre_B)));
+    hull->setMargin(margin);
+    hull->recalcLocalAabb();  // the cached box includes the margin of the time it is made
+    shape = std::move(hull);
   } else {
     const auto local = ConvexPolyhedron::FromShape(object.shape, Pose{});
     centre_B = local.centroid();
@@ -72,8 +90,8 @@ int PhysicsWorld::Add(const SceneObject& object) {
     shrunk.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), margin, 0.25);
     auto hull = std::make_unique<btConvexHullShape>();
     for (int i = 0; i < shrunk.vertices.size(); ++i) hull->addPoint(shrunk.vertices[i], false);
-    hull->recalcLocalAabb();
     hull->setMargin(margin);
+    hull->recalcLocalAabb();
     shape = std::move(hull);
   }
   const bool movable = !object.is_static;
@@ -162,6 +180,25 @@ bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angu
     if (quiet >= quiet_steps_needed) return true;
   }
   return false;
+}
+
+// Σ over the tetrahedra (centre, a, b, c) of a fan of each face: ∫ r rᵀ dV = V/20 (Σ vᵢvᵢᵀ + (Σ vᵢ)(Σ vᵢ)ᵀ).
+Eigen::Vector3d InertiaDiagonalPerKg(const ConvexPolyhedron& polyhedron, const Eigen::Vector3d& centre) {
+  Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();
+  double volume = 0.0;
+  for (const auto& face : polyhedron.faces()) {
+    const Eigen::Vector3d a = polyhedron.vertices()[face.loop[0]] - centre;
+    for (size_t i = 1; i + 1 < face.loop.size(); ++i) {
+      const Eigen::Vector3d b = polyhedron.vertices()[face.loop[i]] - centre;
+      const Eigen::Vector3d c = polyhedron.vertices()[face.loop[i + 1]] - centre;
+      const double v = a.dot(b.cross(c)) / 6.0;
+      const Eigen::Vector3d sum = a + b + c;
+      second_moment += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+      volume += v;
+    }
+  }
+  second_moment /= volume;
+  return Eigen::Vector3d::Constant(second_moment.trace()) - second_moment.diagonal();
 }
 
 bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics) {

@@ -70,6 +70,11 @@ class PhysicsWorld {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The diagonal of a uniform solid polyhedron's inertia tensor about `centre`, per kilogram
+/// (m²), in the polyhedron's frame: its principal moments when the frame's axes are
+/// principal, as for a cylinder or a barrel about its centre.
+Eigen::Vector3d InertiaDiagonalPerKg(const ConvexPolyhedron& polyhedron, const Eigen::Vector3d& centre);
+
 /// Settles for up to half of `max_seconds`; when the pile keeps rocking, settles again for the
 /// other half with heavy damping (a state it comes to rest in is a valid rest whatever the
 /// damping), then restores `physics`' damping. Returns whether it came to rest.

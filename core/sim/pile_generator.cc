@@ -136,9 +136,11 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   for (int round = 0; round < 4 && !pending.empty(); ++round) {
     const int gate = world.Add(Gate());
     if (!DropAll(pending, depth, draw, world, &placed, &body)) return "no room left to drop objects";
-    if (!SettleDamped(world, options.max_settle_seconds, physics)) return "did not settle";
+    // Whether or not every body comes below the settling speeds within the bound (piles keep
+    // jittering at a few cm/s), what counts is the rest check below, on displacements.
+    SettleDamped(world, options.max_settle_seconds, physics);
     world.Remove(gate);
-    if (!SettleDamped(world, options.max_settle_seconds, physics)) return "did not settle with the front open";
+    SettleDamped(world, options.max_settle_seconds, physics);
     for (size_t k = 0; k < placed.size();) {
       if (Container::Contains(world.pose(body[k]).p_WB)) {  // in, or out over the front
         ++k;
@@ -177,8 +179,7 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   awake.physics.allow_sleep = false;
   for (int round = 0; !RunRemovalOracle(scene.objects, {-1}, awake).front().moved.empty(); ++round) {
     if (round == 2) return "keeps moving with every body awake";
-    // Whether or not every body comes below the settling thresholds (awake piles jitter),
-    // what counts is the check above on the poses it reaches.
+    // As above, the check on the poses it reaches is what counts.
     PhysicsWorld resettle(scene.objects, awake.physics);
     SettleDamped(resettle, options.max_settle_seconds / 3, awake.physics);
     for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = resettle.pose(static_cast<int>(i));

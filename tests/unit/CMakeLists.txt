@@ -27,6 +27,7 @@ pilesafe_unit_test(removal_oracle_test sim/removal_oracle_test.cc LINKS pilesafe
 pilesafe_unit_test(pile_generator_test sim/pile_generator_test.cc LINKS pilesafe::sim pilesafe::contact pilesafe::collision pilesafe::io)
 pilesafe_unit_test(refiner_test refine/refiner_test.cc LINKS pilesafe::refine pilesafe::collision pilesafe::sim)
 pilesafe_unit_test(pose_noise_test sim/pose_noise_test.cc LINKS pilesafe::sim)
+pilesafe_unit_test(ring_hull_shape_test sim/ring_hull_shape_test.cc LINKS pilesafe::sim PkgConfig::BULLET)
 pilesafe_unit_test(pipeline_test pipeline/pipeline_test.cc LINKS pilesafe::pipeline pilesafe::io)
 pilesafe_unit_test(simulated_cell_test sim/simulated_cell_test.cc LINKS pilesafe::sim pilesafe::io)
 pilesafe_unit_test(msg_idl_test idl/msg_idl_test.cc)
