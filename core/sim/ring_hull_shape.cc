@@ -74,19 +74,25 @@ RingHullShape::RingHullShape(const std::vector<Ring>& rings, int segments, doubl
 btVector3 RingHullShape::localGetSupportingVertexWithoutMargin(const btVector3& d) const {
   // Every ring's farthest vertex has the same angle index k, the one nearest in angle to d's
   // projection on the xy plane: a rough angle finds it to within one index, and the
-  // neighbours settle it exactly.
+  // neighbours settle it exactly. Bullet calls this in every iteration of every contact's
+  // distance search: no integer division, no lround.
   const int n = segments_;
-  int k = static_cast<int>(std::lround(RoughAtan2(d.y(), d.x()) * n / kTwoPi));
-  k = (k % n + n) % n;
+  double t = RoughAtan2(d.y(), d.x()) * (n / kTwoPi) + 0.5;  // in [−n/2, n/2 + 1]
+  if (!(t >= -n && t <= n)) t = 0.0;                           // NaN directions
+  int k = static_cast<int>(t + n) - n;                         // floor(t)
+  if (k < 0) k += n;
+  if (k >= n) k -= n;
   int best_k = k;
   double best_m = -std::numeric_limits<double>::infinity();
   for (int step = -1; step <= 1; ++step) {  // tables hold vertex k at index k + 1
     const double m = d.x() * cos_[static_cast<size_t>(k + step + 1)] + d.y() * sin_[static_cast<size_t>(k + step + 1)];
     if (m > best_m) {
       best_m = m;
-      best_k = (k + step + n) % n;
+      best_k = k + step;
     }
   }
+  if (best_k < 0) best_k += n;
+  if (best_k >= n) best_k -= n;
   size_t best_ring = 0;
   double best_dot = -std::numeric_limits<double>::infinity();
   for (size_t r = 0; r < radius_.size(); ++r) {
