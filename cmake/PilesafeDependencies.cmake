@@ -14,6 +14,9 @@ find_package(fastrtps REQUIRED)  # Fast DDS 2.9; targets fastrtps, fastcdr
 find_package(PkgConfig REQUIRED)
 # Double precision Bullet, to match the double geometry. Its CMake config is broken on Debian.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# PCL's CMake config drags VTK's, which fails without MPI installed; pkg-config gives
+# pcl_io alone (with its OpenNI dependencies).
+pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
 
 # XGBoost's Debian config points at /usr/bin/xgboost, which libxgboost-dev does not ship, and
 # LibSVM ships no config: imported targets from the library and its header (C APIs only).

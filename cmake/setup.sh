@@ -15,7 +15,7 @@ PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libeigen3-dev libfcl-dev libfmt-dev libnlopt-cxx-dev
   libprotobuf-dev protobuf-compiler
-  libbullet-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libxgboost-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev

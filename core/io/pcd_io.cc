@@ -1,18 +1,46 @@
+// PCD files through PCL's own reader and writer (pcl::PCDReader / pcl::PCDWriter on the
+// untyped pcl::PCLPointCloud2), so that PCL stays in this one source file.
 #include "core/io/pcd_io.h"
 
+#include <algorithm>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+#include <initializer_list>
+#include <optional>
 
 #include <fmt/format.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/exceptions.h>
+#include <pcl/io/pcd_io.h>
 
 #include "core/common/input_error.h"
 
 namespace pilesafe {
 namespace {
 
-constexpr const char* kFields = "x y z intensity label";
-constexpr size_t kPointBytes = 20;
+constexpr std::uint32_t kPointBytes = 20;  // x, y, z, intensity, label
+constexpr size_t kMaxPoints = 100'000'000;
+
+pcl::PCLPointField Field(const char* name, std::uint32_t offset, std::uint8_t datatype) {
+  pcl::PCLPointField field;
+  field.name = name;
+  field.offset = offset;
+  field.datatype = datatype;
+  field.count = 1;
+  return field;
+}
+
+// The field called `name` if the file has it as one value of type `datatype`.
+std::optional<pcl::PCLPointField> FindField(const pcl::PCLPointCloud2& blob, const std::string& name,
+                                            std::initializer_list<std::uint8_t> datatypes) {
+  for (const auto& field : blob.fields) {
+    if (field.name != name) continue;
+    if (field.count != 1 || std::find(datatypes.begin(), datatypes.end(), field.datatype) == datatypes.end()) {
+      return std::nullopt;
+    }
+    return field;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -23,86 +51,89 @@ void WritePcdFile(const PcdCloud& cloud, const std::filesystem::path& path) {
                                  cloud.width, cloud.height, cloud.points.size(), cloud.intensity.size(),
                                  cloud.label.size()));
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(fmt::format("{}: cannot write", path.string()));
-  const auto& p = cloud.viewpoint.p_WB;
-  const auto& q = cloud.viewpoint.q_WB;
-  out << "# .PCD v0.7 - Point Cloud Data file format (written by pilesafe)\n"
-      << "VERSION 0.7\nFIELDS " << kFields << "\nSIZE 4 4 4 4 4\nTYPE F F F F I\nCOUNT 1 1 1 1 1\n"
-      << "WIDTH " << cloud.width << "\nHEIGHT " << cloud.height << "\n"
-      << fmt::format("VIEWPOINT {} {} {} {} {} {} {}\n", p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z())
-      << "POINTS " << n << "\nDATA binary\n";
-  std::vector<char> data(n * kPointBytes);
+  pcl::PCLPointCloud2 blob;
+  blob.width = cloud.width;
+  blob.height = cloud.height;
+  blob.is_dense = false;  // NaN points mark no return
+  blob.fields = {Field("x", 0, pcl::PCLPointField::FLOAT32), Field("y", 4, pcl::PCLPointField::FLOAT32),
+                 Field("z", 8, pcl::PCLPointField::FLOAT32), Field("intensity", 12, pcl::PCLPointField::FLOAT32),
+                 Field("label", 16, pcl::PCLPointField::INT32)};
+  blob.point_step = kPointBytes;
+  blob.row_step = kPointBytes * cloud.width;
+  blob.data.resize(n * kPointBytes);
   for (size_t i = 0; i < n; ++i) {
-    char* at = data.data() + i * kPointBytes;
+    std::uint8_t* at = blob.data.data() + i * kPointBytes;
     std::memcpy(at, cloud.points[i].data(), 12);
     std::memcpy(at + 12, &cloud.intensity[i], 4);
     std::memcpy(at + 16, &cloud.label[i], 4);
   }
-  out.write(data.data(), static_cast<std::streamsize>(data.size()));
-  if (!out) throw InputError(fmt::format("{}: write failed", path.string()));
+  const Eigen::Vector3f p = cloud.viewpoint.p_WB.cast<float>();
+  const Eigen::Quaternionf q = cloud.viewpoint.q_WB.cast<float>();
+  int status = -1;
+  try {
+    status = pcl::PCDWriter().writeBinary(path.string(), blob, Eigen::Vector4f(p.x(), p.y(), p.z(), 0.0f), q);
+  } catch (const pcl::PCLException& e) {
+    throw InputError(fmt::format("{}: cannot write: {}", path.string(), e.detailedMessage()));
+  }
+  if (status < 0) throw InputError(fmt::format("{}: cannot write (PCL's PCDWriter failed)", path.string()));
 }
 
 PcdCloud ReadPcdFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  const auto fail = [&](const std::string& what) -> PcdCloud {
-    throw InputError(fmt::format("{}: {}", path.string(), what));
-  };
+  const std::string file = path.string();
+  const auto fail = [&](const std::string& what) -> PcdCloud { throw InputError(fmt::format("{}: {}", file, what)); };
+  std::error_code error;
+  const auto file_size = std::filesystem::file_size(path, error);
+  if (error) return fail("cannot open");
+
+  pcl::PCDReader reader;
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_index = 0;
+  try {
+    if (reader.readHeader(file, blob, origin, orientation, version, data_type, data_index) < 0) {
+      return fail("not a PCD file (PCL's reader refused its header)");
+    }
+    const size_t points = static_cast<size_t>(blob.width) * blob.height;
+    if (points == 0) return fail("no points (WIDTH × HEIGHT is 0)");
+    if (points > kMaxPoints) return fail(fmt::format("{} points is absurd", points));
+    const std::initializer_list<std::uint8_t> kFloat{pcl::PCLPointField::FLOAT32};
+    for (const char* name : {"x", "y", "z"}) {
+      if (!FindField(blob, name, kFloat)) return fail(fmt::format("no field {} of one float per point", name));
+    }
+    const size_t data_bytes = points * blob.point_step;
+    if (data_type == 1 && file_size < data_index + data_bytes) {  // binary: PCL would only say "corrupted"
+      return fail(fmt::format("truncated: {} of {} data bytes", file_size - std::min<size_t>(file_size, data_index),
+                              data_bytes));
+    }
+    if (reader.read(file, blob, origin, orientation, version) < 0) return fail("PCL's PCDReader could not read it");
+  } catch (const pcl::PCLException& e) {
+    return fail(e.detailedMessage());
+  }
+
+  const auto x = *FindField(blob, "x", {pcl::PCLPointField::FLOAT32});
+  const auto y = *FindField(blob, "y", {pcl::PCLPointField::FLOAT32});
+  const auto z = *FindField(blob, "z", {pcl::PCLPointField::FLOAT32});
+  const auto intensity = FindField(blob, "intensity", {pcl::PCLPointField::FLOAT32});
+  const auto label = FindField(blob, "label", {pcl::PCLPointField::INT32, pcl::PCLPointField::UINT32});
   PcdCloud cloud;
-  std::string line;
-  size_t points = 0;
-  bool data = false;
-  while (!data && std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    std::string key;
-    s >> key;
-    std::string rest;
-    std::getline(s, rest);
-    if (!rest.empty() && rest[0] == ' ') rest.erase(0, 1);
-    if (key == "FIELDS" && rest != kFields) return fail(fmt::format("fields \"{}\", expected \"{}\"", rest, kFields));
-    if (key == "TYPE" && rest != "F F F F I") return fail(fmt::format("types \"{}\", expected \"F F F F I\"", rest));
-    const auto count = [&]() -> std::uint32_t {
-      std::istringstream v(rest);
-      std::uint32_t value = 0;
-      if (!(v >> value)) fail(fmt::format("{} \"{}\" is not a count", key, rest));
-      return value;
-    };
-    if (key == "WIDTH") cloud.width = count();
-    if (key == "HEIGHT") cloud.height = count();
-    if (key == "POINTS") points = count();
-    if (key == "VIEWPOINT") {
-      std::istringstream v(rest);
-      double w, x, y, z;
-      if (!(v >> cloud.viewpoint.p_WB.x() >> cloud.viewpoint.p_WB.y() >> cloud.viewpoint.p_WB.z() >> w >> x >> y >> z)) {
-        return fail(fmt::format("VIEWPOINT \"{}\" is not seven numbers", rest));
-      }
-      cloud.viewpoint.q_WB = Eigen::Quaterniond(w, x, y, z);
-    }
-    if (key == "DATA") {
-      if (rest != "binary") return fail(fmt::format("DATA {}: only binary is read", rest));
-      data = true;
-    }
-  }
-  if (!data) return fail("no DATA line");
-  if (points != static_cast<size_t>(cloud.width) * cloud.height) {
-    return fail(fmt::format("{} points for {} × {}", points, cloud.width, cloud.height));
-  }
-  if (points > 100'000'000) return fail(fmt::format("{} points is absurd", points));
-  std::vector<char> bytes(points * kPointBytes);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (static_cast<size_t>(in.gcount()) != bytes.size()) {
-    return fail(fmt::format("truncated: {} of {} data bytes", in.gcount(), bytes.size()));
-  }
+  cloud.width = blob.width;
+  cloud.height = blob.height;
+  cloud.viewpoint.p_WB = origin.head<3>().cast<double>();
+  cloud.viewpoint.q_WB = orientation.cast<double>();
+  const size_t points = static_cast<size_t>(blob.width) * blob.height;
+  if (blob.data.size() < points * blob.point_step) return fail("fewer data bytes than points");
   cloud.points.resize(points);
-  cloud.intensity.resize(points);
-  cloud.label.resize(points);
+  cloud.intensity.assign(points, 0.0f);  // files without these fields: no intensity, no object
+  cloud.label.assign(points, -1);
   for (size_t i = 0; i < points; ++i) {
-    const char* at = bytes.data() + i * kPointBytes;
-    std::memcpy(cloud.points[i].data(), at, 12);
-    std::memcpy(&cloud.intensity[i], at + 12, 4);
-    std::memcpy(&cloud.label[i], at + 16, 4);
+    const std::uint8_t* at = blob.data.data() + i * blob.point_step;
+    std::memcpy(&cloud.points[i].x(), at + x.offset, 4);
+    std::memcpy(&cloud.points[i].y(), at + y.offset, 4);
+    std::memcpy(&cloud.points[i].z(), at + z.offset, 4);
+    if (intensity) std::memcpy(&cloud.intensity[i], at + intensity->offset, 4);
+    if (label) std::memcpy(&cloud.label[i], at + label->offset, 4);
   }
   return cloud;
 }

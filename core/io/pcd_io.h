@@ -22,11 +22,13 @@ struct PcdCloud {
   Pose viewpoint;
 };
 
-/// Writes a binary PCD file, readable by PCL (pcl::io::loadPCDFile, pcl_viewer).
+/// Writes a binary PCD file with PCL's writer (the viewpoint in single precision, as PCD has it).
 /// @throws InputError when the sizes disagree or the file cannot be written.
 void WritePcdFile(const PcdCloud& cloud, const std::filesystem::path& path);
 
-/// Reads what WritePcdFile writes (binary, these five fields).
+/// Reads a PCD file with PCL's reader: ascii, binary or binary_compressed, fields in any
+/// order; x, y, z (float) required, intensity (float) and label (int or unsigned) read when
+/// present (else 0 and −1). PCL prints its own reasons on stderr.
 /// @throws InputError naming the file and what is wrong with it.
 PcdCloud ReadPcdFile(const std::filesystem::path& path);
 

@@ -33,7 +33,7 @@ pilesafe_unit_test(simulated_cell_test sim/simulated_cell_test.cc LINKS pilesafe
 pilesafe_unit_test(msg_idl_test idl/msg_idl_test.cc)
 target_compile_definitions(msg_idl_test PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 pilesafe_unit_test(range_sensor_test sim/range_sensor_test.cc LINKS pilesafe::sim)
-pilesafe_unit_test(pcd_io_test io/pcd_io_test.cc LINKS pilesafe::io)
+pilesafe_unit_test(pcd_io_test io/pcd_io_test.cc LINKS pilesafe::pcd)
 pilesafe_unit_test(detection_test sim/detection_test.cc LINKS pilesafe::sim)
 pilesafe_unit_test(lms2xx_protocol_test drivers/lms2xx_protocol_test.cc LINKS pilesafe::lms200)
 pilesafe_unit_test(depth_to_points_test drivers/depth_to_points_test.cc LINKS pilesafe::kinect_depth)

@@ -21,6 +21,6 @@ add_executable(pilesafe
   capture_commands.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
-  pilesafe::collision pilesafe::io pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
+  pilesafe::collision pilesafe::io pilesafe::pcd pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
   pilesafe::pipeline pilesafe::services pilesafe::learn pilesafe::capture
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -48,8 +48,22 @@ TEST(PcdIoTest, WhatIsWrittenIsReadBack) {
   }
   EXPECT_EQ(read.intensity, written.intensity);
   EXPECT_EQ(read.label, written.label);
-  EXPECT_EQ(read.viewpoint.p_WB, written.viewpoint.p_WB);
-  EXPECT_EQ(read.viewpoint.q_WB.coeffs(), written.viewpoint.q_WB.coeffs());
+  // PCD stores the viewpoint in single precision, printed to six digits.
+  EXPECT_TRUE(read.viewpoint.p_WB.isApprox(written.viewpoint.p_WB, 1e-6)) << read.viewpoint.p_WB.transpose();
+  EXPECT_TRUE(read.viewpoint.q_WB.coeffs().isApprox(written.viewpoint.q_WB.coeffs(), 1e-6));
+}
+
+TEST(PcdIoTest, ForeignAsciiCloudsWithoutIntensityOrLabelAreRead) {
+  // As another tool writes them: fields in another order, an rgb field, ascii.
+  const auto path = Temp("ascii");
+  std::ofstream(path) << "# .PCD v0.7\nVERSION 0.7\nFIELDS rgb x y z\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 1 2 3\n0 -1 -2 -3.5\n";
+  const PcdCloud read = ReadPcdFile(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(read.points.size(), 2u);
+  EXPECT_EQ(read.points[1], Eigen::Vector3f(-1, -2, -3.5));
+  EXPECT_EQ(read.intensity, (std::vector<float>{0, 0}));
+  EXPECT_EQ(read.label, (std::vector<std::int32_t>{-1, -1}));
 }
 
 TEST(PcdIoTest, TheHeaderIsPclsV07) {
@@ -67,7 +81,10 @@ TEST(PcdIoTest, TheHeaderIsPclsV07) {
 TEST(PcdIoTest, TruncatedOrForeignFilesAreRefusedByName) {
   const auto path = Temp("bad");
   WritePcdFile(Sample(), path);
-  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 7);
+  // Cut inside the 120 data bytes (PCL pads the file beyond them).
+  std::ifstream written(path);
+  const std::string text((std::istreambuf_iterator<char>(written)), std::istreambuf_iterator<char>());
+  std::filesystem::resize_file(path, text.find("DATA binary\n") + 12 + 60);
   try {
     ReadPcdFile(path);
     FAIL();
@@ -79,6 +96,9 @@ TEST(PcdIoTest, TruncatedOrForeignFilesAreRefusedByName) {
   EXPECT_THROW(ReadPcdFile(path), InputError);
   std::ofstream(path) << "VERSION 0.7\nWIDTH lots\n";
   EXPECT_THROW(ReadPcdFile(path), InputError);
+  std::ofstream(path) << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+  EXPECT_THROW(ReadPcdFile(path), InputError);  // no z
+  EXPECT_THROW(ReadPcdFile(path.string() + ".missing"), InputError);
   std::filesystem::remove(path);
   PcdCloud mismatched = Sample();
   mismatched.label.pop_back();
