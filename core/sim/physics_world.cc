@@ -63,7 +63,7 @@ int PhysicsWorld::Add(const SceneObject& object) {
     volume = box->size.prod();
   } else if (!std::holds_alternative<Convex>(object.shape)) {  // a cylinder or a barrel
     const auto local = ConvexPolyhedron::FromShape(object.shape, Pose{});
-    volume = local.volume();  // centred on its frame's origin by symmetry
+    volume = local.volume();  // its centre of mass is its frame's origin by symmetry: centre_B stays 0
     std::vector<RingHullShape::Ring> rings;
     int segments = 0;
     if (const auto* cylinder = std::get_if<Cylinder>(&object.shape)) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "core/scene/scene.h"
@@ -30,9 +31,14 @@ struct PileOptions {
   PhysicsOptions physics;
 };
 
+/// No try of GeneratePile gave a pile at rest; what() lists why each try failed.
+struct NoSettledPile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// A settled pile inside the container's walls (which come first in `objects`, static).
 /// The same options give the same scene on the same binary and machine.
-/// @throws InputError for bad options; std::runtime_error when no try succeeds.
+/// @throws InputError for bad options; NoSettledPile when no try succeeds.
 Scene GeneratePile(const PileOptions& options);
 
 /// Largest penetration between any two objects (exact SAT), metres.

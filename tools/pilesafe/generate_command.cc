@@ -99,7 +99,13 @@ int GenerateBatch(const GenerateOptions& options) {
 }  // namespace
 
 int RunGenerate(const GenerateOptions& options) {
-  return options.count > 1 ? GenerateBatch(options) : GenerateOne(options, false);
+  if (options.count > 1) return GenerateBatch(options);
+  try {
+    return GenerateOne(options, false);
+  } catch (const NoSettledPile& e) {  // an outcome of the physics, not a bug: say why each try failed
+    fmt::print(stderr, "pilesafe generate: {}\n", e.what());
+    return 1;
+  }
 }
 
 }  // namespace pilesafe::cli
