@@ -224,7 +224,7 @@ Scene GeneratePile(const PileOptions& options) {
     failures.push_back(std::get<std::string>(result));
   }
   throw NoSettledPile(fmt::format("no settled pile of {} {} objects in {} tries (seed {}): {}", options.objects,
-                                       options.kind, options.max_tries, options.seed, fmt::join(failures, "; ")));
+                                  options.kind, options.max_tries, options.seed, fmt::join(failures, "; ")));
 }
 
 }  // namespace pilesafe
