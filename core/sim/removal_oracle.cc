@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <numbers>
 #include <thread>
+
+#include "core/common/parallel_for.h"
 
 namespace pilesafe {
 
@@ -33,29 +34,16 @@ std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const Phys
 std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, const std::vector<int>& removals,
                                       const OracleOptions& options) {
   std::vector<Removal> out(removals.size());
-  // Each removal has its own world: split them over the cores.
-  const unsigned workers = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), removals.size()));
-  std::vector<std::exception_ptr> errors(workers);
-  const auto work = [&](unsigned worker) {
-    try {
-      for (size_t k = worker; k < removals.size(); k += workers) {
+  // Each removal has its own world: split them over every core.
+  ParallelFor(
+      static_cast<int>(removals.size()),
+      [&](unsigned, int k) {
         PhysicsWorld world(objects, options.physics);
         if (removals[k] >= 0) world.Remove(removals[k]);
         world.Step(options.seconds);
         out[k] = {removals[k], MovedObjects(objects, world, removals[k], options)};
-      }
-    } catch (...) {
-      errors[worker] = std::current_exception();
-    }
-  };
-  {
-    std::vector<std::jthread> threads;
-    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work, w);
-    work(0);
-  }
-  for (const auto& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+      },
+      std::thread::hardware_concurrency());
   return out;
 }
 

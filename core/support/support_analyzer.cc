@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include "core/collision/overlapping_pairs.h"
+#include "core/common/parallel_for.h"
 #include "core/support/act.h"
 
 namespace pilesafe {
@@ -15,20 +15,6 @@ namespace pilesafe {
 namespace {
 
 double LengthScale(const ConvexPolyhedron& body) { return std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6); }
-
-unsigned Workers() { return std::max(1u, std::min(std::thread::hardware_concurrency(), 8u)); }
-
-// Runs work(worker, x) for every x in [0, n), split over Workers() threads.
-template <typename Work>
-void ParallelFor(int n, Work work) {
-  const unsigned workers = Workers();
-  const auto run = [&](unsigned worker) {
-    for (int x = static_cast<int>(worker); x < n; x += static_cast<int>(workers)) work(worker, x);
-  };
-  std::vector<std::jthread> threads;
-  for (unsigned w = 1; w < workers; ++w) threads.emplace_back(run, w);
-  run(0);
-}  // the threads join here
 
 bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
   return std::any_of(objects.begin(), objects.end(), [&](int y) { return flag[y]; });
@@ -88,7 +74,6 @@ std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& cont
   for (const auto& p : contact.points_W) centroid += p;
   return {centroid / static_cast<double>(contact.points_W.size())};
 }
-
 
 std::vector<std::pair<int, int>> SupportAnalyzer::Act() const { return FindActRelations(contacts_); }
 
@@ -184,7 +169,7 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
 std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
   const int n = static_cast<int>(polyhedra_.size());
   // Each target X is independent: split the targets over the cores.
-  std::vector<std::vector<std::pair<int, int>>> found(Workers());
+  std::vector<std::vector<std::pair<int, int>>> found(ParallelWorkers(n));
   ParallelFor(n, [&](unsigned worker, int x) {
     if (is_static_[x]) return;
     std::vector<bool> gone(n, false);
