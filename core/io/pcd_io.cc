@@ -3,6 +3,7 @@
 #include "core/io/pcd_io.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <initializer_list>
 #include <optional>
@@ -91,16 +92,20 @@ PcdCloud ReadPcdFile(const std::filesystem::path& path) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
+  size_t points = 0;
+  std::array<pcl::PCLPointField, 3> xyz;  // the layout the header gives is the one read
   try {
     if (reader.readHeader(file, blob, origin, orientation, version, data_type, data_index) < 0) {
       return fail("not a PCD file (PCL's reader refused its header)");
     }
-    const size_t points = static_cast<size_t>(blob.width) * blob.height;
+    points = static_cast<size_t>(blob.width) * blob.height;
     if (points == 0) return fail("no points (WIDTH × HEIGHT is 0)");
     if (points > kMaxPoints) return fail(fmt::format("{} points is absurd", points));
-    const std::initializer_list<std::uint8_t> kFloat{pcl::PCLPointField::FLOAT32};
-    for (const char* name : {"x", "y", "z"}) {
-      if (!FindField(blob, name, kFloat)) return fail(fmt::format("no field {} of one float per point", name));
+    for (size_t axis = 0; axis < 3; ++axis) {
+      const char* name = std::array{"x", "y", "z"}[axis];
+      const auto field = FindField(blob, name, {pcl::PCLPointField::FLOAT32});
+      if (!field) return fail(fmt::format("no field {} of one float per point", name));
+      xyz[axis] = *field;
     }
     const size_t data_bytes = points * blob.point_step;
     if (data_type == 1 && file_size < data_index + data_bytes) {  // binary: PCL would only say "corrupted"
@@ -112,9 +117,6 @@ PcdCloud ReadPcdFile(const std::filesystem::path& path) {
     return fail(e.detailedMessage());
   }
 
-  const auto x = *FindField(blob, "x", {pcl::PCLPointField::FLOAT32});
-  const auto y = *FindField(blob, "y", {pcl::PCLPointField::FLOAT32});
-  const auto z = *FindField(blob, "z", {pcl::PCLPointField::FLOAT32});
   const auto intensity = FindField(blob, "intensity", {pcl::PCLPointField::FLOAT32});
   const auto label = FindField(blob, "label", {pcl::PCLPointField::INT32, pcl::PCLPointField::UINT32});
   PcdCloud cloud;
@@ -122,16 +124,13 @@ PcdCloud ReadPcdFile(const std::filesystem::path& path) {
   cloud.height = blob.height;
   cloud.viewpoint.p_WB = origin.head<3>().cast<double>();
   cloud.viewpoint.q_WB = orientation.cast<double>();
-  const size_t points = static_cast<size_t>(blob.width) * blob.height;
   if (blob.data.size() < points * blob.point_step) return fail("fewer data bytes than points");
   cloud.points.resize(points);
   cloud.intensity.assign(points, 0.0f);  // files without these fields: no intensity, no object
   cloud.label.assign(points, -1);
   for (size_t i = 0; i < points; ++i) {
     const std::uint8_t* at = blob.data.data() + i * blob.point_step;
-    std::memcpy(&cloud.points[i].x(), at + x.offset, 4);
-    std::memcpy(&cloud.points[i].y(), at + y.offset, 4);
-    std::memcpy(&cloud.points[i].z(), at + z.offset, 4);
+    for (size_t axis = 0; axis < 3; ++axis) std::memcpy(&cloud.points[i][axis], at + xyz[axis].offset, 4);
     if (intensity) std::memcpy(&cloud.intensity[i], at + intensity->offset, 4);
     if (label) std::memcpy(&cloud.label[i], at + label->offset, 4);
   }
