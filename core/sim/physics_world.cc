@@ -74,10 +74,7 @@ int PhysicsWorld::Add(const SceneObject& object) {
       segments = barrel.segments;
       rings = {{barrel.end_radius, -barrel.height / 2}, {barrel.mid_radius, 0.0}, {barrel.end_radius, barrel.height / 2}};
     }
-    auto hull = std::make_unique<RingHullShape>(rings, segments, margin, ToBt(InertiaDiagonalPerKg(local, centre_B)));
-    hull->setMargin(margin);
-    hull->recalcLocalAabb();  // the cached box includes the margin of the time it is made
-    shape = std::move(hull);
+    shape = std::make_unique<RingHullShape>(rings, segments, margin, ToBt(InertiaDiagonalPerKg(local, centre_B)));
   } else {
     const auto local = ConvexPolyhedron::FromShape(object.shape, Pose{});
     centre_B = local.centroid();

@@ -23,7 +23,7 @@ struct Line {
 
 }  // namespace
 
-RingHullShape::RingHullShape(const std::vector<Ring>& rings, int segments, double inset,
+RingHullShape::RingHullShape(const std::vector<Ring>& rings, int segments, double margin,
                              const btVector3& inertia_per_kg)
     : segments_(segments), inertia_per_kg_(inertia_per_kg) {
   if (segments < 3 || segments > 256 || rings.size() < 2) {
@@ -47,7 +47,7 @@ RingHullShape::RingHullShape(const std::vector<Ring>& rings, int segments, doubl
   lines.push_back({{0.0, 1.0}, rings.back().z});  // top cap
   double nearest_face = std::numeric_limits<double>::infinity();
   for (const auto& line : lines) nearest_face = std::min(nearest_face, line.offset);
-  inset = std::min(inset, 0.25 * nearest_face);
+  const double inset = std::min(margin, 0.25 * nearest_face);
 
   vertices_.reserve(rings.size() * static_cast<size_t>(segments));
   for (size_t r = 0; r < rings.size(); ++r) {
@@ -68,7 +68,8 @@ RingHullShape::RingHullShape(const std::vector<Ring>& rings, int segments, doubl
     cos_.push_back(std::cos(angle));
     sin_.push_back(std::sin(angle));
   }
-  recalcLocalAabb();
+  setMargin(margin);
+  recalcLocalAabb();  // the cached box includes the margin: set it first
 }
 
 btVector3 RingHullShape::localGetSupportingVertexWithoutMargin(const btVector3& d) const {

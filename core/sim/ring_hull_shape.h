@@ -9,8 +9,8 @@ namespace pilesafe {
 
 /// A Bullet convex shape for a solid of revolution's hull — a cylinder's or a barrel's:
 /// rings of `segments` vertices at the angles 2πk/segments around the local z axis, centred
-/// on the origin, with planar end caps; shrunk by an inset (every face plane moved inwards
-/// by it, exactly), so that the inset plus Bullet's margin gives back the true faces.
+/// on the origin, with planar end caps; shrunk by Bullet's collision margin (every face plane
+/// moved inwards by it, exactly), so that the margin gives back the true faces.
 ///
 /// Its support point costs a few dot products where btConvexHullShape scans every vertex,
 /// and it has exactly 2 or 3 rings of vertices: btConvexHullComputer's shrink splits a
@@ -23,11 +23,12 @@ class RingHullShape final : public btConvexInternalAabbCachingShape {
     double z;       ///< metres
   };
 
-  /// `rings` from the bottom cap to the top cap, z increasing; `inset` metres, capped at a
+  /// `rings` from the bottom cap to the top cap, z increasing. `margin`: Bullet's collision
+  /// margin, metres, which the shape gets; the hull is shrunk by as much, capped at a
   /// quarter of the distance from the centre to the nearest face (as Bullet's shrink clamp),
   /// so that a thin shape keeps a core. `inertia_per_kg`: the principal moments of inertia
   /// about the centre per kilogram (the frame's axes are principal by symmetry).
-  RingHullShape(const std::vector<Ring>& rings, int segments, double inset, const btVector3& inertia_per_kg);
+  RingHullShape(const std::vector<Ring>& rings, int segments, double margin, const btVector3& inertia_per_kg);
 
   btVector3 localGetSupportingVertexWithoutMargin(const btVector3& direction) const override;
   void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* directions, btVector3* out,

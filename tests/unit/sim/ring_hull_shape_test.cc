@@ -1,5 +1,5 @@
 // The Bullet shape of cylinders and barrels: its vertices are the true hull shrunk by the
-// inset, exactly; its support point is the farthest vertex; inertia from the solid.
+// margin, exactly; its support point is the farthest vertex; inertia from the solid.
 #include "core/sim/ring_hull_shape.h"
 
 #include <cmath>
@@ -14,7 +14,7 @@
 namespace pilesafe {
 namespace {
 
-constexpr double kInset = 0.001;
+constexpr double kMargin = 0.001;
 
 std::vector<RingHullShape::Ring> RingsOf(const Shape& shape) {
   if (const auto* c = std::get_if<Cylinder>(&shape)) return {{c->radius, -c->height / 2}, {c->radius, c->height / 2}};
@@ -40,19 +40,19 @@ std::vector<Shape> Shapes() {
   return shapes;
 }
 
-TEST(RingHullShape, IsTheHullWithEveryFaceMovedInwardsByTheInset) {
+TEST(RingHullShape, IsTheHullWithEveryFaceMovedInwardsByTheMargin) {
   for (const auto& shape : Shapes()) {
     const auto hull = ConvexPolyhedron::FromShape(shape, Pose{});
-    const RingHullShape rings(RingsOf(shape), SegmentsOf(shape), kInset, btVector3(1, 1, 1));
+    const RingHullShape rings(RingsOf(shape), SegmentsOf(shape), kMargin, btVector3(1, 1, 1));
     ASSERT_EQ(rings.vertices().size(), hull.vertices().size());
     for (const auto& face : hull.faces()) {
       // Every vertex inside the moved plane, and the plane touched: no face lost or tilted.
       double farthest = -1.0;
       for (const auto& v : rings.vertices()) farthest = std::max(farthest, face.n_W.dot(Eigen::Vector3d(v.x(), v.y(), v.z())));
-      EXPECT_NEAR(farthest, face.offset - kInset, 1e-12);
+      EXPECT_NEAR(farthest, face.offset - kMargin, 1e-12);
       int on_plane = 0;
       for (const auto& v : rings.vertices()) {
-        on_plane += std::abs(face.n_W.dot(Eigen::Vector3d(v.x(), v.y(), v.z())) - (face.offset - kInset)) < 1e-12;
+        on_plane += std::abs(face.n_W.dot(Eigen::Vector3d(v.x(), v.y(), v.z())) - (face.offset - kMargin)) < 1e-12;
       }
       EXPECT_EQ(on_plane, static_cast<int>(face.loop.size()));
     }
@@ -63,7 +63,7 @@ TEST(RingHullShape, SupportIsTheFarthestVertexInEveryDirection) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g;
   for (const auto& shape : Shapes()) {
-    const RingHullShape rings(RingsOf(shape), SegmentsOf(shape), kInset, btVector3(1, 1, 1));
+    const RingHullShape rings(RingsOf(shape), SegmentsOf(shape), kMargin, btVector3(1, 1, 1));
     std::vector<btVector3> directions{{1, 0, 0}, {0, 0, 1}, {0, 0, -1}, {-1, 0, 0}, {0, 0, 0}};
     for (int i = 0; i < 2000; ++i) directions.emplace_back(g(rng), g(rng), i % 3 == 0 ? 0.0 : g(rng));
     for (const auto& d : directions) {
@@ -93,10 +93,11 @@ TEST(RingHullShape, InertiaOfTheSolidMatchesTheClosedForms) {
 }
 
 TEST(RingHullShape, ThinShapesKeepACore) {
-  // A disc thinner than four insets: capped at a quarter of its half height.
-  const RingHullShape disc({{0.2, -0.001}, {0.2, 0.001}}, 36, kInset, btVector3(1, 1, 1));
+  // A disc thinner than four margins: capped at a quarter of its half height.
+  const RingHullShape disc({{0.2, -0.001}, {0.2, 0.001}}, 36, kMargin, btVector3(1, 1, 1));
   EXPECT_NEAR(disc.vertices().back().z(), 0.001 * 0.75, 1e-15);
   EXPECT_NEAR(disc.vertices().front().z(), -0.001 * 0.75, 1e-15);
+  EXPECT_EQ(disc.getMargin(), kMargin);
 }
 
 }  // namespace
