@@ -17,7 +17,7 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libxgboost-dev libsvm-dev
+  libxgboost-dev libsvm-dev libfreenect-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

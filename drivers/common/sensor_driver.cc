@@ -1,5 +1,6 @@
 #include "drivers/common/sensor_driver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
+#include "drivers/sick_lms200/lms2xx_protocol.h"
 #include "proto/config.pb.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
@@ -18,6 +20,14 @@ namespace pilesafe::drivers {
 
 namespace fs = std::filesystem;
 using services::Clock;
+
+PinholeIntrinsics ConfiguredIntrinsics(PinholeIntrinsics k, const CameraOptions& camera) {
+  if (camera.fx) k.fx = *camera.fx;
+  if (camera.fy) k.fy = *camera.fy;
+  if (camera.cx) k.cx = *camera.cx;
+  if (camera.cy) k.cy = *camera.cy;
+  return k;
+}
 
 DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor) {
   proto::DriverConfig p;
@@ -52,73 +62,192 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   if (p.has_log_level()) c.log_level = p.log_level();
   services::config::CheckHealthAndLogLevel(c.health_period_s, c.log_level, path);
   c.device = p.device();
+
+  const auto& cam = p.camera();
+  if (cam.has_fx()) c.camera.fx = cam.fx();
+  if (cam.has_fy()) c.camera.fy = cam.fy();
+  if (cam.has_cx()) c.camera.cx = cam.cx();
+  if (cam.has_cy()) c.camera.cy = cam.cy();
+  for (const auto& [key, f] : {std::pair{"camera.fx", c.camera.fx}, {"camera.fy", c.camera.fy}}) {
+    if (f && !(*f > 0.0 && std::isfinite(*f))) fail(key, fmt::format("{} is not a positive focal length in pixels", *f));
+  }
+  if (cam.has_amplitude_min()) c.camera.amplitude_min = cam.amplitude_min();
+  if (cam.has_confidence_min()) c.camera.confidence_min = cam.confidence_min();
+  if (!(c.camera.confidence_min >= 0.0 && c.camera.confidence_min <= 1.0)) fail("camera.confidence_min", "is not in [0, 1]");
+  if (cam.has_edge_jump_m()) c.camera.edge_jump_m = cam.edge_jump_m();
+  if (!(c.camera.edge_jump_m >= 0.0)) fail("camera.edge_jump_m", "is negative");
+  if (cam.has_library()) c.camera.library = cam.library();
+  if (cam.has_modulation_mhz()) c.camera.modulation_mhz = cam.modulation_mhz();
+  if (!(c.camera.modulation_mhz > 0.0)) fail("camera.modulation_mhz", "is not positive");
+
+  const auto& l = p.lms200();
+  if (l.has_baud()) c.lms200.baud = static_cast<int>(l.baud());
+  if (!lms2xx::BaudMode(c.lms200.baud)) fail("lms200.baud", fmt::format("{} is not 9600, 19200, 38400 or 500000", c.lms200.baud));
+  if (l.has_angle_deg()) c.lms200.angle_deg = static_cast<int>(l.angle_deg());
+  if (l.has_resolution_cdeg()) c.lms200.resolution_cdeg = static_cast<int>(l.resolution_cdeg());
+  if (!lms2xx::IsVariant(c.lms200.angle_deg, c.lms200.resolution_cdeg)) {
+    fail("lms200.angle_deg, lms200.resolution_cdeg",
+         fmt::format("{}° at {:.2f}° is not a variant of the LMS-200 (180° at 0.5° or 1°; 100° at 0.25°, 0.5° or 1°)",
+                     c.lms200.angle_deg, c.lms200.resolution_cdeg / 100.0));
+  }
+  c.lms200.tilt_port = l.tilt_port();
+  if (l.has_tilt_baud()) c.lms200.tilt_baud = static_cast<int>(l.tilt_baud());
+  if (l.scan_offset_xyz_size() != 0) {
+    if (l.scan_offset_xyz_size() != 3) fail("lms200.scan_offset_xyz", "needs 3 numbers");
+    c.lms200.scan_offset_S = Eigen::Vector3d(l.scan_offset_xyz(0), l.scan_offset_xyz(1), l.scan_offset_xyz(2));
+  }
+  if (l.has_mixed_jump_m()) c.lms200.mixed_jump_m = l.mixed_jump_m();
+  if (!(c.lms200.mixed_jump_m >= 0.0)) fail("lms200.mixed_jump_m", "is negative");
+  if (l.has_answer_timeout_s()) c.lms200.answer_timeout_s = l.answer_timeout_s();
+  if (!(c.lms200.answer_timeout_s > 0.0 && c.lms200.answer_timeout_s <= 60.0)) fail("lms200.answer_timeout_s", "is not in (0, 60] s");
+  if (p.has_retry_max_s()) c.retry_max_s = p.retry_max_s();
+  if (!(c.retry_max_s >= 0.5 && c.retry_max_s <= 3600.0)) fail("retry_max_s", "is not in [0.5, 3600] s");
   return c;
 }
 
+namespace {
+
+/// The simulated sensor: ray-casts the scene at `rate_hz`; a frame that could not be taken on
+/// time (the ray cast took longer than a period) is dropped.
+class SimSource final : public FrameSource {
+ public:
+  SimSource(const DriverConfig& config, const RangeSensor& sensor)
+      : scene_(ReadSceneFile(config.scene)),
+        sensor_(sensor),
+        X_WS_(config.X_WS),
+        seed_(config.seed),
+        period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(1.0 / config.rate_hz))),
+        next_(std::chrono::steady_clock::now()) {}
+
+  std::optional<Frame> Next(std::chrono::milliseconds timeout) override {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) {
+      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next_ - now, timeout));
+      if (std::chrono::steady_clock::now() < next_) return std::nullopt;
+    }
+    const RangeScan scan = SimulateScan(scene_, sensor_, X_WS_, seed_ + frame_++);
+    next_ += period_;
+    for (const auto late = std::chrono::steady_clock::now(); next_ + period_ <= late; next_ += period_) ++dropped_;
+    return Frame{scan.width, scan.height, scan.points_S, scan.intensity};
+  }
+  std::uint64_t dropped() const override { return dropped_; }
+  std::string description() const override { return "sim"; }
+
+ private:
+  Scene scene_;
+  RangeSensor sensor_;
+  Pose X_WS_;
+  std::uint64_t seed_;
+  std::chrono::steady_clock::duration period_;
+  std::chrono::steady_clock::time_point next_;
+  std::uint64_t frame_ = 0, dropped_ = 0;
+};
+
+/// Sleeps `seconds`, waking within 50 ms of a stop request.
+void SleepFor(std::stop_token stop, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!stop.stop_requested() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(end - std::chrono::steady_clock::now()),
+        std::chrono::milliseconds(50)));
+  }
+}
+
+}  // namespace
+
 SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, RangeSensor sensor,
-                           std::shared_ptr<spdlog::logger> logger)
+                           const DeviceOpener& open_device, std::shared_ptr<spdlog::logger> logger)
     : config_(config),
       sensor_(std::move(sensor)),
       logger_(std::move(logger)),
-      scene_(config.backend == "sim" ? ReadSceneFile(config.scene) : Scene{}),
       health_(node, "driver/" + sensor_.name, std::chrono::duration<double>(config.health_period_s)),
       points_(node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points(sensor_.name),
                                                                          services::profiles::kSensorData)),
       mounting_(node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(services::topics::Mounting(sensor_.name),
                                                                              services::profiles::kLatched)) {
-  if (config.backend == "device") {
-    throw InputError(fmt::format("backend \"device\" for {}: not built yet, only the simulated sensor (\"sim\") "
-                                 "exists in this build",
-                                 sensor_.name));
+  if (config.backend == "sim") {
+    open_ = [this] { return std::make_unique<SimSource>(config_, sensor_); };
+  } else {
+    open_ = [this, open_device] { return open_device(config_, sensor_); };
   }
+  source_ = open_();  // fails fast: a device absent at start-up is an error, not a retry loop
   mounting_.Publish(services::ToPoseStamped(config.X_WS, "world", Clock::now()));
   health_.Ready();
-  logger_->info("{} ({} × {}, {:.1f} Hz) simulated, looking at {} from [{:.3f}, {:.3f}, {:.3f}]", sensor_.name,
-                sensor_.width, sensor_.height, config.rate_hz, config.scene, config.X_WS.p_WB.x(),
-                config.X_WS.p_WB.y(), config.X_WS.p_WB.z());
+  logger_->info("{} publishing from {} ({:.1f} Hz{}) at [{:.3f}, {:.3f}, {:.3f}] in the world, frame \"{}\"",
+                sensor_.name, source_->description(), config.rate_hz,
+                config.backend == "sim" ? fmt::format(", looking at {}", config.scene) : "", config.X_WS.p_WB.x(),
+                config.X_WS.p_WB.y(), config.X_WS.p_WB.z(), config.frame_id);
   thread_ = std::jthread([this](std::stop_token stop) { Run(stop); });
 }
 
 SensorDriver::~SensorDriver() {
   thread_.request_stop();
   if (thread_.joinable()) thread_.join();
-  logger_->info("{}: {} frames published, {} dropped", sensor_.name, frames_.load(), dropped_.load());
+  const std::uint64_t dropped = dropped_by_lost_sources_ + (source_ ? source_->dropped() : 0);
+  logger_->info("{}: {} frames published, {} dropped, {} reconnections", sensor_.name, frames_.load(), dropped,
+                reconnections_.load());
 }
 
-void SensorDriver::Run(std::stop_token stop) {
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(1.0 / config_.rate_hz));
-  auto next = std::chrono::steady_clock::now();
-  const auto start = next;
-  while (!stop.stop_requested()) {
-    const auto begin = std::chrono::steady_clock::now();
-    const std::uint64_t frame = frames_;
-    const RangeScan scan = SimulateScan(scene_, sensor_, config_.X_WS, config_.seed + frame);
-    points_.Publish(services::ToPointCloud2(scan.points_S, scan.intensity, sensor_.width, sensor_.height,
-                                            config_.frame_id, Clock::now()));
-    ++frames_;
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double achieved = frames_ / std::max(elapsed, 1e-9);
-    const bool on_rate = achieved >= 0.9 * config_.rate_hz || frames_ < 3;
-    health_.Answered(frame, ms, on_rate,
-                     fmt::format("{:.1f} Hz of {:.1f}, {} frames dropped, device sim", achieved, config_.rate_hz,
-                                 dropped_.load()));
-    next += period;
-    const auto now = std::chrono::steady_clock::now();
-    while (next + period <= now) {  // a frame that could not be taken on time is dropped
-      next += period;
-      ++dropped_;
-    }
-    // Sleep in short steps, so that a stop request is served within 50 ms.
-    while (!stop.stop_requested() && std::chrono::steady_clock::now() < next) {
-      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next - std::chrono::steady_clock::now(),
-                                                                                std::chrono::milliseconds(50)));
+std::string SensorDriver::Detail(const std::string& device_state) {
+  // Achieved rate over the last frames (up to 10), so that it recovers after an outage.
+  double achieved = 0.0;
+  if (recent_.size() >= 2) {
+    achieved = (recent_.size() - 1) / std::max(1e-9, std::chrono::duration<double>(recent_.back() - recent_.front()).count());
+  }
+  const std::uint64_t dropped = dropped_by_lost_sources_ + (source_ ? source_->dropped() : 0);
+  return fmt::format("{:.1f} Hz of {:.1f}, {} frames dropped, device {}", achieved, config_.rate_hz, dropped,
+                     device_state);
+}
+
+void SensorDriver::Publish(const Frame& frame) {
+  const auto begin = std::chrono::steady_clock::now();
+  points_.Publish(services::ToPointCloud2(frame.points_S, frame.intensity, static_cast<std::uint32_t>(frame.width),
+                                          static_cast<std::uint32_t>(frame.height), config_.frame_id, Clock::now()));
+  const std::uint64_t id = frames_++;
+  recent_.push_back(std::chrono::steady_clock::now());
+  if (recent_.size() > 10) recent_.erase(recent_.begin());
+  const double elapsed = recent_.size() >= 2 ? std::chrono::duration<double>(recent_.back() - recent_.front()).count() : 0.0;
+  const bool on_rate = recent_.size() < 3 || (recent_.size() - 1) >= 0.9 * config_.rate_hz * elapsed;
+  health_.Answered(id, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count(),
+                   on_rate, Detail(fmt::format("ok ({})", source_->description())));
+}
+
+void SensorDriver::Reconnect(std::stop_token stop, const std::string& why) {
+  logger_->warn("{}: {}; reconnecting", sensor_.name, why);
+  if (source_) dropped_by_lost_sources_ += source_->dropped();
+  source_.reset();
+  recent_.clear();
+  for (int attempt = 1; !stop.stop_requested(); ++attempt) {
+    try {
+      source_ = open_();
+      ++reconnections_;
+      logger_->info("{}: reconnected to {} (attempt {})", sensor_.name, source_->description(), attempt);
+      return;
+    } catch (const std::exception& e) {  // DeviceError, or a config the device now refuses
+      const double wait = std::min(config_.retry_max_s, 0.5 * std::pow(2.0, std::min(attempt - 1, 30)));
+      const std::string state = fmt::format("lost ({}); attempt {} failed: {}; next in {:.1f} s", why, attempt,
+                                            e.what(), wait);
+      logger_->warn("{}: {}", sensor_.name, state);
+      health_.Answered(frames_, 0.0, false, Detail(state));
+      SleepFor(stop, wait);
     }
   }
 }
 
-int DriverMain(int argc, char** argv, const std::string& sensor_name) {
+void SensorDriver::Run(std::stop_token stop) {
+  while (!stop.stop_requested()) {
+    try {
+      if (auto frame = source_->Next(std::chrono::milliseconds(50))) Publish(*frame);
+    } catch (const DeviceError& e) {
+      health_.Answered(frames_, 0.0, false, Detail(fmt::format("lost ({})", e.what())));
+      Reconnect(stop, e.what());
+    }
+  }
+}
+
+int DriverMain(int argc, char** argv, const std::string& sensor_name, const DeviceOpener& open_device,
+               const std::string& device_help) {
   const std::string name = "pilesafe-driver-" + sensor_name;
   const RangeSensor sensor = SensorByName(sensor_name == "sick-lms200" ? "sick_lms200" : sensor_name);
   struct Running {
@@ -127,14 +256,15 @@ int DriverMain(int argc, char** argv, const std::string& sensor_name) {
   };
   return services::ProcessMain(
       argc, argv, name,
-      fmt::format("{}: publishes {} point clouds on {} (backend \"sim\": a simulated {} looking at a scene file; "
-                  "config keys: DriverConfig in idl/proto/config.proto, example deploy/config/driver_{}.json).",
-                  name, sensor.name, services::topics::Points(sensor.name), sensor.name, sensor.name),
+      fmt::format("{}: publishes {} point clouds on {}, in the sensor frame (x forward, y left, z up; metres). "
+                  "Backend \"sim\": a simulated {} looking at a scene file. Backend \"device\": {} "
+                  "Config keys: DriverConfig in idl/proto/config.proto, example deploy/config/driver_{}.json.",
+                  name, sensor.name, services::topics::Points(sensor.name), sensor.name, device_help, sensor.name),
       [&](const std::string& path) { return LoadDriverConfig(path, sensor); },
       [&](const DriverConfig& config, std::shared_ptr<spdlog::logger> logger) {
         auto running = std::make_unique<Running>();
         running->node = std::make_unique<services::DdsNode>(config.dds, name);
-        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, logger);
+        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, open_device, logger);
         return running;
       });
 }

@@ -4,7 +4,7 @@
 
 namespace pilesafe::drivers {
 
-std::vector<Eigen::Vector3f> DepthToPoints(std::span<const std::uint16_t> depth_mm, const DepthIntrinsics& k) {
+std::vector<Eigen::Vector3f> DepthToPoints(std::span<const std::uint16_t> depth_mm, const PinholeIntrinsics& k) {
   std::vector<Eigen::Vector3f> points(depth_mm.size(), Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
@@ -19,7 +19,7 @@ std::vector<Eigen::Vector3f> DepthToPoints(std::span<const std::uint16_t> depth_
   return points;
 }
 
-Eigen::Vector3d ProjectToDepthPixel(const Eigen::Vector3d& p_S, const DepthIntrinsics& k) {
+Eigen::Vector3d ProjectToDepthPixel(const Eigen::Vector3d& p_S, const PinholeIntrinsics& k) {
   const double z = p_S.x(), x = -p_S.y(), y = -p_S.z();
   return {k.fx * x / z + k.cx, k.fy * y / z + k.cy, z * 1e3};
 }

@@ -1,13 +1,11 @@
 #include "drivers/sick_lms200/lms200_emulator.h"
 
-#include <fcntl.h>
 #include <poll.h>
-#include <stdlib.h>
-#include <termios.h>
 #include <unistd.h>
 
-#include <stdexcept>
+#include <cerrno>
 
+#include "drivers/sick_lms200/serial_port.h"
 #include "drivers/sick_lms200/lms2xx_protocol.h"
 
 namespace pilesafe::drivers {
@@ -15,13 +13,7 @@ namespace pilesafe::drivers {
 using namespace lms2xx;
 
 Lms200Emulator::Lms200Emulator(std::chrono::milliseconds period) : period_(period) {
-  master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
-  if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) throw std::runtime_error("no pseudo-terminal");
-  port_ = ptsname(master_);
-  termios tty{};
-  tcgetattr(master_, &tty);
-  cfmakeraw(&tty);
-  tcsetattr(master_, TCSANOW, &tty);
+  master_ = OpenPseudoTerminal(&port_);
   thread_ = std::jthread([this](std::stop_token stop) { Run(stop); });
 }
 
@@ -43,10 +35,12 @@ void Lms200Emulator::Write(const std::vector<std::uint8_t>& bytes) {
     const ssize_t n = ::write(master_, bytes.data() + sent, bytes.size() - sent);
     if (n > 0) {
       sent += static_cast<std::size_t>(n);
-    } else {
-      pollfd p{master_, POLLOUT, 0};
-      if (::poll(&p, 1, 50) <= 0) return;  // nobody reads: drop the rest, as a serial line would
+      continue;
     }
+    // Nobody reads (the driver closed the line: EIO) or keeps up: drop the rest, as a serial line would.
+    if (n < 0 && errno != EAGAIN && errno != EINTR) return;
+    pollfd p{master_, POLLOUT, 0};
+    if (::poll(&p, 1, 50) <= 0 || (p.revents & (POLLHUP | POLLERR))) return;
   }
 }
 
@@ -77,7 +71,7 @@ void Lms200Emulator::Run(std::stop_token stop) {
         answer.data = {static_cast<std::uint8_t>(ok ? 0x00 : 0x01), 0x10};
       } else if (t->command == kSwitchVariant && t->data.size() == 4) {
         const int a = t->data[0] | (t->data[1] << 8), r = t->data[2] | (t->data[3] << 8);
-        const bool ok = (a == 180 && (r == 50 || r == 100)) || (a == 100 && (r == 25 || r == 50 || r == 100));
+        const bool ok = IsVariant(a, r);
         if (ok) angle_deg_ = a, resolution_cdeg_ = r;
         answer.data = {static_cast<std::uint8_t>(ok ? 0x01 : 0x00), t->data[0], t->data[1], t->data[2], t->data[3], 0x10};
       } else {

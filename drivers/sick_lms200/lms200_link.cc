@@ -1,8 +1,6 @@
 #include "drivers/sick_lms200/lms200_link.h"
 
-#include <fcntl.h>
 #include <poll.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,37 +8,22 @@
 
 #include <fmt/format.h>
 
+#include "drivers/sick_lms200/serial_port.h"
+
 namespace pilesafe::drivers {
 
 using namespace lms2xx;
 
-namespace {
-
-speed_t Speed(int baud) {
-  switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 500000: return B500000;
-    default: throw std::invalid_argument(fmt::format("baud rate {} is not 9600, 19200, 38400 or 500000", baud));
-  }
-}
-
-}  // namespace
-
 Lms200Link::Lms200Link(const Lms200Options& options) : options_(options) {
-  Speed(options.baud);
-  const bool variant_ok = (options.angle_deg == 180 && (options.resolution_cdeg == 50 || options.resolution_cdeg == 100)) ||
-                          (options.angle_deg == 100 &&
-                           (options.resolution_cdeg == 25 || options.resolution_cdeg == 50 || options.resolution_cdeg == 100));
-  if (!variant_ok) {
+  if (!BaudMode(options.baud)) {
+    throw std::invalid_argument(fmt::format("baud rate {} is not 9600, 19200, 38400 or 500000", options.baud));
+  }
+  if (!IsVariant(options.angle_deg, options.resolution_cdeg)) {
     throw std::invalid_argument(fmt::format("variant {}° at {:.2f}° is not one the LMS-200 has", options.angle_deg,
                                             options.resolution_cdeg / 100.0));
   }
-  fd_ = ::open(options.port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-  if (fd_ < 0) throw DeviceError(fmt::format("{}: cannot open: {}", options.port, std::strerror(errno)));
+  fd_ = OpenSerialPort(options.port, 9600);
   try {
-    SetBaud(9600);
     Request({kHostAddress, kChangeMode, {*BaudMode(options.baud)}}, kChangeModeAnswer, "switching the baud rate");
     SetBaud(options.baud);
     const auto a = static_cast<std::uint16_t>(options.angle_deg), r = static_cast<std::uint16_t>(options.resolution_cdeg);
@@ -64,18 +47,7 @@ Lms200Link::~Lms200Link() {
   ::close(fd_);
 }
 
-void Lms200Link::SetBaud(int baud) {
-  termios tty{};
-  if (tcgetattr(fd_, &tty) != 0) throw DeviceError(fmt::format("{}: not a serial line: {}", options_.port, std::strerror(errno)));
-  cfmakeraw(&tty);
-  tty.c_cflag |= CLOCAL | CREAD;
-  tty.c_cflag &= ~(CSTOPB | PARENB);
-  cfsetispeed(&tty, Speed(baud));
-  cfsetospeed(&tty, Speed(baud));
-  if (tcsetattr(fd_, TCSANOW, &tty) != 0) {
-    throw DeviceError(fmt::format("{}: cannot set {} baud: {}", options_.port, baud, std::strerror(errno)));
-  }
-}
+void Lms200Link::SetBaud(int baud) { SetSerialBaud(fd_, options_.port, baud); }
 
 void Lms200Link::Send(const Telegram& telegram) {
   const auto bytes = Encode(telegram);

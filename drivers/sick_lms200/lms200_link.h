@@ -3,18 +3,12 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
+#include "drivers/common/frame_source.h"
 #include "drivers/sick_lms200/lms2xx_protocol.h"
 
 namespace pilesafe::drivers {
-
-/// The sensor is absent, silent or refuses what was asked (a message says which).
-class DeviceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct Lms200Options {
   std::string port;             ///< serial device, e.g. /dev/ttyUSB0

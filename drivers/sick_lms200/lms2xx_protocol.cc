@@ -19,6 +19,11 @@ std::optional<std::uint8_t> BaudMode(int baud) {
   }
 }
 
+bool IsVariant(int angle_deg, int resolution_cdeg) {
+  return (angle_deg == 180 && (resolution_cdeg == 50 || resolution_cdeg == 100)) ||
+         (angle_deg == 100 && (resolution_cdeg == 25 || resolution_cdeg == 50 || resolution_cdeg == 100));
+}
+
 std::uint16_t Crc(std::span<const std::uint8_t> bytes) {
   constexpr std::uint16_t kGenerator = 0x8005;
   std::uint16_t crc = 0;

@@ -38,6 +38,10 @@ inline constexpr std::uint8_t kMode500k = 0x48;
 /// The mode byte that switches to `baud` (9600, 19200, 38400, 500000), or std::nullopt.
 std::optional<std::uint8_t> BaudMode(int baud);
 
+/// Whether the LMS-200 has the angular variant: 180° at 0.5° or 1°, 100° at 0.25°, 0.5° or 1°
+/// (`resolution_cdeg` in hundredths of a degree).
+bool IsVariant(int angle_deg, int resolution_cdeg);
+
 /// CRC-16 of the telegram listing (generator 0x8005, each step XORing the current and
 /// previous byte as one little-endian word).
 std::uint16_t Crc(std::span<const std::uint8_t> bytes);

@@ -5,18 +5,14 @@
 
 #include <Eigen/Geometry>
 
+#include "drivers/common/mixed_measurements.h"
+
 namespace pilesafe::drivers {
 
 int RemoveMixedMeasurements(std::vector<float>* ranges_m, double jump) {
   std::vector<float>& r = *ranges_m;
   std::vector<bool> mixed(r.size(), false);
-  for (size_t i = 1; i + 1 < r.size(); ++i) {
-    if (!std::isfinite(r[i]) || !std::isfinite(r[i - 1]) || !std::isfinite(r[i + 1])) continue;
-    const double before = r[i] - r[i - 1], after = r[i + 1] - r[i];
-    // Between a near and a far surface: farther than one neighbour and nearer than the other,
-    // by more than `jump` each way.
-    mixed[i] = std::abs(before) > jump && std::abs(after) > jump && (before > 0) == (after > 0);
-  }
+  for (size_t i = 1; i + 1 < r.size(); ++i) mixed[i] = IsMixedMeasurement(r[i - 1], r[i], r[i + 1], jump);
   int removed = 0;
   for (size_t i = 0; i < r.size(); ++i) {
     if (mixed[i]) {

@@ -256,55 +256,95 @@ TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
 namespace pilesafe::test {
 namespace {
 
-TEST_F(ProcessTest, ASimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
-  constexpr int kDomain = 124;
-  const fs::path config = WriteConfig("driver.json", fmt::format(R"({{
-      "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback"}},
-      "frame_id": "sr4000_left", "mounting_xyz": [3.0, 0.0, 0.6], "mounting_rpy_deg": [0, 0, 180],
-      "scene": "{}/stack_of_three.json", "health_period_s": 0.2}})",
-                                                                   kDomain, services::DefaultQosFile(),
+// Each driver in sim mode: organised clouds of its sensor's size in the configured frame, at
+// the configured rate (a lenient count: the machine may be loaded), its mounting latched, and
+// its health.
+TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
+  struct Expected {
+    const char* sensor;
+    const char* binary;
+    std::uint32_t width, height;
+  };
+  int domain = 170;
+  for (const Expected& e : {Expected{"sr4000", "sr4000", 176, 144}, Expected{"kinect", "kinect", 640, 480},
+                            Expected{"fotonic", "fotonic", 160, 120}, Expected{"sick_lms200", "sick-lms200", 181, 850}}) {
+    SCOPED_TRACE(e.sensor);
+    const fs::path config = WriteConfig("driver.json", fmt::format(R"({{
+        "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback"}},
+        "frame_id": "{}_left", "mounting_xyz": [3.0, 0.0, 0.6], "mounting_rpy_deg": [0, 0, 180], "rate_hz": 4,
+        "scene": "{}/stack_of_three.json", "health_period_s": 0.2}})",
+                                                                   domain, services::DefaultQosFile(), e.sensor,
                                                                    PILESAFE_TEST_DATA_DIR));
-  Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-sr4000", "--config", config.string()},
-               dir_ / "driver.txt");
-  auto settings = LoopbackConfig(kDomain);
-  services::DdsNode node(settings.dds, "test-arm");
-  Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(node, services::topics::Points("sr4000"),
-                                                        services::profiles::kSensorData);
-  Inbox<geometry_msgs::msg::PoseStampedPubSubType> mounting(node, services::topics::Mounting("sr4000"),
-                                                            services::profiles::kLatched);
-  Inbox<pilesafe_msgs::msg::HealthPubSubType> health(node, services::topics::kHealth, services::profiles::kHealth);
+    auto settings = LoopbackConfig(domain++);
+    services::DdsNode node(settings.dds, "test-arm");
+    Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(node, services::topics::Points(e.sensor),
+                                                          services::profiles::kSensorData);
+    Inbox<geometry_msgs::msg::PoseStampedPubSubType> mounting(node, services::topics::Mounting(e.sensor),
+                                                              services::profiles::kLatched);
+    Inbox<pilesafe_msgs::msg::HealthPubSubType> health(node, services::topics::kHealth, services::profiles::kHealth);
+    Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + e.binary, "--config",
+                  config.string()},
+                 dir_ / "driver.txt");
 
-  const auto cloud = clouds.WaitFor([](const auto&) { return true; });
-  ASSERT_TRUE(cloud) << driver.log();
-  EXPECT_EQ(cloud->header().frame_id(), "sr4000_left");
-  EXPECT_EQ(cloud->width(), 176u);
-  EXPECT_EQ(cloud->height(), 144u);
-  const auto points = services::FromPointCloud2(*cloud);
-  int returns = 0;
-  for (const auto& p : points) returns += std::isfinite(p.x()) ? 1 : 0;
-  EXPECT_GT(returns, 1000) << "the stack is in view";
-  const auto pose = mounting.WaitFor([](const auto&) { return true; });
-  ASSERT_TRUE(pose) << "the mounting is latched for late readers";
-  EXPECT_EQ(pose->header().frame_id(), "world");
-  EXPECT_DOUBLE_EQ(pose->pose().position().x(), 3.0);
-  EXPECT_NEAR(std::abs(pose->pose().orientation().z()), 1.0, 1e-12) << "yaw 180°";
-  const auto h = health.WaitFor([](const pilesafe_msgs::msg::Health& m) {
-    return m.service() == "driver/sr4000" && m.published() > 0;
-  });
-  ASSERT_TRUE(h);
-  EXPECT_NE(h->detail().find("Hz of 35.0"), std::string::npos) << h->detail();
-  driver.Signal(SIGTERM);
-  EXPECT_EQ(driver.Wait(5s), std::optional<int>(services::kExitOk)) << driver.log();
+    const auto cloud = clouds.WaitFor([](const auto&) { return true; }, 20s);
+    ASSERT_TRUE(cloud) << driver.log();
+    EXPECT_EQ(cloud->header().frame_id(), fmt::format("{}_left", e.sensor));
+    EXPECT_EQ(cloud->width(), e.width);
+    EXPECT_EQ(cloud->height(), e.height);
+    ASSERT_EQ(cloud->fields().size(), 4u);
+    EXPECT_EQ(cloud->fields()[3].name(), "intensity");
+    const auto points = services::FromPointCloud2(*cloud);
+    int returns = 0;
+    for (const auto& p : points) returns += std::isfinite(p.x()) ? 1 : 0;
+    EXPECT_GT(returns, 1000) << "the stack is in view";
+    // 4 Hz: at least 3 more clouds within 3 s.
+    std::this_thread::sleep_for(3s);
+    EXPECT_GE(clouds.messages().size(), 4u);
+    const auto pose = mounting.WaitFor([](const auto&) { return true; });
+    ASSERT_TRUE(pose) << "the mounting is latched for late readers";
+    EXPECT_EQ(pose->header().frame_id(), "world");
+    EXPECT_DOUBLE_EQ(pose->pose().position().x(), 3.0);
+    EXPECT_NEAR(std::abs(pose->pose().orientation().z()), 1.0, 1e-12) << "yaw 180°";
+    const std::string service = fmt::format("driver/{}", e.sensor);
+    const auto h = health.WaitFor([&](const pilesafe_msgs::msg::Health& m) {
+      return m.service() == service && m.published() > 0;
+    });
+    ASSERT_TRUE(h);
+    EXPECT_NE(h->detail().find("Hz of 4.0"), std::string::npos) << h->detail();
+    EXPECT_NE(h->detail().find("device ok (sim)"), std::string::npos) << h->detail();
+    driver.Signal(SIGTERM);
+    EXPECT_EQ(driver.Wait(5s), std::optional<int>(services::kExitOk)) << driver.log();
+  }
 }
 
-TEST_F(ProcessTest, ADriverRefusesABackendItDoesNotHave) {
-  const fs::path config = WriteConfig("device.json", fmt::format(R"({{"dds": {{"domain_id": 125, "qos_file": "{}",
-      "participant_profile": "pilesafe_loopback"}}, "backend": "device"}})",
-                                                                 services::DefaultQosFile()));
-  Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-kinect", "--config", config.string()},
-               dir_ / "driver.txt");
-  EXPECT_EQ(driver.Wait(10s), std::optional<int>(services::kExitBadConfig));
-  EXPECT_NE(driver.log().find("backend \"device\" for kinect: not built yet"), std::string::npos) << driver.log();
+// Start-up fails fast, with the reason, when the device is absent (no Kinect on this machine's
+// USB, no vendor SDK for the time-of-flight cameras, no serial port) or the config is wrong.
+TEST_F(ProcessTest, ADriverWithoutItsDeviceFailsFastSayingWhy) {
+  const std::string dds = fmt::format(R"("dds": {{"domain_id": 175, "qos_file": "{}",
+      "participant_profile": "pilesafe_loopback"}})",
+                                      services::DefaultQosFile());
+  struct Case {
+    const char* binary;
+    std::string extra;
+    int exit_code;
+    const char* message;
+  };
+  for (const Case& c : {Case{"kinect", "", services::kExitFailure, "libfreenect: "},
+                        Case{"sr4000", "", services::kExitFailure, "libmesasr.so cannot be loaded"},
+                        Case{"fotonic", "", services::kExitFailure, "libfz_api.so cannot be loaded"},
+                        Case{"sick-lms200", R"(, "device": "/dev/pilesafe-absent", "lms200": {"tilt_port": "/dev/x"})",
+                             services::kExitFailure, "/dev/pilesafe-absent: cannot open"},
+                        Case{"sick-lms200", "", services::kExitBadConfig, "device: the LMS-200's serial port"},
+                        Case{"sick-lms200", R"(, "lms200": {"angle_deg": 100, "resolution_cdeg": 33})",
+                             services::kExitBadConfig, "33"},
+                        Case{"kinect", R"(, "device": "first")", services::kExitBadConfig, "is not a Kinect's USB index"}}) {
+    SCOPED_TRACE(fmt::format("{}{}", c.binary, c.extra));
+    const fs::path config = WriteConfig("device.json", fmt::format(R"({{{}, "backend": "device"{}}})", dds, c.extra));
+    Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + c.binary, "--config", config.string()},
+                 dir_ / "driver.txt");
+    EXPECT_EQ(driver.Wait(10s), std::optional<int>(c.exit_code)) << driver.log();
+    EXPECT_NE(driver.log().find(c.message), std::string::npos) << driver.log();
+  }
   const fs::path no_scene = WriteConfig("noscene.json", R"({"backend": "sim"})");
   Child again({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-kinect", "--config", no_scene.string()},
               dir_ / "driver.txt");

@@ -36,5 +36,6 @@ pilesafe_unit_test(range_sensor_test sim/range_sensor_test.cc LINKS pilesafe::si
 pilesafe_unit_test(pcd_io_test io/pcd_io_test.cc LINKS pilesafe::pcd)
 pilesafe_unit_test(detection_test sim/detection_test.cc LINKS pilesafe::sim)
 pilesafe_unit_test(lms2xx_protocol_test drivers/lms2xx_protocol_test.cc LINKS pilesafe::lms200)
-pilesafe_unit_test(depth_to_points_test drivers/depth_to_points_test.cc LINKS pilesafe::kinect_depth)
+pilesafe_unit_test(depth_to_points_test drivers/depth_to_points_test.cc LINKS pilesafe::depth)
 pilesafe_unit_test(tilt_assembly_test drivers/tilt_assembly_test.cc LINKS pilesafe::lms200)
+pilesafe_unit_test(tof_frame_test drivers/tof_frame_test.cc LINKS pilesafe::depth)

@@ -9,7 +9,7 @@ namespace pilesafe::drivers {
 namespace {
 
 // A depth image of the plane n·p = d (sensor frame), rendered by intersecting each pixel's ray.
-std::vector<std::uint16_t> PlaneImage(const Eigen::Vector3d& n, double d, const DepthIntrinsics& k) {
+std::vector<std::uint16_t> PlaneImage(const Eigen::Vector3d& n, double d, const PinholeIntrinsics& k) {
   std::vector<std::uint16_t> image(static_cast<std::size_t>(k.width) * k.height, 0);
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
@@ -23,7 +23,7 @@ std::vector<std::uint16_t> PlaneImage(const Eigen::Vector3d& n, double d, const 
 }
 
 TEST(DepthToPointsTest, AWallFacingTheSensorComesBackAtItsDistance) {
-  const DepthIntrinsics k;
+  const PinholeIntrinsics k = KinectDepthIntrinsics();
   const auto points = DepthToPoints(PlaneImage(Eigen::Vector3d::UnitX(), 2.0, k), k);
   ASSERT_EQ(points.size(), 640u * 480u);
   for (const auto& p : points) ASSERT_FLOAT_EQ(p.x(), 2.0f);
@@ -39,7 +39,7 @@ TEST(DepthToPointsTest, AWallFacingTheSensorComesBackAtItsDistance) {
 }
 
 TEST(DepthToPointsTest, ATiltedPlaneStaysPlanarWithItsNormal) {
-  const DepthIntrinsics k;
+  const PinholeIntrinsics k = KinectDepthIntrinsics();
   const Eigen::Vector3d n = Eigen::Vector3d(1.0, 0.3, -0.4).normalized();
   const double d = 1.5;
   const auto points = DepthToPoints(PlaneImage(n, d, k), k);
@@ -54,7 +54,7 @@ TEST(DepthToPointsTest, ATiltedPlaneStaysPlanarWithItsNormal) {
 }
 
 TEST(DepthToPointsTest, NoReadingIsNaNAndProjectionInvertsTheConversion) {
-  DepthIntrinsics k;
+  PinholeIntrinsics k = KinectDepthIntrinsics();
   k.width = 4;
   k.height = 3;
   k.cx = 1.5;
