@@ -312,8 +312,40 @@ Capture ReadCapture(const std::filesystem::path& path, bool salvage) {
   return capture;
 }
 
+void ReplayControl::SetPaused(bool paused) {
+  std::lock_guard lock(mutex_);
+  paused_ = paused;
+  changed_.notify_all();
+}
+
+void ReplayControl::TogglePause() {
+  std::lock_guard lock(mutex_);
+  paused_ = !paused_;
+  changed_.notify_all();
+}
+
+void ReplayControl::Step() {
+  std::lock_guard lock(mutex_);
+  ++steps_;
+  changed_.notify_all();
+}
+
+bool ReplayControl::paused() const {
+  std::lock_guard lock(mutex_);
+  return paused_;
+}
+
+ReplayControl::Release ReplayControl::WaitWhilePaused(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, stop, [&] { return !paused_ || steps_ > 0; });
+  if (stop.stop_requested()) return Release::kStopped;
+  if (!paused_) return Release::kResumed;
+  --steps_;
+  return Release::kStepped;
+}
+
 std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, const ReplayOptions& options,
-                           bool salvage, std::stop_token stop) {
+                           bool salvage, std::stop_token stop, ReplayControl* control) {
   auto reader = std::make_unique<CaptureReader>(path, salvage);
   const std::vector<CaptureTopic> topics = reader->topics();
   std::vector<RawPublish> writers(topics.size());
@@ -332,21 +364,35 @@ std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, con
     }
     writers[i] = entry.binding.writer(node, topics[i].name, topics[i].profile);
   }
+  using SteadyClock = std::chrono::steady_clock;
   std::int64_t published = 0;
   for (bool first_pass = true; first_pass || (options.loop && !stop.stop_requested()); first_pass = false) {
     if (!first_pass) reader = std::make_unique<CaptureReader>(path, salvage);
-    const auto start = std::chrono::steady_clock::now();
+    auto start = SteadyClock::now();
     std::optional<std::int64_t> t0;  // the capture time replayed at `start`
     for (CapturedSample s; !stop.stop_requested() && reader->Next(&s);) {
       if (!t0) t0 = s.receive_time_ns + static_cast<std::int64_t>(options.start_offset_s * 1e9);
       if (s.receive_time_ns < *t0 || !wanted[s.topic]) continue;
-      if (options.rate > 0.0) {
-        const auto due = start + std::chrono::nanoseconds(static_cast<std::int64_t>((s.receive_time_ns - *t0) / options.rate));
-        while (std::chrono::steady_clock::now() < due && !stop.stop_requested()) {
-          std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(due - std::chrono::steady_clock::now(),
-                                                                                  std::chrono::milliseconds(50)));
+      // Where this sample is on the replay clock (0 when replaying as fast as possible).
+      const auto offset = options.rate > 0.0 ? std::chrono::duration_cast<SteadyClock::duration>(std::chrono::nanoseconds(
+                                                   static_cast<std::int64_t>((s.receive_time_ns - *t0) / options.rate)))
+                                             : SteadyClock::duration::zero();
+      while (!stop.stop_requested()) {
+        if (control != nullptr && control->paused()) {
+          const auto paused_at = SteadyClock::now();
+          const auto release = control->WaitWhilePaused(stop);
+          if (release == ReplayControl::Release::kStepped) {
+            start = SteadyClock::now() - offset;  // this sample now, the next ones at their spacing from it
+            break;
+          }
+          start += SteadyClock::now() - paused_at;  // resumed: the clock stood still while paused
+          continue;
         }
+        const auto now = SteadyClock::now();
+        if (now >= start + offset) break;
+        std::this_thread::sleep_for(std::min<SteadyClock::duration>(start + offset - now, std::chrono::milliseconds(50)));
       }
+      if (stop.stop_requested()) break;
       if (writers[s.topic](s.sample)) ++published;
     }
     if (!t0) break;  // an empty capture: nothing to loop over

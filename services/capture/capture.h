@@ -1,5 +1,6 @@
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -98,17 +99,40 @@ class CaptureRecorder {
 struct ReplayOptions {
   double rate = 1.0;             ///< 2: twice as fast; 0: as fast as possible
   bool loop = false;
+  bool paused = false;           ///< start paused (pilesafe replay: keys or signals resume and step)
   double start_offset_s = 0.0;   ///< skip this much of the capture's beginning
   std::vector<std::string> topics;  ///< empty: all
 };
 
+/// Pauses, resumes and steps a replay from other threads (a terminal's keys, signals).
+class ReplayControl {
+ public:
+  explicit ReplayControl(bool paused = false) : paused_(paused) {}
+  void SetPaused(bool paused);
+  void TogglePause();
+  /// While paused: publish the next sample now, then stay paused.
+  void Step();
+  bool paused() const;
+
+  enum class Release { kResumed, kStepped, kStopped };
+  /// Blocks while paused, until resumed, stepped or stopped.
+  Release WaitWhilePaused(std::stop_token stop);
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable_any changed_;
+  bool paused_;
+  int steps_ = 0;
+};
+
 /// Republishes the capture file `path` on `node`'s domain in recorded order with the
 /// recorded timing (scaled by the rate), each topic with its recorded profile, until done or
-/// `stop`, reading it one record at a time.
+/// `stop`, reading it one record at a time. With `control`, a pause stops the replay clock:
+/// after it the samples keep their recorded spacing; a step publishes the next sample at once.
 /// @returns the samples published.
 /// @throws InputError as CaptureReader, and for a topic in `options.topics` the capture does
 /// not hold or one recorded under another type than this build publishes.
 std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, const ReplayOptions& options,
-                           bool salvage = false, std::stop_token stop = {});
+                           bool salvage = false, std::stop_token stop = {}, ReplayControl* control = nullptr);
 
 }  // namespace pilesafe::services

@@ -125,5 +125,43 @@ TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
   EXPECT_EQ(services::KnownTopics().size(), 14u);
 }
 
+// A replay started paused publishes nothing until told; a step publishes exactly one sample,
+// and after resuming the rest follow in order.
+TEST(CaptureTest, APausedReplayWaitsStepsOneSampleAndResumes) {
+  const auto file = Temp("paused"), again_file = Temp("paused_again");
+  RecordSome(144, file);
+  const auto config = test::LoopbackConfig(145);
+  services::DdsNode recorder_node(config.dds, "test-recorder");
+  auto recorder = std::make_unique<services::CaptureRecorder>(
+      recorder_node, again_file, std::vector<std::string>{services::topics::kDetected, services::topics::kCellEvents});
+  services::DdsNode player(config.dds, "test-player");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery before the first sample
+  services::ReplayControl control(/*paused=*/true);
+  services::ReplayOptions options;
+  options.rate = 0.0;  // as fast as possible once playing: only the controls hold it back
+  std::int64_t published = -1;
+  std::thread replay([&] { published = services::ReplayCapture(player, file, options, false, {}, &control); });
+  const auto wait_for = [&](std::int64_t n) {
+    for (int i = 0; i < 200 && recorder->samples() < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return recorder->samples();
+  };
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(recorder->samples(), 0) << "paused from the start";
+  control.Step();
+  EXPECT_EQ(wait_for(1), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(recorder->samples(), 1) << "still paused after the step";
+  control.SetPaused(false);
+  replay.join();
+  EXPECT_EQ(published, 4);
+  EXPECT_EQ(wait_for(4), 4);
+  recorder.reset();
+  const services::Capture original = services::ReadCapture(file), again = services::ReadCapture(again_file);
+  ASSERT_EQ(again.samples.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(again.samples[i].sample.bytes, original.samples[i].sample.bytes) << i;
+  std::filesystem::remove(file);
+  std::filesystem::remove(again_file);
+}
+
 }  // namespace
 }  // namespace pilesafe

@@ -1,5 +1,7 @@
 // pilesafe record, replay and capture info: topics captured as raw bytes.
+#include <poll.h>
 #include <signal.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <exception>
@@ -50,16 +52,71 @@ int RunRecord(const RecordOptions& options) {
   return 0;
 }
 
+namespace {
+
+/// Replay controls from another process: SIGUSR1 pauses or resumes, SIGUSR2 steps one sample.
+/// The signals must be blocked before any thread starts (see RunReplay).
+void ServeControlSignals(services::ReplayControl& control, std::stop_token stop) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGUSR1);
+  sigaddset(&set, SIGUSR2);
+  const timespec tick{0, 100'000'000};
+  while (!stop.stop_requested()) {
+    const int signal = sigtimedwait(&set, nullptr, &tick);
+    if (signal == SIGUSR1) control.TogglePause();
+    if (signal == SIGUSR2) control.Step();
+  }
+}
+
+/// Replay controls from the terminal, when stdin is one: space pauses or resumes, n steps one
+/// sample, q stops. The terminal is put back as it was.
+void ServeControlKeys(services::ReplayControl& control, std::stop_token stop) {
+  termios saved{};
+  if (!isatty(STDIN_FILENO) || tcgetattr(STDIN_FILENO, &saved) != 0) return;
+  termios raw = saved;
+  raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+  tcsetattr(STDIN_FILENO, TCSANOW, &raw);
+  while (!stop.stop_requested()) {
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&p, 1, 100) <= 0) continue;
+    char key = 0;
+    if (::read(STDIN_FILENO, &key, 1) != 1) break;
+    if (key == ' ') {
+      control.TogglePause();
+      fmt::print(stderr, "pilesafe replay: {}\n", control.paused() ? "paused (space resumes, n steps)" : "playing");
+    } else if (key == 'n') {
+      control.Step();
+    } else if (key == 'q') {
+      kill(getpid(), SIGTERM);
+    }
+  }
+  tcsetattr(STDIN_FILENO, TCSANOW, &saved);
+}
+
+}  // namespace
+
 int RunReplay(const ReplayCommandOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
   services::BlockShutdownSignals();
+  sigset_t control_signals;
+  sigemptyset(&control_signals);
+  sigaddset(&control_signals, SIGUSR1);
+  sigaddset(&control_signals, SIGUSR2);
+  pthread_sigmask(SIG_BLOCK, &control_signals, nullptr);  // before DDS starts its threads
   services::DdsNode node(config.dds, "pilesafe-replay");
+  services::ReplayControl control(options.replay.paused);
+  if (options.replay.paused) {
+    fmt::print(stderr, "pilesafe replay: paused; space (or SIGUSR1) resumes, n (or SIGUSR2) steps one sample\n");
+  }
   std::stop_source stop;
+  std::jthread signals([&](std::stop_token token) { ServeControlSignals(control, token); });
+  std::jthread keys([&](std::stop_token token) { ServeControlKeys(control, token); });
   std::int64_t published = 0;
   std::exception_ptr error;
   std::jthread player([&] {
     try {
-      published = services::ReplayCapture(node, options.input, options.replay, options.salvage, stop.get_token());
+      published = services::ReplayCapture(node, options.input, options.replay, options.salvage, stop.get_token(), &control);
     } catch (...) {
       error = std::current_exception();
     }
@@ -68,6 +125,8 @@ int RunReplay(const ReplayCommandOptions& options) {
   services::WaitForShutdownSignal();
   stop.request_stop();
   player.join();
+  keys.request_stop();
+  keys.join();
   if (error) std::rethrow_exception(error);
   fmt::print(stderr, "pilesafe replay: {} samples published on DDS domain {}\n", published, config.dds.domain_id);
   return 0;

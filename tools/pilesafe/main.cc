@@ -224,6 +224,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   replay_cmd->add_flag("--loop", replay.replay.loop, "Start again at the end");
+  replay_cmd->add_flag("--paused", replay.replay.paused,
+                       "Start paused: space or SIGUSR1 pauses and resumes, n or SIGUSR2 publishes the next sample");
   replay_cmd->add_option("--start-offset", replay.replay.start_offset_s, "Skip this many seconds of the beginning")
       ->check(CLI::NonNegativeNumber);
   replay_cmd->add_option("--topics", replay.replay.topics, "Only these topics");
