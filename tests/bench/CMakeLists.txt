@@ -19,3 +19,7 @@ add_executable(support_bench support_bench.cc)
 pilesafe_target_defaults(support_bench)
 target_link_libraries(support_bench PRIVATE pilesafe::decide pilesafe::sim pilesafe::io benchmark::benchmark)
 target_compile_definitions(support_bench PRIVATE PILESAFE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+add_executable(driver_bench driver_bench.cc)
+pilesafe_target_defaults(driver_bench)
+target_link_libraries(driver_bench PRIVATE pilesafe::driver pilesafe::sim pilesafe::io fmt::fmt benchmark::benchmark)
