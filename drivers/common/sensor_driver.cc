@@ -11,6 +11,7 @@
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
 #include "drivers/sick_lms200/lms2xx_protocol.h"
+#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "proto/config.pb.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
@@ -56,7 +57,11 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   c.rate_hz = p.has_rate_hz() ? p.rate_hz() : sensor.frame_rate_hz;
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1000.0)) fail("rate_hz", fmt::format("{} is not in (0, 1000] Hz", c.rate_hz));
   if (p.has_scene()) c.scene = fs::path(p.scene()).is_relative() ? (dir / p.scene()).string() : p.scene();
-  if (c.backend == "sim" && c.scene.empty()) fail("scene", "the sim backend needs the scene file it looks at");
+  c.cell = p.cell();
+  if (c.cell && !c.scene.empty()) fail("cell, scene", "the sim backend looks at the live cell or at a scene file, not both");
+  if (c.backend == "sim" && c.scene.empty() && !c.cell) {
+    fail("scene", "the sim backend needs the scene file it looks at (or \"cell\": true for the live simulated cell)");
+  }
   if (p.has_seed()) c.seed = p.seed();
   if (p.has_health_period_s()) c.health_period_s = p.health_period_s();
   if (p.has_log_level()) c.log_level = p.log_level();
@@ -107,41 +112,64 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
 
 namespace {
 
-/// The simulated sensor: ray-casts the scene at `rate_hz`; a frame that could not be taken on
-/// time (the ray cast took longer than a period) is dropped.
+/// The simulated sensor: ray-casts the scene file, or the simulated cell's latest true scene,
+/// at `rate_hz`; a frame that could not be taken on time (the ray cast took longer than a
+/// period) is dropped.
 class SimSource final : public FrameSource {
  public:
-  SimSource(const DriverConfig& config, const RangeSensor& sensor)
-      : scene_(ReadSceneFile(config.scene)),
-        sensor_(sensor),
+  SimSource(services::DdsNode& node, const DriverConfig& config, const RangeSensor& sensor)
+      : sensor_(sensor),
         X_WS_(config.X_WS),
         seed_(config.seed),
         period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double>(1.0 / config.rate_hz))),
-        next_(std::chrono::steady_clock::now()) {}
+        next_(std::chrono::steady_clock::now()) {
+    if (!config.cell) {
+      scene_ = std::make_shared<const Scene>(ReadSceneFile(config.scene));
+      return;
+    }
+    truth_ = node.Subscribe<pilesafe_msgs::msg::DetectedObjectsPubSubType>(
+        services::topics::kCellTruth, services::profiles::kLatched, [this](pilesafe_msgs::msg::DetectedObjects&& m) {
+          auto scene = std::make_shared<const Scene>(services::SceneFromDetected(m));
+          std::lock_guard lock(mutex_);
+          scene_ = std::move(scene);
+        });
+  }
 
   std::optional<Frame> Next(std::chrono::milliseconds timeout) override {
     const auto now = std::chrono::steady_clock::now();
+    std::shared_ptr<const Scene> scene;
+    {
+      std::lock_guard lock(mutex_);
+      scene = scene_;
+    }
+    if (scene == nullptr) {  // the cell has not said what it holds yet: nothing is late
+      std::this_thread::sleep_for(timeout);
+      next_ = std::chrono::steady_clock::now();
+      return std::nullopt;
+    }
     if (now < next_) {
       std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next_ - now, timeout));
       if (std::chrono::steady_clock::now() < next_) return std::nullopt;
     }
-    const RangeScan scan = SimulateScan(scene_, sensor_, X_WS_, seed_ + frame_++);
+    const RangeScan scan = SimulateScan(*scene, sensor_, X_WS_, seed_ + frame_++);
     next_ += period_;
     for (const auto late = std::chrono::steady_clock::now(); next_ + period_ <= late; next_ += period_) ++dropped_;
     return Frame{scan.width, scan.height, scan.points_S, scan.intensity};
   }
   std::uint64_t dropped() const override { return dropped_; }
-  std::string description() const override { return "sim"; }
+  std::string description() const override { return truth_ ? "sim, live cell" : "sim"; }
 
  private:
-  Scene scene_;
   RangeSensor sensor_;
   Pose X_WS_;
   std::uint64_t seed_;
   std::chrono::steady_clock::duration period_;
   std::chrono::steady_clock::time_point next_;
   std::uint64_t frame_ = 0, dropped_ = 0;
+  std::mutex mutex_;
+  std::shared_ptr<const Scene> scene_;
+  std::unique_ptr<services::Subscription> truth_;  // last: stops delivering before the rest goes
 };
 
 /// Sleeps `seconds`, waking within 50 ms of a stop request.
@@ -167,7 +195,7 @@ SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, 
       mounting_(node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(services::topics::Mounting(sensor_.name),
                                                                              services::profiles::kLatched)) {
   if (config.backend == "sim") {
-    open_ = [this] { return std::make_unique<SimSource>(config_, sensor_); };
+    open_ = [this, &node] { return std::make_unique<SimSource>(node, config_, sensor_); };
   } else {
     open_ = [this, open_device] { return open_device(config_, sensor_); };
   }
@@ -176,7 +204,7 @@ SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, 
   health_.Ready();
   logger_->info("{} publishing from {} ({:.1f} Hz{}) at [{:.3f}, {:.3f}, {:.3f}] in the world, frame \"{}\"",
                 sensor_.name, source_->description(), config.rate_hz,
-                config.backend == "sim" ? fmt::format(", looking at {}", config.scene) : "", config.X_WS.p_WB.x(),
+                config.backend == "sim" ? fmt::format(", looking at {}", config.cell ? "the live cell" : config.scene) : "", config.X_WS.p_WB.x(),
                 config.X_WS.p_WB.y(), config.X_WS.p_WB.z(), config.frame_id);
   thread_ = std::jthread([this](std::stop_token stop) { Run(stop); });
 }

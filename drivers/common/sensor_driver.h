@@ -52,6 +52,7 @@ struct DriverConfig {
   Pose X_WS;                    ///< mounting: sensor frame (x forward, z up) in the world frame
   double rate_hz = 0.0;         ///< sim: frames per second; device: the rate health expects
   std::string scene;            ///< sim: the scene file
+  bool cell = false;            ///< sim: look at the live simulated cell's true scene instead
   std::uint64_t seed = 1;
   double health_period_s = 1.0;
   std::string log_level = "info";
@@ -76,7 +77,8 @@ using DeviceOpener = std::function<std::unique_ptr<FrameSource>(const DriverConf
 /// x, y, z, intensity, in the sensor frame `frame_id`), its mounting pose on
 /// rt/pilesafe/<name>/mounting (latched), and its health (achieved rate, dropped frames,
 /// device state) on rt/pilesafe/health as driver/<name>. The `sim` backend ray-casts the
-/// configured scene (core/sim) at `rate_hz`; the `device` backend takes the device's frames
+/// configured scene (core/sim), or with `cell` the latest true scene of the simulated cell
+/// (rt/pilesafe/cell/truth), at `rate_hz`; the `device` backend takes the device's frames
 /// as they come. A device that fails while running is reported DEGRADED in health and
 /// reopened after 0.5 s, 1 s, 2 s, … up to `retry_max_s`. Destroy it before `node`.
 class SensorDriver {

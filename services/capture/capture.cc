@@ -85,6 +85,8 @@ const std::map<std::string, TopicEntry>& Table() {
     add(topics::kCandidates, Bind<msg::CandidatesPubSubType>("pilesafe_msgs/msg/Candidates.idl"),
         profiles::kCandidates);
     add(topics::kCellEvents, Bind<msg::CellEventPubSubType>("pilesafe_msgs/msg/CellEvent.idl"), profiles::kObjects);
+    add(topics::kCellTruth, Bind<msg::DetectedObjectsPubSubType>("pilesafe_msgs/msg/DetectedObjects.idl"),
+        profiles::kLatched);
     add(topics::kHealth, Bind<msg::HealthPubSubType>("pilesafe_msgs/msg/Health.idl"), profiles::kHealth);
     for (const char* sensor : {"kinect", "sr4000", "fotonic", "sick_lms200"}) {
       add(topics::Points(sensor), Bind<sensor_msgs::msg::PointCloud2PubSubType>("sensor_msgs/msg/PointCloud2.idl"),

@@ -43,6 +43,9 @@ inline constexpr const char* kRefined = "rt/pilesafe/objects/refined";
 inline constexpr const char* kGraph = "rt/pilesafe/support/graph";
 inline constexpr const char* kCandidates = "rt/pilesafe/decision/candidates";
 inline constexpr const char* kCellEvents = "rt/pilesafe/cell/events";
+/// The simulated cell's true scene (DetectedObjects, latched), for simulated sensors looking at
+/// the live cell. Ground truth: never an input of the decision.
+inline constexpr const char* kCellTruth = "rt/pilesafe/cell/truth";
 inline constexpr const char* kHealth = "rt/pilesafe/health";
 /// rt/pilesafe/<sensor>/points for sensor kinect, sr4000, fotonic or sick_lms200.
 std::string Points(const std::string& sensor);

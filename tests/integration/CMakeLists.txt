@@ -18,3 +18,4 @@ pilesafe_integration_test(capture_test capture_test.cc LINKS pilesafe::capture p
 pilesafe_integration_test(lms200_link_test lms200_link_test.cc LINKS pilesafe::lms200)
 pilesafe_integration_test(lms200_driver_test lms200_driver_test.cc LINKS pilesafe::driver pilesafe::lms200)
 target_sources(lms200_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sick_lms200/lms200_source.cc)
+pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::driver)

@@ -122,7 +122,7 @@ TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("rt/elsewhere"), std::string::npos);
   }
-  EXPECT_EQ(services::KnownTopics().size(), 14u);
+  EXPECT_EQ(services::KnownTopics().size(), 15u);
 }
 
 // A replay started paused publishes nothing until told; a step publishes exactly one sample,

@@ -1,6 +1,7 @@
 // `pilesafe cell`: the simulated cell over DDS. Publishes each detection of the pile on
 // rt/pilesafe/objects/detected, waits for pilesafe's candidates for that scan, removes the
-// policy's choice in Bullet physics and reports it on rt/pilesafe/cell/events.
+// policy's choice in Bullet physics and reports it on rt/pilesafe/cell/events. The pile as it
+// truly stands goes on rt/pilesafe/cell/truth before each scan, for simulated drivers.
 #include <chrono>
 #include <condition_variable>
 #include <iostream>
@@ -74,6 +75,9 @@ int RunCell(const CellCommandOptions& options) {
   auto mounting = node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(services::topics::Mounting("kinect"),
                                                                               services::profiles::kLatched);
   mounting.Publish(services::ToPoseStamped(DefaultSensorPose(), "world", Clock::now()));
+  // The true scene, latched, for simulated drivers looking at the live cell ("cell": true).
+  auto truth = node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kCellTruth, services::profiles::kLatched);
+  truth.Publish(services::ToDetectedMsg(cell.scene(), 0, Clock::now()));
   CandidatesInbox inbox;
   auto subscription = node.Subscribe<msg::CandidatesPubSubType>(
       services::topics::kCandidates, services::profiles::kCandidates,
@@ -95,6 +99,7 @@ int RunCell(const CellCommandOptions& options) {
   const Decider decide = [&](const Scene& detection, std::uint64_t scan_id) -> std::optional<ScanDecision> {
     // The sensor stand-in: a Kinect cloud of the pile as it stands, then the detection.
     const auto stamp = Clock::now();
+    truth.Publish(services::ToDetectedMsg(cell.scene(), scan_id, stamp));
     if (options.publish_cloud) {
       // The scan the detection was drawn from when there is one (incomplete detections).
       const RangeScan scan =
