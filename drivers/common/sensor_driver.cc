@@ -1,6 +1,7 @@
 #include "drivers/common/sensor_driver.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -28,6 +29,16 @@ PinholeIntrinsics ConfiguredIntrinsics(PinholeIntrinsics k, const CameraOptions&
   if (camera.cx) k.cx = *camera.cx;
   if (camera.cy) k.cy = *camera.cy;
   return k;
+}
+
+std::uint32_t DeviceNumber(const std::string& device, std::uint32_t fallback, const std::string& what) {
+  if (device.empty()) return fallback;
+  std::uint32_t number = 0;
+  const auto [end, error] = std::from_chars(device.data(), device.data() + device.size(), number);
+  if (error != std::errc() || end != device.data() + device.size()) {
+    throw InputError(fmt::format("device: \"{}\" is not {}", device, what));
+  }
+  return number;
 }
 
 DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor) {

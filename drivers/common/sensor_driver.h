@@ -65,6 +65,10 @@ struct DriverConfig {
 /// `nominal` with the focal lengths and principal point the config gives.
 PinholeIntrinsics ConfiguredIntrinsics(PinholeIntrinsics nominal, const CameraOptions& camera);
 
+/// `device` as a non-negative number (a USB index, a serial number), `fallback` when empty.
+/// @throws InputError saying it is not `what`.
+std::uint32_t DeviceNumber(const std::string& device, std::uint32_t fallback, const std::string& what);
+
 /// Reads a driver config for `sensor`. Relative paths are relative to the config's folder.
 /// @throws InputError naming the file and the key that is wrong (unknown keys included).
 DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor);

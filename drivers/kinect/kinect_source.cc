@@ -127,19 +127,8 @@ class KinectSource final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> OpenKinect(const DriverConfig& config, const RangeSensor&) {
-  int index = 0;
-  if (!config.device.empty()) {
-    std::size_t used = 0;
-    try {
-      index = std::stoi(config.device, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != config.device.size() || index < 0) {
-      throw InputError(fmt::format("device: \"{}\" is not a Kinect's USB index (0, 1, …)", config.device));
-    }
-  }
-  return std::make_unique<KinectSource>(config, index);
+  const auto index = DeviceNumber(config.device, 0, "a Kinect's USB index (0, 1, …)");
+  return std::make_unique<KinectSource>(config, static_cast<int>(std::min<std::uint32_t>(index, 1u << 30)));
 }
 
 }  // namespace pilesafe::drivers

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "core/common/input_error.h"
 #include "drivers/common/tof_frame.h"
 #include "drivers/common/vendor_library.h"
 
@@ -94,19 +93,7 @@ class Sr4000Source final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> OpenSr4000(const DriverConfig& config, const RangeSensor& sensor) {
-  unsigned long serial = 0;
-  if (!config.device.empty()) {
-    std::size_t used = 0;
-    try {
-      serial = std::stoul(config.device, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != config.device.size() || serial > 0xffffffffUL) {
-      throw InputError(fmt::format("device: \"{}\" is not an SR-4000 serial number", config.device));
-    }
-  }
-  return std::make_unique<Sr4000Source>(config, sensor, static_cast<unsigned int>(serial));
+  return std::make_unique<Sr4000Source>(config, sensor, DeviceNumber(config.device, 0, "an SR-4000 serial number"));
 }
 
 }  // namespace pilesafe::drivers
