@@ -20,12 +20,14 @@ class DeviceError : public std::runtime_error {
 
 /// One frame in the sensor frame S (x forward, y left, z up; metres), row-major from the top
 /// left as the sensor looks, NaN where there is no return; `intensity` is the amplitude or
-/// remission where the sensor gives one, else 0.
+/// remission where the sensor gives one, else 0. `stamp`: when it was measured (a sweep: its
+/// first line); unset, the driver stamps it when it publishes it.
 struct Frame {
   int width = 0;
   int height = 0;
   std::vector<Eigen::Vector3f> points_S;
   std::vector<float> intensity;
+  std::optional<std::chrono::system_clock::time_point> stamp;
 };
 
 /// Pinhole intrinsics, pixels: column u, row v from the top left; the camera's optical frame

@@ -163,10 +163,11 @@ class SimSource final : public FrameSource {
       std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next_ - now, timeout));
       if (std::chrono::steady_clock::now() < next_) return std::nullopt;
     }
+    const auto stamp = std::chrono::system_clock::now();
     const RangeScan scan = SimulateScan(*scene, sensor_, X_WS_, seed_ + frame_++);
     next_ += period_;
     for (const auto late = std::chrono::steady_clock::now(); next_ + period_ <= late; next_ += period_) ++dropped_;
-    return Frame{scan.width, scan.height, scan.points_S, scan.intensity};
+    return Frame{scan.width, scan.height, scan.points_S, scan.intensity, stamp};
   }
   std::uint64_t dropped() const override { return dropped_; }
   std::string description() const override { return truth_ ? "sim, live cell" : "sim"; }
@@ -228,26 +229,27 @@ SensorDriver::~SensorDriver() {
                 reconnections_.load());
 }
 
-std::string SensorDriver::Detail(const std::string& device_state) {
-  // Achieved rate over the last frames (up to 10), so that it recovers after an outage.
-  double achieved = 0.0;
-  if (recent_.size() >= 2) {
-    achieved = (recent_.size() - 1) / std::max(1e-9, std::chrono::duration<double>(recent_.back() - recent_.front()).count());
-  }
+double SensorDriver::AchievedRate() const {
+  if (recent_.size() < 2) return 0.0;
+  return (recent_.size() - 1) / std::max(1e-9, std::chrono::duration<double>(recent_.back() - recent_.front()).count());
+}
+
+std::string SensorDriver::Detail(const std::string& device_state) const {
   const std::uint64_t dropped = dropped_by_lost_sources_ + (source_ ? source_->dropped() : 0);
-  return fmt::format("{:.1f} Hz of {:.1f}, {} frames dropped, device {}", achieved, config_.rate_hz, dropped,
+  return fmt::format("{:.1f} Hz of {:.1f}, {} frames dropped, device {}", AchievedRate(), config_.rate_hz, dropped,
                      device_state);
 }
 
 void SensorDriver::Publish(const Frame& frame) {
   const auto begin = std::chrono::steady_clock::now();
   points_.Publish(services::ToPointCloud2(frame.points_S, frame.intensity, static_cast<std::uint32_t>(frame.width),
-                                          static_cast<std::uint32_t>(frame.height), config_.frame_id, Clock::now()));
+                                          static_cast<std::uint32_t>(frame.height), config_.frame_id,
+                                          frame.stamp.value_or(Clock::now())));
   const std::uint64_t id = frames_++;
+  // The achieved rate over the last ten frames, so that it recovers after an outage.
   recent_.push_back(std::chrono::steady_clock::now());
   if (recent_.size() > 10) recent_.erase(recent_.begin());
-  const double elapsed = recent_.size() >= 2 ? std::chrono::duration<double>(recent_.back() - recent_.front()).count() : 0.0;
-  const bool on_rate = recent_.size() < 3 || (recent_.size() - 1) >= 0.9 * config_.rate_hz * elapsed;
+  const bool on_rate = recent_.size() < 3 || AchievedRate() >= 0.9 * config_.rate_hz;
   health_.Answered(id, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count(),
                    on_rate, Detail(fmt::format("ok ({})", source_->description())));
 }

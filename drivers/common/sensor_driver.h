@@ -103,7 +103,8 @@ class SensorDriver {
   void Publish(const Frame& frame);
   /// Drops the source after `why`, and reopens it with back-off until it opens or `stop`.
   void Reconnect(std::stop_token stop, const std::string& why);
-  std::string Detail(const std::string& device_state);
+  double AchievedRate() const;
+  std::string Detail(const std::string& device_state) const;
 
   DriverConfig config_;
   RangeSensor sensor_;

@@ -60,7 +60,7 @@ Frame TofToFrame(const TofImage& image, const PinholeIntrinsics& k, const TofFil
       }
     }
   }
-  Frame frame{image.width, image.height, std::vector<Eigen::Vector3f>(pixels), std::vector<float>(pixels, 0.0f)};
+  Frame frame{image.width, image.height, std::vector<Eigen::Vector3f>(pixels), std::vector<float>(pixels, 0.0f), std::nullopt};
   for (int v = 0; v < image.height; ++v) {
     for (int u = 0; u < image.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * image.width + u;

@@ -89,6 +89,7 @@ class FotonicSource final : public FrameSource {
     if (get_frame_(handle_, &header, pixels_.data(), &bytes) != kSuccess) {
       throw DeviceError(fmt::format("fz_api: no frame from {} (camera unplugged?)", path_));
     }
+    const auto stamp = std::chrono::system_clock::now();
     if (header.cols != k_.width || header.rows != k_.height || bytes != pixels_.size() * sizeof(std::int16_t)) {
       throw DeviceError(fmt::format("fz_api: {} sent a {} × {} frame of {} bytes, not {} × {} B, Z, X, Y", path_,
                                     header.cols, header.rows, bytes, k_.width, k_.height));
@@ -96,7 +97,9 @@ class FotonicSource final : public FrameSource {
     if (have_counter_ && header.frame_counter > last_counter_ + 1) dropped_ += header.frame_counter - last_counter_ - 1;
     last_counter_ = header.frame_counter;
     have_counter_ = true;
-    return TofToFrame(DecodeFotonicBzxy(pixels_, k_.width, k_.height), k_, filter_);
+    Frame frame = TofToFrame(DecodeFotonicBzxy(pixels_, k_.width, k_.height), k_, filter_);
+    frame.stamp = stamp;
+    return frame;
   }
   std::uint64_t dropped() const override { return dropped_; }
   std::string description() const override { return fmt::format("Fotonic {} via {}", path_, library_.file()); }

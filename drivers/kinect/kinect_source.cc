@@ -81,6 +81,7 @@ class KinectSource final : public FrameSource {
     fresh_ = false;
     last_frame_ = Clock::now();
     Frame frame;
+    frame.stamp = latest_stamp_;
     frame.width = intrinsics_.width;
     frame.height = intrinsics_.height;
     frame.points_S = DepthToPoints(latest_, intrinsics_);
@@ -99,6 +100,7 @@ class KinectSource final : public FrameSource {
   void OnDepth(const std::uint16_t* depth) {
     if (fresh_) ++overwritten_;  // the previous frame was never taken
     std::memcpy(latest_.data(), depth, latest_.size() * sizeof(std::uint16_t));
+    latest_stamp_ = std::chrono::system_clock::now();
     fresh_ = true;
   }
 
@@ -119,6 +121,7 @@ class KinectSource final : public FrameSource {
   freenect_device* device_ = nullptr;
   PinholeIntrinsics intrinsics_ = KinectDepthIntrinsics();
   std::vector<std::uint16_t> buffer_, latest_;
+  std::chrono::system_clock::time_point latest_stamp_;
   bool fresh_ = false;
   std::uint64_t overwritten_ = 0;
   Clock::time_point last_frame_;

@@ -58,7 +58,7 @@ class Lms200Source final : public FrameSource {
       last_scan_ = now;
       ScanLine line{*tilt_.angle(), scan->ranges_m};
       if (config_.mixed_jump_m > 0.0) RemoveMixedMeasurements(&line.ranges_m, config_.mixed_jump_m);
-      if (auto frame = Add(std::move(line))) return frame;
+      if (auto frame = Add(std::move(line), std::chrono::system_clock::now())) return frame;
     }
     return std::nullopt;
   }
@@ -69,8 +69,8 @@ class Lms200Source final : public FrameSource {
   }
 
  private:
-  /// Adds a line; returns the sweep it closes, if it turned the tilt back.
-  std::optional<Frame> Add(ScanLine line) {
+  /// Adds a line received at `stamp`; returns the sweep it closes, if it turned the tilt back.
+  std::optional<Frame> Add(ScanLine line, std::chrono::system_clock::time_point stamp) {
     std::optional<Frame> sweep;
     if (!lines_.empty()) {
       const double step = line.tilt - lines_.back().tilt;
@@ -81,6 +81,7 @@ class Lms200Source final : public FrameSource {
       }
       if (direction != 0) direction_ = direction;
     }
+    if (lines_.empty()) sweep_start_ = stamp;
     lines_.push_back(std::move(line));
     return sweep;
   }
@@ -97,6 +98,7 @@ class Lms200Source final : public FrameSource {
       for (int column = frame.width - 1; column >= 0; --column) frame.points_S.push_back(points[row * frame.width + column]);
     }
     frame.intensity.assign(frame.points_S.size(), 0.0f);
+    frame.stamp = sweep_start_;
     return frame;
   }
 
@@ -108,6 +110,7 @@ class Lms200Source final : public FrameSource {
   TiltGeometry geometry_;
   Clock::time_point last_scan_;
   std::vector<ScanLine> lines_;
+  std::chrono::system_clock::time_point sweep_start_;  // when the sweep's first line came
   int direction_ = 0;
 };
 

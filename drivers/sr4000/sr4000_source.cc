@@ -57,6 +57,7 @@ class Sr4000Source final : public FrameSource {
   std::optional<Frame> Next(std::chrono::milliseconds) override {
     // SR_Acquire blocks for one frame (about 1 / 35 s at the default integration time).
     if (acquire_(camera_) < 0) throw DeviceError("libmesasr: acquisition failed (camera unplugged?)");
+    const auto stamp = std::chrono::system_clock::now();
     const std::size_t n = static_cast<std::size_t>(k_.width) * k_.height;
     const auto* distance = static_cast<const std::uint16_t*>(image_(camera_, kDistanceImage));
     const auto* amplitude = static_cast<const std::uint16_t*>(image_(camera_, kAmplitudeImage));
@@ -66,7 +67,9 @@ class Sr4000Source final : public FrameSource {
                                         confidence ? std::span<const std::uint16_t>(confidence, n)
                                                    : std::span<const std::uint16_t>(),
                                         k_.width, k_.height, modulation_hz_);
-    return TofToFrame(image, k_, filter_);
+    Frame frame = TofToFrame(image, k_, filter_);
+    frame.stamp = stamp;
+    return frame;
   }
   std::uint64_t dropped() const override { return 0; }  // libmesasr hands out the latest frame; it reports no gaps
   std::string description() const override {

@@ -119,7 +119,7 @@ TEST(Lms200DriverTest, PublishesOneOrganisedCloudPerSweepFromTheEmulatedDevices)
       const auto& p = points[row * sweep.width() + 180];
       return std::atan2(p.z(), p.x()) / kDeg;
     };
-    for (std::size_t row = 1; row < sweep.height(); ++row) ASSERT_LE(elevation(row), elevation(row - 1) + 1e-6) << row;
+    for (std::size_t row = 1; row < sweep.height(); ++row) ASSERT_LE(elevation(row), elevation(row - 1) + 1e-4) << row;  // float points: 1e-4°
     EXPECT_LE(elevation(0), 10.0 + 1e-6);
     EXPECT_GE(elevation(sweep.height() - 1), -30.0 - 1e-6);
   }
