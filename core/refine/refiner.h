@@ -18,15 +18,22 @@ namespace pilesafe {
 /// costing its depth; an MTV is exact, so a resolved pair is left touching.
 struct RefineOptions {
   enum class Algorithm { kDepthLimited, kAStar };
-  Algorithm algorithm = Algorithm::kDepthLimited;
+  Algorithm algorithm = Algorithm::kAStar;
   int max_nodes = 5000;   ///< expanded nodes (thesis: 5,000)
   int max_depth = 1000;   ///< depth-limited search only (thesis: 1,000)
   /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
-  double heuristic_weight = 1.0;
+  /// Default 10: along a productive path g grows about as h falls, so with w = 1 every
+  /// order of the same moves ties and A* spreads over them (eval refine, README).
+  double heuristic_weight = 10.0;
   double goal_tolerance = 1e-6;  ///< metres of penetration a goal may keep
   /// Metres: states are the same when their translations round alike. No coarser than the
   /// smallest move (goal_tolerance): settled piles penetrate by micrometres.
   double state_quantum = 1e-6;
+  /// Which pairs give actions: only the deepest (default), or every penetrating pair (the
+  /// thesis). Every pair must be resolved some time and only by moving one of its own two
+  /// objects, so branching on one pair at a time keeps what the search needs and cuts the
+  /// branching from 2 per pair to 2.
+  bool deepest_pair_only = true;
 };
 
 struct RefineResult {

@@ -85,6 +85,16 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
   } else {
     fail("refiner.algorithm", fmt::format("\"{}\" is not \"dls\" or \"astar\"", c.refiner.algorithm));
   }
+  if (r.has_actions()) {
+    if (r.actions() != "deepest" && r.actions() != "every") {
+      fail("refiner.actions", fmt::format("\"{}\" is not \"deepest\" or \"every\"", r.actions()));
+    }
+    c.refiner.options.deepest_pair_only = r.actions() == "deepest";
+  }
+  if (r.has_heuristic_weight()) c.refiner.options.heuristic_weight = r.heuristic_weight();
+  if (!(c.refiner.options.heuristic_weight > 0.0 && c.refiner.options.heuristic_weight <= 1e6)) {
+    fail("refiner.heuristic_weight", "must be in (0, 1000000]");
+  }
   if (r.has_max_nodes()) c.refiner.options.max_nodes = static_cast<int>(r.max_nodes());
   if (r.has_max_depth()) c.refiner.options.max_depth = static_cast<int>(r.max_depth());
   if (c.refiner.options.max_nodes < 1 || c.refiner.options.max_nodes > 10'000'000) {

@@ -37,7 +37,7 @@ struct ServiceConfig {
   std::string log_level = "info";
   struct Refiner {
     bool enabled = true;
-    std::string algorithm = "dls";  ///< "dls" or "astar"
+    std::string algorithm = "astar";  ///< "astar" or "dls"
     RefineOptions options;
   } refiner;
   struct Support {

@@ -1,6 +1,8 @@
 // pilesafe eval refine: thesis §4.3 on generated noisy piles.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <numeric>
 
@@ -26,11 +28,64 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// One refinement of one pile, for the plots against initial overlaps.
+struct PileRun {
+  int objects;
+  std::string algorithm;
+  double overlaps, per, time_ms;
+  bool success;
+};
+
+// Thesis Figs. 4.6–4.7: PER and time against N (means per row) and against the initial
+// overlaps (one point per pile), for both algorithms.
+void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows, const std::vector<PileRun>& runs) {
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream data(dir / "eval_refine_rows.dat");
+    data << "# objects algorithm success_rate mean_ms median_ms mean_per mean_initial_overlaps\n";
+    for (const auto& r : rows) {
+      data << fmt::format("{} {} {} {} {} {} {}\n", r["objects"].get<int>(), r["algorithm"].get<std::string>(),
+                          r["success_rate"].get<double>(), r["mean_ms"].get<double>(), r["median_ms"].get<double>(),
+                          r["mean_per"].get<double>(), r["mean_initial_overlaps"].get<double>());
+    }
+  }
+  {
+    std::ofstream data(dir / "eval_refine_piles.dat");
+    data << "# objects algorithm initial_overlaps per time_ms success\n";
+    for (const auto& r : runs) {
+      data << fmt::format("{} {} {} {} {} {}\n", r.objects, r.algorithm, r.overlaps, r.per, r.time_ms, r.success ? 1 : 0);
+    }
+  }
+  std::ofstream script(dir / "eval_refine.gp");
+  script << "# gnuplot eval_refine.gp → eval_refine.png\n"
+            "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\nset multiplot layout 2,2\n"
+            "set grid\nset key top left\n";
+  struct Panel {
+    const char* file;
+    int x, y;
+    const char* xlabel;
+    bool time;  // else PER
+  };
+  for (const Panel& p : {Panel{"eval_refine_rows.dat", 1, 6, "objects N", false},
+                         Panel{"eval_refine_rows.dat", 1, 4, "objects N", true},
+                         Panel{"eval_refine_piles.dat", 3, 4, "initial overlapping pairs", false},
+                         Panel{"eval_refine_piles.dat", 3, 5, "initial overlapping pairs", true}}) {
+    const char* style = std::string(p.file) == "eval_refine_rows.dat" ? "linespoints" : "points";
+    script << fmt::format("set xlabel '{}'\nset ylabel '{}'\n{}\n", p.xlabel, p.time ? "time (ms)" : "PER",
+                          p.time ? "set logscale y" : "unset logscale y");
+    script << fmt::format("plot '{0}' using {1}:(stringcolumn(2) eq 'dls' ? ${2} : 1/0) with {3} title 'DLS', "
+                          "'{0}' using {1}:(stringcolumn(2) eq 'astar' ? ${2} : 1/0) with {3} title 'A*'\n",
+                          p.file, p.x, p.y, style);
+  }
+  script << "unset multiplot\n";
+}
+
 }  // namespace
 
 int RunEvalRefine(const EvalRefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  std::vector<PileRun> runs;
   if (!options.json) {
     fmt::print("{:>4} {:<6} {:>5} {:>8} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "N", "algo", "piles", "success",
                "mean ms", "median ms", "nodes", "PER", "overlaps");
@@ -62,6 +117,8 @@ int RunEvalRefine(const EvalRefineOptions& options) {
         RefineOptions refine;
         refine.algorithm = std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar
                                                         : RefineOptions::Algorithm::kDepthLimited;
+        refine.deepest_pair_only = options.actions == "deepest";
+        refine.heuristic_weight = options.heuristic_weight;
         const RefineResult r = Refine(polyhedra, is_static, refine);
         successes += r.success;
         times.push_back(r.time_ms);
@@ -75,6 +132,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
           refined += (scene.objects[i].pose.p_WB + r.translations_W[i] - truth).norm();
         }
         if (initial > 0) per.push_back((initial - refined) / initial);
+        runs.push_back({n, algo, overlaps.back(), initial > 0 ? (initial - refined) / initial : 0.0, r.time_ms, r.success});
       }
       const double rate = piles.empty() ? 0.0 : static_cast<double>(successes) / piles.size();
       rows.push_back({{"objects", n}, {"algorithm", algo}, {"piles", piles.size()}, {"success_rate", rate},
@@ -87,6 +145,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
       }
     }
   }
+  if (!options.plots.empty()) WritePlots(options.plots, rows, runs);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";

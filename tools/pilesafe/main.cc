@@ -126,11 +126,19 @@ int main(int argc, char** argv) {
   CLI::App* refine_cmd = app.add_subcommand(
       "refine", "Resolve inter-penetrations by minimum translations of the movable objects (thesis ch. 4).");
   refine_cmd->add_option("scene", refine.scene_path, "Scene file (JSON)")->required();
-  refine_cmd->add_option("--algo", refine.algorithm, "dls (depth-limited search) or astar")
+  refine_cmd->add_option("--algo", refine.algorithm, "astar (default) or dls (depth-limited search)")
       ->check(CLI::IsMember({"dls", "astar"}))
       ->capture_default_str();
   refine_cmd->add_option("--max-nodes", refine.max_nodes, "Expanded-node limit")->capture_default_str();
   refine_cmd->add_option("--max-depth", refine.max_depth, "Depth limit (dls)")->capture_default_str();
+  refine_cmd
+      ->add_option("--actions", refine.actions,
+                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
+      ->check(CLI::IsMember({"every", "deepest"}))
+      ->capture_default_str();
+  refine_cmd->add_option("--heuristic-weight", refine.heuristic_weight, "A*: f = g + w·h")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   refine_cmd->add_option("-o,--output", refine.output, "Write the refined scene here");
   refine_cmd->add_flag("--json", refine.json, "Print one JSON document on stdout");
 
@@ -293,6 +301,17 @@ int main(int argc, char** argv) {
   eval_refine_cmd->add_option("--noise-t", eval_refine.noise_t, "σ of positions, metres")->capture_default_str();
   eval_refine_cmd->add_option("--noise-r-deg", eval_refine.noise_r_deg, "σ of angles, degrees")->capture_default_str();
   eval_refine_cmd->add_option("--seed", eval_refine.seed, "First seed")->capture_default_str();
+  eval_refine_cmd
+      ->add_option("--actions", eval_refine.actions,
+                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
+      ->check(CLI::IsMember({"every", "deepest"}))
+      ->capture_default_str();
+  eval_refine_cmd->add_option("--heuristic-weight", eval_refine.heuristic_weight, "A*: f = g + w·h")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  eval_refine_cmd->add_option("--plots", eval_refine.plots,
+                              "Folder for gnuplot data and script: PER and time against N and initial overlaps "
+                              "(Figs. 4.6-4.7)");
   eval_refine_cmd->add_flag("--json", eval_refine.json, "Print one JSON document on stdout");
 
   try {

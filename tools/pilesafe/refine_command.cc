@@ -21,6 +21,8 @@ int RunRefine(const RefineCommandOptions& options) {
                                                   : RefineOptions::Algorithm::kDepthLimited;
   refine.max_nodes = options.max_nodes;
   refine.max_depth = options.max_depth;
+  refine.deepest_pair_only = options.actions == "deepest";
+  refine.heuristic_weight = options.heuristic_weight;
   const RefineResult result = Refine(loaded.polyhedra, loaded.is_static, refine);
 
   if (!options.output.empty()) {

@@ -31,9 +31,7 @@ struct Case {
       is_static.push_back(b.is_static);
     }
   }
-  RefineResult Run(Algorithm algorithm, int max_nodes = 5000) const {
-    RefineOptions options;
-    options.algorithm = algorithm;
+  RefineResult Run(RefineOptions options, int max_nodes = 5000) const {
     options.max_nodes = max_nodes;
     return Refine(polyhedra, is_static, options);
   }
@@ -47,7 +45,17 @@ struct Case {
 
 const Body kFloor{Box{{4, 4, 0.2}}, {0, 0, -0.1}, true};
 
-class RefinerTest : public ::testing::TestWithParam<Algorithm> {};
+// Both searches, each with pilesafe's actions (the deepest pair's; A* weighted by 10) and
+// with the thesis' (every pair's; A* unweighted).
+RefineOptions Search(Algorithm algorithm, bool thesis) {
+  RefineOptions options;
+  options.algorithm = algorithm;
+  options.deepest_pair_only = !thesis;
+  options.heuristic_weight = thesis ? 1.0 : 10.0;
+  return options;
+}
+
+class RefinerTest : public ::testing::TestWithParam<RefineOptions> {};
 
 TEST_P(RefinerTest, CollisionFreeInputIsAGoalAtOnce) {
   const Case c({kFloor, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.2}}, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.6}}});
@@ -103,9 +111,9 @@ TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
   EXPECT_LE(r.final_total_dop, r.initial_total_dop + kTol);
 }
 
-// Depth-limited search on generated piles with 2 cm of position noise. (A* does not yet
-// solve these within 5,000 nodes: see the README.)
-TEST(RefinerDepthLimitedTest, NoisyGeneratedPilesComeOutClean) {
+// pilesafe's default search (A*, deepest pair, w = 10) on generated piles with 2 cm of
+// position noise: clean output, static objects unmoved.
+TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
   for (std::uint64_t seed : {1u, 2u}) {
     PileOptions pile;
     pile.objects = 8;
@@ -133,8 +141,13 @@ TEST(RefinerDepthLimitedTest, NoisyGeneratedPilesComeOutClean) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothSearches, RefinerTest, ::testing::Values(Algorithm::kDepthLimited, Algorithm::kAStar),
-                         [](const auto& info) { return info.param == Algorithm::kAStar ? "AStar" : "DepthLimited"; });
+INSTANTIATE_TEST_SUITE_P(BothSearches, RefinerTest,
+                         ::testing::Values(Search(Algorithm::kDepthLimited, false), Search(Algorithm::kAStar, false),
+                                           Search(Algorithm::kDepthLimited, true), Search(Algorithm::kAStar, true)),
+                         [](const auto& info) {
+                           return std::string(info.param.algorithm == Algorithm::kAStar ? "AStar" : "DepthLimited") +
+                                  (info.param.deepest_pair_only ? "DeepestPair" : "EveryPairAsTheThesis");
+                         });
 
 }  // namespace
 }  // namespace pilesafe
