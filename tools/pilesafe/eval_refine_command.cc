@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <numeric>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include "core/sim/pile_generator.h"
 #include "core/sim/pose_noise.h"
 #include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/parallel_jobs.h"
 
 namespace pilesafe::cli {
 namespace {
@@ -40,24 +42,35 @@ struct PileRun {
 // overlaps (one point per pile), for both algorithms.
 void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows, const std::vector<PileRun>& runs) {
   std::filesystem::create_directories(dir);
+  // One block per algorithm (gnuplot's `index` 0: DLS, 1: A*).
+  const char* algorithms[] = {"dls", "astar"};
   {
     std::ofstream data(dir / "eval_refine_rows.dat");
-    data << "# objects algorithm success_rate mean_ms median_ms mean_per mean_initial_overlaps\n";
-    for (const auto& r : rows) {
-      data << fmt::format("{} {} {} {} {} {} {}\n", r["objects"].get<int>(), r["algorithm"].get<std::string>(),
-                          r["success_rate"].get<double>(), r["mean_ms"].get<double>(), r["median_ms"].get<double>(),
-                          r["mean_per"].get<double>(), r["mean_initial_overlaps"].get<double>());
+    data << "# objects success_rate mean_ms median_ms mean_per mean_initial_overlaps; blocks: dls, astar\n";
+    for (const char* algo : algorithms) {
+      for (const auto& r : rows) {
+        if (r["algorithm"] != algo) continue;
+        data << fmt::format("{} {} {} {} {} {}\n", r["objects"].get<int>(), r["success_rate"].get<double>(),
+                            r["mean_ms"].get<double>(), r["median_ms"].get<double>(), r["mean_per"].get<double>(),
+                            r["mean_initial_overlaps"].get<double>());
+      }
+      data << "\n\n";
     }
   }
   {
     std::ofstream data(dir / "eval_refine_piles.dat");
-    data << "# objects algorithm initial_overlaps per time_ms success\n";
-    for (const auto& r : runs) {
-      data << fmt::format("{} {} {} {} {} {}\n", r.objects, r.algorithm, r.overlaps, r.per, r.time_ms, r.success ? 1 : 0);
+    data << "# objects initial_overlaps per time_ms success; blocks: dls, astar\n";
+    for (const char* algo : algorithms) {
+      for (const auto& r : runs) {
+        if (r.algorithm == algo) {
+          data << fmt::format("{} {} {} {} {}\n", r.objects, r.overlaps, r.per, r.time_ms, r.success ? 1 : 0);
+        }
+      }
+      data << "\n\n";
     }
   }
   std::ofstream script(dir / "eval_refine.gp");
-  script << "# gnuplot eval_refine.gp → eval_refine.png\n"
+  script << "# gnuplot eval_refine.gp → eval_refine.png (thesis Figs. 4.6–4.7)\n"
             "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\nset multiplot layout 2,2\n"
             "set grid\nset key top left\n";
   struct Panel {
@@ -66,15 +79,16 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
     const char* xlabel;
     bool time;  // else PER
   };
-  for (const Panel& p : {Panel{"eval_refine_rows.dat", 1, 6, "objects N", false},
-                         Panel{"eval_refine_rows.dat", 1, 4, "objects N", true},
-                         Panel{"eval_refine_piles.dat", 3, 4, "initial overlapping pairs", false},
-                         Panel{"eval_refine_piles.dat", 3, 5, "initial overlapping pairs", true}}) {
-    const char* style = std::string(p.file) == "eval_refine_rows.dat" ? "linespoints" : "points";
-    script << fmt::format("set xlabel '{}'\nset ylabel '{}'\n{}\n", p.xlabel, p.time ? "time (ms)" : "PER",
-                          p.time ? "set logscale y" : "unset logscale y");
-    script << fmt::format("plot '{0}' using {1}:(stringcolumn(2) eq 'dls' ? ${2} : 1/0) with {3} title 'DLS', "
-                          "'{0}' using {1}:(stringcolumn(2) eq 'astar' ? ${2} : 1/0) with {3} title 'A*'\n",
+  for (const Panel& p : {Panel{"eval_refine_rows.dat", 1, 5, "objects N", false},
+                         Panel{"eval_refine_rows.dat", 1, 3, "objects N", true},
+                         Panel{"eval_refine_piles.dat", 2, 3, "initial overlapping pairs", false},
+                         Panel{"eval_refine_piles.dat", 2, 4, "initial overlapping pairs", true}}) {
+    const bool per_row = std::string(p.file) == "eval_refine_rows.dat";
+    const char* style = per_row ? "linespoints" : "points";
+    script << fmt::format("set xlabel '{}'\nset ylabel '{}{}'\n{}\n", p.xlabel, per_row ? "mean " : "",
+                          p.time ? "time (ms)" : "PER", p.time ? "set logscale y" : "unset logscale y");
+    script << fmt::format("plot '{0}' index 0 using {1}:{2} with {3} title 'DLS', "
+                          "'{0}' index 1 using {1}:{2} with {3} title 'A*'\n",
                           p.file, p.x, p.y, style);
   }
   script << "unset multiplot\n";
@@ -91,20 +105,23 @@ int RunEvalRefine(const EvalRefineOptions& options) {
                "mean ms", "median ms", "nodes", "PER", "overlaps");
   }
   for (int n : options.sizes) {
-    // The same noisy piles for both algorithms.
+    // The same noisy piles for both algorithms, generated on both cores.
+    std::vector<std::optional<Scene>> generated(static_cast<size_t>(options.piles));
+    const auto failures = RunParallel(
+        options.piles, 2, [&](int p) { return fmt::format("pile {} of {} objects", p + 1, n); },
+        [&](int p) {
+          PileOptions pile;
+          pile.kind = options.kind;
+          pile.objects = n;
+          pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+          Scene scene = GeneratePile(pile);
+          ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, pile.seed);
+          generated[p] = std::move(scene);
+        });
+    for (const auto& failure : failures) fmt::print(stderr, "eval refine: skipped {}\n", failure);
     std::vector<Scene> piles;
-    for (int p = 0; p < options.piles; ++p) {
-      PileOptions pile;
-      pile.kind = options.kind;
-      pile.objects = n;
-      pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-      try {
-        Scene scene = GeneratePile(pile);
-        ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, pile.seed);
-        piles.push_back(std::move(scene));
-      } catch (const std::runtime_error& e) {
-        fmt::print(stderr, "eval refine: skipped a pile: {}\n", e.what());
-      }
+    for (auto& scene : generated) {
+      if (scene) piles.push_back(std::move(*scene));
     }
     for (const char* algo : {"dls", "astar"}) {
       std::vector<double> times, nodes, per, overlaps;
