@@ -19,6 +19,18 @@ namespace {
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
+// The refinement search's --actions and --heuristic-weight (pilesafe refine, eval refine).
+void AddSearchOptions(CLI::App* command, std::string* actions, double* heuristic_weight) {
+  command
+      ->add_option("--actions", *actions,
+                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
+      ->check(CLI::IsMember({"every", "deepest"}))
+      ->capture_default_str();
+  command->add_option("--heuristic-weight", *heuristic_weight, "A*: f = g + w·h (the thesis: 1)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,14 +143,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   refine_cmd->add_option("--max-nodes", refine.max_nodes, "Expanded-node limit")->capture_default_str();
   refine_cmd->add_option("--max-depth", refine.max_depth, "Depth limit (dls)")->capture_default_str();
-  refine_cmd
-      ->add_option("--actions", refine.actions,
-                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
-      ->check(CLI::IsMember({"every", "deepest"}))
-      ->capture_default_str();
-  refine_cmd->add_option("--heuristic-weight", refine.heuristic_weight, "A*: f = g + w·h")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  AddSearchOptions(refine_cmd, &refine.actions, &refine.heuristic_weight);
   refine_cmd->add_option("-o,--output", refine.output, "Write the refined scene here");
   refine_cmd->add_flag("--json", refine.json, "Print one JSON document on stdout");
 
@@ -301,14 +306,7 @@ int main(int argc, char** argv) {
   eval_refine_cmd->add_option("--noise-t", eval_refine.noise_t, "σ of positions, metres")->capture_default_str();
   eval_refine_cmd->add_option("--noise-r-deg", eval_refine.noise_r_deg, "σ of angles, degrees")->capture_default_str();
   eval_refine_cmd->add_option("--seed", eval_refine.seed, "First seed")->capture_default_str();
-  eval_refine_cmd
-      ->add_option("--actions", eval_refine.actions,
-                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
-      ->check(CLI::IsMember({"every", "deepest"}))
-      ->capture_default_str();
-  eval_refine_cmd->add_option("--heuristic-weight", eval_refine.heuristic_weight, "A*: f = g + w·h")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  AddSearchOptions(eval_refine_cmd, &eval_refine.actions, &eval_refine.heuristic_weight);
   eval_refine_cmd->add_option("--plots", eval_refine.plots,
                               "Folder for gnuplot data and script: PER and time against N and initial overlaps "
                               "(Figs. 4.6-4.7)");
