@@ -67,7 +67,7 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   }
   c.rate_hz = p.has_rate_hz() ? p.rate_hz() : sensor.frame_rate_hz;
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1000.0)) fail("rate_hz", fmt::format("{} is not in (0, 1000] Hz", c.rate_hz));
-  if (p.has_scene()) c.scene = fs::path(p.scene()).is_relative() ? (dir / p.scene()).string() : p.scene();
+  if (p.has_scene()) c.scene = (fs::path(p.scene()).is_relative() ? dir / p.scene() : fs::path(p.scene())).lexically_normal().string();
   c.cell = p.cell();
   if (c.cell && !c.scene.empty()) fail("cell, scene", "the sim backend looks at the live cell or at a scene file, not both");
   if (c.backend == "sim" && c.scene.empty() && !c.cell) {
