@@ -50,17 +50,17 @@ class Search {
 
   std::vector<Action> Actions(const State& s) const {
     std::vector<Action> actions;
+    const auto add = [&](const PairKey& key, const Penetration& p) {
+      if (!is_static_[key.first]) actions.push_back({key.first, p.mtv_W, p.depth});
+      if (!is_static_[key.second]) actions.push_back({key.second, -p.mtv_W, p.depth});
+    };
     if (options_.deepest_pair_only && !s.pairs.empty()) {
-      const auto& [key, p] = *std::max_element(s.pairs.begin(), s.pairs.end(), [](const auto& a, const auto& b) {
+      const auto deepest = std::max_element(s.pairs.begin(), s.pairs.end(), [](const auto& a, const auto& b) {
         return a.second.depth < b.second.depth;
       });
-      if (!is_static_[key.first]) actions.push_back({key.first, p.mtv_W, p.depth});
-      if (!is_static_[key.second]) actions.push_back({key.second, -p.mtv_W, p.depth});
-      return actions;
-    }
-    for (const auto& [key, p] : s.pairs) {
-      if (!is_static_[key.first]) actions.push_back({key.first, p.mtv_W, p.depth});
-      if (!is_static_[key.second]) actions.push_back({key.second, -p.mtv_W, p.depth});
+      add(deepest->first, deepest->second);
+    } else {
+      for (const auto& [key, p] : s.pairs) add(key, p);
     }
     return actions;
   }

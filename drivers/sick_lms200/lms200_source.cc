@@ -41,9 +41,8 @@ class Lms200Source final : public FrameSource {
 
   std::optional<Frame> Next(std::chrono::milliseconds timeout) override {
     for (const auto end = Clock::now() + timeout; Clock::now() < end;) {
-      tilt_.Poll(std::chrono::milliseconds(0));
       const auto scan = link_.NextScan(std::chrono::milliseconds(10));
-      tilt_.Poll(std::chrono::milliseconds(0));
+      tilt_.Poll(std::chrono::milliseconds(0));  // the latest angle: the one the scan was taken at
       const auto now = Clock::now();
       if (now - tilt_.updated() > timeout_) {
         throw DeviceError(fmt::format("{}: no tilt angle for {} ms (the actuator stopped answering)", tilt_.port(),

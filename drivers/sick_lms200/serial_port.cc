@@ -66,7 +66,6 @@ int OpenPseudoTerminal(std::string* slave_path) {
     if (master >= 0) ::close(master);
     throw std::runtime_error(fmt::format("no pseudo-terminal: {}", std::strerror(errno)));
   }
-  fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);  // posix_openpt need not honour it
   *slave_path = ptsname(master);
   termios tty{};
   tcgetattr(master, &tty);

@@ -50,6 +50,28 @@ void RecordSome(int domain, const std::filesystem::path& file) {
   EXPECT_EQ(recorder.samples(), 4);
 }
 
+// A player and a second recorder on `domain`, discovered by each other: what a replay
+// publishes there is captured into `file` (complete once the recorder is stopped).
+struct ReplayRig {
+  ReplayRig(int domain, const std::filesystem::path& file)
+      : config(test::LoopbackConfig(domain)),
+        recorder_node(config.dds, "test-recorder-2"),
+        recorder(std::make_unique<services::CaptureRecorder>(
+            recorder_node, file, std::vector<std::string>{services::topics::kDetected, services::topics::kCellEvents})),
+        player(config.dds, "test-player") {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery before the first sample
+  }
+  // Waits up to 2 s for `n` samples recorded; returns how many were.
+  std::int64_t WaitFor(std::int64_t n) const {
+    for (int i = 0; i < 200 && recorder->samples() < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return recorder->samples();
+  }
+  services::ServiceConfig config;
+  services::DdsNode recorder_node;
+  std::unique_ptr<services::CaptureRecorder> recorder;
+  services::DdsNode player;
+};
+
 TEST(CaptureTest, RecordReplayRecordGivesByteIdenticalPayloads) {
   const auto first = Temp("first"), second = Temp("second");
   RecordSome(140, first);
@@ -61,17 +83,12 @@ TEST(CaptureTest, RecordReplayRecordGivesByteIdenticalPayloads) {
   EXPECT_TRUE(capture.damage.empty());
 
   // Replay on another domain while a second recorder listens there.
-  const auto config = test::LoopbackConfig(141);
-  services::DdsNode recorder_node(config.dds, "test-recorder-2");
-  auto recorder = std::make_unique<services::CaptureRecorder>(
-      recorder_node, second, std::vector<std::string>{services::topics::kDetected, services::topics::kCellEvents});
-  services::DdsNode player(config.dds, "test-player");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery before the first sample
+  ReplayRig rig(141, second);
   services::ReplayOptions options;
   options.rate = 4.0;
-  EXPECT_EQ(services::ReplayCapture(player, first, options), 4);
-  for (int i = 0; i < 200 && recorder->samples() < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  recorder.reset();
+  EXPECT_EQ(services::ReplayCapture(rig.player, first, options), 4);
+  rig.WaitFor(4);
+  rig.recorder.reset();
   const services::Capture again = services::ReadCapture(second);
   ASSERT_EQ(again.samples.size(), 4u);
   for (size_t i = 0; i < 4; ++i) {
@@ -130,32 +147,23 @@ TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
 TEST(CaptureTest, APausedReplayWaitsStepsOneSampleAndResumes) {
   const auto file = Temp("paused"), again_file = Temp("paused_again");
   RecordSome(144, file);
-  const auto config = test::LoopbackConfig(145);
-  services::DdsNode recorder_node(config.dds, "test-recorder");
-  auto recorder = std::make_unique<services::CaptureRecorder>(
-      recorder_node, again_file, std::vector<std::string>{services::topics::kDetected, services::topics::kCellEvents});
-  services::DdsNode player(config.dds, "test-player");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // discovery before the first sample
+  ReplayRig rig(145, again_file);
   services::ReplayControl control(/*paused=*/true);
   services::ReplayOptions options;
   options.rate = 0.0;  // as fast as possible once playing: only the controls hold it back
   std::int64_t published = -1;
-  std::thread replay([&] { published = services::ReplayCapture(player, file, options, false, {}, &control); });
-  const auto wait_for = [&](std::int64_t n) {
-    for (int i = 0; i < 200 && recorder->samples() < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    return recorder->samples();
-  };
+  std::thread replay([&] { published = services::ReplayCapture(rig.player, file, options, false, {}, &control); });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_EQ(recorder->samples(), 0) << "paused from the start";
+  EXPECT_EQ(rig.recorder->samples(), 0) << "paused from the start";
   control.Step();
-  EXPECT_EQ(wait_for(1), 1);
+  EXPECT_EQ(rig.WaitFor(1), 1);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_EQ(recorder->samples(), 1) << "still paused after the step";
+  EXPECT_EQ(rig.recorder->samples(), 1) << "still paused after the step";
   control.SetPaused(false);
   replay.join();
   EXPECT_EQ(published, 4);
-  EXPECT_EQ(wait_for(4), 4);
-  recorder.reset();
+  EXPECT_EQ(rig.WaitFor(4), 4);
+  rig.recorder.reset();
   const services::Capture original = services::ReadCapture(file), again = services::ReadCapture(again_file);
   ASSERT_EQ(again.samples.size(), 4u);
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(again.samples[i].sample.bytes, original.samples[i].sample.bytes) << i;
