@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <queue>
 #include <set>
 
@@ -32,6 +33,49 @@ struct Action {
   double cost;
 };
 
+// A constraint on a translation t: normal · t ≥ offset.
+struct HalfSpace {
+  Eigen::Vector3d normal;  // unit
+  double offset;
+};
+
+// The shortest t inside every half-space, or none. The minimum-norm point of a polyhedral
+// set in 3-D lies on at most three of its planes, so every set of one, two or three
+// linearly independent planes is tried: the shortest feasible of their minimum-norm
+// points is the answer.
+std::optional<Eigen::Vector3d> ShortestTranslation(const std::vector<HalfSpace>& constraints) {
+  constexpr double kFeasible = 1e-12;  // metres of slack for rounding
+  std::optional<Eigen::Vector3d> best;
+  const auto consider = [&](const Eigen::Vector3d& t) {
+    if (best && t.squaredNorm() >= best->squaredNorm()) return;
+    for (const HalfSpace& c : constraints) {
+      if (c.normal.dot(t) < c.offset - kFeasible) return;
+    }
+    best = t;
+  };
+  const size_t m = constraints.size();
+  for (size_t i = 0; i < m; ++i) {
+    const HalfSpace& ci = constraints[i];
+    if (ci.offset > 0) consider(ci.offset * ci.normal);
+    for (size_t j = i + 1; j < m; ++j) {
+      const HalfSpace& cj = constraints[j];
+      Eigen::Matrix<double, 3, 2> n;
+      n << ci.normal, cj.normal;
+      const Eigen::Matrix2d gram = n.transpose() * n;
+      if (std::abs(gram.determinant()) > 1e-9) consider(n * gram.inverse() * Eigen::Vector2d(ci.offset, cj.offset));
+      for (size_t k = j + 1; k < m; ++k) {
+        const HalfSpace& ck = constraints[k];
+        Eigen::Matrix3d planes;
+        planes << ci.normal.transpose(), cj.normal.transpose(), ck.normal.transpose();
+        if (std::abs(planes.determinant()) > 1e-6) {
+          consider(planes.inverse() * Eigen::Vector3d(ci.offset, cj.offset, ck.offset));
+        }
+      }
+    }
+  }
+  return best;
+}
+
 class Search {
  public:
   Search(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
@@ -54,15 +98,53 @@ class Search {
       if (!is_static_[key.first]) actions.push_back({key.first, p.mtv_W, p.depth});
       if (!is_static_[key.second]) actions.push_back({key.second, -p.mtv_W, p.depth});
     };
-    if (options_.deepest_pair_only && !s.pairs.empty()) {
-      const auto deepest = std::max_element(s.pairs.begin(), s.pairs.end(), [](const auto& a, const auto& b) {
-        return a.second.depth < b.second.depth;
-      });
-      add(deepest->first, deepest->second);
-    } else {
+    if (options_.actions == RefineOptions::Actions::kEveryPair || s.pairs.empty()) {
       for (const auto& [key, p] : s.pairs) add(key, p);
+      return actions;
+    }
+    const auto deepest = std::max_element(s.pairs.begin(), s.pairs.end(), [](const auto& a, const auto& b) {
+      return a.second.depth < b.second.depth;
+    });
+    add(deepest->first, deepest->second);
+    if (options_.actions == RefineOptions::Actions::kDeepestPairAndEscapes) {
+      for (int object : {deepest->first.first, deepest->first.second}) {
+        if (is_static_[object]) continue;
+        if (auto t = Escape(s, object)) actions.push_back({object, *t, t->norm()});
+      }
     }
     return actions;
+  }
+
+  // The escape of a wedged `object` (RefineOptions::Actions). Moving it by t separates it
+  // from a penetrating pair once t pushes it the pair's depth along the pair's MTV axis
+  // (the projections on that axis no longer overlap), and keeps a separated neighbour
+  // separated while t closes less than their gap along their separating axis: exact
+  // sufficient conditions, so the translation resolves what it claims.
+  std::optional<Eigen::Vector3d> Escape(const State& s, int object) const {
+    std::vector<HalfSpace> constraints;
+    double reach = 0.0;
+    for (const auto& [key, p] : s.pairs) {
+      if (key.first != object && key.second != object) continue;
+      const Eigen::Vector3d out = (key.first == object ? p.mtv_W : -p.mtv_W) / p.depth;
+      constraints.push_back({out, p.depth});
+      reach = std::max(reach, 2 * p.depth);
+    }
+    bool wedged = false;
+    for (const HalfSpace& a : constraints) {
+      for (const HalfSpace& b : constraints) wedged = wedged || a.normal.dot(b.normal) < 0;
+    }
+    if (!wedged) return std::nullopt;
+    const Eigen::AlignedBox3d own = Moved(base_[object].bounding_box(), s.t_W[object]);
+    const Eigen::AlignedBox3d near(own.min().array() - reach, own.max().array() + reach);
+    for (int j = 0; j < static_cast<int>(base_.size()); ++j) {
+      if (j == object || s.pairs.count(PairKey(std::min(j, object), std::max(j, object)))) continue;
+      if (!near.intersects(Moved(base_[j].bounding_box(), s.t_W[j]))) continue;
+      const Separation gap = CalcSeparation(Place(object, s.t_W[object]), Place(j, s.t_W[j]));
+      if (gap.signed_distance < reach) constraints.push_back({-gap.n_W, -std::max(gap.signed_distance, 0.0)});
+    }
+    const auto t = ShortestTranslation(constraints);
+    if (!t || t->norm() > 0.5 * base_[object].bounding_box().diagonal().norm()) return std::nullopt;
+    return t;
   }
 
   // The state after `action`: only the moved object's pairs are recomputed.
@@ -213,6 +295,13 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
 }
 
 }  // namespace
+
+std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name) {
+  if (name == "every") return RefineOptions::Actions::kEveryPair;
+  if (name == "deepest") return RefineOptions::Actions::kDeepestPair;
+  if (name == "escape") return RefineOptions::Actions::kDeepestPairAndEscapes;
+  return std::nullopt;
+}
 
 RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
                     const RefineOptions& options) {

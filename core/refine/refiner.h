@@ -1,6 +1,8 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,7 +17,8 @@ namespace pilesafe {
 ///
 /// A state is the set of translations. Each pair penetrating in a state gives the
 /// actions "move a by its MTV" and "move b by −MTV" (only the movable ones), each
-/// costing its depth; an MTV is exact, so a resolved pair is left touching.
+/// costing its depth; an MTV is exact, so a resolved pair is left touching. Escapes
+/// (Actions) cost their length and leave the pairs they resolve touching too.
 struct RefineOptions {
   enum class Algorithm { kDepthLimited, kAStar };
   Algorithm algorithm = Algorithm::kAStar;
@@ -29,12 +32,27 @@ struct RefineOptions {
   /// Metres: states are the same when their translations round alike. No coarser than the
   /// smallest move (goal_tolerance): settled piles penetrate by micrometres.
   double state_quantum = 1e-6;
-  /// Which pairs give actions: only the deepest (default), or every penetrating pair (the
-  /// thesis). Every pair must be resolved some time and only by moving one of its own two
-  /// objects, so branching on one pair at a time keeps what the search needs and cuts the
-  /// branching from 2 per pair to 2.
-  bool deepest_pair_only = true;
+  /// Which actions a state offers.
+  enum class Actions {
+    /// Every penetrating pair's two moves (the thesis).
+    kEveryPair,
+    /// Only the deepest pair's. Every pair must be resolved some time and only by moving
+    /// one of its own two objects, so branching on one pair at a time keeps what the
+    /// search needs and cuts the branching from 2 per pair to 2.
+    kDeepestPair,
+    /// The deepest pair's, plus an escape for each of its objects that is wedged (two of
+    /// its penetrations push it opposite ways, so each of their moves only trades one
+    /// penetration for the other): the shortest translation that resolves all its
+    /// penetrations at once without entering the objects near it, up to half its
+    /// bounding-box diagonal.
+    kDeepestPairAndEscapes,
+  };
+  Actions actions = Actions::kDeepestPairAndEscapes;
 };
+
+/// "every", "deepest" or "escape" (RefineOptions::Actions, in that order); none for
+/// another name.
+std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name);
 
 struct RefineResult {
   bool success = false;

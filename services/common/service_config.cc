@@ -86,10 +86,11 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
     fail("refiner.algorithm", fmt::format("\"{}\" is not \"dls\" or \"astar\"", c.refiner.algorithm));
   }
   if (r.has_actions()) {
-    if (r.actions() != "deepest" && r.actions() != "every") {
-      fail("refiner.actions", fmt::format("\"{}\" is not \"deepest\" or \"every\"", r.actions()));
+    if (const auto actions = ParseRefineActions(r.actions())) {
+      c.refiner.options.actions = *actions;
+    } else {
+      fail("refiner.actions", fmt::format("\"{}\" is not \"escape\", \"deepest\" or \"every\"", r.actions()));
     }
-    c.refiner.options.deepest_pair_only = r.actions() == "deepest";
   }
   if (r.has_heuristic_weight()) c.refiner.options.heuristic_weight = r.heuristic_weight();
   if (!(c.refiner.options.heuristic_weight > 0.0 && c.refiner.options.heuristic_weight <= 1e6)) {

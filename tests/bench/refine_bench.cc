@@ -42,7 +42,7 @@ void BM_Refine(benchmark::State& state) {
   const Pile& pile = NoisyPile(static_cast<int>(state.range(0)));
   RefineOptions options;
   if (state.range(1) == 1) {
-    options.deepest_pair_only = false;
+    options.actions = RefineOptions::Actions::kEveryPair;
     options.heuristic_weight = 1.0;
   }
   if (state.range(1) == 2) options.algorithm = RefineOptions::Algorithm::kDepthLimited;

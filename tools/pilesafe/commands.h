@@ -36,7 +36,7 @@ struct RefineCommandOptions {
   std::string algorithm = "astar";  // astar or dls
   int max_nodes = 5000;
   int max_depth = 1000;
-  std::string actions = "deepest";  // deepest, or every (the thesis)
+  std::string actions = "escape";  // escape, deepest, or every (the thesis)
   double heuristic_weight = 10.0;   // A*: f = g + w·h (thesis: 1)
   std::string output;
   bool json = false;
@@ -80,7 +80,7 @@ struct EvalRefineOptions {
   double noise_t = 0.05;     // metres
   double noise_r_deg = 5.0;  // degrees
   unsigned long long seed = 1;
-  std::string actions = "deepest";  // deepest: only the deepest pair gives actions; every: each does (thesis)
+  std::string actions = "escape";  // escape, deepest, or every (the thesis); RefineOptions::Actions
   double heuristic_weight = 10.0;   // A*: f = g + w·h (thesis: 1)
   std::string plots;              // folder for gnuplot data and script (Figs. 4.6–4.7); empty: none
   bool json = false;

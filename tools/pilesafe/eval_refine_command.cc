@@ -134,7 +134,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
         RefineOptions refine;
         refine.algorithm = std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar
                                                         : RefineOptions::Algorithm::kDepthLimited;
-        refine.deepest_pair_only = options.actions == "deepest";
+        refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
         refine.heuristic_weight = options.heuristic_weight;
         const RefineResult r = Refine(polyhedra, is_static, refine);
         successes += r.success;

@@ -23,8 +23,9 @@ constexpr int kExitBadInput = 2;
 void AddSearchOptions(CLI::App* command, std::string* actions, double* heuristic_weight) {
   command
       ->add_option("--actions", *actions,
-                   "deepest: only the deepest penetrating pair gives actions; every: each does (the thesis)")
-      ->check(CLI::IsMember({"every", "deepest"}))
+                   "escape: the deepest penetrating pair's moves, and a wedged object's move out of all its "
+                   "penetrations at once; deepest: the deepest pair's moves only; every: every pair's (the thesis)")
+      ->check(CLI::IsMember({"every", "deepest", "escape"}))
       ->capture_default_str();
   command->add_option("--heuristic-weight", *heuristic_weight, "A*: f = g + w·h (the thesis: 1)")
       ->check(CLI::PositiveNumber)

@@ -21,7 +21,7 @@ int RunRefine(const RefineCommandOptions& options) {
                                                   : RefineOptions::Algorithm::kDepthLimited;
   refine.max_nodes = options.max_nodes;
   refine.max_depth = options.max_depth;
-  refine.deepest_pair_only = options.actions == "deepest";
+  refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
   refine.heuristic_weight = options.heuristic_weight;
   const RefineResult result = Refine(loaded.polyhedra, loaded.is_static, refine);
 

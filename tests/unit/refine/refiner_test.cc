@@ -13,6 +13,7 @@ namespace {
 
 using test::VectorsNear;
 using Algorithm = RefineOptions::Algorithm;
+using Actions = RefineOptions::Actions;
 
 constexpr double kTol = 1e-9;  // after exact MTV steps
 
@@ -20,6 +21,7 @@ struct Body {
   Shape shape;
   Eigen::Vector3d p;
   bool is_static = false;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
 };
 
 struct Case {
@@ -27,7 +29,7 @@ struct Case {
   std::vector<bool> is_static;
   explicit Case(const std::vector<Body>& bodies) {
     for (const auto& b : bodies) {
-      polyhedra.push_back(ConvexPolyhedron::FromShape(b.shape, Pose{b.p, Eigen::Quaterniond::Identity()}));
+      polyhedra.push_back(ConvexPolyhedron::FromShape(b.shape, Pose{b.p, b.q}));
       is_static.push_back(b.is_static);
     }
   }
@@ -45,14 +47,24 @@ struct Case {
 
 const Body kFloor{Box{{4, 4, 0.2}}, {0, 0, -0.1}, true};
 
-// Both searches, each with pilesafe's actions (the deepest pair's; A* weighted by 10) and
-// with the thesis' (every pair's; A* unweighted).
-RefineOptions Search(Algorithm algorithm, bool thesis) {
+// Both searches, each with pilesafe's actions (the deepest pair's and escapes; A* weighted
+// by 10), with the deepest pair's alone, and with the thesis' (every pair's; A* unweighted).
+RefineOptions Search(Algorithm algorithm, Actions actions) {
   RefineOptions options;
   options.algorithm = algorithm;
-  options.deepest_pair_only = !thesis;
-  options.heuristic_weight = thesis ? 1.0 : 10.0;
+  options.actions = actions;
+  options.heuristic_weight = actions == Actions::kEveryPair ? 1.0 : 10.0;
   return options;
+}
+
+std::string Name(const RefineOptions& options) {
+  std::string name = options.algorithm == Algorithm::kAStar ? "AStar" : "DepthLimited";
+  switch (options.actions) {
+    case Actions::kEveryPair: return name + "EveryPairAsTheThesis";
+    case Actions::kDeepestPair: return name + "DeepestPair";
+    case Actions::kDeepestPairAndEscapes: return name + "DeepestPairAndEscapes";
+  }
+  return name;
 }
 
 class RefinerTest : public ::testing::TestWithParam<RefineOptions> {};
@@ -111,6 +123,47 @@ TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
   EXPECT_LE(r.final_total_dop, r.initial_total_dop + kTol);
 }
 
+// A cube sunk 2 cm into a V-groove of two static slabs inclined at 60°. Each slab's MTV
+// pushes the cube half as deep into the other, so the pair moves zig-zag up the groove;
+// the escape lifts it straight out.
+struct Groove {
+  static constexpr double kSunk = 0.02;
+  Case scene;
+  Groove() : scene(Bodies()) {}
+  static std::vector<Body> Bodies() {
+    const double s = std::sin(M_PI / 3), c = std::cos(M_PI / 3);
+    const Shape slab = Box{{1.0, 1.0, 0.1}};
+    // Each slab's top face is the plane through the groove's axis (the y axis) with
+    // normal (±sin 60°, 0, cos 60°); the slab runs 1 m up from the axis.
+    const Eigen::Vector3d n_left(s, 0, c), up_left(-c, 0, s), n_right(-s, 0, c), up_right(c, 0, s);
+    const Eigen::Quaterniond q_left(Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()));
+    const Eigen::Quaterniond q_right(Eigen::AngleAxisd(-M_PI / 3, Eigen::Vector3d::UnitY()));
+    // Resting, the cube's lower edges lie on both faces: its bottom at 0.2 · tan 60°.
+    const double resting_z = 0.2 * s / c + 0.2;
+    return {{slab, 0.5 * up_left - 0.05 * n_left, true, q_left},
+            {slab, 0.5 * up_right - 0.05 * n_right, true, q_right},
+            {Box{{0.4, 0.4, 0.4}}, {0, 0, resting_z - kSunk}}};
+  }
+};
+
+TEST(RefinerEscapeTest, LiftsACubeWedgedInAGrooveInOneMove) {
+  const Groove groove;
+  for (Algorithm algorithm : {Algorithm::kAStar, Algorithm::kDepthLimited}) {
+    const auto r = groove.scene.Run(Search(algorithm, Actions::kDeepestPairAndEscapes));
+    ASSERT_TRUE(r.success) << r.why;
+    EXPECT_EQ(r.depth, 1);
+    EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), kTol));
+    EXPECT_TRUE(groove.scene.Clean(r));
+  }
+}
+
+TEST(RefinerEscapeTest, WithoutEscapesTheCubeZigZagsUpTheGroove) {
+  const auto r = Groove().scene.Run(Search(Algorithm::kAStar, Actions::kDeepestPair));
+  ASSERT_TRUE(r.success) << r.why;
+  EXPECT_GT(r.depth, 5) << "each move leaves the other slab half as deep";
+  EXPECT_NEAR(r.translations_W[2].z(), Groove::kSunk, 1e-5);
+}
+
 // pilesafe's default search (A*, deepest pair, w = 10) on generated piles with 2 cm of
 // position noise: clean output, static objects unmoved.
 TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
@@ -142,12 +195,13 @@ TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSearches, RefinerTest,
-                         ::testing::Values(Search(Algorithm::kDepthLimited, false), Search(Algorithm::kAStar, false),
-                                           Search(Algorithm::kDepthLimited, true), Search(Algorithm::kAStar, true)),
-                         [](const auto& info) {
-                           return std::string(info.param.algorithm == Algorithm::kAStar ? "AStar" : "DepthLimited") +
-                                  (info.param.deepest_pair_only ? "DeepestPair" : "EveryPairAsTheThesis");
-                         });
+                         ::testing::Values(Search(Algorithm::kDepthLimited, Actions::kDeepestPairAndEscapes),
+                                           Search(Algorithm::kAStar, Actions::kDeepestPairAndEscapes),
+                                           Search(Algorithm::kDepthLimited, Actions::kDeepestPair),
+                                           Search(Algorithm::kAStar, Actions::kDeepestPair),
+                                           Search(Algorithm::kDepthLimited, Actions::kEveryPair),
+                                           Search(Algorithm::kAStar, Actions::kEveryPair)),
+                         [](const auto& info) { return Name(info.param); });
 
 }  // namespace
 }  // namespace pilesafe
