@@ -18,6 +18,14 @@ namespace {
 
 using PairKey = std::pair<int, int>;
 
+// A wedged object is offered its escape once it has moved this often on the path. Pair
+// moves trade its penetrations for each other and then wander; but escaping at once, where
+// a few pair moves would do, moves objects further from where they truly are. On 8 noisy
+// mixed piles each of 10, 30 and 50 objects (seeds 101–108), escaping at once solved 8, 7
+// and 6 with mean PER 0.056, −0.193, −0.245; after 4 moves 8, 8 and 6 with 0.076, −0.066,
+// −0.127 (the pair moves alone: 8, 7 and 3).
+constexpr int kEscapeAfterMoves = 4;
+
 // A search state: translations and the penetrating pairs they leave.
 struct State {
   std::vector<Eigen::Vector3d> t_W;
@@ -25,6 +33,7 @@ struct State {
   double total_dop = 0.0;
   double g = 0.0;  // accumulated cost
   int depth = 0;
+  std::vector<int> moves;  // per object, on the path here
 };
 
 struct Action {
@@ -85,6 +94,7 @@ class Search {
   State Initial() const {
     State s;
     s.t_W.assign(base_.size(), Eigen::Vector3d::Zero());
+    s.moves.assign(base_.size(), 0);
     for (const auto& pair : FindOverlappingPairs(base_, is_static_, options_.goal_tolerance)) {
       s.pairs.emplace(PairKey(pair.a, pair.b), pair.penetration);
     }
@@ -109,6 +119,7 @@ class Search {
     if (options_.actions == RefineOptions::Actions::kDeepestPairAndEscapes) {
       for (int object : {deepest->first.first, deepest->first.second}) {
         if (is_static_[object]) continue;
+        if (s.moves[object] < kEscapeAfterMoves) continue;
         if (auto t = Escape(s, object)) actions.push_back({object, *t, t->norm()});
       }
     }
@@ -129,11 +140,7 @@ class Search {
       constraints.push_back({out, p.depth});
       reach = std::max(reach, 2 * p.depth);
     }
-    bool wedged = false;
-    for (const HalfSpace& a : constraints) {
-      for (const HalfSpace& b : constraints) wedged = wedged || a.normal.dot(b.normal) < 0;
-    }
-    if (!wedged) return std::nullopt;
+    const size_t penetrations = constraints.size();
     const Eigen::AlignedBox3d own = Moved(base_[object].bounding_box(), s.t_W[object]);
     const Eigen::AlignedBox3d near(own.min().array() - reach, own.max().array() + reach);
     for (int j = 0; j < static_cast<int>(base_.size()); ++j) {
@@ -142,6 +149,15 @@ class Search {
       const Separation gap = CalcSeparation(Place(object, s.t_W[object]), Place(j, s.t_W[j]));
       if (gap.signed_distance < reach) constraints.push_back({-gap.n_W, -std::max(gap.signed_distance, 0.0)});
     }
+    // Wedged: some pair move alone breaks another constraint.
+    bool wedged = false;
+    for (size_t p = 0; p < penetrations && !wedged; ++p) {
+      const Eigen::Vector3d move = constraints[p].offset * constraints[p].normal;
+      for (size_t k = 0; k < constraints.size() && !wedged; ++k) {
+        wedged = k != p && constraints[k].normal.dot(move) < constraints[k].offset - 1e-12;
+      }
+    }
+    if (!wedged) return std::nullopt;
     const auto t = ShortestTranslation(constraints);
     if (!t || t->norm() > 0.5 * base_[object].bounding_box().diagonal().norm()) return std::nullopt;
     return t;
@@ -151,6 +167,7 @@ class Search {
   State Apply(const State& s, const Action& action) const {
     State next = s;
     next.t_W[action.object] += action.t_W;
+    ++next.moves[action.object];
     next.g += action.cost;
     ++next.depth;
     for (auto it = next.pairs.begin(); it != next.pairs.end();) {

@@ -40,11 +40,10 @@ struct RefineOptions {
     /// one of its own two objects, so branching on one pair at a time keeps what the
     /// search needs and cuts the branching from 2 per pair to 2.
     kDeepestPair,
-    /// The deepest pair's, plus an escape for each of its objects that is wedged (two of
-    /// its penetrations push it opposite ways, so each of their moves only trades one
-    /// penetration for the other): the shortest translation that resolves all its
-    /// penetrations at once without entering the objects near it, up to half its
-    /// bounding-box diagonal.
+    /// The deepest pair's, plus an escape for each of its objects that is wedged (one of
+    /// its pair moves alone would push it into another object) and has moved four times
+    /// on the path already: the shortest translation that resolves all its penetrations
+    /// at once without entering the objects near it, up to half its bounding-box diagonal.
     kDeepestPairAndEscapes,
   };
   Actions actions = Actions::kDeepestPairAndEscapes;

@@ -82,6 +82,7 @@ struct EvalRefineOptions {
   unsigned long long seed = 1;
   std::string actions = "escape";  // escape, deepest, or every (the thesis); RefineOptions::Actions
   double heuristic_weight = 10.0;   // A*: f = g + w·h (thesis: 1)
+  bool floor_only = false;        // drop the container's walls and ceiling before refining
   std::string plots;              // folder for gnuplot data and script (Figs. 4.6–4.7); empty: none
   bool json = false;
 };

@@ -94,6 +94,16 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
   script << "unset multiplot\n";
 }
 
+// Removes the container's static objects but the floor and the ground, from objects and truth.
+void DropWallsAndCeiling(Scene* scene) {
+  for (size_t i = scene->objects.size(); i-- > 0;) {
+    const SceneObject& o = scene->objects[i];
+    if (!o.is_static || o.id == "floor" || o.id == "ground") continue;
+    scene->objects.erase(scene->objects.begin() + static_cast<std::ptrdiff_t>(i));
+    scene->truth.erase(scene->truth.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+}
+
 }  // namespace
 
 int RunEvalRefine(const EvalRefineOptions& options) {
@@ -116,6 +126,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
           pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
           Scene scene = GeneratePile(pile);
           ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, pile.seed);
+          if (options.floor_only) DropWallsAndCeiling(&scene);
           generated[p] = std::move(scene);
         });
     for (const auto& failure : failures) fmt::print(stderr, "eval refine: skipped {}\n", failure);

@@ -308,6 +308,9 @@ int main(int argc, char** argv) {
   eval_refine_cmd->add_option("--noise-r-deg", eval_refine.noise_r_deg, "σ of angles, degrees")->capture_default_str();
   eval_refine_cmd->add_option("--seed", eval_refine.seed, "First seed")->capture_default_str();
   AddSearchOptions(eval_refine_cmd, &eval_refine.actions, &eval_refine.heuristic_weight);
+  eval_refine_cmd->add_flag("--floor-only", eval_refine.floor_only,
+                            "Refine without the container's walls and ceiling (the floor stays): the same piles, "
+                            "nothing at their sides");
   eval_refine_cmd->add_option("--plots", eval_refine.plots,
                               "Folder for gnuplot data and script: PER and time against N and initial overlaps "
                               "(Figs. 4.6-4.7)");

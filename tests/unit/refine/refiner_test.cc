@@ -125,7 +125,7 @@ TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
 
 // A cube sunk 2 cm into a V-groove of two static slabs inclined at 60°. Each slab's MTV
 // pushes the cube half as deep into the other, so the pair moves zig-zag up the groove;
-// the escape lifts it straight out.
+// the escape lifts it out to where it rests on both.
 struct Groove {
   static constexpr double kSunk = 0.02;
   Case scene;
@@ -146,22 +146,21 @@ struct Groove {
   }
 };
 
-TEST(RefinerEscapeTest, LiftsACubeWedgedInAGrooveInOneMove) {
+TEST(RefinerEscapeTest, TheEscapeLiftsACubeWedgedInAGrooveToWhereItRests) {
   const Groove groove;
+  const auto zigzag = groove.scene.Run(Search(Algorithm::kAStar, Actions::kDeepestPair));
+  ASSERT_TRUE(zigzag.success) << zigzag.why;
+  EXPECT_GT(zigzag.depth, 10) << "each pair move leaves the other slab half as deep";
+  EXPECT_FALSE(VectorsNear(zigzag.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), 1e-7))
+      << "the zig-zag stops within the goal tolerance, not at rest on both slabs";
   for (Algorithm algorithm : {Algorithm::kAStar, Algorithm::kDepthLimited}) {
     const auto r = groove.scene.Run(Search(algorithm, Actions::kDeepestPairAndEscapes));
     ASSERT_TRUE(r.success) << r.why;
-    EXPECT_EQ(r.depth, 1);
-    EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), kTol));
+    EXPECT_LT(r.depth, zigzag.depth);
+    EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), kTol))
+        << "the escape touches both slabs";
     EXPECT_TRUE(groove.scene.Clean(r));
   }
-}
-
-TEST(RefinerEscapeTest, WithoutEscapesTheCubeZigZagsUpTheGroove) {
-  const auto r = Groove().scene.Run(Search(Algorithm::kAStar, Actions::kDeepestPair));
-  ASSERT_TRUE(r.success) << r.why;
-  EXPECT_GT(r.depth, 5) << "each move leaves the other slab half as deep";
-  EXPECT_NEAR(r.translations_W[2].z(), Groove::kSunk, 1e-5);
 }
 
 // pilesafe's default search (A*, deepest pair, w = 10) on generated piles with 2 cm of
