@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <tuple>
 
 #include "core/collision/broad_phase.h"
@@ -152,6 +153,44 @@ std::vector<Point2> Intersect(const std::vector<Point2>& f, const std::vector<Po
   return ClipPolygon(f, g);
 }
 
+// An edge of `body` on the line through p and q (within `tolerance`), if there is one.
+std::optional<ConvexPolyhedron::Edge> EdgeAlong(const ConvexPolyhedron& body, const Eigen::Vector3d& p,
+                                                const Eigen::Vector3d& q, double tolerance) {
+  const Eigen::Vector3d d = (q - p).normalized();
+  const auto off_line = [&](const Eigen::Vector3d& x) { return ((x - p) - (x - p).dot(d) * d).norm(); };
+  for (const auto& edge : body.edges()) {
+    const Eigen::Vector3d& u = body.vertices()[edge.tail];
+    const Eigen::Vector3d& v = body.vertices()[edge.head];
+    if (std::abs((v - u).normalized().dot(d)) < 1.0 - 1e-9) continue;
+    if (off_line(u) <= tolerance && off_line(v) <= tolerance) return edge;
+  }
+  return std::nullopt;
+}
+
+// Two parallel edges side by side (each alone, or the rim of a face) admit every plane through their common line whose normal
+// lies between the normals of each edge's two faces: the SAT axis of least overlap is only
+// the end of that range that one face gives (often zero overlap on several axes). The
+// middle of the range is the plane that neither edge's faces favour: two barrels bulge to
+// bulge touch on a vertical plane, not on one tilted like a face of either.
+// `n` (from a towards b) is the SAT normal; the result lies in the same plane normal to the
+// edges, or is `n` when the ranges do not overlap.
+Eigen::Vector3d EdgeOnEdgeNormal(const ConvexPolyhedron& a, const ConvexPolyhedron::Edge& edge_a,
+                                 const ConvexPolyhedron& b, const ConvexPolyhedron::Edge& edge_b,
+                                 const Eigen::Vector3d& n) {
+  const Eigen::Vector3d d = (a.vertices()[edge_a.head] - a.vertices()[edge_a.tail]).normalized();
+  const Eigen::Vector3d e1 = (n - n.dot(d) * d).normalized();
+  const Eigen::Vector3d e2 = d.cross(e1);
+  const auto angle = [&](const Eigen::Vector3d& v) { return std::atan2(v.dot(e2), v.dot(e1)); };
+  // The range of each edge, as angles about d from n: a's face normals, and b's negated.
+  const double a1 = angle(a.faces()[edge_a.left_face].n_W), a2 = angle(a.faces()[edge_a.right_face].n_W);
+  const double b1 = angle(-b.faces()[edge_b.left_face].n_W), b2 = angle(-b.faces()[edge_b.right_face].n_W);
+  const double lo = std::max(std::min(a1, a2), std::min(b1, b2));
+  const double hi = std::min(std::max(a1, a2), std::max(b1, b2));
+  if (lo > hi) return n;
+  const double mid = (lo + hi) / 2.0;
+  return std::cos(mid) * e1 + std::sin(mid) * e2;
+}
+
 }  // namespace
 
 const char* ContactTypeName(ContactType type) {
@@ -204,6 +243,11 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
                                  : set.size() == 2 ? ContactType::kSegment : ContactType::kPoint;
   for (const auto& p : set) contact.points_W.push_back(p.x() * t1 + p.y() * t2 + offset * n);
   contact.n_W = n;
+  if (contact.type == ContactType::kSegment) {
+    const Eigen::Vector3d &p0 = contact.points_W[0], &p1 = contact.points_W[1];
+    const auto edge_a = EdgeAlong(a, p0, p1, tolerance), edge_b = EdgeAlong(b, p0, p1, tolerance);
+    if (edge_a && edge_b) contact.n_W = EdgeOnEdgeNormal(a, *edge_a, b, *edge_b, n);
+  }
   contact.signed_distance = separation.signed_distance;
   return contact;
 }

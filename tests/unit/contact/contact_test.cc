@@ -131,6 +131,9 @@ TEST(ContactTest, CylinderStandingGivesItsEndPolygonAndLyingSideBySideASegment) 
   ASSERT_TRUE(side.has_value());
   EXPECT_EQ(side->type, ContactType::kSegment);
   EXPECT_NEAR((side->points_W[0] - side->points_W[1]).norm(), 0.7, 1e-9) << "overlap of x in [-0.2, 0.5]";
+  // Each edge's faces lie 5° either side of the line joining the axes: that line is the
+  // normal, not one face's normal (which the SAT axis of least overlap is).
+  EXPECT_TRUE(VectorsNear(side->n_W, Eigen::Vector3d::UnitY(), 1e-9)) << side->n_W.transpose();
 }
 
 TEST(ContactTest, SwappingThePairFlipsTheNormalOnly) {
