@@ -31,6 +31,12 @@ struct SupportOptions {
   /// The thesis' model instead of DESIGN.md's: each contact pushes at one point, the centroid
   /// of its point-set, so no contact resists twisting (for comparison; off by default).
   bool single_point_of_action = false;
+
+  /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
+  /// friction margin.
+  static SupportOptions Thesis(double contact_tolerance, double friction_max) {
+    return {contact_tolerance, friction_max, 0, 1.0, false};
+  }
 };
 
 /// Why a scene cannot be analysed: two objects penetrating by more than ε (refine first),

@@ -50,11 +50,8 @@ void FullAnalysis(benchmark::State& state, bool thesis) {
   }
   const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
   const auto masses = ObjectMasses(scene.objects, polyhedra);
-  SupportOptions options{scene.contact_tolerance, scene.friction_max};
-  if (thesis) {
-    options.joint_hops = 0;
-    options.friction_margin = 1.0;
-  }
+  const SupportOptions options = thesis ? SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max)
+                                        : SupportOptions{scene.contact_tolerance, scene.friction_max};
   size_t contacts = 0, supp = 0, unsafe = 0;
   for (auto _ : state) {
     const SupportAnalyzer analyzer(polyhedra, is_static, options, masses);

@@ -160,7 +160,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                                        masses);
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
         const SupportAnalyzer analyzer_alone(polyhedra, is_static,
-                                             {scene.contact_tolerance, scene.friction_max, 0, 1.0}, masses);
+                                             SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
         const auto act = analyzer.Act();
         std::vector<int> movable;
         for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {

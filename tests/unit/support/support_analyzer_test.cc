@@ -28,7 +28,7 @@ SupportAnalyzer Analyse(const Scene& scene, SupportOptions options) {
 SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
 
 // The thesis' statics: each object alone, its neighbours held, no margin.
-SupportOptions Thesis(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max, 0, 1.0}; }
+SupportOptions Thesis(const Scene& scene) { return SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max); }
 
 int Index(const Scene& scene, const std::string& id) { return *scene.FindObject(id); }
 
