@@ -69,10 +69,7 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
       data << "\n\n";
     }
   }
-  std::ofstream script(dir / "eval_refine.gp");
-  script << "# gnuplot eval_refine.gp → eval_refine.png (thesis Figs. 4.6–4.7)\n"
-            "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\nset multiplot layout 2,2\n"
-            "set grid\nset key top left\n";
+  std::string panels = "set multiplot layout 2,2\nset grid\nset key top left\n";
   struct Panel {
     const char* file;
     int x, y;
@@ -85,13 +82,17 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
                          Panel{"eval_refine_piles.dat", 2, 4, "initial overlapping pairs", true}}) {
     const bool per_row = std::string(p.file) == "eval_refine_rows.dat";
     const char* style = per_row ? "linespoints" : "points";
-    script << fmt::format("set xlabel '{}'\nset ylabel '{}{}'\n{}\n", p.xlabel, per_row ? "mean " : "",
+    panels += fmt::format("set xlabel '{}'\nset ylabel '{}{}'\n{}\n", p.xlabel, per_row ? "mean " : "",
                           p.time ? "time (ms)" : "PER", p.time ? "set logscale y" : "unset logscale y");
-    script << fmt::format("plot '{0}' index 0 using {1}:{2} with {3} title 'DLS', "
+    panels += fmt::format("plot '{0}' index 0 using {1}:{2} with {3} title 'DLS', "
                           "'{0}' index 1 using {1}:{2} with {3} title 'A*'\n",
                           p.file, p.x, p.y, style);
   }
-  script << "unset multiplot\n";
+  panels += "unset multiplot\n";
+  std::ofstream script(dir / "eval_refine.gp");
+  script << "# gnuplot eval_refine.gp → eval_refine.png and eval_refine.svg (thesis Figs. 4.6–4.7)\n"
+         << "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\n" << panels
+         << "set terminal svg size 1400,900\nset output 'eval_refine.svg'\n" << panels;
 }
 
 // Removes the container's static objects but the floor and the ground, from objects and truth.
