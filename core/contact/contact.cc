@@ -167,11 +167,12 @@ std::optional<ConvexPolyhedron::Edge> EdgeAlong(const ConvexPolyhedron& body, co
   return std::nullopt;
 }
 
-// Two parallel edges side by side (each alone, or the rim of a face) admit every plane through their common line whose normal
-// lies between the normals of each edge's two faces: the SAT axis of least overlap is only
-// the end of that range that one face gives (often zero overlap on several axes). The
-// middle of the range is the plane that neither edge's faces favour: two barrels bulge to
-// bulge touch on a vertical plane, not on one tilted like a face of either.
+// Two parallel edges side by side (each alone, or the rim of a face) admit every plane
+// through their common line whose normal lies between the normals of each edge's two
+// faces: the SAT axis of least overlap is only the end of that range that one face gives
+// (often zero overlap on several axes). The middle of the range is the plane that neither
+// edge's faces favour: two barrels bulge to bulge touch on a vertical plane, not on one
+// tilted like a face of either.
 // `n` (from a towards b) is the SAT normal; the result lies in the same plane normal to the
 // edges, or is `n` when the ranges do not overlap.
 Eigen::Vector3d EdgeOnEdgeNormal(const ConvexPolyhedron& a, const ConvexPolyhedron::Edge& edge_a,

@@ -51,8 +51,6 @@ class PassiveColumns {
  public:
   PassiveColumns(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) : A_(A), b_(b) {}
 
-  const std::vector<Eigen::Index>& set() const { return set_; }
-
   bool Add(Eigen::Index j) {
     const auto a = A_.col(j);
     const Eigen::Index k = static_cast<Eigen::Index>(set_.size());
