@@ -43,19 +43,20 @@ void AddWrench(const std::vector<Body>& bodies, const ContactPoint& point, const
   if (point.reaction >= 0) wrench.segment<6>(6 * point.reaction) -= WrenchOn(bodies[point.reaction], point.p_W, f);
 }
 
-// The least-squares solution on the passive columns of A, through the Cholesky factor of
-// their Gram matrix: a column joins in O(m k + k²); after columns leave, the factor is
-// rebuilt. A column that adds too little outside the others' span is refused; a rebuild
+// The least-squares solution on the passive columns of A (the caller's set), through the
+// Cholesky factor of their Gram matrix: a column joins in O(m k + k²); after columns
+// leave, the factor is rebuilt. A column that adds too little outside the others' span is refused; a rebuild
 // that meets such a column fails, and the caller goes on by QR.
 class PassiveColumns {
  public:
   PassiveColumns(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) : A_(A), b_(b) {}
 
-  bool Add(Eigen::Index j) {
+  // Factors set + {j}; false (and nothing changed) when j is numerically in set's span.
+  bool Add(const std::vector<Eigen::Index>& set, Eigen::Index j) {
     const auto a = A_.col(j);
-    const Eigen::Index k = static_cast<Eigen::Index>(set_.size());
+    const Eigen::Index k = static_cast<Eigen::Index>(set.size());
     Eigen::VectorXd cross(k);
-    for (Eigen::Index i = 0; i < k; ++i) cross(i) = A_.col(set_[i]).dot(a);
+    for (Eigen::Index i = 0; i < k; ++i) cross(i) = A_.col(set[i]).dot(a);
     const Eigen::VectorXd l = k ? L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solve(cross) : cross;
     const double d2 = a.squaredNorm() - l.squaredNorm();
     if (!(d2 > kPivot * a.squaredNorm())) return false;
@@ -64,16 +65,15 @@ class PassiveColumns {
     grown.block(k, 0, 1, k) = l.transpose();
     grown(k, k) = std::sqrt(d2);
     L_ = std::move(grown);
-    set_.push_back(j);
     return true;
   }
 
-  bool Keep(std::vector<Eigen::Index> kept) {
-    set_ = std::move(kept);
-    const Eigen::Index k = static_cast<Eigen::Index>(set_.size());
+  // Factors `set` afresh.
+  bool Rebuild(const std::vector<Eigen::Index>& set) {
+    const Eigen::Index k = static_cast<Eigen::Index>(set.size());
     Eigen::MatrixXd gram(k, k);
     for (Eigen::Index i = 0; i < k; ++i) {
-      for (Eigen::Index c = 0; c <= i; ++c) gram(i, c) = gram(c, i) = A_.col(set_[i]).dot(A_.col(set_[c]));
+      for (Eigen::Index c = 0; c <= i; ++c) gram(i, c) = gram(c, i) = A_.col(set[i]).dot(A_.col(set[c]));
     }
     Eigen::LLT<Eigen::MatrixXd> llt(gram);
     if (llt.info() != Eigen::Success) return false;
@@ -84,10 +84,11 @@ class PassiveColumns {
     return true;
   }
 
-  Eigen::VectorXd Solve() const {
-    const Eigen::Index k = static_cast<Eigen::Index>(set_.size());
+  // The solution on `set`, the set last factored.
+  Eigen::VectorXd Solve(const std::vector<Eigen::Index>& set) const {
+    const Eigen::Index k = static_cast<Eigen::Index>(set.size());
     Eigen::VectorXd rhs(k);
-    for (Eigen::Index i = 0; i < k; ++i) rhs(i) = A_.col(set_[i]).dot(b_);
+    for (Eigen::Index i = 0; i < k; ++i) rhs(i) = A_.col(set[i]).dot(b_);
     const auto L = L_.topLeftCorner(k, k).triangularView<Eigen::Lower>();
     L.solveInPlace(rhs);
     L.transpose().solveInPlace(rhs);
@@ -98,7 +99,6 @@ class PassiveColumns {
   static constexpr double kPivot = 1e-10;  // least share of a column outside the others' span
   const Eigen::MatrixXd& A_;
   const Eigen::VectorXd& b_;
-  std::vector<Eigen::Index> set_;
   Eigen::MatrixXd L_;
 };
 
@@ -135,14 +135,14 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
       if (!passive[j] && !dependent[j] && w(j) > kTol && (best < 0 || w(j) > w(best))) best = j;
     }
     if (best < 0) break;
-    if (cholesky && !columns.Add(best)) {
+    if (cholesky && !columns.Add(set, best)) {
       dependent[best] = true;
       continue;
     }
     passive[best] = true;
     set.push_back(best);
     for (int inner = 0; inner < 3 * n + 10; ++inner) {
-      const Eigen::VectorXd s_set = cholesky ? columns.Solve() : SolveByQr(A, b, set);
+      const Eigen::VectorXd s_set = cholesky ? columns.Solve(set) : SolveByQr(A, b, set);
       if ((s_set.array() > 0).all()) {
         for (size_t k = 0; k < set.size(); ++k) x(set[k]) = s_set(k);
         break;
@@ -164,7 +164,7 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
       }
       set = std::move(kept);
       std::fill(dependent.begin(), dependent.end(), false);
-      cholesky = cholesky && columns.Keep(set);
+      cholesky = cholesky && columns.Rebuild(set);
     }
     residual = b;
     for (Eigen::Index j : set) residual -= x(j) * A.col(j);
