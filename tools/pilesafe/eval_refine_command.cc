@@ -131,37 +131,49 @@ int RunEvalRefine(const EvalRefineOptions& options) {
           generated[p] = std::move(scene);
         });
     for (const auto& failure : failures) fmt::print(stderr, "eval refine: skipped {}\n", failure);
-    std::vector<Scene> piles;
+    // What both algorithms start from: each pile's polyhedra and initial overlaps.
+    struct Pile {
+      Scene scene;
+      std::vector<bool> is_static;
+      std::vector<ConvexPolyhedron> polyhedra;
+      double overlaps;
+    };
+    std::vector<Pile> piles;
     for (auto& scene : generated) {
-      if (scene) piles.push_back(std::move(*scene));
+      if (!scene) continue;
+      Pile pile{std::move(*scene), {}, {}, 0.0};
+      for (const auto& o : pile.scene.objects) pile.is_static.push_back(o.is_static);
+      pile.polyhedra = BuildPolyhedra(pile.scene.objects, pile.scene.name);
+      pile.overlaps = static_cast<double>(FindOverlappingPairs(pile.polyhedra, pile.is_static, 1e-6).size());
+      piles.push_back(std::move(pile));
     }
+    std::vector<double> overlaps;
+    for (const Pile& pile : piles) overlaps.push_back(pile.overlaps);
     for (const char* algo : {"dls", "astar"}) {
-      std::vector<double> times, nodes, per, overlaps;
+      std::vector<double> times, nodes, per;
       int successes = 0;
-      for (const Scene& scene : piles) {
-        std::vector<bool> is_static;
-        for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-        const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-        overlaps.push_back(static_cast<double>(FindOverlappingPairs(polyhedra, is_static, 1e-6).size()));
+      for (const Pile& pile : piles) {
+        const Scene& scene = pile.scene;
         RefineOptions refine;
         refine.algorithm = std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar
                                                         : RefineOptions::Algorithm::kDepthLimited;
         refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
         refine.heuristic_weight = options.heuristic_weight;
-        const RefineResult r = Refine(polyhedra, is_static, refine);
+        const RefineResult r = Refine(pile.polyhedra, pile.is_static, refine);
         successes += r.success;
         times.push_back(r.time_ms);
         nodes.push_back(r.nodes);
         // Pose error reduction, translations only (thesis Eqs. 4.3–4.5), against truth.
         double initial = 0.0, refined = 0.0;
         for (size_t i = 0; i < scene.objects.size(); ++i) {
-          if (is_static[i]) continue;
+          if (pile.is_static[i]) continue;
           const Eigen::Vector3d& truth = scene.truth[i].pose.p_WB;
           initial += (scene.objects[i].pose.p_WB - truth).norm();
           refined += (scene.objects[i].pose.p_WB + r.translations_W[i] - truth).norm();
         }
-        if (initial > 0) per.push_back((initial - refined) / initial);
-        runs.push_back({n, algo, overlaps.back(), initial > 0 ? (initial - refined) / initial : 0.0, r.time_ms, r.success});
+        const double reduction = initial > 0 ? (initial - refined) / initial : 0.0;
+        if (initial > 0) per.push_back(reduction);
+        runs.push_back({n, algo, pile.overlaps, reduction, r.time_ms, r.success});
       }
       const double rate = piles.empty() ? 0.0 : static_cast<double>(successes) / piles.size();
       rows.push_back({{"objects", n}, {"algorithm", algo}, {"piles", piles.size()}, {"success_rate", rate},
