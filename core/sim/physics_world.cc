@@ -161,7 +161,7 @@ Eigen::AlignedBox3d PhysicsWorld::bounding_box(int i) const {
   return Eigen::AlignedBox3d(FromBt(lo), FromBt(hi));
 }
 
-bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angular) {
+bool PhysicsWorld::Settle(double max_seconds, const SettleCriteria& criteria) {
   // Sleeping bodies report zero velocity.
   const double dt = impl_->options.time_step;
   const int quiet_steps_needed = static_cast<int>(std::lround(0.25 / dt));
@@ -171,7 +171,10 @@ bool PhysicsWorld::Settle(double max_seconds, double max_linear, double max_angu
     bool calm = true;
     for (int i = 0; i < size() && calm; ++i) {
       if (!impl_->present[i] || !impl_->movable[i]) continue;
-      calm = linear_speed(i) < max_linear && angular_speed(i) < max_angular;
+      if (!criteria.region.isEmpty() && !criteria.region.contains(FromBt(impl_->bodies[i]->getCenterOfMassPosition()))) {
+        continue;
+      }
+      calm = linear_speed(i) < criteria.max_linear && angular_speed(i) < criteria.max_angular;
     }
     quiet = calm ? quiet + 1 : 0;
     if (quiet >= quiet_steps_needed) return true;
@@ -198,10 +201,11 @@ Eigen::Vector3d InertiaDiagonalPerKg(const ConvexPolyhedron& polyhedron, const E
   return Eigen::Vector3d::Constant(second_moment.trace()) - second_moment.diagonal();
 }
 
-bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics) {
-  if (world.Settle(max_seconds / 2)) return true;
+bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics,
+                  const SettleCriteria& criteria) {
+  if (world.Settle(max_seconds / 2, criteria)) return true;
   world.SetDamping(0.9, 0.9);
-  const bool settled = world.Settle(max_seconds / 2);
+  const bool settled = world.Settle(max_seconds / 2, criteria);
   world.SetDamping(physics.linear_damping, physics.angular_damping);
   return settled;
 }

@@ -30,6 +30,15 @@ struct PhysicsOptions {
   bool allow_sleep = false;
 };
 
+/// When a world counts as settled.
+struct SettleCriteria {
+  double max_linear = 5e-3;   ///< m/s, of every body that counts
+  double max_angular = 5e-2;  ///< rad/s
+  /// Bodies whose centre is outside this box do not count (they have left the scene: an
+  /// object rolling away over the ground). Empty (the default): every body counts.
+  Eigen::AlignedBox3d region;
+};
+
 /// A Bullet (double precision) world of a scene's objects: static ones fixed, movable ones
 /// dynamic, gravity (0, 0, −9.81). Poses come back in the scene's convention (object frame
 /// centred on the shape). Owns everything it creates.
@@ -61,9 +70,9 @@ class PhysicsWorld {
   /// Sets the damping of every body (a settled state is a valid rest whatever the damping).
   void SetDamping(double linear, double angular);
 
-  /// Steps until every present movable body is slower than the thresholds for 0.25 s, or
-  /// `max_seconds` elapse. Returns whether it came to rest.
-  bool Settle(double max_seconds, double max_linear = 5e-3, double max_angular = 5e-2);
+  /// Steps until every present movable body that counts is slower than the criteria's
+  /// speeds for 0.25 s, or `max_seconds` elapse. Returns whether it came to rest.
+  bool Settle(double max_seconds, const SettleCriteria& criteria = {});
 
  private:
   struct Impl;
@@ -78,6 +87,7 @@ Eigen::Vector3d InertiaDiagonalPerKg(const ConvexPolyhedron& polyhedron, const E
 /// Settles for up to half of `max_seconds`; when the pile keeps rocking, settles again for the
 /// other half with heavy damping (a state it comes to rest in is a valid rest whatever the
 /// damping), then restores `physics`' damping. Returns whether it came to rest.
-bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics);
+bool SettleDamped(PhysicsWorld& world, double max_seconds, const PhysicsOptions& physics,
+                  const SettleCriteria& criteria = {});
 
 }  // namespace pilesafe

@@ -116,6 +116,17 @@ bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, Physic
   return true;
 }
 
+// While the pile forms, a body counts as calm below the speeds at which Bullet lets it sleep:
+// at the generator's 240 Hz a loaded pile creeps at a few cm/s, and waiting for it to creep
+// below 5 mm/s took most of the time. Bodies that have left over the open end (rolling away
+// over the ground) do not count; the drop region reaches above the container.
+const SettleCriteria kForming{0.05, 0.3,
+                              Eigen::AlignedBox3d(Eigen::Vector3d(-Container::kLength, -Container::kWidth / 2, -1.0),
+                                                  Eigen::Vector3d(0.0, Container::kWidth / 2, kDropHeight + 1.0))};
+
+// Rest checks of the finished pile before the try is redone.
+constexpr int kRestChecks = 8;
+
 // One attempt: the scene, or why it failed.
 std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
   Draw draw{std::mt19937_64(seed)};
@@ -136,11 +147,11 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   for (int round = 0; round < 4 && !pending.empty(); ++round) {
     const int gate = world.Add(Gate());
     if (!DropAll(pending, depth, draw, world, &placed, &body)) return "no room left to drop objects";
-    // Whether or not every body comes below the settling speeds within the bound (piles keep
-    // jittering at a few cm/s), what counts is the rest check below, on displacements.
-    SettleDamped(world, options.max_settle_seconds, physics);
+    // Whether or not every body comes below the settling speeds within the bound, what counts
+    // is the rest check below, on displacements: the speeds only say when to look.
+    SettleDamped(world, options.max_settle_seconds, physics, kForming);
     world.Remove(gate);
-    SettleDamped(world, options.max_settle_seconds, physics);
+    SettleDamped(world, options.max_settle_seconds, physics, kForming);
     for (size_t k = 0; k < placed.size();) {
       if (Container::Contains(world.pose(body[k]).p_WB)) {  // in, or out over the front
         ++k;
@@ -154,8 +165,10 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   }
   if (!pending.empty()) return "objects kept rolling out of the open end";
 
-  for (int k : body) {
-    if (world.bounding_box(k).max().z() > Container::kHeight) return "the pile does not fit under the ceiling";
+  double top = 0.0;
+  for (int k : body) top = std::max(top, world.bounding_box(k).max().z());
+  if (top > Container::kHeight) {
+    return fmt::format("the pile does not fit under the ceiling (its top at {:.2f} m)", top);
   }
 
   Scene scene;
@@ -171,18 +184,17 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
             [](const SceneObject& a, const SceneObject& b) {
               return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1));
             });
-  // Sleeping bodies can hide a pile that is not at rest. With every body awake, as the oracle
-  // and the simulated cell run it, nothing may move; when something does, the awake pile
-  // settles again and is checked again.
-  OracleOptions awake;
-  awake.physics = options.physics;
-  awake.physics.allow_sleep = false;
-  for (int round = 0; !RunRemovalOracle(scene.objects, {-1}, awake).front().moved.empty(); ++round) {
-    if (round == 2) return "keeps moving with every body awake";
-    // As above, the check on the poses it reaches is what counts.
-    PhysicsWorld resettle(scene.objects, awake.physics);
-    SettleDamped(resettle, options.max_settle_seconds / 3, awake.physics);
-    for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = resettle.pose(static_cast<int>(i));
+  // Sleeping bodies and loose speeds can hide a pile that is not at rest. With every body
+  // awake and the oracle's physics, as the oracle and the simulated cell run it, nothing may
+  // move in 2 s. When something does, the check's own end poses are checked again, from
+  // rest: a body in a slow fall goes on falling, one caught mid-creep stops.
+  const OracleOptions rest_check;
+  for (int round = 0;; ++round) {
+    PhysicsWorld check(scene.objects, rest_check.physics);
+    check.Step(rest_check.seconds);
+    if (MovedObjects(scene.objects, check, -1, rest_check).empty()) break;
+    if (round + 1 == kRestChecks) return "keeps moving with every body awake";
+    for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = check.pose(static_cast<int>(i));
   }
   const double max_penetration = MaxPenetration(scene.objects);
   if (max_penetration >= options.contact_tolerance / 2.0) {
