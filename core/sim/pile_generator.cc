@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <variant>
@@ -79,32 +80,44 @@ SceneObject Gate() {
   return gate;
 }
 
-// Drops `pending` into free space of the drop region, a few at a time. False when the
-// container has no room left.
+// How many free drop positions are drawn for each object; it goes to the lowest.
+constexpr int kDropCandidates = 16;
+
+// Drops `pending` into the drop region, a few at a time, each just above what already lies
+// (or falls) under it, at the lowest of a few random positions: so the pile fills the floor
+// evenly instead of heaping up where objects happened to land. False when the container has
+// no room left.
 bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, PhysicsWorld& world,
              std::vector<SceneObject>* placed, std::vector<int>* body) {
   for (int stalls = 0; !pending.empty();) {
     int added = 0;
     for (auto it = pending.begin(); it != pending.end();) {
-      bool fits = false;
-      for (int attempt = 0; attempt < 100 && !fits; ++attempt) {
-        it->pose.q_WB = draw.Rotation();
-        it->pose.p_WB.setZero();
-        const Eigen::AlignedBox3d local = ConvexPolyhedron::FromShape(it->shape, it->pose).bounding_box();
-        const Eigen::Vector3d half = local.sizes() / 2 + Eigen::Vector3d::Constant(0.01);
-        const Eigen::Vector3d lo(-depth + half.x(), -Container::kWidth / 2 + half.y(), half.z());
-        const Eigen::Vector3d hi(-0.4 - half.x(), Container::kWidth / 2 - half.y(), kDropHeight - half.z());
-        if ((lo.array() > hi.array()).any()) break;
-        const Eigen::Vector3d p(draw.Uniform(lo.x(), hi.x()), draw.Uniform(lo.y(), hi.y()), draw.Uniform(lo.z(), hi.z()));
-        const Eigen::AlignedBox3d box(p - half, p + half);
-        fits = true;
-        for (int k : *body) fits = fits && (!world.present(k) || !world.bounding_box(k).intersects(box));
-        it->pose.p_WB = p;
+      it->pose.q_WB = draw.Rotation();
+      it->pose.p_WB.setZero();
+      const Eigen::AlignedBox3d local = ConvexPolyhedron::FromShape(it->shape, it->pose).bounding_box();
+      const Eigen::Vector3d half = local.sizes() / 2 + Eigen::Vector3d::Constant(0.01);
+      const Eigen::Vector2d lo(-depth + half.x(), -Container::kWidth / 2 + half.y());
+      const Eigen::Vector2d hi(-0.4 - half.x(), Container::kWidth / 2 - half.y());
+      std::optional<Eigen::Vector3d> best;
+      for (int candidate = 0; candidate < kDropCandidates && (lo.array() <= hi.array()).all(); ++candidate) {
+        const Eigen::Vector2d xy(draw.Uniform(lo.x(), hi.x()), draw.Uniform(lo.y(), hi.y()));
+        const Eigen::AlignedBox2d footprint(xy - half.head<2>(), xy + half.head<2>());
+        double below = 0.0;  // the floor
+        for (int k : *body) {
+          if (!world.present(k)) continue;
+          const Eigen::AlignedBox3d other = world.bounding_box(k);
+          if (Eigen::AlignedBox2d(other.min().head<2>(), other.max().head<2>()).intersects(footprint)) {
+            below = std::max(below, other.max().z());
+          }
+        }
+        const Eigen::Vector3d p(xy.x(), xy.y(), below + half.z());
+        if (p.z() <= kDropHeight - half.z() && (!best || p.z() < best->z())) best = p;
       }
-      if (!fits) {
+      if (!best) {
         ++it;
         continue;
       }
+      it->pose.p_WB = *best;
       body->push_back(world.Add(*it));
       placed->push_back(std::move(*it));
       it = pending.erase(it);
