@@ -3,11 +3,11 @@
 // equilibrium, friction margin) and, as the reference in the same run, the thesis' statics
 // (each object alone with its neighbours held).
 //
-// Scenes: generated barrel piles of 10, 25 and 50 (Bullet, seeds 1; the generator cannot
-// fit 100 of its barrels in the container yet), and tests/data/barrel_stack_100.json, 100
-// standing barrels (two layers of 10 × 5, turned by half a segment so that neighbours touch
-// bulge to bulge and each top barrel stands end to end on the one below): the issue's
-// 100-barrel target, on a regular rather than chaotic pile.
+// Scenes: generated barrel piles of 10, 25, 50 and 100 (Bullet, seed 1), and
+// tests/data/barrel_stack_100.json, 100 standing barrels (two layers of 10 × 5, turned by
+// half a segment so that neighbours touch bulge to bulge and each top barrel stands end to
+// end on the one below): the 100-barrel target on a regular pile as well as on a
+// chaotic one.
 //
 //   build/release/tests/bench/support_bench [--benchmark_repetitions=3]
 #include <filesystem>
@@ -24,11 +24,12 @@
 namespace pilesafe {
 namespace {
 
+// A generated pile of `objects` barrels, or the stack for objects = 0.
 const Scene& CachedScene(int objects) {
   static std::map<int, Scene> scenes;
   auto [it, added] = scenes.try_emplace(objects);
   if (added) {
-    if (objects == 100) {
+    if (objects == 0) {
       it->second = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "barrel_stack_100.json");
     } else {
       PileOptions options;
@@ -70,8 +71,9 @@ void FullAnalysis(benchmark::State& state, bool thesis) {
 void BM_FullAnalysis(benchmark::State& state) { FullAnalysis(state, false); }
 void BM_FullAnalysisThesisStatics(benchmark::State& state) { FullAnalysis(state, true); }
 
-BENCHMARK(BM_FullAnalysis)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FullAnalysisThesisStatics)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+// Argument: the generated pile's barrels, 0 for the stack.
+BENCHMARK(BM_FullAnalysis)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FullAnalysisThesisStatics)->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pilesafe
