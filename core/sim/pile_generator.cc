@@ -137,6 +137,9 @@ const SettleCriteria kForming{0.05, 0.3,
                               Eigen::AlignedBox3d(Eigen::Vector3d(-Container::kLength, -Container::kWidth / 2, -1.0),
                                                   Eigen::Vector3d(0.0, Container::kWidth / 2, kDropHeight + 1.0))};
 
+// Rounds of dropping what rolled out or stood above the ceiling, before the try is redone.
+constexpr int kDropRounds = 6;
+
 // Rest checks of the finished pile before the try is redone.
 constexpr int kRestChecks = 8;
 
@@ -157,7 +160,8 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   std::vector<int> body;
   // A gate closes the open end while objects fall and settle, then is taken away; what
   // rolls out is dropped in again.
-  for (int round = 0; round < 4 && !pending.empty(); ++round) {
+  double top = 0.0;  // of the objects in the container, metres
+  for (int round = 0; round < kDropRounds && !pending.empty(); ++round) {
     const int gate = world.Add(Gate());
     if (!DropAll(pending, depth, draw, world, &placed, &body)) return "no room left to drop objects";
     // Whether or not every body comes below the settling speeds within the bound, what counts
@@ -165,23 +169,28 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
     SettleDamped(world, options.max_settle_seconds, physics, kForming);
     world.Remove(gate);
     SettleDamped(world, options.max_settle_seconds, physics, kForming);
+    // What rolled out over the front, or stands above the ceiling, is dropped again: into a
+    // lower place if the pile has one.
+    top = 0.0;
     for (size_t k = 0; k < placed.size();) {
-      if (Container::Contains(world.pose(body[k]).p_WB)) {  // in, or out over the front
+      const Pose pose = world.pose(body[k]);
+      const double object_top = ConvexPolyhedron::FromShape(placed[k].shape, pose).bounding_box().max().z();
+      if (Container::Contains(pose.p_WB) && object_top <= Container::kHeight) {
+        top = std::max(top, object_top);
         ++k;
         continue;
       }
+      if (Container::Contains(pose.p_WB)) top = std::max(top, object_top);
       world.Remove(body[k]);
       pending.push_back(std::move(placed[k]));
       placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(k));
       body.erase(body.begin() + static_cast<std::ptrdiff_t>(k));
     }
   }
-  if (!pending.empty()) return "objects kept rolling out of the open end";
-
-  double top = 0.0;
-  for (int k : body) top = std::max(top, world.bounding_box(k).max().z());
-  if (top > Container::kHeight) {
-    return fmt::format("the pile does not fit under the ceiling (its top at {:.2f} m)", top);
+  if (!pending.empty()) {
+    return top > Container::kHeight
+               ? fmt::format("the pile does not fit under the ceiling (its top at {:.2f} m)", top)
+               : std::string("objects kept rolling out of the open end");
   }
 
   Scene scene;
