@@ -175,12 +175,12 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
     for (size_t k = 0; k < placed.size();) {
       const Pose pose = world.pose(body[k]);
       const double object_top = ConvexPolyhedron::FromShape(placed[k].shape, pose).bounding_box().max().z();
-      if (Container::Contains(pose.p_WB) && object_top <= Container::kHeight) {
-        top = std::max(top, object_top);
+      const bool inside = Container::Contains(pose.p_WB);
+      if (inside) top = std::max(top, object_top);
+      if (inside && object_top <= Container::kHeight) {
         ++k;
         continue;
       }
-      if (Container::Contains(pose.p_WB)) top = std::max(top, object_top);
       world.Remove(body[k]);
       pending.push_back(std::move(placed[k]));
       placed.erase(placed.begin() + static_cast<std::ptrdiff_t>(k));
