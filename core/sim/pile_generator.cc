@@ -99,19 +99,23 @@ bool DropAll(std::vector<SceneObject>& pending, double depth, Draw& draw, Physic
       const Eigen::Vector2d lo(-depth + half.x(), -Container::kWidth / 2 + half.y());
       const Eigen::Vector2d hi(-0.4 - half.x(), Container::kWidth / 2 - half.y());
       std::optional<Eigen::Vector3d> best;
-      for (int candidate = 0; candidate < kDropCandidates && (lo.array() <= hi.array()).all(); ++candidate) {
-        const Eigen::Vector2d xy(draw.Uniform(lo.x(), hi.x()), draw.Uniform(lo.y(), hi.y()));
-        const Eigen::AlignedBox2d footprint(xy - half.head<2>(), xy + half.head<2>());
-        double below = 0.0;  // the floor
+      if ((lo.array() <= hi.array()).all()) {
+        std::vector<Eigen::AlignedBox3d> others;  // what lies or falls in the container now
         for (int k : *body) {
-          if (!world.present(k)) continue;
-          const Eigen::AlignedBox3d other = world.bounding_box(k);
-          if (Eigen::AlignedBox2d(other.min().head<2>(), other.max().head<2>()).intersects(footprint)) {
-            below = std::max(below, other.max().z());
-          }
+          if (world.present(k)) others.push_back(world.bounding_box(k));
         }
-        const Eigen::Vector3d p(xy.x(), xy.y(), below + half.z());
-        if (p.z() <= kDropHeight - half.z() && (!best || p.z() < best->z())) best = p;
+        for (int candidate = 0; candidate < kDropCandidates; ++candidate) {
+          const Eigen::Vector2d xy(draw.Uniform(lo.x(), hi.x()), draw.Uniform(lo.y(), hi.y()));
+          const Eigen::AlignedBox2d footprint(xy - half.head<2>(), xy + half.head<2>());
+          double below = 0.0;  // the floor
+          for (const auto& other : others) {
+            if (Eigen::AlignedBox2d(other.min().head<2>(), other.max().head<2>()).intersects(footprint)) {
+              below = std::max(below, other.max().z());
+            }
+          }
+          const Eigen::Vector3d p(xy.x(), xy.y(), below + half.z());
+          if (p.z() <= kDropHeight - half.z() && (!best || p.z() < best->z())) best = p;
+        }
       }
       if (!best) {
         ++it;
