@@ -45,27 +45,42 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
   }
 }
 
-const SupportAnalyzer::CascadeFriction& SupportAnalyzer::FindCascadeFriction() const {
-  CascadeFriction& friction = *cascade_friction_;
-  std::call_once(friction.found, [&] {
-    // What each object needs with nothing removed: the friction its cascade checks use.
-    const double margin = options_.friction_margin;
-    friction.alone.assign(polyhedra_.size(), 1.0);
-    friction.jointly.assign(polyhedra_.size(), 0.0);
+std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels() const {
+  const double margin = options_.friction_margin;
+  std::vector<Strictness> models;
+  if (options_.steep_normal_only > kVerticalPlaneBound) models.push_back({margin, options_.steep_normal_only});
+  models.push_back({margin, kVerticalPlaneBound});
+  if (margin < 1.0) models.push_back({1.0, kVerticalPlaneBound});
+  return models;
+}
+
+const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness() const {
+  CascadeStrictness& strictness = *cascade_strictness_;
+  std::call_once(strictness.found, [&] {
+    // What each object needs with nothing removed: the model its cascade checks use.
+    const std::vector<Strictness> models = CascadeModels();
+    strictness.alone.assign(polyhedra_.size(), models.back());
+    strictness.jointly.assign(polyhedra_.size(), std::nullopt);
     const std::vector<bool> none(polyhedra_.size(), false);
     for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
       if (is_static_[x]) continue;
-      if (Alone(x, none, margin).at_rest) friction.alone[x] = margin;
+      for (const Strictness& model : models) {
+        if (Alone(x, none, model).at_rest) {
+          strictness.alone[x] = model;
+          break;
+        }
+      }
       if (options_.joint_hops == 0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
-      if (Jointly(members, none, margin).at_rest) {
-        friction.jointly[x] = margin;
-      } else if (Jointly(members, none, 1.0).at_rest) {
-        friction.jointly[x] = 1.0;
+      for (const Strictness& model : models) {
+        if (Jointly(members, none, model).at_rest) {
+          strictness.jointly[x] = model;
+          break;
+        }
       }
     }
   });
-  return friction;
+  return strictness;
 }
 
 std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& contact) const {
@@ -100,10 +115,10 @@ std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
 }
 
 EquilibriumResult SupportAnalyzer::CheckObject(int x, const std::vector<bool>& gone) const {
-  return Alone(x, gone, 1.0);
+  return Alone(x, gone, Strictness{});
 }
 
-EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, double movable_friction) const {
+EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, const Strictness& strictness) const {
   std::vector<ContactPoint> points;
   for (int k : contacts_of_[x]) {
     const Contact& contact = contacts_[k];
@@ -111,8 +126,8 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, d
     if (gone[other]) continue;
     // n points from a to b: the other object pushes x away from itself.
     const Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
-    const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
-    const double scale = is_static_[other] ? 1.0 : movable_friction;
+    const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
+    const double scale = is_static_[other] ? 1.0 : strictness.movable_friction;
     for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
   return CheckEquilibrium(polyhedra_[x].centroid(), LengthScale(polyhedra_[x]), points, options_.friction_max);
@@ -136,7 +151,7 @@ std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>
 }
 
 EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                                           double movable_friction) const {
+                                           const Strictness& strictness) const {
   std::vector<int> body_of(polyhedra_.size(), -1);
   std::vector<Body> bodies;
   for (int m : members) {
@@ -151,9 +166,9 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       if (seen[k] || gone[contact.a] || gone[contact.b]) continue;
       seen[k] = true;
       // n points from a to b: a pushes b along n, and b pushes a back.
-      const bool normal_only = std::abs(contact.n_W.z()) < kVerticalPlaneBound;
+      const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
-      const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : movable_friction;
+      const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;
       for (const auto& p : PointsOfAction(contact)) {
         if (on_b >= 0) {
           points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale});
@@ -188,7 +203,7 @@ std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
 }
 
 std::vector<std::vector<int>> SupportAnalyzer::WouldMoveAll() const {
-  FindCascadeFriction();  // once, before the threads share it
+  FindCascadeStrictness();  // once, before the threads share it
   std::vector<std::vector<int>> would_move(polyhedra_.size());
   ParallelFor(static_cast<int>(polyhedra_.size()), [&](unsigned, int z) {
     if (!is_static_[z]) would_move[z] = WouldMove(z);
@@ -197,7 +212,7 @@ std::vector<std::vector<int>> SupportAnalyzer::WouldMoveAll() const {
 }
 
 std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held) const {
-  const CascadeFriction& friction = FindCascadeFriction();
+  const CascadeStrictness& strictness = FindCascadeStrictness();
   const int n = static_cast<int>(polyhedra_.size());
   std::vector<bool> gone(n, false), fixed(is_static_);
   for (int h : held) fixed[h] = true;
@@ -211,7 +226,7 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
     changed = false;
     for (int x = 0; x < n; ++x) {
       if (gone[x] || fixed[x] || !AnyOf(Neighbours(x), gone)) continue;
-      if (!Alone(x, gone, friction.alone[x]).at_rest) {
+      if (!Alone(x, gone, strictness.alone[x]).at_rest) {
         move(x);
         changed = true;
       }
@@ -221,10 +236,10 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
     // same objects gone, so the answer does not depend on the order of the objects.
     std::vector<int> failed;
     for (int x = 0; x < n; ++x) {
-      if (gone[x] || fixed[x] || friction.jointly[x] == 0.0) continue;
+      if (gone[x] || fixed[x] || !strictness.jointly[x]) continue;
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
-      if (near_gone && !Jointly(members, gone, friction.jointly[x]).at_rest) failed.push_back(x);
+      if (near_gone && !Jointly(members, gone, *strictness.jointly[x]).at_rest) failed.push_back(x);
     }
     for (int x : failed) move(x);
     changed = !failed.empty();

@@ -9,6 +9,7 @@
 
 #include "core/contact/contact.h"
 #include "core/geometry/convex_polyhedron.h"
+#include "core/support/act.h"
 #include "core/support/statics.h"
 
 namespace pilesafe {
@@ -28,6 +29,14 @@ struct SupportOptions {
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
   /// Chosen on generated piles against the removal oracle (README).
   double friction_margin = 0.5;
+  /// Friction on a steep contact needs a squeeze, and a squeeze needs a load that presses
+  /// the two objects together; when a removal takes away what an object rested on, nothing
+  /// in a pile of rigid bodies preloads its contacts with its neighbours' sides. So the
+  /// cascade also asks an object that could rest before the removal with contacts whose
+  /// |n_z| is below this (planes within asin(steep_normal_only) of vertical) carrying normal
+  /// force only to rest that way after it. At most kVerticalPlaneBound: no such rule.
+  /// Chosen on generated piles against the removal oracle (README).
+  double steep_normal_only = 0.2;
   /// The thesis' model instead of DESIGN.md's: each contact pushes at one point, the centroid
   /// of its point-set, so no contact resists twisting (for comparison; off by default).
   bool single_point_of_action = false;
@@ -35,7 +44,7 @@ struct SupportOptions {
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, false};
+    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false};
   }
 };
 
@@ -95,7 +104,9 @@ class SupportAnalyzer {
   /// movable neighbours up to joint_hops contacts away, none gone or held, those further
   /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
-  /// Both checks use the friction margin of SupportOptions. Objects alone are settled
+  /// Both checks judge each object by the strictest of three models that holds it with
+  /// nothing removed: friction margin and steep contacts normal only, friction margin, full
+  /// friction (SupportOptions). Objects alone are settled
   /// first; then every object whose neighbourhood fails moves, all judged on the same
   /// objects gone (so the order of the objects does not matter), and so on.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
@@ -104,13 +115,20 @@ class SupportAnalyzer {
   std::vector<std::vector<int>> WouldMoveAll() const;
 
  private:
-  // CheckObject, and the joint equilibrium of a neighbourhood (NeighbourhoodOf; objects
-  // outside it held), with friction movable_friction·μ on contacts between movable objects.
-  EquilibriumResult Alone(int x, const std::vector<bool>& gone, double movable_friction) const;
+  // How strictly the cascade judges an object: friction movable_friction·μ on contacts
+  // between movable objects (μ on static ones), and normal force only on contacts whose
+  // |n_z| is below vertical_bound.
+  struct Strictness {
+    double movable_friction = 1.0;
+    double vertical_bound = kVerticalPlaneBound;
+  };
+  // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
+  // (NeighbourhoodOf; objects outside it held).
+  EquilibriumResult Alone(int x, const std::vector<bool>& gone, const Strictness& strictness) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
   EquilibriumResult Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                            double movable_friction) const;
+                            const Strictness& strictness) const;
 
   // x and its movable neighbours up to options_.joint_hops contacts away, x first.
   std::vector<int> NeighbourhoodOf(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
@@ -122,15 +140,18 @@ class SupportAnalyzer {
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
   std::vector<std::vector<int>> neighbours_;   // Neighbours(x)
-  // The movable_friction the cascade gives each object alone and jointly with its
-  // neighbourhood: friction_margin where it rests with that much with nothing removed, else
-  // 1, else (jointly) 0 for "not checked" (see WouldMove). Found on the first WouldMove.
-  struct CascadeFriction {
+  // The cascade's models, strictest first (see WouldMove).
+  std::vector<Strictness> CascadeModels() const;
+  // The model the cascade judges each object by, alone and jointly with its neighbourhood:
+  // the strictest that holds it with nothing removed; alone, else the most lenient; jointly,
+  // else none ("not checked", see WouldMove). Found on the first WouldMove.
+  struct CascadeStrictness {
     std::once_flag found;
-    std::vector<double> alone, jointly;
+    std::vector<Strictness> alone;
+    std::vector<std::optional<Strictness>> jointly;
   };
-  const CascadeFriction& FindCascadeFriction() const;
-  std::unique_ptr<CascadeFriction> cascade_friction_ = std::make_unique<CascadeFriction>();
+  const CascadeStrictness& FindCascadeStrictness() const;
+  std::unique_ptr<CascadeStrictness> cascade_strictness_ = std::make_unique<CascadeStrictness>();
 };
 
 }  // namespace pilesafe

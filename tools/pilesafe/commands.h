@@ -68,6 +68,8 @@ struct EvalSupportOptions {
   bool analysis_only = false;  ///< thesis Table 5.4: counts and times, no physics
   int joint_hops = SupportOptions{}.joint_hops;  ///< the cascade's joint equilibrium (SupportOptions)
   double friction_margin = SupportOptions{}.friction_margin;  ///< the cascade's friction margin
+  double steep_normal_only = SupportOptions{}.steep_normal_only;  ///< the cascade's steep-contact rule
+  bool trace = false;  ///< describe every dangerous case on stderr
   bool json = false;
 };
 /// The support analysis against the Bullet removal oracle on generated piles.

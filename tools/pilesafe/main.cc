@@ -274,8 +274,16 @@ int main(int argc, char** argv) {
                    "After a removal, an object must rest with this fraction of friction_max if it could before (1: none)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  eval_support_cmd
+      ->add_option("--steep-normal-only", eval_support.steep_normal_only,
+                   "After a removal, contacts with |n_z| below this carry normal force only for an object that could "
+                   "rest that way before (0: no such rule)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
+  eval_support_cmd->add_flag("--trace", eval_support.trace,
+                             "Describe every dangerous case on stderr: what moved, how far and when, and its contacts");
   eval_support_cmd->add_flag("--json", eval_support.json, "Print one JSON document on stdout");
 
   EvalDecideOptions eval_decide;

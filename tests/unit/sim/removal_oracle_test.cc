@@ -65,7 +65,7 @@ TEST(RemovalOracleTest, PlankAcrossTwoSupports) {
 TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
   for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "board_on_mat_with_stopper.json"}) {
+                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
@@ -77,7 +77,8 @@ TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
-                           "slope_stopper_mu05.json", "board_on_braced_light_box.json"}) {
+                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
+                           "box_hung_between_leaning_slabs.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     EXPECT_EQ(PilesafeMoves(scene), OracleMoves(scene)) << file;
   }

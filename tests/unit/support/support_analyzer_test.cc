@@ -77,9 +77,25 @@ TEST(SupportAnalyzerTest, FrictionMarginAppliesToContactsWithMovableObjects) {
   // exact friction answers (removal_oracle_test).
 }
 
+TEST(SupportAnalyzerTest, SteepContactsCannotHangAnObjectByFriction) {
+  // A box on a block, its top edges touching two static slabs that lean in by 6°. With μ
+  // on those edges the slabs could hold the box up by a squeeze, so the direct relation
+  // (and the cascade without the steep rule) says the block does not support it. Nothing
+  // presses the box against the slabs, and Bullet drops it (removal_oracle_test).
+  const Scene scene = ReadSceneFile(kData / "box_hung_between_leaning_slabs.json");
+  const int block = Index(scene, "block"), box = Index(scene, "box");
+  const SupportAnalyzer analyzer = Analyse(scene, Defaults(scene));
+  EXPECT_EQ(analyzer.DirectSupport(), (std::vector<std::pair<int, int>>{}));
+  EXPECT_EQ(analyzer.WouldMove(block), std::vector<int>{box});
+  SupportOptions no_steep_rule = Defaults(scene);
+  no_steep_rule.steep_normal_only = 0.0;
+  EXPECT_EQ(Analyse(scene, no_steep_rule).WouldMove(block), std::vector<int>{});
+}
+
 TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
   for (const char* file : {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json",
-                           "board_on_braced_light_box.json", "board_on_mat_with_stopper.json"}) {
+                           "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
+                           "box_hung_between_leaning_slabs.json"}) {
     Scene scene = ReadSceneFile(kData / file);
     const Moves forward = Cascades(scene, Defaults(scene));
     std::reverse(scene.objects.begin(), scene.objects.end());
