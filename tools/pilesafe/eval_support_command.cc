@@ -7,10 +7,6 @@
 #include <numbers>
 #include <random>
 #include <set>
-#include <sstream>
-#include <cstdio>
-#include <cstdlib>
-#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -86,21 +82,17 @@ void TraceDangerous(const Scene& scene, const SupportAnalyzer& analyzer, int z, 
   }
   for (int x : moved) {
     const bool touches = std::binary_search(analyzer.Neighbours(x).begin(), analyzer.Neighbours(x).end(), z);
-    fmt::print(stderr, "  {} ({}, {} z): {}\n", objects[x].id, touches ? "touched it" : "further", 
-               analyzer.polyhedra()[x].centroid().z(), track[x]);
+    fmt::print(stderr, "  {} ({}, centroid at z = {:.2f} m): {}\n", objects[x].id,
+               touches ? "touched it" : "did not touch it", analyzer.polyhedra()[x].centroid().z(), track[x]);
     for (const Contact& c : analyzer.contacts()) {
       if (c.a != x && c.b != x) continue;
       const int other = c.a == x ? c.b : c.a;
-      const double up = c.a == x ? -c.n_W.z() : c.n_W.z();  // how much the other pushes x up
-      fmt::print(stderr, "    {:<8} {:<7} {} points, push up {:+.2f}, gap {:+.4f} m{}\n", objects[other].id,
+      const double up = c.a == x ? -c.n_W.z() : c.n_W.z();  // z of the direction the other pushes x
+      fmt::print(stderr, "    {:<8} {:<7} {} points, push z {:+.2f}, gap {:+.4f} m{}\n", objects[other].id,
                  ContactTypeName(c.type), c.points_W.size(), up, c.signed_distance, other == z ? "  (removed)" : "");
     }
   }
 }
-
-}  // namespace
-
-namespace {
 
 // The piles of one kind and size, seeds options.seed + 1000 p; a pile that cannot be made
 // is skipped with a message on stderr (and missing from the count of piles).
@@ -190,20 +182,6 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
       Score pilesafe, alone, act_only, topmost;
-      // EXPERIMENT variants: PILESAFE_VARIANTS="hops:margin:above:strict ..."
-      std::vector<SupportOptions> variant_options;
-      std::vector<std::string> variant_names;
-      if (const char* env = std::getenv("PILESAFE_VARIANTS")) {
-        std::istringstream in(env);
-        for (std::string word; in >> word;) {
-          SupportOptions v;
-          std::sscanf(word.c_str(), "%d:%lf:%lf", &v.joint_hops, &v.friction_margin, &v.steep_normal_only);
-          variant_options.push_back(v);
-          variant_names.push_back(word);
-        }
-      }
-      std::vector<Score> variant_scores(variant_options.size());
-      std::vector<double> variant_seconds(variant_options.size(), 0.0);
       int unstable = 0, piles = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
@@ -220,12 +198,6 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
         const SupportAnalyzer analyzer_alone(polyhedra, is_static,
                                              SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
-        std::vector<std::unique_ptr<SupportAnalyzer>> variants;
-        for (auto v : variant_options) {
-          v.contact_tolerance = scene.contact_tolerance;
-          v.friction_max = scene.friction_max;
-          variants.push_back(std::make_unique<SupportAnalyzer>(polyhedra, is_static, v, masses));
-        }
         const auto act = analyzer.Act();
         std::vector<int> movable;
         for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
@@ -267,24 +239,11 @@ int RunEvalSupport(const EvalSupportOptions& options) {
           const auto would_move = analyzer.WouldMove(z);
           if (options.trace && would_move.empty() && !moved.empty()) TraceDangerous(scene, analyzer, z, moved, oracle);
           add(pilesafe, would_move);
-          for (size_t v = 0; v < variants.size(); ++v) {
-            const auto t0 = std::chrono::steady_clock::now();
-            const auto w = variants[v]->WouldMove(z);
-            variant_seconds[v] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            add(variant_scores[v], w);
-          }
           add(alone, analyzer_alone.WouldMove(z));
           const auto by_act = ActCascade(z, act, is_static);
           add(act_only, std::vector<int>(by_act.begin(), by_act.end()));
         }
       }
-      for (size_t v = 0; v < variant_scores.size(); ++v) {
-        fmt::print(stderr, "variant {} {} {}: precision {:.3f} recall {:.3f} dangerous {:.1f}% safe-called {} ({:.2f} s)\n", variant_names[v], kind, n,
-                   variant_scores[v].precision(), variant_scores[v].recall(), 100 * variant_scores[v].dangerous_rate(),
-                   variant_scores[v].called_safe, variant_seconds[v]);
-      }
-      fmt::print(stderr, "baseline {} {}: precision {:.3f} recall {:.3f} dangerous {:.1f}% safe-called {}\n", kind, n,
-                 pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(), pilesafe.called_safe);
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
                       {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
                       {"pilesafe", pilesafe.Json()}, {"alone", alone.Json()}, {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable}});
