@@ -25,14 +25,16 @@ namespace {
 struct Score {
   int removals = 0, dangerous = 0, called_safe = 0;
   long true_moved = 0, false_moved = 0, missed = 0;
-  void Add(const std::set<int>& predicted, const std::set<int>& physics) {
+  // Returns whether the removal was a dangerous error.
+  bool Add(const std::set<int>& predicted, const std::set<int>& physics) {
     ++removals;
     for (int i : predicted) (physics.count(i) ? true_moved : false_moved)++;
     for (int i : physics) missed += predicted.count(i) ? 0 : 1;
-    if (predicted.empty()) {
-      ++called_safe;
-      if (!physics.empty()) ++dangerous;
-    }
+    if (!predicted.empty()) return false;
+    ++called_safe;
+    if (physics.empty()) return false;
+    ++dangerous;
+    return true;
   }
   double precision() const { return true_moved + false_moved ? double(true_moved) / (true_moved + false_moved) : 1.0; }
   double recall() const { return true_moved + missed ? double(true_moved) / (true_moved + missed) : 1.0; }
@@ -234,11 +236,9 @@ int RunEvalSupport(const EvalSupportOptions& options) {
             for (int i : predicted) {
               if (!creeping.count(i)) kept.insert(i);
             }
-            score.Add(kept, moved);
+            return score.Add(kept, moved);
           };
-          const auto would_move = analyzer.WouldMove(z);
-          if (options.trace && would_move.empty() && !moved.empty()) TraceDangerous(scene, analyzer, z, moved, oracle);
-          add(pilesafe, would_move);
+          if (add(pilesafe, analyzer.WouldMove(z)) && options.trace) TraceDangerous(scene, analyzer, z, moved, oracle);
           add(alone, analyzer_alone.WouldMove(z));
           const auto by_act = ActCascade(z, act, is_static);
           add(act_only, std::vector<int>(by_act.begin(), by_act.end()));
