@@ -61,6 +61,7 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
     const std::vector<Strictness> models = CascadeModels();
     strictness.alone.assign(polyhedra_.size(), models.back());
     strictness.jointly.assign(polyhedra_.size(), std::nullopt);
+    strictness.joint_loaded.assign(polyhedra_.size(), {});
     const std::vector<bool> none(polyhedra_.size(), false);
     for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
       if (is_static_[x]) continue;
@@ -73,7 +74,7 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
       if (options_.joint_hops == 0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
       for (const Strictness& model : models) {
-        if (Jointly(members, none, model).at_rest) {
+        if (Jointly(members, none, model, &strictness.joint_loaded[x]).at_rest) {
           strictness.jointly[x] = model;
           break;
         }
@@ -151,7 +152,7 @@ std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>
 }
 
 EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                                           const Strictness& strictness) const {
+                                           const Strictness& strictness, std::vector<int>* loaded) const {
   std::vector<int> body_of(polyhedra_.size(), -1);
   std::vector<Body> bodies;
   for (int m : members) {
@@ -159,6 +160,7 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
     bodies.push_back({polyhedra_[m].centroid(), LengthScale(polyhedra_[m]), masses_[m]});
   }
   std::vector<ContactPoint> points;
+  std::vector<int> contact_of_point;
   std::vector<bool> seen(contacts_.size(), false);
   for (int m : members) {
     for (int k : contacts_of_[m]) {
@@ -175,10 +177,19 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
         } else {
           points.push_back({p, -contact.n_W, normal_only, on_a, -1, scale});
         }
+        contact_of_point.push_back(k);
       }
     }
   }
-  return CheckJointEquilibrium(bodies, points, options_.friction_max);
+  EquilibriumResult result = CheckJointEquilibrium(bodies, points, options_.friction_max);
+  if (loaded && result.at_rest) {
+    loaded->clear();
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (!result.forces_W[i].isZero(0.0)) loaded->push_back(contact_of_point[i]);
+    }
+    loaded->erase(std::unique(loaded->begin(), loaded->end()), loaded->end());
+  }
+  return result;
 }
 
 std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
@@ -216,18 +227,35 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
   const int n = static_cast<int>(polyhedra_.size());
   std::vector<bool> gone(n, false), fixed(is_static_);
   for (int h : held) fixed[h] = true;
-  gone[z] = true;
+  // An object's check depends only on which objects near it are gone: alone, its
+  // neighbours; jointly, those up to joint_hops + 1 contacts away. So an object is checked
+  // again only when something that near has gone since (gone only grows).
+  std::vector<bool> alone_stale(n, false), joint_stale(n, false);
   std::vector<int> moved;
-  const auto move = [&](int x) {
+  const auto take_out = [&](int x) {
     gone[x] = true;
-    moved.push_back(x);
+    for (int y : Neighbours(x)) alone_stale[y] = true;
+    std::vector<int> ring = {x};
+    for (int hop = 0; hop <= options_.joint_hops && !ring.empty(); ++hop) {
+      std::vector<int> next;
+      for (int m : ring) {
+        for (int y : Neighbours(m)) {
+          joint_stale[y] = true;
+          next.push_back(y);
+        }
+      }
+      ring = std::move(next);
+    }
   };
+  take_out(z);
   for (bool changed = true; changed;) {
     changed = false;
     for (int x = 0; x < n; ++x) {
-      if (gone[x] || fixed[x] || !AnyOf(Neighbours(x), gone)) continue;
+      if (gone[x] || fixed[x] || !alone_stale[x]) continue;
+      alone_stale[x] = false;
       if (!Alone(x, gone, strictness.alone[x]).at_rest) {
-        move(x);
+        take_out(x);
+        moved.push_back(x);
         changed = true;
       }
     }
@@ -236,12 +264,22 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
     // same objects gone, so the answer does not depend on the order of the objects.
     std::vector<int> failed;
     for (int x = 0; x < n; ++x) {
-      if (gone[x] || fixed[x] || !strictness.jointly[x]) continue;
+      if (gone[x] || fixed[x] || !joint_stale[x] || !strictness.jointly[x]) continue;
+      joint_stale[x] = false;
+      // The forces that held the neighbourhood with nothing removed still do when none of
+      // them came from an object now gone (a member gone took its loaded contacts with it).
+      const auto& loaded = strictness.joint_loaded[x];
+      if (std::none_of(loaded.begin(), loaded.end(), [&](int k) { return gone[contacts_[k].a] || gone[contacts_[k].b]; })) {
+        continue;
+      }
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
       if (near_gone && !Jointly(members, gone, *strictness.jointly[x]).at_rest) failed.push_back(x);
     }
-    for (int x : failed) move(x);
+    for (int x : failed) {
+      take_out(x);
+      moved.push_back(x);
+    }
     changed = !failed.empty();
   }
   std::sort(moved.begin(), moved.end());

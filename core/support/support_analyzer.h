@@ -127,8 +127,9 @@ class SupportAnalyzer {
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, const Strictness& strictness) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
+  // `loaded`, when given and at rest: the contacts whose forces in the solution are not zero.
   EquilibriumResult Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                            const Strictness& strictness) const;
+                            const Strictness& strictness, std::vector<int>* loaded = nullptr) const;
 
   // x and its movable neighbours up to options_.joint_hops contacts away, x first.
   std::vector<int> NeighbourhoodOf(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
@@ -149,6 +150,7 @@ class SupportAnalyzer {
     std::once_flag found;
     std::vector<Strictness> alone;
     std::vector<std::optional<Strictness>> jointly;
+    std::vector<std::vector<int>> joint_loaded;  // the contacts loaded in that joint rest
   };
   const CascadeStrictness& FindCascadeStrictness() const;
   std::unique_ptr<CascadeStrictness> cascade_strictness_ = std::make_unique<CascadeStrictness>();

@@ -161,9 +161,11 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   const auto summary = nlohmann::json::parse(generated.out);
   EXPECT_EQ(summary["objects"], 4);
   EXPECT_LT(summary["max_penetration"].get<double>(), 0.001);
-  const RunResult oracle = Pilesafe("oracle --json " + pile);
+  const RunResult oracle = Pilesafe("oracle --json --seconds 0.5 " + pile);
   ASSERT_EQ(oracle.exit_code, 0) << oracle.err;
   EXPECT_EQ(nlohmann::json::parse(oracle.out)["removals"].size(), 4u);
+  EXPECT_EQ(nlohmann::json::parse(oracle.out)["seconds"], 0.5);
+  EXPECT_EQ(Pilesafe("oracle --seconds 0 " + pile).exit_code, 2);
   const RunResult decide = Pilesafe("decide --json " + pile);
   ASSERT_EQ(decide.exit_code, 0) << decide.err;
   EXPECT_EQ(nlohmann::json::parse(decide.out)["ranking"].size(), 4u);

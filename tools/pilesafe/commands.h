@@ -136,8 +136,11 @@ struct ScanOptions {
 /// A simulated scan of a scene, written as a PCD file (points in the sensor frame).
 int RunScan(const ScanOptions& options);
 
+struct OracleCommandOptions : SceneOptions {
+  double seconds = OracleOptions{}.seconds;  ///< simulated after each removal (and with none)
+};
 /// Bullet physics' answer to what moves when each movable object is removed.
-int RunOracle(const SceneOptions& options);
+int RunOracle(const OracleCommandOptions& options);
 
 struct DatasetOptions {
   std::vector<std::string> kinds = {"box", "cylinder", "barrel", "mix"};

@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
     command->add_flag("--json", options->json, "Print one JSON document on stdout");
     return command;
   };
-  SceneOptions support, oracle;
+  SceneOptions support;
+  OracleCommandOptions oracle;
   DecideOptions decide;
   CLI::App* support_cmd = add_scene_command(
       "support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).", "Scene file (JSON)",
@@ -74,8 +75,13 @@ int main(int argc, char** argv) {
                          "deploy/models/support_random_forest.json")
       ->check(CLI::ExistingFile);
   CLI::App* oracle_cmd = add_scene_command(
-      "oracle", "For each movable object: remove it in Bullet, simulate 2 s, list what moved (> 2 cm or > 5°).",
+      "oracle",
+      "For each movable object: remove it in Bullet, simulate (2 s by default), list what moved (> 2 cm or > 5°); "
+      "first, what moves with nothing removed.",
       "Scene file (JSON); its truth is used when present", &oracle);
+  oracle_cmd->add_option("--seconds", oracle.seconds, "Simulated time after each removal, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   // The closed loop: offline (unload) and over DDS (cell) share their options.
   const auto add_unload_options = [](CLI::App* command, UnloadCommandOptions* o) {

@@ -11,12 +11,13 @@
 
 namespace pilesafe::cli {
 
-int RunOracle(const SceneOptions& options) {
+int RunOracle(const OracleCommandOptions& options) {
   const LoadedScene loaded = LoadScene(options.scene_path);
   // Ground truth when the scene has it (a generated, noisy or incomplete scene).
   const std::vector<SceneObject>& objects = loaded.scene.truth.empty() ? loaded.scene.objects : loaded.scene.truth;
   OracleOptions oracle;
   oracle.physics.friction = loaded.scene.friction_max;
+  oracle.seconds = options.seconds;
   std::vector<int> removals = {-1};
   for (int i = 0; i < static_cast<int>(objects.size()); ++i) {
     if (!objects[i].is_static) removals.push_back(i);
@@ -28,7 +29,7 @@ int RunOracle(const SceneOptions& options) {
     return out;
   };
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", loaded.path}, {"unstable", names(results.front().moved)},
+    nlohmann::ordered_json out = {{"scene", loaded.path}, {"seconds", oracle.seconds}, {"unstable", names(results.front().moved)},
                                   {"removals", nlohmann::ordered_json::array()}};
     for (size_t k = 1; k < results.size(); ++k) {
       out["removals"].push_back({{"removed", objects[results[k].removed].id}, {"moved", names(results[k].moved)}});
