@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <thread>
+
+#include <Eigen/Geometry>
 
 #include "core/common/parallel_for.h"
 
@@ -45,6 +48,36 @@ std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, c
       },
       std::thread::hardware_concurrency());
   return out;
+}
+
+std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs,
+                                std::uint64_t seed, const OracleOptions& options) {
+  std::vector<std::vector<SceneObject>> starts(static_cast<size_t>(std::max(runs, 0)), objects);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> offset(-jitter, jitter);
+  std::normal_distribution<double> axis(0.0, 1.0);
+  for (auto& start : starts) {
+    for (auto& o : start) {
+      if (o.is_static) continue;
+      o.pose.p_WB += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+      const Eigen::Vector3d w(axis(rng), axis(rng), axis(rng));
+      o.pose.q_WB = (Eigen::Quaterniond(Eigen::AngleAxisd(std::abs(offset(rng)), w.normalized())) * o.pose.q_WB).normalized();
+    }
+  }
+  std::vector<std::vector<int>> moved(starts.size());
+  ParallelFor(
+      static_cast<int>(starts.size()),
+      [&](unsigned, int k) {
+        PhysicsWorld world(starts[k], options.physics);
+        world.Step(options.seconds);
+        moved[k] = MovedObjects(starts[k], world, -1, options);
+      },
+      std::thread::hardware_concurrency());
+  std::vector<int> fragile;
+  for (const auto& m : moved) fragile.insert(fragile.end(), m.begin(), m.end());
+  std::sort(fragile.begin(), fragile.end());
+  fragile.erase(std::unique(fragile.begin(), fragile.end()), fragile.end());
+  return fragile;
 }
 
 }  // namespace pilesafe

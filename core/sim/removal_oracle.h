@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "core/scene/scene.h"
@@ -37,5 +38,13 @@ std::vector<int> MovedObjects(const std::vector<SceneObject>& before, const Phys
 /// removals run in parallel over the cores; results are in the order of `removals`.
 std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, const std::vector<int>& removals,
                                       const OracleOptions& options);
+
+/// The movable objects that move (past the thresholds of `options`) with nothing removed in
+/// any of `runs` worlds whose movable objects start from poses jittered at random by up to
+/// `jitter` metres along each axis (and turned by up to jitter / 1 m radians about a random
+/// axis): objects at rest only at a knife's edge, which any jolt — a removal anywhere near —
+/// tips, whatever holds them up. Seeded: the same arguments give the same answer.
+std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs,
+                                std::uint64_t seed, const OracleOptions& options);
 
 }  // namespace pilesafe

@@ -21,6 +21,11 @@
 namespace pilesafe::cli {
 namespace {
 
+// Objects that move from poses jittered by this much (metres, in any of this many runs)
+// with nothing removed are fragile: any jolt tips them (FragileObjects).
+constexpr double kFragileJitter = 1e-4;
+constexpr int kFragileRuns = 3;
+
 // Counts for one decision maker over many removals.
 struct Score {
   int removals = 0, dangerous = 0, called_safe = 0;
@@ -178,13 +183,14 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} | {:>10} {:>10} {:>10} | {:>8}\n", "kind", "N",
-               "piles", "removals", "precision", "recall", "dangerous", "alone", "ACT-only", "topmost", "unstable");
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} | {:>10} {:>10} {:>10} | {:>8} {:>8}\n", "kind",
+               "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "alone", "ACT-only", "topmost",
+               "unstable", "fragile");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
-      Score pilesafe, alone, act_only, topmost;
-      int unstable = 0, piles = 0;
+      Score pilesafe, robust, alone, act_only, topmost;
+      int unstable = 0, fragile_objects = 0, piles = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
         // Physics with every pair at friction_max, the statics' assumption.
@@ -220,38 +226,46 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         OracleOptions oracle;
         oracle.physics.friction = scene.friction_max;
         const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
-        // Objects that move with nothing removed say nothing about support: left out.
+        // Objects that move with nothing removed say nothing about support: left out. Nor,
+        // in the robust count, do those that move from poses jittered by 0.1 mm: any jolt tips
+        // them, whatever is removed.
         const std::set<int> creeping(physics.front().moved.begin(), physics.front().moved.end());
         unstable += static_cast<int>(creeping.size());
+        std::set<int> fragile = creeping;
+        for (int i : FragileObjects(scene.objects, kFragileJitter, kFragileRuns, scene.generator->seed, oracle)) {
+          if (fragile.insert(i).second) ++fragile_objects;
+        }
+        const auto without = [](const auto& objects, const std::set<int>& left_out) {
+          std::set<int> kept;
+          for (int i : objects) {
+            if (!left_out.count(i)) kept.insert(i);
+          }
+          return kept;
+        };
         for (size_t k = 1; k < physics.size(); ++k) {
           const int z = physics[k].removed;
-          std::set<int> moved;
-          for (int i : physics[k].moved) {
-            if (!creeping.count(i)) moved.insert(i);
-          }
+          const std::set<int> moved = without(physics[k].moved, creeping);
           if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
           if (k > removals.size()) continue;     // the topmost run only served the baseline
-          const auto add = [&](Score& score, const std::vector<int>& predicted) {
-            std::set<int> kept;
-            for (int i : predicted) {
-              if (!creeping.count(i)) kept.insert(i);
-            }
-            return score.Add(kept, moved);
-          };
-          if (add(pilesafe, analyzer.WouldMove(z)) && options.trace) TraceDangerous(scene, analyzer, z, moved, oracle);
-          add(alone, analyzer_alone.WouldMove(z));
-          const auto by_act = ActCascade(z, act, is_static);
-          add(act_only, std::vector<int>(by_act.begin(), by_act.end()));
+          const auto would_move = analyzer.WouldMove(z);
+          if (pilesafe.Add(without(would_move, creeping), moved) && options.trace) {
+            TraceDangerous(scene, analyzer, z, moved, oracle);
+          }
+          robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
+          alone.Add(without(analyzer_alone.WouldMove(z), creeping), moved);
+          act_only.Add(without(ActCascade(z, act, is_static), creeping), moved);
         }
       }
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
                       {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
-                      {"pilesafe", pilesafe.Json()}, {"alone", alone.Json()}, {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable}});
+                      {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()}, {"alone", alone.Json()},
+                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable},
+                      {"fragile_objects", fragile_objects}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% | {:>9.1f}% {:>9.1f}% {:>9.1f}% | {:>8}\n",
+        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% | {:>9.1f}% {:>9.1f}% {:>9.1f}% | {:>8} {:>8}\n",
                    kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
-                   100 * pilesafe.dangerous_rate(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
-                   100 * topmost.dangerous_rate(), unstable);
+                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * alone.dangerous_rate(),
+                   100 * act_only.dangerous_rate(), 100 * topmost.dangerous_rate(), unstable, fragile_objects);
         std::fflush(stdout);
       }
     }
@@ -263,7 +277,9 @@ int RunEvalSupport(const EvalSupportOptions& options) {
     fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried\n"
                "(alone: the thesis' statics, each object with its neighbours held).\n"
                "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
-               "left out of every count. {:.0f} s\n", seconds);
+               "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
+               "by {} mm ({} runs), also left out of robust (pilesafe's dangerous errors without them).\n"
+               "{:.0f} s\n", kFragileJitter * 1e3, kFragileRuns, seconds);
   }
   return 0;
 }

@@ -73,6 +73,28 @@ TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
   }
 }
 
+TEST(RemovalOracleTest, JitteredStartsTipABoxBalancedOnAnEdgeOnly) {
+  // A cube stands on one edge with its centroid exactly above it, next to a cube lying flat.
+  const Scene scene = ReadSceneFile(kData / "box_balanced_on_edge.json");
+  OracleOptions options;
+  options.physics.friction = scene.friction_max;
+  const auto fragile = FragileObjects(scene.objects, 1e-4, 3, 1, options);
+  ASSERT_EQ(fragile.size(), 1u);
+  EXPECT_EQ(scene.objects[fragile.front()].id, "edge");
+  EXPECT_EQ(FragileObjects(scene.objects, 1e-4, 3, 1, options), fragile) << "seeded";
+}
+
+TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
+  for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
+                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
+                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json"}) {
+    const Scene scene = ReadSceneFile(kData / file);
+    OracleOptions options;
+    options.physics.friction = scene.friction_max;
+    EXPECT_TRUE(FragileObjects(scene.objects, 1e-4, 3, 1, options).empty()) << file;
+  }
+}
+
 // The support analysis and physics agree on every hand-built scene.
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
