@@ -16,6 +16,11 @@ namespace {
 
 const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
 using Moves = std::map<std::string, std::vector<std::string>>;
+// Hand-built scenes in which nothing moves with nothing removed.
+const char* const kRestingScenes[] = {"stack_of_three.json",          "plank_on_tall_box.json",
+                                      "two_planks_leaning.json",      "slope_stopper_mu05.json",
+                                      "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
+                                      "box_hung_between_leaning_slabs.json"};
 
 // removed id -> ids that Bullet moves, for every movable object of the scene.
 Moves OracleMoves(const Scene& scene) {
@@ -63,9 +68,7 @@ TEST(RemovalOracleTest, PlankAcrossTwoSupports) {
 }
 
 TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
-  for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
-                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json"}) {
+  for (const char* file : kRestingScenes) {
     const Scene scene = ReadSceneFile(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
@@ -85,9 +88,7 @@ TEST(RemovalOracleTest, JitteredStartsTipABoxBalancedOnAnEdgeOnly) {
 }
 
 TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
-  for (const char* file : {"stack_of_three.json", "plank_on_tall_box.json", "two_planks_leaning.json",
-                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json"}) {
+  for (const char* file : kRestingScenes) {
     const Scene scene = ReadSceneFile(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
