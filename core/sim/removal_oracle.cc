@@ -64,14 +64,11 @@ std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double 
       o.pose.q_WB = (Eigen::Quaterniond(Eigen::AngleAxisd(std::abs(offset(rng)), w.normalized())) * o.pose.q_WB).normalized();
     }
   }
+  // Each start's baseline (nothing removed) is one oracle run; the starts share the cores.
   std::vector<std::vector<int>> moved(starts.size());
   ParallelFor(
       static_cast<int>(starts.size()),
-      [&](unsigned, int k) {
-        PhysicsWorld world(starts[k], options.physics);
-        world.Step(options.seconds);
-        moved[k] = MovedObjects(starts[k], world, -1, options);
-      },
+      [&](unsigned, int k) { moved[k] = RunRemovalOracle(starts[k], {-1}, options).front().moved; },
       std::thread::hardware_concurrency());
   std::vector<int> fragile;
   for (const auto& m : moved) fragile.insert(fragile.end(), m.begin(), m.end());

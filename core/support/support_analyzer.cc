@@ -247,6 +247,10 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       ring = std::move(next);
     }
   };
+  const auto move = [&](int x) {
+    take_out(x);
+    moved.push_back(x);
+  };
   take_out(z);
   for (bool changed = true; changed;) {
     changed = false;
@@ -254,8 +258,7 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       if (gone[x] || fixed[x] || !alone_stale[x]) continue;
       alone_stale[x] = false;
       if (!Alone(x, gone, strictness.alone[x]).at_rest) {
-        take_out(x);
-        moved.push_back(x);
+        move(x);
         changed = true;
       }
     }
@@ -276,10 +279,7 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
       if (near_gone && !Jointly(members, gone, *strictness.jointly[x]).at_rest) failed.push_back(x);
     }
-    for (int x : failed) {
-      take_out(x);
-      moved.push_back(x);
-    }
+    for (int x : failed) move(x);
     changed = !failed.empty();
   }
   std::sort(moved.begin(), moved.end());
