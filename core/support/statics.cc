@@ -110,31 +110,46 @@ Eigen::VectorXd SolveByQr(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
 }
 
 // Lawson–Hanson non-negative least squares: argmin ‖A x − b‖ over x ≥ 0. Only the passive
-// columns (at most about as many as A has rows) enter the products but one: Aᵀ r per step.
+// columns (at most about as many as A has rows) enter the products but one: w = Aᵀ r per
+// step, which `price(r, w)` computes (the caller may know a cheaper way than the product).
 // The passive problems are solved by an updated Cholesky factor (PassiveColumns), and by
-// QR when it cannot be rebuilt; the final passive set is solved by QR, so the answer has
-// QR's accuracy. On a 100-object pile's analysis (pilesafe decide) this took the solver
-// from 166,000 passive solves, 72,000 of them by QR, to 94,000 by Cholesky.
-Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+// QR when it cannot be rebuilt or refuses a column that the optimum needs; the final
+// passive set is solved by QR, so the answer has QR's accuracy. On a 100-object pile's
+// analysis (pilesafe decide) this took the solver from 166,000 passive solves, 72,000 of
+// them by QR, to 94,000 by Cholesky.
+template <typename Price>
+Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Price& price) {
   const Eigen::Index n = A.cols();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<bool> passive(n, false);
   // Columns that numerically lie in the passive columns' span (in exact arithmetic their
-  // w is then 0): passed over until the passive set shrinks. Adding them made the active
-  // set cycle until the iteration limit.
+  // w is then 0): passed over until the passive set shrinks, or until nothing else can
+  // lower the residual. Adding them to the Cholesky factor made the active set cycle until
+  // the iteration limit.
   std::vector<bool> dependent(n, false);
   PassiveColumns columns(A, b);
   bool cholesky = true;
   std::vector<Eigen::Index> set;  // the passive columns
   Eigen::VectorXd residual = b;   // b − A x
+  Eigen::VectorXd w(n);           // Aᵀ residual
   constexpr double kTol = 1e-13;
   for (int outer = 0; outer < 3 * n + 10; ++outer) {
-    const Eigen::VectorXd w = A.transpose() * residual;
+    price(residual, w);
     Eigen::Index best = -1;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (!passive[j] && !dependent[j] && w(j) > kTol && (best < 0 || w(j) > w(best))) best = j;
     }
-    if (best < 0) break;
+    if (best < 0) {
+      // Columns passed over that would still lower the residual: they were not in the
+      // span after all, only ill-conditioned for the factor. Go on by QR, which takes them;
+      // stopping here left answers in doubt that the 8-sided pyramid proves.
+      bool passed_over = false;
+      for (Eigen::Index j = 0; j < n; ++j) passed_over = passed_over || (dependent[j] && w(j) > kTol);
+      if (!passed_over) break;
+      cholesky = false;
+      std::fill(dependent.begin(), dependent.end(), false);
+      continue;
+    }
     if (cholesky && !columns.Add(set, best)) {
       dependent[best] = true;
       continue;
@@ -207,7 +222,24 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
   const Eigen::VectorXd lift = Lift(bodies);
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(lift.size(), static_cast<Eigen::Index>(generators.size()));
   for (size_t j = 0; j < generators.size(); ++j) AddWrench(bodies, points[owner[j]], generators[j], A.col(j));
-  const Eigen::VectorXd lambda = SolveNnls(A, lift);
+  // Aᵀ r by the points: a force f at p on body i does work f·v on the motion
+  // v = r_force + r_torque × (p − c_i)/L_i (minus the reaction's), so an edge's entry is
+  // the dot product of its generator with its point's v. A column has at most 12 of its
+  // 6·bodies entries non-zero; this takes a few flops per column instead of 6·bodies.
+  const auto motion = [&](const Eigen::VectorXd& r, int i, const Eigen::Vector3d& p_W) {
+    return Eigen::Vector3d(r.segment<3>(6 * i) +
+                           r.segment<3>(6 * i + 3).cross((p_W - bodies[i].centroid_W) / bodies[i].length_scale));
+  };
+  std::vector<Eigen::Vector3d> v(points.size());
+  const auto price = [&](const Eigen::VectorXd& r, Eigen::VectorXd& w) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      const ContactPoint& point = points[i];
+      v[i] = motion(r, point.body, point.p_W);
+      if (point.reaction >= 0) v[i] -= motion(r, point.reaction, point.p_W);
+    }
+    for (size_t j = 0; j < generators.size(); ++j) w(static_cast<Eigen::Index>(j)) = generators[j].dot(v[owner[j]]);
+  };
+  const Eigen::VectorXd lambda = SolveNnls(A, lift, price);
   // Recompute the wrenches from the forces themselves, not from the solver.
   std::vector<Eigen::Vector3d> forces(points.size(), Eigen::Vector3d::Zero());
   for (size_t j = 0; j < generators.size(); ++j) forces[owner[j]] += lambda(j) * generators[j];

@@ -37,7 +37,8 @@ void ExpectValidForces(const EquilibriumResult& r, const Eigen::Vector3d& c, dou
     const double along = f.dot(points[i].u_W);
     const double across = (f - along * points[i].u_W).norm();
     EXPECT_GE(along, -1e-12) << "pushes, never pulls";
-    EXPECT_LE(across, (points[i].normal_only ? 0.0 : mu) * along + 1e-12) << "inside its cone";
+    EXPECT_LE(across, (points[i].normal_only ? 0.0 : mu * points[i].friction_scale) * along + 1e-12)
+        << "inside its cone";
     force += f;
     torque += ((points[i].p_W - c) / L).cross(f);
   }
@@ -123,6 +124,48 @@ TEST(StaticsTest, JustShortOfTheFrictionLimitIsMarginalNotAtRest) {
   const auto clear = OnSlope(0.99, 0.5, &points, &c);
   EXPECT_TRUE(clear.at_rest);
   EXPECT_FALSE(clear.marginal);
+}
+
+TEST(StaticsTest, RestIsProvenWhereTheCholeskyFactorRefusesANeededColumn) {
+  // A box of a generated pile (box, 100 objects, seed 3) wedged between neighbours: of its
+  // 13 contact points 8 push normal only, several nearly on one line. The non-negative
+  // least squares' Cholesky factor refuses a column it needs as ill-conditioned; the
+  // solver used to stop there, short of the optimum, and every stage up to the exact
+  // cone's certificate left the answer in doubt. It now goes on by QR and proves rest at
+  // the first, 8-sided pyramid.
+  const Eigen::Vector3d c(-2.7642415671936305, 0.95436274533389076, 1.0446037332990461);
+  const double L = 0.63407774184963106;
+  const std::vector<ContactPoint> points = {
+      {{-2.9509741413271069, 1.1760001306515817, 1.4932536835140033}, 
+       {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-3.1536571840422871, 1.1760001306515817, 0.75389527150245872}, 
+       {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.5775091069653366, 1.1760001306515817, 0.59595367860331971}, 
+       {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.3748260642501569, 1.1760001306515817, 1.3353120906148641}, 
+       {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.7144460597448381, 0.73272546004921091, 0.63349284517537974}, 
+       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07}, true, 0, -1, 0.5},
+      {{-2.7144455931651392, 0.73272525142611589, 0.95228207510979135}, 
+       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07}, true, 0, -1, 0.5},
+      {{-2.9924329990035679, 0.73272401854625968, 0.70969348991015191}, 
+       {0.25582515213578538, 0.25232201817772182, 0.93321331467002955}, false, 0, -1, 0.5},
+      {{-3.153657006970306, 1.0847914463673158, 0.75389525417152259}, 
+       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487}, false, 0, -1, 0.5},
+      {{-3.1536569165023263, 0.73272522936464801, 0.75389533715426393}, 
+       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487}, false, 0, -1, 0.5},
+      {{-3.0482005869289241, 0.99531086985113859, 1.1385853409299156}, 
+       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953}, false, 0, -1, 0.5},
+      {{-3.0311139085450427, 0.73272536621710282, 1.2009148870214112}, 
+       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953}, false, 0, -1, 0.5},
+      {{-2.5588045362239975, 0.73272558145555855, 1.3857469219811911}, 
+       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06}, true, 0, -1, 0.5},
+      {{-2.5588046865805998, 0.73272492464433059, 0.95228156915299045}, 
+       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06}, true, 0, -1, 0.5},
+  };
+  const auto r = CheckEquilibrium(c, L, points, 0.8);
+  EXPECT_FALSE(r.marginal);
+  ExpectValidForces(r, c, L, points, 0.8);
 }
 
 TEST(StaticsTest, VerticalContactsAloneHoldNothing) {
