@@ -109,6 +109,17 @@ Eigen::VectorXd SolveByQr(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
   return As.completeOrthogonalDecomposition().solve(b);
 }
 
+// Whether column j of A lies outside the span of the `set` columns by more than a share
+// kSpan of its norm (by QR, which does not square the condition as the Gram matrix does).
+bool OutsideSpanByQr(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& set, Eigen::Index j) {
+  constexpr double kSpan = 1e-9;
+  if (set.empty()) return A.col(j).norm() > 0.0;
+  Eigen::MatrixXd As(A.rows(), static_cast<Eigen::Index>(set.size()));
+  for (size_t k = 0; k < set.size(); ++k) As.col(static_cast<Eigen::Index>(k)) = A.col(set[k]);
+  const Eigen::VectorXd a = A.col(j);
+  return (a - As * As.completeOrthogonalDecomposition().solve(a)).norm() > kSpan * a.norm();
+}
+
 // Lawson–Hanson non-negative least squares: argmin ‖A x − b‖ over x ≥ 0. Only the passive
 // columns (at most about as many as A has rows) enter the products but one: w = Aᵀ r per
 // step, which `price(r, w)` computes (the caller may know a cheaper way than the product).
@@ -143,6 +154,7 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
       // Columns passed over that would still lower the residual: they were not in the
       // span after all, only ill-conditioned for the factor. Go on by QR, which takes them;
       // stopping here left answers in doubt that the 8-sided pyramid proves.
+      if (!cholesky) break;
       bool passed_over = false;
       for (Eigen::Index j = 0; j < n; ++j) passed_over = passed_over || (dependent[j] && w(j) > kTol);
       if (!passed_over) break;
@@ -150,7 +162,7 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
       std::fill(dependent.begin(), dependent.end(), false);
       continue;
     }
-    if (cholesky && !columns.Add(set, best)) {
+    if (cholesky ? !columns.Add(set, best) : !OutsideSpanByQr(A, set, best)) {
       dependent[best] = true;
       continue;
     }
@@ -158,6 +170,14 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
     set.push_back(best);
     for (int inner = 0; inner < 3 * n + 10; ++inner) {
       const Eigen::VectorXd s_set = cholesky ? columns.Solve(set) : SolveByQr(A, b, set);
+      if (inner == 0 && !cholesky && s_set(s_set.size() - 1) <= 0) {
+        // Numerically, the column that joined does not help (Lawson and Hanson's check):
+        // pass it over too, or the set cycles.
+        set.pop_back();
+        passive[best] = false;
+        dependent[best] = true;
+        break;
+      }
       if ((s_set.array() > 0).all()) {
         for (size_t k = 0; k < set.size(); ++k) x(set[k]) = s_set(k);
         break;
@@ -329,7 +349,10 @@ bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPo
   opt.set_min_objective(DualObjective, &problem);
   opt.add_inequality_mconstraint(DualConstraints, &problem, std::vector<double>(points.size() + 1, 1e-14));
   opt.set_xtol_abs(1e-14);
-  opt.set_maxeval(500);
+  // Where SLSQP finds a certificate it took 24–33 evaluations (slopes just past the friction
+  // limit); on generated piles its runs that found none mostly ran to the former cap of 500
+  // and were half the analysis of some piles.
+  opt.set_maxeval(100);
   const Eigen::VectorXd start = -problem.lift.normalized();
   std::vector<double> x(start.data(), start.data() + n);
   double value = 0.0;

@@ -87,11 +87,13 @@ TEST(StaticsTest, SlopeHoldsOnlyUpToTheFrictionAngle) {
 }
 
 // A box on a slope, steepness given as tan(angle) / mu, tilted about an axis turned by
-// π/64 about z so that the downhill direction lies between the edges of the pyramids.
-EquilibriumResult OnSlope(double ratio_to_friction_limit, double mu, std::vector<ContactPoint>* points,
+// `turn` about z: π/64 puts the downhill direction between the edges of the 64-sided
+// pyramids, where the inscribed one falls short of the cone, 0 on an edge, where the
+// circumscribed one reaches past it.
+EquilibriumResult OnSlope(double ratio_to_friction_limit, double mu, double turn, std::vector<ContactPoint>* points,
                           Eigen::Vector3d* c) {
   const double angle = std::atan(ratio_to_friction_limit * mu);
-  const Eigen::Vector3d axis = Eigen::AngleAxisd(std::numbers::pi / 64, kUp) * Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d axis = Eigen::AngleAxisd(turn, kUp) * Eigen::Vector3d::UnitY();
   const Eigen::AngleAxisd tilt(-angle, axis);
   const Eigen::Vector3d n = tilt * kUp;
   *c = 0.1 * n;
@@ -104,10 +106,11 @@ EquilibriumResult OnSlope(double ratio_to_friction_limit, double mu, std::vector
 }
 
 TEST(StaticsTest, JustPastTheFrictionLimitIsProvenOnTheExactCone) {
-  // Within the finest pyramid's gap (0.12 %): only the certificate on the exact cone decides.
+  // Within the finest pyramid's gap (0.12 %), downhill on an edge: only the certificate on
+  // the exact cone (NLopt's SLSQP) decides.
   std::vector<ContactPoint> points;
   Eigen::Vector3d c;
-  const auto r = OnSlope(1.0005, 0.5, &points, &c);
+  const auto r = OnSlope(1.0005, 0.5, 0.0, &points, &c);
   EXPECT_FALSE(r.at_rest);
   EXPECT_FALSE(r.marginal);
   EXPECT_TRUE(IsFallCertificate(r.certificate, c, 0.2, points, 0.5));
@@ -118,10 +121,10 @@ TEST(StaticsTest, JustShortOfTheFrictionLimitIsMarginalNotAtRest) {
   // with the conservative answer.
   std::vector<ContactPoint> points;
   Eigen::Vector3d c;
-  const auto r = OnSlope(0.9995, 0.5, &points, &c);
+  const auto r = OnSlope(0.9995, 0.5, std::numbers::pi / 64, &points, &c);
   EXPECT_TRUE(r.marginal);
   EXPECT_FALSE(r.at_rest);
-  const auto clear = OnSlope(0.99, 0.5, &points, &c);
+  const auto clear = OnSlope(0.99, 0.5, std::numbers::pi / 64, &points, &c);
   EXPECT_TRUE(clear.at_rest);
   EXPECT_FALSE(clear.marginal);
 }
