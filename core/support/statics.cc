@@ -102,21 +102,25 @@ class PassiveColumns {
   Eigen::MatrixXd L_;
 };
 
-// The same least-squares solution by a rank-revealing QR of the passive columns.
-Eigen::VectorXd SolveByQr(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const std::vector<Eigen::Index>& set) {
+// The `set` columns of A.
+Eigen::MatrixXd ColumnsOf(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& set) {
   Eigen::MatrixXd As(A.rows(), static_cast<Eigen::Index>(set.size()));
   for (size_t k = 0; k < set.size(); ++k) As.col(static_cast<Eigen::Index>(k)) = A.col(set[k]);
-  return As.completeOrthogonalDecomposition().solve(b);
+  return As;
+}
+
+// The same least-squares solution by a rank-revealing QR of the passive columns.
+Eigen::VectorXd SolveByQr(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const std::vector<Eigen::Index>& set) {
+  return ColumnsOf(A, set).completeOrthogonalDecomposition().solve(b);
 }
 
 // Whether column j of A lies outside the span of the `set` columns by more than a share
 // kSpan of its norm (by QR, which does not square the condition as the Gram matrix does).
 bool OutsideSpanByQr(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& set, Eigen::Index j) {
   constexpr double kSpan = 1e-9;
-  if (set.empty()) return A.col(j).norm() > 0.0;
-  Eigen::MatrixXd As(A.rows(), static_cast<Eigen::Index>(set.size()));
-  for (size_t k = 0; k < set.size(); ++k) As.col(static_cast<Eigen::Index>(k)) = A.col(set[k]);
   const Eigen::VectorXd a = A.col(j);
+  if (set.empty()) return a.norm() > 0.0;
+  const Eigen::MatrixXd As = ColumnsOf(A, set);
   return (a - As * As.completeOrthogonalDecomposition().solve(a)).norm() > kSpan * a.norm();
 }
 
@@ -151,9 +155,10 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
       if (!passive[j] && !dependent[j] && w(j) > kTol && (best < 0 || w(j) > w(best))) best = j;
     }
     if (best < 0) {
-      // Columns passed over that would still lower the residual: they were not in the
-      // span after all, only ill-conditioned for the factor. Go on by QR, which takes them;
-      // stopping here left answers in doubt that the 8-sided pyramid proves.
+      // Columns passed over that would still lower the residual: they may not be in the
+      // span after all, only ill-conditioned for the factor. Go on by QR, which judges the
+      // span without squaring the condition; stopping here left answers in doubt that the
+      // 8-sided pyramid proves.
       if (!cholesky) break;
       bool passed_over = false;
       for (Eigen::Index j = 0; j < n; ++j) passed_over = passed_over || (dependent[j] && w(j) > kTol);
