@@ -251,16 +251,23 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
   // v = r_force + r_torque × (p − c_i)/L_i (minus the reaction's), so an edge's entry is
   // the dot product of its generator with its point's v. A column has at most 12 of its
   // 6·bodies entries non-zero; this takes a few flops per column instead of 6·bodies.
-  const auto motion = [&](const Eigen::VectorXd& r, int i, const Eigen::Vector3d& p_W) {
-    return Eigen::Vector3d(r.segment<3>(6 * i) +
-                           r.segment<3>(6 * i + 3).cross((p_W - bodies[i].centroid_W) / bodies[i].length_scale));
+  // The levers (p − c)/L of each point on its body and its reaction, found once.
+  const auto lever = [&](int i, const Eigen::Vector3d& p_W) {
+    return Eigen::Vector3d((p_W - bodies[i].centroid_W) / bodies[i].length_scale);
   };
+  std::vector<Eigen::Vector3d> on_body(points.size()), on_reaction(points.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 0; i < points.size(); ++i) {
+    on_body[i] = lever(points[i].body, points[i].p_W);
+    if (points[i].reaction >= 0) on_reaction[i] = lever(points[i].reaction, points[i].p_W);
+  }
   std::vector<Eigen::Vector3d> v(points.size());
   const auto price = [&](const Eigen::VectorXd& r, Eigen::VectorXd& w) {
     for (size_t i = 0; i < points.size(); ++i) {
       const ContactPoint& point = points[i];
-      v[i] = motion(r, point.body, point.p_W);
-      if (point.reaction >= 0) v[i] -= motion(r, point.reaction, point.p_W);
+      v[i] = r.segment<3>(6 * point.body) + r.segment<3>(6 * point.body + 3).cross(on_body[i]);
+      if (point.reaction >= 0) {
+        v[i] -= r.segment<3>(6 * point.reaction) + r.segment<3>(6 * point.reaction + 3).cross(on_reaction[i]);
+      }
     }
     for (size_t j = 0; j < generators.size(); ++j) w(static_cast<Eigen::Index>(j)) = generators[j].dot(v[owner[j]]);
   };
