@@ -20,15 +20,21 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> Tangents(const Eigen::Vector3d& u) {
   return {t1, u.cross(t1)};
 }
 
-// The wrenches the contacts must supply: lift each body's weight (the heaviest normalised
-// to 1), no torque about the centroids. Six rows per body: force, then torque / L.
-Eigen::VectorXd Lift(const std::vector<Body>& bodies) {
+// The right-hand side the contacts must meet: lift each body's weight (the heaviest
+// normalised to 1), no torque about the centroids — six rows per body: force, then
+// torque / L — and then one row per bound, in the same unit.
+Eigen::VectorXd Lift(const std::vector<Body>& bodies, const std::vector<double>& bounds) {
   double heaviest = 0.0;
   for (const Body& body : bodies) heaviest = std::max(heaviest, body.weight);
-  Eigen::VectorXd lift = Eigen::VectorXd::Zero(6 * static_cast<Eigen::Index>(bodies.size()));
+  const Eigen::Index rows = 6 * static_cast<Eigen::Index>(bodies.size());
+  Eigen::VectorXd lift = Eigen::VectorXd::Zero(rows + static_cast<Eigen::Index>(bounds.size()));
   for (size_t i = 0; i < bodies.size(); ++i) lift(6 * static_cast<Eigen::Index>(i) + 2) = bodies[i].weight / heaviest;
+  for (size_t g = 0; g < bounds.size(); ++g) lift(rows + static_cast<Eigen::Index>(g)) = bounds[g] / heaviest;
   return lift;
 }
+
+// The row of bound g.
+Eigen::Index BoundRow(const std::vector<Body>& bodies, int g) { return 6 * static_cast<Eigen::Index>(bodies.size()) + g; }
 
 // The wrench rows of a force f at `point` on body i: (f, (p − c_i)/L_i × f).
 Vector6 WrenchOn(const Body& body, const Eigen::Vector3d& p_W, const Eigen::Vector3d& f) {
@@ -36,11 +42,12 @@ Vector6 WrenchOn(const Body& body, const Eigen::Vector3d& p_W, const Eigen::Vect
 }
 
 // Adds the wrench of force f at `point` to the bodies it pushes (its body, and minus it to
-// the reaction).
+// the reaction), and its normal force to its bound's row.
 void AddWrench(const std::vector<Body>& bodies, const ContactPoint& point, const Eigen::Vector3d& f,
                Eigen::Ref<Eigen::VectorXd> wrench) {
   wrench.segment<6>(6 * point.body) += WrenchOn(bodies[point.body], point.p_W, f);
   if (point.reaction >= 0) wrench.segment<6>(6 * point.reaction) -= WrenchOn(bodies[point.reaction], point.p_W, f);
+  if (point.bound >= 0) wrench(BoundRow(bodies, point.bound)) += f.dot(point.u_W);
 }
 
 // The least-squares solution on the passive columns of A (the caller's set), through the
@@ -224,9 +231,10 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
 // non-zero residual r = A λ − lift gives, by the NNLS optimality conditions, y = r with
 // y·a ≥ 0 for every pyramid edge's wrench a and y·lift = −‖r‖² < 0: a Farkas certificate
 // for the exact cones too.
+// A bound's row gets a slack column of its own: the normal forces plus the slack meet it.
 // Returns true when it decided (and filled `result`).
-bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu, int sides,
-                bool circumscribed, EquilibriumResult* result) {
+bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu,
+                const std::vector<double>& bounds, int sides, bool circumscribed, EquilibriumResult* result) {
   const double reach = circumscribed ? mu / std::cos(std::numbers::pi / sides) : mu;  // per unit friction_scale
   std::vector<Eigen::Vector3d> generators;
   std::vector<size_t> owner;
@@ -244,13 +252,17 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
       owner.push_back(i);
     }
   }
-  const Eigen::VectorXd lift = Lift(bodies);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(lift.size(), static_cast<Eigen::Index>(generators.size()));
-  for (size_t j = 0; j < generators.size(); ++j) AddWrench(bodies, points[owner[j]], generators[j], A.col(j));
+  const Eigen::VectorXd lift = Lift(bodies, bounds);
+  const Eigen::Index edges = static_cast<Eigen::Index>(generators.size());
+  const Eigen::Index slacks = static_cast<Eigen::Index>(bounds.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(lift.size(), edges + slacks);
+  for (Eigen::Index j = 0; j < edges; ++j) AddWrench(bodies, points[owner[j]], generators[j], A.col(j));
+  for (Eigen::Index g = 0; g < slacks; ++g) A(BoundRow(bodies, static_cast<int>(g)), edges + g) = 1.0;
   // Aᵀ r by the points: a force f at p on body i does work f·v on the motion
-  // v = r_force + r_torque × (p − c_i)/L_i (minus the reaction's), so an edge's entry is
-  // the dot product of its generator with its point's v. A column has at most 12 of its
-  // 6·bodies entries non-zero; this takes a few flops per column instead of 6·bodies.
+  // v = r_force + r_torque × (p − c_i)/L_i (minus the reaction's, plus r_g u for a point
+  // with bound g), so an edge's entry is the dot product of its generator with its point's
+  // v. A column has at most 13 of its 6·bodies + bounds entries non-zero; this takes a few
+  // flops per column instead of 6·bodies.
   // The levers (p − c)/L of each point on its body and its reaction, found once.
   const auto lever = [&](int i, const Eigen::Vector3d& p_W) {
     return Eigen::Vector3d((p_W - bodies[i].centroid_W) / bodies[i].length_scale);
@@ -268,15 +280,18 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
       if (point.reaction >= 0) {
         v[i] -= r.segment<3>(6 * point.reaction) + r.segment<3>(6 * point.reaction + 3).cross(on_reaction[i]);
       }
+      if (point.bound >= 0) v[i] += r(BoundRow(bodies, point.bound)) * point.u_W;
     }
-    for (size_t j = 0; j < generators.size(); ++j) w(static_cast<Eigen::Index>(j)) = generators[j].dot(v[owner[j]]);
+    for (Eigen::Index j = 0; j < edges; ++j) w(j) = generators[j].dot(v[owner[j]]);
+    for (Eigen::Index g = 0; g < slacks; ++g) w(edges + g) = r(BoundRow(bodies, static_cast<int>(g)));
   };
   const Eigen::VectorXd lambda = SolveNnls(A, lift, price);
   // Recompute the wrenches from the forces themselves, not from the solver.
   std::vector<Eigen::Vector3d> forces(points.size(), Eigen::Vector3d::Zero());
-  for (size_t j = 0; j < generators.size(); ++j) forces[owner[j]] += lambda(j) * generators[j];
+  for (Eigen::Index j = 0; j < edges; ++j) forces[owner[j]] += lambda(j) * generators[j];
   Eigen::VectorXd wrench = Eigen::VectorXd::Zero(lift.size());
   for (size_t i = 0; i < points.size(); ++i) AddWrench(bodies, points[i], forces[i], wrench);
+  for (Eigen::Index g = 0; g < slacks; ++g) wrench(BoundRow(bodies, static_cast<int>(g))) += lambda(edges + g);
   const Eigen::VectorXd residual = wrench - lift;
   if (!circumscribed) {
     if (residual.norm() > kRestResidual) return false;
@@ -286,7 +301,7 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
     return true;
   }
   if (residual.norm() <= kRestResidual) return false;
-  if (!IsJointFallCertificate(residual, bodies, points, mu)) return false;
+  if (!IsJointFallCertificate(residual, bodies, points, mu, bounds)) return false;
   result->at_rest = false;
   result->certificate = residual.normalized();
   return true;
@@ -303,6 +318,7 @@ double DualSlack(const Eigen::VectorXd& y, const std::vector<Body>& bodies, cons
   };
   Eigen::Vector3d v = motion(point.body);
   if (point.reaction >= 0) v -= motion(point.reaction);
+  if (point.bound >= 0) v += y(BoundRow(bodies, point.bound)) * point.u_W;
   const Eigen::Vector3d& u = point.u_W;
   const double along = v.dot(u);
   double slack = along;
@@ -318,6 +334,7 @@ double DualSlack(const Eigen::VectorXd& y, const std::vector<Body>& bodies, cons
     // ∂(dv·(y_τ × r))/∂y_τ = r × dv
     gradient->segment<6>(6 * point.body) << dv, lever(point.body).cross(dv);
     if (point.reaction >= 0) gradient->segment<6>(6 * point.reaction) << -dv, -lever(point.reaction).cross(dv);
+    if (point.bound >= 0) (*gradient)(BoundRow(bodies, point.bound)) = dv.dot(u);
   }
   return slack;
 }
@@ -351,12 +368,15 @@ double DualObjective(unsigned n, const double* x, double* grad, void* data) {
 
 // Searches a Farkas certificate on the exact cones: the least y·lift over the unit ball
 // with every y in the dual cones.
+// A bound's entry y_g is ≥ 0 (its slack column's condition).
 bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu,
-                    EquilibriumResult* result) {
-  DualProblem problem{bodies, points, mu, Lift(bodies)};
+                    const std::vector<double>& bounds, EquilibriumResult* result) {
+  DualProblem problem{bodies, points, mu, Lift(bodies, bounds)};
   const unsigned n = static_cast<unsigned>(problem.lift.size());
   nlopt::opt opt(nlopt::LD_SLSQP, n);
-  opt.set_lower_bounds(std::vector<double>(n, -1.0));
+  std::vector<double> lower(n, -1.0);
+  std::fill(lower.begin() + BoundRow(bodies, 0), lower.end(), 0.0);
+  opt.set_lower_bounds(lower);
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_min_objective(DualObjective, &problem);
   opt.add_inequality_mconstraint(DualConstraints, &problem, std::vector<double>(points.size() + 1, 1e-14));
@@ -365,7 +385,9 @@ bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPo
   // limit); on generated piles its runs that found none mostly ran to the former cap of 500
   // and were half the analysis of some piles.
   opt.set_maxeval(100);
-  const Eigen::VectorXd start = -problem.lift.normalized();
+  Eigen::VectorXd start = -problem.lift;
+  start.tail(static_cast<Eigen::Index>(bounds.size())).setZero();
+  start.normalize();
   std::vector<double> x(start.data(), start.data() + n);
   double value = 0.0;
   try {
@@ -374,7 +396,7 @@ bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPo
     // NLopt gives up with an exception on round-off; the point it reached is still checked.
   }
   const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-  if (!IsJointFallCertificate(y, bodies, points, mu)) return false;
+  if (!IsJointFallCertificate(y, bodies, points, mu, bounds)) return false;
   result->at_rest = false;
   result->certificate = y.normalized();
   return true;
@@ -387,10 +409,12 @@ std::vector<Body> OneBody(const Eigen::Vector3d& centroid_W, double length_scale
 }  // namespace
 
 bool IsJointFallCertificate(const Eigen::VectorXd& y, const std::vector<Body>& bodies,
-                            const std::vector<ContactPoint>& points, double mu) {
-  if (y.size() != 6 * static_cast<Eigen::Index>(bodies.size()) || !y.allFinite()) return false;
-  const Eigen::VectorXd lift = Lift(bodies);
+                            const std::vector<ContactPoint>& points, double mu, const std::vector<double>& bounds) {
+  const Eigen::VectorXd lift = Lift(bodies, bounds);
+  if (y.size() != lift.size() || !y.allFinite()) return false;
   if (!(y.dot(lift) < -kCertificateLift * y.norm() * lift.norm())) return false;
+  const Eigen::Index slacks = static_cast<Eigen::Index>(bounds.size());
+  if (slacks > 0 && y.tail(slacks).minCoeff() < -kCertificateSlack * y.norm()) return false;
   for (const auto& point : points) {
     if (DualSlack(y, bodies, point, mu, 0.0, nullptr) < -kCertificateSlack * y.norm()) return false;
   }
@@ -403,19 +427,21 @@ bool IsFallCertificate(const Vector6& y, const Eigen::Vector3d& centroid_W, doub
 }
 
 EquilibriumResult CheckJointEquilibrium(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points,
-                                        double mu) {
+                                        double mu, const std::vector<double>& bounds) {
   EquilibriumResult result;
   if (points.empty()) {
-    result.certificate = -Lift(bodies).normalized();  // nothing pushes: everything falls
+    Eigen::VectorXd weights = Lift(bodies, bounds);  // nothing pushes: everything falls
+    weights.tail(static_cast<Eigen::Index>(bounds.size())).setZero();
+    result.certificate = -weights.normalized();
     return result;
   }
   // Coarse pyramids first, finer ones near the friction limit, and in the last band (within
   // 0.1 % of μ) a certificate on the exact cones.
   for (int sides : {8, 64}) {
-    if (TryPyramid(bodies, points, mu, sides, false, &result)) return result;
-    if (TryPyramid(bodies, points, mu, sides, true, &result)) return result;
+    if (TryPyramid(bodies, points, mu, bounds, sides, false, &result)) return result;
+    if (TryPyramid(bodies, points, mu, bounds, sides, true, &result)) return result;
   }
-  if (TryCertificate(bodies, points, mu, &result)) return result;
+  if (TryCertificate(bodies, points, mu, bounds, &result)) return result;
   result.marginal = true;
   return result;
 }

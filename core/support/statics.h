@@ -16,6 +16,9 @@ struct ContactPoint {
   int body = 0;
   int reaction = -1;
   double friction_scale = 1.0;  ///< this point's Coulomb coefficient is friction_scale·μ
+  /// In a joint problem: the bound (an index into CheckJointEquilibrium's `bounds`) that
+  /// this point's normal force counts towards, or −1 when it is unbounded.
+  int bound = -1;
 };
 
 /// One rigid body of a joint equilibrium (uniform density, weight at the centroid).
@@ -69,16 +72,25 @@ bool IsFallCertificate(const Eigen::Matrix<double, 6, 1>& y, const Eigen::Vector
 /// Static equilibrium of several bodies at once: each must balance its weight with the
 /// forces at the points that push it, and a point between two bodies of the problem pushes
 /// both, in opposite directions (`body`, `reaction`), so that a neighbour's push is bounded
-/// by what its own equilibrium allows. Same friction model, proofs and tolerances as
-/// CheckEquilibrium; the residual is in units of the heaviest body's weight. Here masses
-/// matter: only their ratios do.
-/// @pre bodies is not empty; every point's body (and reaction, if ≥ 0) indexes bodies.
+/// by what its own equilibrium allows. A push from outside the problem (reaction −1) is
+/// unbounded unless it counts towards one of `bounds`: the normal forces of the points with
+/// bound g sum to at most bounds[g] (in the bodies' weight unit). Same friction model,
+/// proofs and tolerances as CheckEquilibrium; the residual is in units of the heaviest
+/// body's weight. Here masses matter: only their ratios do.
+///
+/// The certificate then has six entries per body and one per bound, y_g ≥ 0: each point
+/// with bound g meets μ‖v_t‖ ≤ v·u + y_g, and Σ w_i y_i,z + Σ y_g bounds[g] must be
+/// negative.
+/// @pre bodies is not empty; every point's body (and reaction, if ≥ 0) indexes bodies, and
+/// its bound (if ≥ 0) indexes bounds, which are ≥ 0.
 EquilibriumResult CheckJointEquilibrium(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points,
-                                        double mu);
+                                        double mu, const std::vector<double>& bounds = {});
 
-/// Whether `y` (six entries per body) proves that no admissible forces hold the bodies.
+/// Whether `y` (six entries per body, one per bound) proves that no admissible forces hold
+/// the bodies.
 bool IsJointFallCertificate(const Eigen::VectorXd& y, const std::vector<Body>& bodies,
-                            const std::vector<ContactPoint>& points, double mu);
+                            const std::vector<ContactPoint>& points, double mu,
+                            const std::vector<double>& bounds = {});
 
 constexpr double kRestResidual = 1e-9;
 constexpr double kCertificateSlack = 1e-12;

@@ -242,16 +242,19 @@ TEST(StaticsTest, EveryRandomAnswerIsProven) {
 
 // The forces of a joint "at rest" answer are admissible and hold every body, each point
 // pushing its body along u and its reaction back.
+// The normal forces of the points with bound g sum to at most bounds[g].
 void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>& bodies,
-                            const std::vector<ContactPoint>& points, double mu) {
+                            const std::vector<ContactPoint>& points, double mu, const std::vector<double>& bounds = {}) {
   ASSERT_TRUE(r.at_rest);
   ASSERT_EQ(r.forces_W.size(), points.size());
   double heaviest = 0.0;
   for (const auto& b : bodies) heaviest = std::max(heaviest, b.weight);
   std::vector<Eigen::Vector3d> force(bodies.size(), Eigen::Vector3d::Zero()), torque(force);
+  std::vector<double> bounded(bounds.size(), 0.0);
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& f = r.forces_W[i];
     const double along = f.dot(points[i].u_W);
+    if (points[i].bound >= 0) bounded[points[i].bound] += along;
     EXPECT_GE(along, -1e-12);
     EXPECT_LE((f - along * points[i].u_W).norm(), (points[i].normal_only ? 0.0 : mu * points[i].friction_scale) * along + 1e-12);
     for (const auto& [body, sign] : {std::pair{points[i].body, 1.0}, std::pair{points[i].reaction, -1.0}}) {
@@ -264,6 +267,7 @@ void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>&
     EXPECT_TRUE(VectorsNear(force[b], bodies[b].weight / heaviest * kUp, 1e-8)) << "body " << b;
     EXPECT_TRUE(VectorsNear(torque[b], Eigen::Vector3d::Zero(), 1e-8)) << "body " << b;
   }
+  for (size_t g = 0; g < bounds.size(); ++g) EXPECT_LE(bounded[g], bounds[g] / heaviest + 1e-8) << "bound " << g;
 }
 
 // A board (body 0) stands on one floor point and leans its top on the vertical face of a
@@ -302,6 +306,32 @@ TEST(StaticsTest, JointEquilibriumBoundsTheNeighboursPush) {
     } else {
       EXPECT_FALSE(r.at_rest) << "the box tips over, and the board with it";
       EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, 0.5));
+    }
+  }
+}
+
+// A bar of weight 2 on one point 0.1 m right of its centroid, pressed down 0.2 m right of
+// it by an object outside the problem: it rests only if that object presses with 2 (the
+// support then carries 4), so a bound on the press below 2 lets it tip. (Normal forces
+// only: friction at the two points could form a couple.)
+TEST(StaticsTest, ABoundOnAHeldPushDecidesWhetherItHolds) {
+  const std::vector<Body> bar = {Body{Eigen::Vector3d::Zero(), 0.3, 2.0}};
+  std::vector<ContactPoint> points;
+  points.push_back({Eigen::Vector3d(0.1, 0, -0.05), kUp, true, 0, -1});
+  points.push_back({Eigen::Vector3d(0.2, 0, 0.05), -kUp, true, 0, -1, 1.0, 0});
+  auto unbounded = points;
+  unbounded[1].bound = -1;
+  ExpectValidJointForces(CheckJointEquilibrium(bar, unbounded, 0.5), bar, unbounded, 0.5);
+  for (double bound : {3.0, 2.1, 1.9, 0.5}) {
+    SCOPED_TRACE(::testing::Message() << "bound " << bound);
+    const auto r = CheckJointEquilibrium(bar, points, 0.5, {bound});
+    EXPECT_FALSE(r.marginal);
+    if (bound > 2.0) {
+      ExpectValidJointForces(r, bar, points, 0.5, {bound});
+    } else {
+      ASSERT_FALSE(r.at_rest) << "it tips about its support";
+      EXPECT_TRUE(IsJointFallCertificate(r.certificate, bar, points, 0.5, {bound}));
+      EXPECT_FALSE(IsJointFallCertificate(r.certificate, bar, points, 0.5, {2.1})) << "no proof where it rests";
     }
   }
 }
@@ -360,16 +390,26 @@ TEST(StaticsTest, EveryRandomJointAnswerIsProven) {
         points.push_back({bodies[b].centroid_W + 0.2 * h, -h, std::abs(h.z()) < 0.01, b, (b + 1) % count});
       }
     }
+    std::vector<double> bounds;
+    if (trial % 4 == 3) {
+      // An object outside the problem presses on the top body, up to a bound.
+      const Body& top = bodies.back();
+      const Eigen::Vector3d n = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), -1.0).normalized();
+      for (int j = 0; j < 2; ++j) {
+        points.push_back({top.centroid_W + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.2), n, false, count - 1, -1, 1.0, 0});
+      }
+      bounds.push_back(top.weight * (1 + u(rng)));
+    }
     const double mu = 0.4 + 0.4 * (u(rng) + 1) / 2;
-    const auto r = CheckJointEquilibrium(bodies, points, mu);
+    const auto r = CheckJointEquilibrium(bodies, points, mu, bounds);
     if (r.marginal) {
       ++marginal;
     } else if (r.at_rest) {
       ++rest;
-      ExpectValidJointForces(r, bodies, points, mu);
+      ExpectValidJointForces(r, bodies, points, mu, bounds);
     } else {
       ++falls;
-      EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, mu));
+      EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, mu, bounds));
     }
   }
   std::cout << rest << " at rest, " << falls << " fall, " << marginal << " marginal of " << trials << "\n";
