@@ -36,6 +36,24 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
+  // What each object carries: a walk up the ACT relation from it.
+  std::vector<std::vector<int>> above(polyhedra_.size());
+  for (const auto& [upper, lower] : FindActRelations(contacts_)) above[lower].push_back(upper);
+  for (size_t x = 0; x < polyhedra_.size(); ++x) {
+    std::vector<bool> seen(polyhedra_.size(), false);
+    std::vector<int> stack = {static_cast<int>(x)};
+    seen[x] = true;
+    double carried = 0.0;
+    while (!stack.empty()) {
+      const int y = stack.back();
+      stack.pop_back();
+      carried += masses_[y];
+      for (int upper : above[y]) {
+        if (!seen[upper]) stack.push_back(upper), seen[upper] = true;
+      }
+    }
+    carried_.push_back(carried);
+  }
   neighbours_.resize(polyhedra_.size());
   for (size_t x = 0; x < polyhedra_.size(); ++x) {
     auto& out = neighbours_[x];
@@ -74,7 +92,7 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
       if (options_.joint_hops == 0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
       for (const Strictness& model : models) {
-        if (Jointly(members, none, model, &strictness.joint_loaded[x]).at_rest) {
+        if (Jointly(members, none, is_static_, model, &strictness.joint_loaded[x]).at_rest) {
           strictness.jointly[x] = model;
           break;
         }
@@ -152,7 +170,8 @@ std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>
 }
 
 EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                                           const Strictness& strictness, std::vector<int>* loaded) const {
+                                           const std::vector<bool>& fixed, const Strictness& strictness,
+                                           std::vector<int>* loaded) const {
   std::vector<int> body_of(polyhedra_.size(), -1);
   std::vector<Body> bodies;
   for (int m : members) {
@@ -162,6 +181,17 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
   std::vector<ContactPoint> points;
   std::vector<int> contact_of_point;
   std::vector<bool> seen(contacts_.size(), false);
+  // One bound per movable outside object, on all its pushes (bound_outside_pushes).
+  std::vector<int> bound_of(polyhedra_.size(), -1);
+  std::vector<double> bounds;
+  const auto bound = [&](int outside) {
+    if (!options_.bound_outside_pushes || fixed[outside]) return -1;
+    if (bound_of[outside] < 0) {
+      bound_of[outside] = static_cast<int>(bounds.size());
+      bounds.push_back(carried_[outside]);
+    }
+    return bound_of[outside];
+  };
   for (int m : members) {
     for (int k : contacts_of_[m]) {
       const Contact& contact = contacts_[k];
@@ -173,15 +203,15 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;
       for (const auto& p : PointsOfAction(contact)) {
         if (on_b >= 0) {
-          points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale});
+          points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale, on_a >= 0 ? -1 : bound(contact.a)});
         } else {
-          points.push_back({p, -contact.n_W, normal_only, on_a, -1, scale});
+          points.push_back({p, -contact.n_W, normal_only, on_a, -1, scale, bound(contact.b)});
         }
         contact_of_point.push_back(k);
       }
     }
   }
-  EquilibriumResult result = CheckJointEquilibrium(bodies, points, options_.friction_max);
+  EquilibriumResult result = CheckJointEquilibrium(bodies, points, options_.friction_max, bounds);
   if (loaded && result.at_rest) {
     loaded->clear();
     for (size_t i = 0; i < points.size(); ++i) {
@@ -277,7 +307,7 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       }
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
       const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
-      if (near_gone && !Jointly(members, gone, *strictness.jointly[x]).at_rest) failed.push_back(x);
+      if (near_gone && !Jointly(members, gone, fixed, *strictness.jointly[x]).at_rest) failed.push_back(x);
     }
     for (int x : failed) move(x);
     changed = !failed.empty();

@@ -21,7 +21,7 @@ struct SupportOptions {
   /// object held where it is with unbounded forces (thesis Algorithm 5.2). k ≥ 1: an object
   /// that can rest alone must also rest jointly with its movable neighbours up to k
   /// contacts away, each of which then pushes only as hard as its own weight and
-  /// equilibrium allow (objects further out are held).
+  /// equilibrium allow (objects further out are held; see bound_outside_pushes).
   int joint_hops = 1;
   /// A removal is not quasi-static: the arm pulls, neighbours give way, contacts slip. So
   /// the cascade asks an object that could rest before the removal with friction up to
@@ -40,11 +40,18 @@ struct SupportOptions {
   /// The thesis' model instead of DESIGN.md's: each contact pushes at one point, the centroid
   /// of its point-set, so no contact resists twisting (for comparison; off by default).
   bool single_point_of_action = false;
+  /// In a joint equilibrium, a movable object outside the neighbourhood (not held by an
+  /// arm) presses on it no harder in all than the weight it carries: its own and that of
+  /// every object above it (ACT, transitively). False: such objects push without bound, as
+  /// if held. Off by default: on generated piles it lowered no dangerous rate and cost
+  /// precision and time (README, *The clamps*); a lever can press harder than the weight
+  /// it carries.
+  bool bound_outside_pushes = false;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false};
+    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false};
   }
 };
 
@@ -128,8 +135,10 @@ class SupportAnalyzer {
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
   // `loaded`, when given and at rest: the contacts whose forces in the solution are not zero.
+  // Objects flagged in `fixed` (static or held by an arm) push without bound.
   EquilibriumResult Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
-                            const Strictness& strictness, std::vector<int>* loaded = nullptr) const;
+                            const std::vector<bool>& fixed, const Strictness& strictness,
+                            std::vector<int>* loaded = nullptr) const;
 
   // x and its movable neighbours up to options_.joint_hops contacts away, x first.
   std::vector<int> NeighbourhoodOf(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
@@ -138,6 +147,7 @@ class SupportAnalyzer {
   std::vector<bool> is_static_;
   SupportOptions options_;
   std::vector<double> masses_;
+  std::vector<double> carried_;  // each object's mass and that of every object above it (ACT, transitively)
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
   std::vector<std::vector<int>> neighbours_;   // Neighbours(x)

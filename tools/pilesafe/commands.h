@@ -69,6 +69,7 @@ struct EvalSupportOptions {
   int joint_hops = SupportOptions{}.joint_hops;  ///< the cascade's joint equilibrium (SupportOptions)
   double friction_margin = SupportOptions{}.friction_margin;  ///< the cascade's friction margin
   double steep_normal_only = SupportOptions{}.steep_normal_only;  ///< the cascade's steep-contact rule
+  bool bound_outside_pushes = SupportOptions{}.bound_outside_pushes;  ///< the joint equilibria's bounds
   bool trace = false;  ///< describe every dangerous case on stderr
   bool json = false;
 };

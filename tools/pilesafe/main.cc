@@ -286,6 +286,9 @@ int main(int argc, char** argv) {
                    "rest that way before (0: no such rule)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  eval_support_cmd->add_flag("--bounded-outside-pushes", eval_support.bound_outside_pushes,
+                             "In a joint equilibrium, movable objects outside the neighbourhood push no harder than "
+                             "the weight they and the objects above them have (default: without bound, as if held)");
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--trace", eval_support.trace,

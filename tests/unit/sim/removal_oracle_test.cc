@@ -20,7 +20,7 @@ using Moves = std::map<std::string, std::vector<std::string>>;
 const char* const kRestingScenes[] = {"stack_of_three.json",          "plank_on_tall_box.json",
                                       "two_planks_leaning.json",      "slope_stopper_mu05.json",
                                       "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
-                                      "box_hung_between_leaning_slabs.json"};
+                                      "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json"};
 
 // removed id -> ids that Bullet moves, for every movable object of the scene.
 Moves OracleMoves(const Scene& scene) {
@@ -38,12 +38,13 @@ Moves OracleMoves(const Scene& scene) {
   return out;
 }
 
-Moves PilesafeMoves(const Scene& scene) {
+Moves PilesafeMoves(const Scene& scene, bool bound_outside_pushes = false) {
   std::vector<bool> is_static;
   for (const auto& o : scene.objects) is_static.push_back(o.is_static);
   const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-  const SupportAnalyzer analyzer(polyhedra, is_static, {scene.contact_tolerance, scene.friction_max},
-                                 ObjectMasses(scene.objects, polyhedra));
+  SupportOptions options{scene.contact_tolerance, scene.friction_max};
+  options.bound_outside_pushes = bound_outside_pushes;
+  const SupportAnalyzer analyzer(polyhedra, is_static, options, ObjectMasses(scene.objects, polyhedra));
   Moves out;
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
     if (is_static[i]) continue;
@@ -96,14 +97,18 @@ TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
   }
 }
 
-// The support analysis and physics agree on every hand-built scene.
+// The support analysis and physics agree on every hand-built scene, with outside pushes
+// bounded (SupportOptions::bound_outside_pushes) and, but for the stacked plank that shows
+// why the bound exists (support_analyzer_test), without.
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "box_hung_between_leaning_slabs.json"}) {
+                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
-    EXPECT_EQ(PilesafeMoves(scene), OracleMoves(scene)) << file;
+    const Moves physics = OracleMoves(scene);
+    EXPECT_EQ(PilesafeMoves(scene, true), physics) << file << ", outside pushes bounded";
+    if (std::string(file) != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene), physics) << file;
   }
 }
 

@@ -103,6 +103,24 @@ TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
   }
 }
 
+TEST(SupportAnalyzerTest, BoundedOutsidePushesCannotClampAPlank) {
+  // A 10 kg plank lies on a pedestal with its centroid 0.3 m past the pedestal's edge, held
+  // by a prop under its long end; three 1 kg boxes stacked on its short end, 0.6 m the other
+  // side of the edge, weigh 1.8 N·m against the plank's 3. Without the prop it tips, stack
+  // and all (Bullet agrees: removal_oracle_test). The plank's neighbourhood is the plank and
+  // the lowest box: the middle box is outside it, and by default pushes without bound, as
+  // if held, so it can clamp the plank; bounded by the weight it carries (its own and the
+  // top box's), it cannot.
+  const Scene scene = ReadSceneFile(kData / "plank_with_stack_on_short_end.json");
+  EXPECT_EQ(Cascades(scene, Defaults(scene))["prop"], std::vector<std::string>{}) << "the default's blind spot";
+  SupportOptions bounded = Defaults(scene);
+  bounded.bound_outside_pushes = true;
+  const Moves moves = Cascades(scene, bounded);
+  EXPECT_EQ(moves.at("prop"), (std::vector<std::string>{"low", "middle", "plank", "top"}));
+  EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
+  EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
+}
+
 TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
   // The top box (0.4 m) of the stack shifted by 0.1 m on the middle one (0.5 m): its weight
   // acts at x = 0.1, inside the contact rectangle x ∈ [−0.1, 0.25] but not over its centre
