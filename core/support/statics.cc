@@ -230,8 +230,8 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
 // Circumscribed (faces tangent to the cone), it allows every force the cone does: a
 // non-zero residual r = A λ − lift gives, by the NNLS optimality conditions, y = r with
 // y·a ≥ 0 for every pyramid edge's wrench a and y·lift = −‖r‖² < 0: a Farkas certificate
-// for the exact cones too.
-// A bound's row gets a slack column of its own: the normal forces plus the slack meet it.
+// for the exact cones too. A bound's row gets a slack column of its own: the normal forces
+// plus the slack meet it.
 // Returns true when it decided (and filled `result`).
 bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu,
                 const std::vector<double>& bounds, int sides, bool circumscribed, EquilibriumResult* result) {
@@ -367,8 +367,8 @@ double DualObjective(unsigned n, const double* x, double* grad, void* data) {
 }
 
 // Searches a Farkas certificate on the exact cones: the least y·lift over the unit ball
-// with every y in the dual cones.
-// A bound's entry y_g is ≥ 0 (its slack column's condition).
+// with every y in the dual cones, and each bound's entry y_g ≥ 0 (its slack column's
+// condition).
 bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPoint>& points, double mu,
                     const std::vector<double>& bounds, EquilibriumResult* result) {
   DualProblem problem{bodies, points, mu, Lift(bodies, bounds)};

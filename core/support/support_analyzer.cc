@@ -36,9 +36,11 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
-  // What each object carries: a walk up the ACT relation from it.
+  // What each object carries (with nothing removed): a walk up the ACT relation from it.
   std::vector<std::vector<int>> above(polyhedra_.size());
-  for (const auto& [upper, lower] : FindActRelations(contacts_)) above[lower].push_back(upper);
+  if (options_.bound_outside_pushes) {
+    for (const auto& [upper, lower] : FindActRelations(contacts_)) above[lower].push_back(upper);
+  }
   for (size_t x = 0; x < polyhedra_.size(); ++x) {
     std::vector<bool> seen(polyhedra_.size(), false);
     std::vector<int> stack = {static_cast<int>(x)};
@@ -49,7 +51,9 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
       stack.pop_back();
       carried += masses_[y];
       for (int upper : above[y]) {
-        if (!seen[upper]) stack.push_back(upper), seen[upper] = true;
+        if (seen[upper]) continue;
+        seen[upper] = true;
+        stack.push_back(upper);
       }
     }
     carried_.push_back(carried);

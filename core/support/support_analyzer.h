@@ -42,7 +42,8 @@ struct SupportOptions {
   bool single_point_of_action = false;
   /// In a joint equilibrium, a movable object outside the neighbourhood (not held by an
   /// arm) presses on it no harder in all than the weight it carries: its own and that of
-  /// every object above it (ACT, transitively). False: such objects push without bound, as
+  /// every object above it (ACT, transitively, with nothing removed: an over-estimate once
+  /// objects above it are gone). False: such objects push without bound, as
   /// if held. Off by default: on generated piles it lowered no dangerous rate and cost
   /// precision and time (README, *The clamps*); a lever can press harder than the weight
   /// it carries.

@@ -367,7 +367,7 @@ TEST(StaticsTest, FrictionScaleNarrowsOnePointsCone) {
 TEST(StaticsTest, EveryRandomJointAnswerIsProven) {
   std::mt19937_64 rng(20261214);
   std::uniform_real_distribution<double> u(-1, 1);
-  int marginal = 0, rest = 0, falls = 0;
+  int marginal = 0, rest = 0, falls = 0, bounded_rest = 0, bounded_falls = 0;
   const int trials = 300;
   for (int trial = 0; trial < trials; ++trial) {
     SCOPED_TRACE(::testing::Message() << "trial " << trial << " (seed 20261214)");
@@ -406,16 +406,21 @@ TEST(StaticsTest, EveryRandomJointAnswerIsProven) {
       ++marginal;
     } else if (r.at_rest) {
       ++rest;
+      bounded_rest += !bounds.empty();
       ExpectValidJointForces(r, bodies, points, mu, bounds);
     } else {
       ++falls;
+      bounded_falls += !bounds.empty();
       EXPECT_TRUE(IsJointFallCertificate(r.certificate, bodies, points, mu, bounds));
     }
   }
-  std::cout << rest << " at rest, " << falls << " fall, " << marginal << " marginal of " << trials << "\n";
+  std::cout << rest << " at rest (" << bounded_rest << " bounded), " << falls << " fall (" << bounded_falls
+            << " bounded), " << marginal << " marginal of " << trials << "\n";
   EXPECT_GT(rest, trials / 10);
   EXPECT_GT(falls, trials / 10);
   EXPECT_LE(marginal, trials / 50);
+  EXPECT_GT(bounded_rest, trials / 40) << "bounded problems of both outcomes";
+  EXPECT_GT(bounded_falls, trials / 40);
 }
 
 }  // namespace
