@@ -23,7 +23,7 @@ namespace pilesafe {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr int kDomain = 160;
+constexpr int kDomain = 60;
 constexpr int kClouds = 90;
 constexpr int kWidth = 640, kHeight = 480;
 

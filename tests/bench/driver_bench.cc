@@ -26,7 +26,7 @@ namespace pilesafe {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr int kDomain = 161;
+constexpr int kDomain = 61;
 
 // One fixed frame every 1/30 s, as a device that delivers frames at its own pace.
 class FixedFrameSource final : public drivers::FrameSource {

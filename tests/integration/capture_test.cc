@@ -74,7 +74,7 @@ struct ReplayRig {
 
 TEST(CaptureTest, RecordReplayRecordGivesByteIdenticalPayloads) {
   const auto first = Temp("first"), second = Temp("second");
-  RecordSome(140, first);
+  RecordSome(40, first);
   const services::Capture capture = services::ReadCapture(first);
   ASSERT_EQ(capture.samples.size(), 4u);
   ASSERT_EQ(capture.topics.size(), 2u);
@@ -83,7 +83,7 @@ TEST(CaptureTest, RecordReplayRecordGivesByteIdenticalPayloads) {
   EXPECT_TRUE(capture.damage.empty());
 
   // Replay on another domain while a second recorder listens there.
-  ReplayRig rig(141, second);
+  ReplayRig rig(41, second);
   services::ReplayOptions options;
   options.rate = 4.0;
   EXPECT_EQ(services::ReplayCapture(rig.player, first, options), 4);
@@ -105,7 +105,7 @@ TEST(CaptureTest, RecordReplayRecordGivesByteIdenticalPayloads) {
 
 TEST(CaptureTest, TruncatedAndCorruptCapturesSayWhereAndSalvageWhatPrecedes) {
   const auto file = Temp("cut");
-  RecordSome(142, file);
+  RecordSome(86, file);
   const auto size = std::filesystem::file_size(file);
   std::filesystem::resize_file(file, size - 10);  // the last record loses its end
   try {
@@ -131,7 +131,7 @@ TEST(CaptureTest, TruncatedAndCorruptCapturesSayWhereAndSalvageWhatPrecedes) {
 }
 
 TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
-  const auto config = test::LoopbackConfig(143);
+  const auto config = test::LoopbackConfig(43);
   services::DdsNode node(config.dds, "test-recorder");
   try {
     services::CaptureRecorder recorder(node, Temp("unknown"), {"rt/elsewhere"});
@@ -146,8 +146,8 @@ TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
 // and after resuming the rest follow in order.
 TEST(CaptureTest, APausedReplayWaitsStepsOneSampleAndResumes) {
   const auto file = Temp("paused"), again_file = Temp("paused_again");
-  RecordSome(144, file);
-  ReplayRig rig(145, again_file);
+  RecordSome(44, file);
+  ReplayRig rig(45, again_file);
   services::ReplayControl control(/*paused=*/true);
   services::ReplayOptions options;
   options.rate = 0.0;  // as fast as possible once playing: only the controls hold it back

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,11 @@
 #include "services/common/service_config.h"
 
 /// Helpers for tests over real Fast DDS: every test passes its own domain id and uses the
-/// loopback profile (shared memory + UDP on 127.0.0.1 only).
+/// loopback profile (shared memory + UDP on 127.0.0.1 only). Test domains are 1–100 (and
+/// not 42, the demo's): a domain's discovery port is 7400 + 250·d, and from d = 102 on it
+/// lies in Linux's ephemeral port range (32768–60999), where any socket on the machine may
+/// already hold it and the domain never discovers anything (ServicesTest failed so once).
+inline bool IsSafeTestDomain(int domain) { return domain >= 1 && domain <= 100 && domain != 42; }
 namespace pilesafe::test {
 
 using namespace std::chrono_literals;
@@ -25,6 +30,7 @@ using namespace std::chrono_literals;
 /// A service config on `domain` with the loopback profile; `sections` adds JSON members
 /// (e.g. R"("decision": {"max_age_s": 1})").
 inline services::ServiceConfig LoopbackConfig(int domain, const std::string& sections = "") {
+  if (!IsSafeTestDomain(domain)) throw std::invalid_argument(fmt::format("test domain {} is not in 1–100 (or is 42)", domain));
   const std::string json = fmt::format(
       R"({{"dds": {{"domain_id": {}, "participant_profile": "pilesafe_loopback"}}, "log_level": "warn",
            "health_period_s": 0.2{}{}}})",

@@ -16,7 +16,7 @@
 namespace pilesafe::test {
 namespace {
 
-constexpr int kDomain = 130;
+constexpr int kDomain = 30;
 constexpr std::uint32_t kWidth = 640, kHeight = 480;
 constexpr int kClouds = 30;
 

@@ -86,7 +86,7 @@ struct EmulatedCell {
 };
 
 TEST(Lms200DriverTest, PublishesOneOrganisedCloudPerSweepFromTheEmulatedDevices) {
-  EmulatedCell cell(127, 1.0);  // 1 s: a loaded machine must not look like a lost sensor
+  EmulatedCell cell(27, 1.0);  // 1 s: a loaded machine must not look like a lost sensor
   auto& clouds = cell.clouds;
   EXPECT_EQ(cell.laser.baud(), 38400) << "the driver switched the line from 9600 baud";
 
@@ -129,7 +129,7 @@ TEST(Lms200DriverTest, PublishesOneOrganisedCloudPerSweepFromTheEmulatedDevices)
 }
 
 TEST(Lms200DriverTest, ASensorThatStopsAnsweringIsReportedAndReconnectedWhenItIsBack) {
-  EmulatedCell cell(128, 0.3);
+  EmulatedCell cell(28, 0.3);
   auto& clouds = cell.clouds;
   auto& health = cell.health;
   ASSERT_TRUE(clouds.WaitFor([](const auto&) { return true; }, 10s));
@@ -166,7 +166,7 @@ TEST(Lms200DriverTest, ASensorThatStopsAnsweringIsReportedAndReconnectedWhenItIs
 }
 
 TEST(Lms200DriverTest, StartUpFailsFastWithoutTheDevices) {
-  const DriverConfig absent = DeviceConfig(129, "/dev/pilesafe-no-such-port", "/dev/pilesafe-no-such-tilt");
+  const DriverConfig absent = DeviceConfig(29, "/dev/pilesafe-no-such-port", "/dev/pilesafe-no-such-tilt");
   services::DdsNode node(absent.dds, "test-driver");
   const auto logger = services::MakeLogger("lms200", "off");
   try {
@@ -180,7 +180,7 @@ TEST(Lms200DriverTest, StartUpFailsFastWithoutTheDevices) {
   TiltEmulator actuator(0.0, 10.0, 250ms);
   actuator.SetSilent(true);
   try {
-    SensorDriver driver(node, DeviceConfig(129, laser.port(), actuator.port()), SensorByName("sick_lms200"), OpenLms200,
+    SensorDriver driver(node, DeviceConfig(29, laser.port(), actuator.port()), SensorByName("sick_lms200"), OpenLms200,
                         logger);
     FAIL() << "no tilt angle";
   } catch (const DeviceError& e) {

@@ -109,7 +109,7 @@ class ProcessTest : public ::testing::Test {
 };
 
 TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
-  const fs::path config = LoopbackConfigFile(121);
+  const fs::path config = LoopbackConfigFile(21);
   for (const char* service : {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision"}) {
     for (int signal : {SIGINT, SIGTERM}) {
       SCOPED_TRACE(fmt::format("{} signal {}", service, signal));
@@ -117,7 +117,7 @@ TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
       ASSERT_TRUE(child.started());
       // Wait until it runs (it logs once its DDS entities exist).
       const auto end = std::chrono::steady_clock::now() + 10s;
-      while (child.log().find("running on DDS domain 121") == std::string::npos) {
+      while (child.log().find("running on DDS domain 21") == std::string::npos) {
         ASSERT_LT(std::chrono::steady_clock::now(), end) << child.log();
         std::this_thread::sleep_for(10ms);
       }
@@ -164,7 +164,7 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
 // Over UDP (loopback): with shared memory, Fast DDS 2.9 may never deliver to a restarted
 // process (see deploy/dds/pilesafe_qos.xml).
 TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidates) {
-  constexpr int kDomain = 122;
+  constexpr int kDomain = 22;
   const fs::path config_file = LoopbackConfigFile(kDomain, "pilesafe_loopback_udp");
   auto config = LoopbackConfig(kDomain);
   config.dds.participant_profile = "pilesafe_loopback_udp";
@@ -226,7 +226,7 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
 }
 
 TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
-  const fs::path config = LoopbackConfigFile(123);
+  const fs::path config = LoopbackConfigFile(23);
   Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");
   const fs::path out = dir_ / "cell.json";
   Child cell({std::string(PILESAFE_BINARY_DIR) + "/tools/pilesafe/pilesafe", "cell", "--json", "--config",
@@ -265,7 +265,7 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
     const char* binary;
     std::uint32_t width, height;
   };
-  int domain = 170;
+  int domain = 70;
   for (const Expected& e : {Expected{"sr4000", "sr4000", 176, 144}, Expected{"kinect", "kinect", 640, 480},
                             Expected{"fotonic", "fotonic", 160, 120}, Expected{"sick_lms200", "sick-lms200", 181, 850}}) {
     SCOPED_TRACE(e.sensor);
@@ -320,7 +320,7 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
 // Start-up fails fast, with the reason, when the device is absent (no Kinect on this machine's
 // USB, no vendor SDK for the time-of-flight cameras, no serial port) or the config is wrong.
 TEST_F(ProcessTest, ADriverWithoutItsDeviceFailsFastSayingWhy) {
-  const std::string dds = fmt::format(R"("dds": {{"domain_id": 175, "qos_file": "{}",
+  const std::string dds = fmt::format(R"("dds": {{"domain_id": 75, "qos_file": "{}",
       "participant_profile": "pilesafe_loopback"}})",
                                       services::DefaultQosFile());
   struct Case {

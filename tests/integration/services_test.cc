@@ -115,7 +115,7 @@ std::vector<std::string> OfflineRanking(const Scene& scene) {
 }
 
 TEST(ServicesTest, HandBuiltStackIsRankedTopFirstEndToEnd) {
-  Pipeline pipeline(101);
+  Pipeline pipeline(1);
   const Scene scene = ReadTestScene("stack_of_three.json");
   const auto stamp = Clock::now() - 250ms;
   pipeline.Publish(scene, 1, stamp);
@@ -133,7 +133,7 @@ TEST(ServicesTest, HandBuiltStackIsRankedTopFirstEndToEnd) {
 }
 
 TEST(ServicesTest, EveryHandBuiltSceneMatchesTheOfflineDecision) {
-  Pipeline pipeline(102);
+  Pipeline pipeline(2);
   std::uint64_t scan = 1;
   for (const char* file : {"plank_across_gap.json", "plank_over_one_support.json", "plank_on_tall_box.json",
                            "two_planks_leaning.json", "slope_stopper_mu08.json", "slope_stopper_mu05.json"}) {
@@ -150,7 +150,7 @@ TEST(ServicesTest, EveryHandBuiltSceneMatchesTheOfflineDecision) {
 }
 
 TEST(ServicesTest, ALateJoiningArmControllerGetsOnlyTheLatestCandidates) {
-  Pipeline pipeline(103);
+  Pipeline pipeline(3);
   const Scene scene = ReadTestScene("stack_of_three.json");
   pipeline.Publish(scene, 1);
   ASSERT_TRUE(pipeline.CandidatesFor(1));
@@ -167,7 +167,7 @@ TEST(ServicesTest, ALateJoiningArmControllerGetsOnlyTheLatestCandidates) {
 }
 
 TEST(ServicesTest, AnOldScanIsStale) {
-  Pipeline pipeline(104, R"("decision": {"max_age_s": 1.0})");
+  Pipeline pipeline(4, R"("decision": {"max_age_s": 1.0})");
   pipeline.Publish(ReadTestScene("stack_of_three.json"), 7, Clock::now() - 30s);
   const auto candidates = pipeline.CandidatesFor(7);
   ASSERT_TRUE(candidates);
@@ -178,7 +178,7 @@ TEST(ServicesTest, AnOldScanIsStale) {
 }
 
 TEST(ServicesTest, ASupersededScanIsNeverPublishedOverANewerDecision) {
-  Pipeline pipeline(105);
+  Pipeline pipeline(5);
   const Scene scene = ReadTestScene("stack_of_three.json");
   const auto now = Clock::now();
   pipeline.Publish(scene, 10, now);
@@ -199,7 +199,7 @@ TEST(ServicesTest, ASupersededScanIsNeverPublishedOverANewerDecision) {
 
 TEST(ServicesTest, PenetrationLeftAfterRefinementIsInconsistent) {
   // Refinement off: the support service reads the detection as it is.
-  Pipeline pipeline(106, R"("support": {"input": "detected"}, "refiner": {"enabled": false})");
+  Pipeline pipeline(6, R"("support": {"input": "detected"}, "refiner": {"enabled": false})");
   Scene scene = ReadTestScene("stack_of_three.json");
   scene.objects[2].pose.p_WB.z() -= 0.05;  // "middle" sinks 5 cm into "bottom"
   pipeline.Publish(scene, 3);
@@ -211,7 +211,7 @@ TEST(ServicesTest, PenetrationLeftAfterRefinementIsInconsistent) {
 }
 
 TEST(ServicesTest, TheRefinerResolvesThePenetrationItCan) {
-  Pipeline pipeline(107);
+  Pipeline pipeline(7);
   Scene scene = ReadTestScene("stack_of_three.json");
   scene.objects[2].pose.p_WB.z() -= 0.05;
   pipeline.Publish(scene, 3);
@@ -222,7 +222,7 @@ TEST(ServicesTest, TheRefinerResolvesThePenetrationItCan) {
 }
 
 TEST(ServicesTest, InvalidInputIsRejectedByNameAndTheServicesGoOn) {
-  Pipeline pipeline(108);
+  Pipeline pipeline(8);
   const Scene good = ReadTestScene("stack_of_three.json");
   struct Case {
     const char* what;
@@ -273,7 +273,7 @@ TEST(ServicesTest, InvalidInputIsRejectedByNameAndTheServicesGoOn) {
 }
 
 TEST(ServicesTest, AnIncompleteDetectionIsRefusedWithoutAModel) {
-  Pipeline pipeline(109, R"("support": {"model": "none"})");
+  Pipeline pipeline(9, R"("support": {"model": "none"})");
   Scene scene = ReadTestScene("stack_of_three.json");
   scene.complete = false;
   pipeline.Publish(scene, 1);
@@ -290,7 +290,7 @@ TEST(ServicesTest, AnIncompleteDetectionIsRefusedWithoutAModel) {
 TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   const std::string model = ::testing::TempDir() + "/services_test_model.json";
   test::LowerSupportsHigherClassifier().Save(model);
-  Pipeline pipeline(113, fmt::format(R"("support": {{"model": "{}", "cloud_wait_s": 0.5}})", model));
+  Pipeline pipeline(13, fmt::format(R"("support": {{"model": "{}", "cloud_wait_s": 0.5}})", model));
   services::DdsNode sensor_node(pipeline.config().dds, "test-kinect");
   auto mounting = sensor_node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(
       services::topics::Mounting("kinect"), services::profiles::kLatched);
@@ -328,7 +328,7 @@ TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
 }
 
 TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
-  Pipeline pipeline(110);
+  Pipeline pipeline(10);
   pipeline.Publish(ReadTestScene("stack_of_three.json"), 4);
   const auto first = pipeline.CandidatesFor(4);
   ASSERT_TRUE(first);
@@ -344,7 +344,7 @@ TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
 }
 
 TEST(ServicesTest, EveryServiceReportsItsHealth) {
-  Pipeline pipeline(111);
+  Pipeline pipeline(11);
   pipeline.Publish(ReadTestScene("stack_of_three.json"), 5);
   ASSERT_TRUE(pipeline.CandidatesFor(5));
   for (const char* service : {"refiner", "support", "decision"}) {
@@ -369,7 +369,7 @@ long ResidentBytes() {
 }
 
 TEST(ServicesTest, AThousandScansInARowDoNotLeakMemory) {
-  Pipeline pipeline(112);
+  Pipeline pipeline(12);
   const Scene scene = ReadTestScene("stack_of_three.json");
   long after_warmup = 0;
   for (std::uint64_t scan = 1; scan <= 1000; ++scan) {

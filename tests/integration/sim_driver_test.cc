@@ -18,7 +18,7 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(SimDriverTest, FollowsTheLiveCellsTrueScene) {
-  constexpr int kDomain = 176;
+  constexpr int kDomain = 76;
   DriverConfig config;
   config.dds = test::LoopbackConfig(kDomain).dds;
   config.frame_id = "sr4000";

@@ -252,7 +252,7 @@ TEST(CliTest, UnloadWithIncompleteDetectionRedetectsAfterEveryRemoval) {
 // The capture commands end to end on an idle loopback domain of their own: nothing is
 // published, so the capture holds the header of every topic and no sample.
 TEST(CliTest, RecordThenCaptureInfo) {
-  const std::string config = WriteTemp("pilesafe_capture_config.json", R"({"dds": {"domain_id": 150,
+  const std::string config = WriteTemp("pilesafe_capture_config.json", R"({"dds": {"domain_id": 50,
       "qos_file": ")" + std::string(PILESAFE_DEPLOY_DIR) + R"(/dds/pilesafe_qos.xml", "participant_profile": "pilesafe_loopback"}})");
   const std::string capture = (std::filesystem::temp_directory_path() / "pilesafe_cli.capture").string();
   RunResult run = Pilesafe("record --json --seconds 0.5 --config " + config + " -o " + capture);
