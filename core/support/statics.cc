@@ -34,7 +34,7 @@ Eigen::VectorXd Lift(const std::vector<Body>& bodies, const std::vector<double>&
 }
 
 // The row of bound g.
-Eigen::Index BoundRow(const std::vector<Body>& bodies, int g) { return 6 * static_cast<Eigen::Index>(bodies.size()) + g; }
+Eigen::Index BoundRow(const std::vector<Body>& bodies, Eigen::Index g) { return 6 * static_cast<Eigen::Index>(bodies.size()) + g; }
 
 // The wrench rows of a force f at `point` on body i: (f, (p − c_i)/L_i × f).
 Vector6 WrenchOn(const Body& body, const Eigen::Vector3d& p_W, const Eigen::Vector3d& f) {
@@ -257,7 +257,7 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
   const Eigen::Index slacks = static_cast<Eigen::Index>(bounds.size());
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(lift.size(), edges + slacks);
   for (Eigen::Index j = 0; j < edges; ++j) AddWrench(bodies, points[owner[j]], generators[j], A.col(j));
-  for (Eigen::Index g = 0; g < slacks; ++g) A(BoundRow(bodies, static_cast<int>(g)), edges + g) = 1.0;
+  for (Eigen::Index g = 0; g < slacks; ++g) A(BoundRow(bodies, g), edges + g) = 1.0;
   // Aᵀ r by the points: a force f at p on body i does work f·v on the motion
   // v = r_force + r_torque × (p − c_i)/L_i (minus the reaction's, plus r_g u for a point
   // with bound g), so an edge's entry is the dot product of its generator with its point's
@@ -283,7 +283,7 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
       if (point.bound >= 0) v[i] += r(BoundRow(bodies, point.bound)) * point.u_W;
     }
     for (Eigen::Index j = 0; j < edges; ++j) w(j) = generators[j].dot(v[owner[j]]);
-    for (Eigen::Index g = 0; g < slacks; ++g) w(edges + g) = r(BoundRow(bodies, static_cast<int>(g)));
+    for (Eigen::Index g = 0; g < slacks; ++g) w(edges + g) = r(BoundRow(bodies, g));
   };
   const Eigen::VectorXd lambda = SolveNnls(A, lift, price);
   // Recompute the wrenches from the forces themselves, not from the solver.
@@ -291,7 +291,7 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
   for (Eigen::Index j = 0; j < edges; ++j) forces[owner[j]] += lambda(j) * generators[j];
   Eigen::VectorXd wrench = Eigen::VectorXd::Zero(lift.size());
   for (size_t i = 0; i < points.size(); ++i) AddWrench(bodies, points[i], forces[i], wrench);
-  for (Eigen::Index g = 0; g < slacks; ++g) wrench(BoundRow(bodies, static_cast<int>(g))) += lambda(edges + g);
+  for (Eigen::Index g = 0; g < slacks; ++g) wrench(BoundRow(bodies, g)) += lambda(edges + g);
   const Eigen::VectorXd residual = wrench - lift;
   if (!circumscribed) {
     if (residual.norm() > kRestResidual) return false;

@@ -36,27 +36,28 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
-  // What each object carries (with nothing removed): a walk up the ACT relation from it.
-  std::vector<std::vector<int>> above(polyhedra_.size());
+  // What each object carries (with nothing removed), for the bounds on outside pushes: a
+  // walk up the ACT relation from it.
   if (options_.bound_outside_pushes) {
+    std::vector<std::vector<int>> above(polyhedra_.size());
     for (const auto& [upper, lower] : FindActRelations(contacts_)) above[lower].push_back(upper);
-  }
-  for (size_t x = 0; x < polyhedra_.size(); ++x) {
-    std::vector<bool> seen(polyhedra_.size(), false);
-    std::vector<int> stack = {static_cast<int>(x)};
-    seen[x] = true;
-    double carried = 0.0;
-    while (!stack.empty()) {
-      const int y = stack.back();
-      stack.pop_back();
-      carried += masses_[y];
-      for (int upper : above[y]) {
-        if (seen[upper]) continue;
-        seen[upper] = true;
-        stack.push_back(upper);
+    for (size_t x = 0; x < polyhedra_.size(); ++x) {
+      std::vector<bool> seen(polyhedra_.size(), false);
+      std::vector<int> stack = {static_cast<int>(x)};
+      seen[x] = true;
+      double carried = 0.0;
+      while (!stack.empty()) {
+        const int y = stack.back();
+        stack.pop_back();
+        carried += masses_[y];
+        for (int upper : above[y]) {
+          if (seen[upper]) continue;
+          seen[upper] = true;
+          stack.push_back(upper);
+        }
       }
+      carried_.push_back(carried);
     }
-    carried_.push_back(carried);
   }
   neighbours_.resize(polyhedra_.size());
   for (size_t x = 0; x < polyhedra_.size(); ++x) {

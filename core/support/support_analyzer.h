@@ -148,7 +148,9 @@ class SupportAnalyzer {
   std::vector<bool> is_static_;
   SupportOptions options_;
   std::vector<double> masses_;
-  std::vector<double> carried_;  // each object's mass and that of every object above it (ACT, transitively)
+  // Each object's mass and that of every object above it (ACT, transitively); found only
+  // with bound_outside_pushes.
+  std::vector<double> carried_;
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
   std::vector<std::vector<int>> neighbours_;   // Neighbours(x)
