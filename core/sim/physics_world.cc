@@ -46,6 +46,7 @@ PhysicsWorld::PhysicsWorld(const std::vector<SceneObject>& objects, const Physic
   // corrected without adding energy, so resting penetration stays well below a millimetre.
   impl_->world.getSolverInfo().m_splitImpulse = true;
   impl_->world.getSolverInfo().m_splitImpulsePenetrationThreshold = -1e-5;
+  if (options.two_friction_directions) impl_->world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   for (const auto& object : objects) Add(object);
 }
 

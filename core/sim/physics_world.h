@@ -20,8 +20,13 @@ struct PhysicsOptions {
   double margin = 0.001;
   /// Coulomb coefficient of every body when the scene gives none. Bullet multiplies the two
   /// bodies' values, so each gets √μ to make every pair's combined coefficient μ. Bullet's
-  /// friction model is a pyramid (two tangent directions), not the exact cone.
+  /// friction is not the exact cone: see two_friction_directions.
   double friction = 0.8;
+  /// Bullet's solver resists sliding at each contact point along one tangent direction only
+  /// (that of the sliding velocity; its default). With two (SOLVER_USE_2_FRICTION_DIRECTIONS)
+  /// each point's friction is a pyramid, and a loaded pile no longer creeps: see
+  /// OraclePhysics. Off by default, so that the generator's piles stay as they are.
+  bool two_friction_directions = false;
   double density = 300.0;  ///< kg/m³, for objects without a mass
   double linear_damping = 0.05;
   double angular_damping = 0.05;

@@ -16,6 +16,7 @@ PhysicsOptions OraclePhysics() {
   PhysicsOptions physics;
   physics.time_step = 1e-3;
   physics.solver_iterations = 50;
+  physics.two_friction_directions = true;
   return physics;
 }
 
