@@ -11,7 +11,7 @@ namespace pilesafe {
 /// Physics fine enough to judge a removal: 1 kHz steps, 50 solver iterations, and friction
 /// along two tangent directions at every contact point. With Bullet's default of one, a
 /// loaded pile creeps after a removal although nothing loses its support — about 1 cm/s at
-/// the generator's 240 Hz, still 1–2.5 cm/s for some boxes at 1 kHz — and the 2 cm
+/// the generator's 240 Hz, still up to 2.5 cm/s for some boxes at 1 kHz — and the 2 cm
 /// threshold takes that creep for motion. The creep halves with each halving of the time
 /// step; a real fall does not (README, *The oracle's creep*).
 PhysicsOptions OraclePhysics();
