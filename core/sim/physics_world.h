@@ -25,7 +25,8 @@ struct PhysicsOptions {
   /// Bullet's solver resists sliding at each contact point along one tangent direction only
   /// (that of the sliding velocity; its default). With two (SOLVER_USE_2_FRICTION_DIRECTIONS)
   /// each point's friction is a pyramid, and a loaded pile no longer creeps: see
-  /// OraclePhysics. Off by default, so that the generator's piles stay as they are.
+  /// OraclePhysics. Off by default (the generator drops and settles with one; its rest
+  /// check runs the oracle's physics).
   bool two_friction_directions = false;
   double density = 300.0;  ///< kg/m³, for objects without a mass
   double linear_damping = 0.05;
