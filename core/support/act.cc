@@ -22,4 +22,22 @@ std::vector<std::pair<int, int>> FindActRelations(const std::vector<Contact>& co
   return act;
 }
 
+std::vector<int> ObjectsAbove(int x, const std::vector<std::pair<int, int>>& act, const std::vector<bool>& is_static) {
+  std::vector<bool> seen(is_static.size(), false);
+  seen[x] = true;
+  std::vector<int> above, stack = {x};
+  while (!stack.empty()) {
+    const int lower = stack.back();
+    stack.pop_back();
+    for (const auto& [upper, below] : act) {
+      if (below != lower || is_static[upper] || seen[upper]) continue;
+      seen[upper] = true;
+      above.push_back(upper);
+      stack.push_back(upper);
+    }
+  }
+  std::sort(above.begin(), above.end());
+  return above;
+}
+
 }  // namespace pilesafe

@@ -21,4 +21,9 @@ std::optional<std::pair<int, int>> ActOf(const Contact& contact);
 /// ACT over a contact network: each identified (upper, lower) pair once, sorted.
 std::vector<std::pair<int, int>> FindActRelations(const std::vector<Contact>& contacts);
 
+/// The movable objects above x in the ACT relation, transitively (ACT-only reasoning's
+/// "x supports them"), sorted, x itself left out. Static objects are neither counted nor
+/// walked through: a ceiling x touches from below is not carried by x.
+std::vector<int> ObjectsAbove(int x, const std::vector<std::pair<int, int>>& act, const std::vector<bool>& is_static);
+
 }  // namespace pilesafe

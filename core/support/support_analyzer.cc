@@ -36,26 +36,13 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
   }
-  // What each object carries (with nothing removed), for the bounds on outside pushes: a
-  // walk up the ACT relation from it.
+  // What each object carries (with nothing removed), for the bounds on outside pushes: its
+  // own weight and that of the movable objects above it.
   if (options_.bound_outside_pushes) {
-    std::vector<std::vector<int>> above(polyhedra_.size());
-    for (const auto& [upper, lower] : FindActRelations(contacts_)) above[lower].push_back(upper);
+    const auto act = FindActRelations(contacts_);
     for (size_t x = 0; x < polyhedra_.size(); ++x) {
-      std::vector<bool> seen(polyhedra_.size(), false);
-      std::vector<int> stack = {static_cast<int>(x)};
-      seen[x] = true;
-      double carried = 0.0;
-      while (!stack.empty()) {
-        const int y = stack.back();
-        stack.pop_back();
-        carried += masses_[y];
-        for (int upper : above[y]) {
-          if (seen[upper]) continue;
-          seen[upper] = true;
-          stack.push_back(upper);
-        }
-      }
+      double carried = masses_[x];
+      for (int upper : ObjectsAbove(static_cast<int>(x), act, is_static_)) carried += masses_[upper];
       carried_.push_back(carried);
     }
   }

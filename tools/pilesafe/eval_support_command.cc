@@ -15,6 +15,7 @@
 #include "core/sim/physics_world.h"
 #include "core/sim/pile_generator.h"
 #include "core/sim/removal_oracle.h"
+#include "core/support/act.h"
 #include "core/support/support_analyzer.h"
 #include "tools/pilesafe/commands.h"
 
@@ -49,20 +50,6 @@ struct Score {
             {"called_safe", called_safe}, {"dangerous", dangerous}, {"dangerous_rate", dangerous_rate()}};
   }
 };
-
-// ACT-only reasoning: Z supports everything above it in the ACT graph, transitively.
-std::set<int> ActCascade(int z, const std::vector<std::pair<int, int>>& act, const std::vector<bool>& is_static) {
-  std::set<int> out;
-  std::vector<int> stack = {z};
-  while (!stack.empty()) {
-    const int lower = stack.back();
-    stack.pop_back();
-    for (const auto& [upper, below] : act) {
-      if (below == lower && !is_static[upper] && upper != z && out.insert(upper).second) stack.push_back(upper);
-    }
-  }
-  return out;
-}
 
 // Describes a dangerous case on stderr: removing z was called safe, but `moved` moved. For
 // each moved object: how far it went and turned by 0.25, 0.5, 1, 2 and 4 s (a fall goes on,
@@ -254,7 +241,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
           }
           robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
           alone.Add(without(analyzer_alone.WouldMove(z), creeping), moved);
-          act_only.Add(without(ActCascade(z, act, is_static), creeping), moved);
+          act_only.Add(without(ObjectsAbove(z, act, is_static), creeping), moved);
         }
       }
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
