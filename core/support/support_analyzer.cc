@@ -55,9 +55,10 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
   }
 }
 
-std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels() const {
+std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels(bool alone) const {
   const double margin = options_.friction_margin;
   std::vector<Strictness> models;
+  if (alone && options_.unpressed_rest) models.push_back({margin, std::max(options_.steep_normal_only, kVerticalPlaneBound), false});
   if (options_.steep_normal_only > kVerticalPlaneBound) models.push_back({margin, options_.steep_normal_only});
   models.push_back({margin, kVerticalPlaneBound});
   if (margin < 1.0) models.push_back({1.0, kVerticalPlaneBound});
@@ -68,14 +69,14 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
   CascadeStrictness& strictness = *cascade_strictness_;
   std::call_once(strictness.found, [&] {
     // What each object needs with nothing removed: the model its cascade checks use.
-    const std::vector<Strictness> models = CascadeModels();
-    strictness.alone.assign(polyhedra_.size(), models.back());
+    const std::vector<Strictness> models = CascadeModels(false), alone_models = CascadeModels(true);
+    strictness.alone.assign(polyhedra_.size(), alone_models.back());
     strictness.jointly.assign(polyhedra_.size(), std::nullopt);
     strictness.joint_loaded.assign(polyhedra_.size(), {});
     const std::vector<bool> none(polyhedra_.size(), false);
     for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
       if (is_static_[x]) continue;
-      for (const Strictness& model : models) {
+      for (const Strictness& model : alone_models) {
         if (Alone(x, none, model).at_rest) {
           strictness.alone[x] = model;
           break;
@@ -135,6 +136,10 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, c
     const Contact& contact = contacts_[k];
     const int other = contact.a == x ? contact.b : contact.a;
     if (gone[other]) continue;
+    if (!strictness.pressed_from_above && !is_static_[other]) {
+      const auto act = ActOf(contact);
+      if (act && act->first == other) continue;
+    }
     // n points from a to b: the other object pushes x away from itself.
     const Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
     const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;

@@ -48,11 +48,16 @@ struct SupportOptions {
   /// precision and time (README, *The clamps*); a lever can press harder than the weight
   /// it carries.
   bool bound_outside_pushes = false;
+  /// A box knocked onto an edge or a corner may find a pose in which the boxes above it
+  /// press it against what is left below, but it falls on its way there. So the cascade
+  /// asks an object that could rest alone before the removal without pushes from movable
+  /// objects above it (ACT) to rest that way after it.
+  bool unpressed_rest = false;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false};
+    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false};
   }
 };
 
@@ -124,11 +129,12 @@ class SupportAnalyzer {
 
  private:
   // How strictly the cascade judges an object: friction movable_friction·μ on contacts
-  // between movable objects (μ on static ones), and normal force only on contacts whose
-  // |n_z| is below vertical_bound.
+  // between movable objects (μ on static ones), normal force only on contacts whose |n_z|
+  // is below vertical_bound, and (alone only) whether movable objects above it push.
   struct Strictness {
     double movable_friction = 1.0;
     double vertical_bound = kVerticalPlaneBound;
+    bool pressed_from_above = true;
   };
   // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
   // (NeighbourhoodOf; objects outside it held).
@@ -154,8 +160,8 @@ class SupportAnalyzer {
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_;  // contact indices per object
   std::vector<std::vector<int>> neighbours_;   // Neighbours(x)
-  // The cascade's models, strictest first (see WouldMove).
-  std::vector<Strictness> CascadeModels() const;
+  // The cascade's models, strictest first (see WouldMove); `alone`: for checks alone.
+  std::vector<Strictness> CascadeModels(bool alone) const;
   // The model the cascade judges each object by, alone and jointly with its neighbourhood:
   // the strictest that holds it with nothing removed; alone, else the most lenient; jointly,
   // else none ("not checked", see WouldMove). Found on the first WouldMove.

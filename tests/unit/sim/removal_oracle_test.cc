@@ -20,7 +20,8 @@ using Moves = std::map<std::string, std::vector<std::string>>;
 const char* const kRestingScenes[] = {"stack_of_three.json",          "plank_on_tall_box.json",
                                       "two_planks_leaning.json",      "slope_stopper_mu05.json",
                                       "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
-                                      "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json"};
+                                      "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
+                                      "plank_levered_by_heavy_stack.json"};
 
 // removed id -> ids that Bullet moves, for every movable object of the scene.
 Moves OracleMoves(const Scene& scene) {
@@ -38,12 +39,12 @@ Moves OracleMoves(const Scene& scene) {
   return out;
 }
 
-Moves PilesafeMoves(const Scene& scene, bool bound_outside_pushes = false) {
+SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
+
+Moves PilesafeMoves(const Scene& scene, const SupportOptions& options) {
   std::vector<bool> is_static;
   for (const auto& o : scene.objects) is_static.push_back(o.is_static);
   const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-  SupportOptions options{scene.contact_tolerance, scene.friction_max};
-  options.bound_outside_pushes = bound_outside_pushes;
   const SupportAnalyzer analyzer(polyhedra, is_static, options, ObjectMasses(scene.objects, polyhedra));
   Moves out;
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
@@ -97,19 +98,38 @@ TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
   }
 }
 
-// The support analysis and physics agree on every hand-built scene, with outside pushes
-// bounded (SupportOptions::bound_outside_pushes) and, but for the stacked plank that shows
-// why the bound exists (support_analyzer_test), without.
+// The support analysis and physics agree on every hand-built scene: by default but for the
+// stacked plank that shows why the bound on outside pushes exists (support_analyzer_test);
+// with outside pushes bounded (SupportOptions::bound_outside_pushes); and with the unpressed
+// rest rule (SupportOptions::unpressed_rest) but for the lever that shows its price.
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json"}) {
+                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
+                           "plank_levered_by_heavy_stack.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);
-    EXPECT_EQ(PilesafeMoves(scene, true), physics) << file << ", outside pushes bounded";
-    if (std::string(file) != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene), physics) << file;
+    const std::string name = file;
+    if (name != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)), physics) << file;
+    SupportOptions bounded = Defaults(scene);
+    bounded.bound_outside_pushes = true;
+    EXPECT_EQ(PilesafeMoves(scene, bounded), physics) << file << ", outside pushes bounded";
+    SupportOptions unpressed = Defaults(scene);
+    unpressed.unpressed_rest = true;
+    if (name != "plank_levered_by_heavy_stack.json") EXPECT_EQ(PilesafeMoves(scene, unpressed), physics) << file << ", unpressed";
   }
+}
+
+TEST(RemovalOracleTest, HeavyStackLeversAPlankThatTheUnpressedRuleDrops) {
+  // The plank on its pedestal, with its prop gone, is held by the 30 kg on its short end
+  // (18 N·m/g against its own 3): Bullet keeps it. The unpressed rule asks it to rest
+  // without them, as it could before, and calls the prop a support.
+  const Scene scene = ReadSceneFile(kData / "plank_levered_by_heavy_stack.json");
+  EXPECT_EQ(OracleMoves(scene).at("prop"), std::vector<std::string>{});
+  SupportOptions unpressed = Defaults(scene);
+  unpressed.unpressed_rest = true;
+  EXPECT_EQ(PilesafeMoves(scene, unpressed).at("prop"), (std::vector<std::string>{"plank", "low", "middle", "top"}));
 }
 
 }  // namespace

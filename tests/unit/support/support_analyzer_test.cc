@@ -95,11 +95,15 @@ TEST(SupportAnalyzerTest, SteepContactsCannotHangAnObjectByFriction) {
 TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
   for (const char* file : {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json",
                            "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
-                           "box_hung_between_leaning_slabs.json"}) {
+                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
+                           "plank_levered_by_heavy_stack.json"}) {
     Scene scene = ReadSceneFile(kData / file);
-    const Moves forward = Cascades(scene, Defaults(scene));
+    SupportOptions unpressed = Defaults(scene);
+    unpressed.unpressed_rest = true;
+    const Moves forward = Cascades(scene, Defaults(scene)), forward_unpressed = Cascades(scene, unpressed);
     std::reverse(scene.objects.begin(), scene.objects.end());
     EXPECT_EQ(Cascades(scene, Defaults(scene)), forward) << file;
+    EXPECT_EQ(Cascades(scene, unpressed), forward_unpressed) << file << ", unpressed";
   }
 }
 
@@ -119,6 +123,23 @@ TEST(SupportAnalyzerTest, BoundedOutsidePushesCannotClampAPlank) {
   EXPECT_EQ(moves.at("prop"), (std::vector<std::string>{"low", "middle", "plank", "top"}));
   EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
   EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
+}
+
+TEST(SupportAnalyzerTest, UnpressedRestCannotClampAPlank) {
+  // The same plank: it rested on the pedestal and the prop without the stack pressing on
+  // it, so with the rule it must rest that way once the prop goes, and cannot.
+  const Scene scene = ReadSceneFile(kData / "plank_with_stack_on_short_end.json");
+  SupportOptions unpressed = Defaults(scene);
+  unpressed.unpressed_rest = true;
+  const Moves moves = Cascades(scene, unpressed);
+  EXPECT_EQ(moves.at("prop"), (std::vector<std::string>{"low", "middle", "plank", "top"}));
+  EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
+  EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
+  // Objects that rest on what is below them are untouched by the rule.
+  const Scene stack = ReadSceneFile(kData / "stack_of_three.json");
+  SupportOptions stack_unpressed = Defaults(stack);
+  stack_unpressed.unpressed_rest = true;
+  EXPECT_EQ(Cascades(stack, stack_unpressed), Cascades(stack, Defaults(stack)));
 }
 
 TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
