@@ -30,12 +30,17 @@ constexpr int kFragileRuns = 3;
 // Counts for one decision maker over many removals.
 struct Score {
   int removals = 0, dangerous = 0, called_safe = 0;
+  int physics_safe = 0, found_safe = 0;  // removals that move nothing; of those, called safe
   long true_moved = 0, false_moved = 0, missed = 0;
   // Returns whether the removal was a dangerous error.
   bool Add(const std::set<int>& predicted, const std::set<int>& physics) {
     ++removals;
     for (int i : predicted) (physics.count(i) ? true_moved : false_moved)++;
     for (int i : physics) missed += predicted.count(i) ? 0 : 1;
+    if (physics.empty()) {
+      ++physics_safe;
+      if (predicted.empty()) ++found_safe;
+    }
     if (!predicted.empty()) return false;
     ++called_safe;
     if (physics.empty()) return false;
@@ -45,9 +50,13 @@ struct Score {
   double precision() const { return true_moved + false_moved ? double(true_moved) / (true_moved + false_moved) : 1.0; }
   double recall() const { return true_moved + missed ? double(true_moved) / (true_moved + missed) : 1.0; }
   double dangerous_rate() const { return removals ? double(dangerous) / removals : 0.0; }
+  // Of the removals that move nothing in physics, the share called safe: what a cautious
+  // rule costs the decision.
+  double safe_found() const { return physics_safe ? double(found_safe) / physics_safe : 1.0; }
   nlohmann::ordered_json Json() const {
     return {{"removals", removals}, {"precision", precision()}, {"recall", recall()},
-            {"called_safe", called_safe}, {"dangerous", dangerous}, {"dangerous_rate", dangerous_rate()}};
+            {"called_safe", called_safe}, {"dangerous", dangerous}, {"dangerous_rate", dangerous_rate()},
+            {"physics_safe", physics_safe}, {"safe_found", safe_found()}};
   }
 };
 
@@ -170,9 +179,9 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} | {:>10} {:>10} {:>10} | {:>8} {:>8}\n", "kind",
-               "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "alone", "ACT-only", "topmost",
-               "unstable", "fragile");
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>6} | {:>10} {:>10} {:>6} {:>10} | {:>8} {:>8}\n",
+               "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "found", "alone",
+               "ACT-only", "found", "topmost", "unstable", "fragile");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
@@ -251,10 +260,12 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                       {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable},
                       {"fragile_objects", fragile_objects}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% | {:>9.1f}% {:>9.1f}% {:>9.1f}% | {:>8} {:>8}\n",
+        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>5.0f}% | {:>9.1f}% {:>9.1f}% {:>5.0f}% "
+                   "{:>9.1f}% | {:>8} {:>8}\n",
                    kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
-                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * alone.dangerous_rate(),
-                   100 * act_only.dangerous_rate(), 100 * topmost.dangerous_rate(), unstable, fragile_objects);
+                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * pilesafe.safe_found(),
+                   100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(), 100 * act_only.safe_found(),
+                   100 * topmost.dangerous_rate(), unstable, fragile_objects);
         std::fflush(stdout);
       }
     }
@@ -263,7 +274,8 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
   } else {
-    fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried\n"
+    fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried.\n"
+               "found: of the removals that move nothing in physics, the share called safe.\n"
                "(alone: the thesis' statics, each object with its neighbours held).\n"
                "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
                "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
