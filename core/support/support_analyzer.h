@@ -28,7 +28,7 @@ struct SupportOptions {
   /// friction_margin·μ on its contacts with movable objects (μ on static ones) to rest with
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
   /// Chosen on generated piles against the removal oracle (README).
-  double friction_margin = 0.5;
+  double friction_margin = 0.75;
   /// Friction on a steep contact needs a squeeze, and a squeeze needs a load that presses
   /// the two objects together; when a removal takes away what an object rested on, nothing
   /// in a pile of rigid bodies preloads its contacts with its neighbours' sides. So the
@@ -48,11 +48,14 @@ struct SupportOptions {
   /// precision and time (README, *The clamps*); a lever can press harder than the weight
   /// it carries.
   bool bound_outside_pushes = false;
-  /// A box knocked onto an edge or a corner may find a pose in which the boxes above it
-  /// press it against what is left below, but it falls on its way there. So the cascade
-  /// asks an object that could rest alone before the removal without pushes from movable
-  /// objects above it (ACT) to rest that way after it.
-  bool unpressed_rest = false;
+  /// A clamp: an object left on an edge or a point by a removal, which the statics lets the
+  /// objects above it (held, or pushed on by held ones) press against what is left below.
+  /// In physics those objects ride on it and it falls. So the cascade asks an object that
+  /// could rest alone before the removal without pushes from movable objects above it (ACT)
+  /// to rest that way after it. The price is a lever: a load on an object's far side can
+  /// truly hold it (tests/data/plank_levered_by_heavy_stack.json). Chosen on generated
+  /// piles against the removal oracle (README).
+  bool unpressed_rest = true;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.

@@ -289,9 +289,10 @@ int main(int argc, char** argv) {
   eval_support_cmd->add_flag("--bounded-outside-pushes", eval_support.bound_outside_pushes,
                              "In a joint equilibrium, movable objects outside the neighbourhood push no harder than "
                              "the weight they and the objects above them have (default: without bound, as if held)");
-  eval_support_cmd->add_flag("--unpressed-rest", eval_support.unpressed_rest,
-                             "After a removal, an object must rest without pushes from movable objects above it if "
-                             "it could before");
+  eval_support_cmd
+      ->add_flag("--unpressed-rest,!--no-unpressed-rest", eval_support.unpressed_rest,
+                 "After a removal, an object must rest without pushes from movable objects above it if it could "
+                 "before (default: on)");
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--trace", eval_support.trace,

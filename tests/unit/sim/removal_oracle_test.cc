@@ -99,37 +99,36 @@ TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
 }
 
 // The support analysis and physics agree on every hand-built scene: by default but for the
-// stacked plank that shows why the bound on outside pushes exists (support_analyzer_test);
-// with outside pushes bounded (SupportOptions::bound_outside_pushes); and with the unpressed
-// rest rule (SupportOptions::unpressed_rest) but for the lever that shows its price.
+// lever that shows the unpressed rule's price (below); without that rule
+// (SupportOptions::unpressed_rest) but for the stacked plank that shows why it exists
+// (support_analyzer_test); and without it, with outside pushes bounded instead
+// (SupportOptions::bound_outside_pushes), on every one.
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
-                           "plank_levered_by_heavy_stack.json"}) {
+                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json",
+                           "plank_with_stack_on_short_end.json", "plank_levered_by_heavy_stack.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);
     const std::string name = file;
-    if (name != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)), physics) << file;
-    SupportOptions bounded = Defaults(scene);
+    if (name != "plank_levered_by_heavy_stack.json") EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)), physics) << file;
+    SupportOptions pressed = Defaults(scene);
+    pressed.unpressed_rest = false;
+    if (name != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene, pressed), physics) << file << ", pressed";
+    SupportOptions bounded = pressed;
     bounded.bound_outside_pushes = true;
-    EXPECT_EQ(PilesafeMoves(scene, bounded), physics) << file << ", outside pushes bounded";
-    SupportOptions unpressed = Defaults(scene);
-    unpressed.unpressed_rest = true;
-    if (name != "plank_levered_by_heavy_stack.json") EXPECT_EQ(PilesafeMoves(scene, unpressed), physics) << file << ", unpressed";
+    EXPECT_EQ(PilesafeMoves(scene, bounded), physics) << file << ", pressed, outside pushes bounded";
   }
 }
 
 TEST(RemovalOracleTest, HeavyStackLeversAPlankThatTheUnpressedRuleDrops) {
   // The plank on its pedestal, with its prop gone, is held by the 30 kg on its short end
-  // (18 N·m/g against its own 3): Bullet keeps it. The unpressed rule asks it to rest
-  // without them, as it could before, and calls the prop a support.
+  // (18 N·m/g against its own 3): Bullet keeps it. The unpressed rule (default) asks it
+  // to rest without them, as it could before, and calls the prop a support.
   const Scene scene = ReadSceneFile(kData / "plank_levered_by_heavy_stack.json");
   EXPECT_EQ(OracleMoves(scene).at("prop"), std::vector<std::string>{});
-  SupportOptions unpressed = Defaults(scene);
-  unpressed.unpressed_rest = true;
-  EXPECT_EQ(PilesafeMoves(scene, unpressed).at("prop"), (std::vector<std::string>{"plank", "low", "middle", "top"}));
+  EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)).at("prop"), (std::vector<std::string>{"plank", "low", "middle", "top"}));
 }
 
 }  // namespace

@@ -65,11 +65,15 @@ TEST(SupportAnalyzerTest, JointEquilibriumDependsOnTheMasses) {
 
 TEST(SupportAnalyzerTest, FrictionMarginAppliesToContactsWithMovableObjects) {
   // A board leaning at 50° needs friction 0.6 at its foot, on a movable mat, once the
-  // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet); with the default margin the
-  // cascade asks for 0.4 on movable contacts, since the board needed no more before.
+  // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet), and so it does with the
+  // default margin (0.75 · 0.8 = 0.6); a margin of 0.5 asks for 0.4 on movable contacts,
+  // since the board needed no more before.
   const Scene scene = ReadSceneFile(kData / "board_on_mat_with_stopper.json");
   const int stopper = Index(scene, "stopper"), board = Index(scene, "board");
-  EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{board});
+  EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{});
+  SupportOptions half = Defaults(scene);
+  half.friction_margin = 0.5;
+  EXPECT_EQ(Analyse(scene, half).WouldMove(stopper), std::vector<int>{board});
   SupportOptions no_margin = Defaults(scene);
   no_margin.friction_margin = 1.0;
   EXPECT_EQ(Analyse(scene, no_margin).WouldMove(stopper), std::vector<int>{});
@@ -98,48 +102,42 @@ TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
                            "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
                            "plank_levered_by_heavy_stack.json"}) {
     Scene scene = ReadSceneFile(kData / file);
-    SupportOptions unpressed = Defaults(scene);
-    unpressed.unpressed_rest = true;
-    const Moves forward = Cascades(scene, Defaults(scene)), forward_unpressed = Cascades(scene, unpressed);
+    SupportOptions pressed = Defaults(scene);
+    pressed.unpressed_rest = false;
+    const Moves forward = Cascades(scene, Defaults(scene)), forward_pressed = Cascades(scene, pressed);
     std::reverse(scene.objects.begin(), scene.objects.end());
     EXPECT_EQ(Cascades(scene, Defaults(scene)), forward) << file;
-    EXPECT_EQ(Cascades(scene, unpressed), forward_unpressed) << file << ", unpressed";
+    EXPECT_EQ(Cascades(scene, pressed), forward_pressed) << file << ", pressed";
   }
 }
 
-TEST(SupportAnalyzerTest, BoundedOutsidePushesCannotClampAPlank) {
+TEST(SupportAnalyzerTest, NeitherUnpressedRestNorBoundedPushesLetAStackClampAPlank) {
   // A 10 kg plank lies on a pedestal with its centroid 0.3 m past the pedestal's edge, held
   // by a prop under its long end; three 1 kg boxes stacked on its short end, 0.6 m the other
   // side of the edge, weigh 1.8 N·m against the plank's 3. Without the prop it tips, stack
   // and all (Bullet agrees: removal_oracle_test). The plank's neighbourhood is the plank and
-  // the lowest box: the middle box is outside it, and by default pushes without bound, as
-  // if held, so it can clamp the plank; bounded by the weight it carries (its own and the
-  // top box's), it cannot.
+  // the lowest box: the middle box is outside it and pushes without bound, as if held, so
+  // without the unpressed rule it can clamp the plank. The rule (default) asks the plank to
+  // rest without the stack, as it could before; bounding the middle box's pushes by the
+  // weight it carries (its own and the top box's) is the other way out.
   const Scene scene = ReadSceneFile(kData / "plank_with_stack_on_short_end.json");
-  EXPECT_EQ(Cascades(scene, Defaults(scene))["prop"], std::vector<std::string>{}) << "the default's blind spot";
-  SupportOptions bounded = Defaults(scene);
+  const std::vector<std::string> all = {"low", "middle", "plank", "top"};
+  SupportOptions pressed = Defaults(scene);
+  pressed.unpressed_rest = false;
+  EXPECT_EQ(Cascades(scene, pressed)["prop"], std::vector<std::string>{}) << "the clamp";
+  SupportOptions bounded = pressed;
   bounded.bound_outside_pushes = true;
-  const Moves moves = Cascades(scene, bounded);
-  EXPECT_EQ(moves.at("prop"), (std::vector<std::string>{"low", "middle", "plank", "top"}));
-  EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
-  EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
-}
-
-TEST(SupportAnalyzerTest, UnpressedRestCannotClampAPlank) {
-  // The same plank: it rested on the pedestal and the prop without the stack pressing on
-  // it, so with the rule it must rest that way once the prop goes, and cannot.
-  const Scene scene = ReadSceneFile(kData / "plank_with_stack_on_short_end.json");
-  SupportOptions unpressed = Defaults(scene);
-  unpressed.unpressed_rest = true;
-  const Moves moves = Cascades(scene, unpressed);
-  EXPECT_EQ(moves.at("prop"), (std::vector<std::string>{"low", "middle", "plank", "top"}));
-  EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
-  EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
-  // Objects that rest on what is below them are untouched by the rule.
+  for (const auto& options : {Defaults(scene), bounded}) {
+    const Moves moves = Cascades(scene, options);
+    EXPECT_EQ(moves.at("prop"), all);
+    EXPECT_EQ(moves.at("low"), (std::vector<std::string>{"middle", "top"})) << "and nothing else changes";
+    EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
+  }
+  // Objects that rest on what is below them are untouched by the unpressed rule.
   const Scene stack = ReadSceneFile(kData / "stack_of_three.json");
-  SupportOptions stack_unpressed = Defaults(stack);
-  stack_unpressed.unpressed_rest = true;
-  EXPECT_EQ(Cascades(stack, stack_unpressed), Cascades(stack, Defaults(stack)));
+  SupportOptions stack_pressed = Defaults(stack);
+  stack_pressed.unpressed_rest = false;
+  EXPECT_EQ(Cascades(stack, Defaults(stack)), Cascades(stack, stack_pressed));
 }
 
 TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
