@@ -58,8 +58,9 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
 std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels(bool alone) const {
   const double margin = options_.friction_margin;
   std::vector<Strictness> models;
-  if (alone && options_.unpressed_rest) models.push_back({margin, std::max(options_.steep_normal_only, kVerticalPlaneBound), false});
-  if (options_.steep_normal_only > kVerticalPlaneBound) models.push_back({margin, options_.steep_normal_only});
+  const double steep = std::max(options_.steep_normal_only, kVerticalPlaneBound);
+  if (alone && options_.unpressed_rest) models.push_back({margin, steep, false});
+  if (steep > kVerticalPlaneBound) models.push_back({margin, steep});
   models.push_back({margin, kVerticalPlaneBound});
   if (margin < 1.0) models.push_back({1.0, kVerticalPlaneBound});
   return models;

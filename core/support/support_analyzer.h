@@ -120,11 +120,12 @@ class SupportAnalyzer {
   /// movable neighbours up to joint_hops contacts away, none gone or held, those further
   /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
-  /// Both checks judge each object by the strictest of three models that holds it with
-  /// nothing removed: friction margin and steep contacts normal only, friction margin, full
-  /// friction (SupportOptions). Objects alone are settled
-  /// first; then every object whose neighbourhood fails moves, all judged on the same
-  /// objects gone (so the order of the objects does not matter), and so on.
+  /// Both checks judge each object by the strictest model that holds it with nothing
+  /// removed, of: friction margin and steep contacts normal only, friction margin, full
+  /// friction (SupportOptions); alone, first of all, those rules and no pushes from
+  /// movable objects above it (unpressed_rest). Objects alone are settled first; then
+  /// every object whose neighbourhood fails moves, all judged on the same objects gone (so
+  /// the order of the objects does not matter), and so on.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
 
   /// WouldMove(z) of every object (empty for static ones), in parallel over z.

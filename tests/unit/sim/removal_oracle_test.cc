@@ -112,10 +112,14 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);
     const std::string name = file;
-    if (name != "plank_levered_by_heavy_stack.json") EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)), physics) << file;
+    if (name != "plank_levered_by_heavy_stack.json") {
+      EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)), physics) << file;
+    }
     SupportOptions pressed = Defaults(scene);
     pressed.unpressed_rest = false;
-    if (name != "plank_with_stack_on_short_end.json") EXPECT_EQ(PilesafeMoves(scene, pressed), physics) << file << ", pressed";
+    if (name != "plank_with_stack_on_short_end.json") {
+      EXPECT_EQ(PilesafeMoves(scene, pressed), physics) << file << ", pressed";
+    }
     SupportOptions bounded = pressed;
     bounded.bound_outside_pushes = true;
     EXPECT_EQ(PilesafeMoves(scene, bounded), physics) << file << ", pressed, outside pushes bounded";
