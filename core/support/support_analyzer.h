@@ -28,7 +28,7 @@ struct SupportOptions {
   /// friction_margin·μ on its contacts with movable objects (μ on static ones) to rest with
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
   /// Chosen on generated piles against the removal oracle (README).
-  double friction_margin = 0.75;
+  double friction_margin = 0.5;
   /// Friction on a steep contact needs a squeeze, and a squeeze needs a load that presses
   /// the two objects together; when a removal takes away what an object rested on, nothing
   /// in a pile of rigid bodies preloads its contacts with its neighbours' sides. So the

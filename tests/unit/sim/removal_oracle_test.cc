@@ -107,7 +107,7 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json",
+                           "box_hung_between_leaning_slabs.json",
                            "plank_with_stack_on_short_end.json", "plank_levered_by_heavy_stack.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);

@@ -65,15 +65,11 @@ TEST(SupportAnalyzerTest, JointEquilibriumDependsOnTheMasses) {
 
 TEST(SupportAnalyzerTest, FrictionMarginAppliesToContactsWithMovableObjects) {
   // A board leaning at 50° needs friction 0.6 at its foot, on a movable mat, once the
-  // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet), and so it does with the
-  // default margin (0.75 · 0.8 = 0.6); a margin of 0.5 asks for 0.4 on movable contacts,
-  // since the board needed no more before.
+  // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet); with the default margin the
+  // cascade asks for 0.4 on movable contacts, since the board needed no more before.
   const Scene scene = ReadSceneFile(kData / "board_on_mat_with_stopper.json");
   const int stopper = Index(scene, "stopper"), board = Index(scene, "board");
-  EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{});
-  SupportOptions half = Defaults(scene);
-  half.friction_margin = 0.5;
-  EXPECT_EQ(Analyse(scene, half).WouldMove(stopper), std::vector<int>{board});
+  EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{board});
   SupportOptions no_margin = Defaults(scene);
   no_margin.friction_margin = 1.0;
   EXPECT_EQ(Analyse(scene, no_margin).WouldMove(stopper), std::vector<int>{});
