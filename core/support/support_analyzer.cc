@@ -16,6 +16,9 @@ namespace {
 
 double LengthScale(const ConvexPolyhedron& body) { return std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6); }
 
+// A normal-only push with its vertical part dropped (level_steep_pushes); |u_z| < 1.
+Eigen::Vector3d Level(const Eigen::Vector3d& u) { return Eigen::Vector3d(u.x(), u.y(), 0.0).normalized(); }
+
 bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
   return std::any_of(objects.begin(), objects.end(), [&](int y) { return flag[y]; });
 }
@@ -59,8 +62,9 @@ std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels(bool alo
   const double margin = options_.friction_margin;
   std::vector<Strictness> models;
   const double steep = std::max(options_.steep_normal_only, kVerticalPlaneBound);
-  if (alone && options_.unpressed_rest) models.push_back({margin, steep, false});
-  if (steep > kVerticalPlaneBound) models.push_back({margin, steep});
+  const bool level = options_.level_steep_pushes && steep > kVerticalPlaneBound;
+  if (alone && options_.unpressed_rest) models.push_back({margin, steep, false, level});
+  if (steep > kVerticalPlaneBound) models.push_back({margin, steep, true, level});
   models.push_back({margin, kVerticalPlaneBound});
   if (margin < 1.0) models.push_back({1.0, kVerticalPlaneBound});
   return models;
@@ -142,8 +146,9 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, c
       if (act && act->first == other) continue;
     }
     // n points from a to b: the other object pushes x away from itself.
-    const Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
+    Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
     const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
+    if (normal_only && strictness.level_normal_only) push = Level(push);
     const double scale = is_static_[other] ? 1.0 : strictness.movable_friction;
     for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
@@ -197,13 +202,14 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       seen[k] = true;
       // n points from a to b: a pushes b along n, and b pushes a back.
       const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
+      const Eigen::Vector3d push = normal_only && strictness.level_normal_only ? Level(contact.n_W) : contact.n_W;
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
       const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;
       for (const auto& p : PointsOfAction(contact)) {
         if (on_b >= 0) {
-          points.push_back({p, contact.n_W, normal_only, on_b, on_a, scale, on_a >= 0 ? -1 : bound(contact.a)});
+          points.push_back({p, push, normal_only, on_b, on_a, scale, on_a >= 0 ? -1 : bound(contact.a)});
         } else {
-          points.push_back({p, -contact.n_W, normal_only, on_a, -1, scale, bound(contact.b)});
+          points.push_back({p, -push, normal_only, on_a, -1, scale, bound(contact.b)});
         }
         contact_of_point.push_back(k);
       }

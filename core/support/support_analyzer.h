@@ -56,11 +56,19 @@ struct SupportOptions {
   /// truly hold it (tests/data/plank_levered_by_heavy_stack.json). Chosen on generated
   /// piles against the removal oracle (README).
   bool unpressed_rest = true;
+  /// A wedge: an object left between the near-vertical sides of its neighbours, held by
+  /// normal forces whose small upward part the held neighbours make as large as its weight
+  /// needs (a plane 0.6° off vertical must push 95 times the weight). In physics those
+  /// neighbours give way and it slides down. So where the steep rule makes a contact carry
+  /// normal force only, its push is also taken as horizontal: it carries no weight. Only
+  /// with steep_normal_only > kVerticalPlaneBound. Chosen on generated piles against the
+  /// removal oracle (README).
+  bool level_steep_pushes = true;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false};
+    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false, false};
   }
 };
 
@@ -121,7 +129,8 @@ class SupportAnalyzer {
   /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
   /// Both checks judge each object by the strictest model that holds it with nothing
-  /// removed, of: friction margin and steep contacts normal only, friction margin, full
+  /// removed, of: friction margin and steep contacts normal only (and level,
+  /// level_steep_pushes), friction margin, full
   /// friction (SupportOptions); alone, first of all, those rules and no pushes from
   /// movable objects above it (unpressed_rest). Objects alone are settled first; then
   /// every object whose neighbourhood fails moves, all judged on the same objects gone (so
@@ -134,11 +143,13 @@ class SupportAnalyzer {
  private:
   // How strictly the cascade judges an object: friction movable_friction·μ on contacts
   // between movable objects (μ on static ones), normal force only on contacts whose |n_z|
-  // is below vertical_bound, and (alone only) whether movable objects above it push.
+  // is below vertical_bound (pushing horizontally if level_normal_only), and (alone only)
+  // whether movable objects above it push.
   struct Strictness {
     double movable_friction = 1.0;
     double vertical_bound = kVerticalPlaneBound;
     bool pressed_from_above = true;
+    bool level_normal_only = false;  // normal-only pushes taken as horizontal
   };
   // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
   // (NeighbourhoodOf; objects outside it held).

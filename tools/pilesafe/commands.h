@@ -71,6 +71,7 @@ struct EvalSupportOptions {
   double steep_normal_only = SupportOptions{}.steep_normal_only;  ///< the cascade's steep-contact rule
   bool bound_outside_pushes = SupportOptions{}.bound_outside_pushes;  ///< the joint equilibria's bounds
   bool unpressed_rest = SupportOptions{}.unpressed_rest;  ///< the cascade's rule on pushes from above
+  bool level_steep_pushes = SupportOptions{}.level_steep_pushes;  ///< the steep rule's pushes horizontal
   bool trace = false;  ///< describe every dangerous case on stderr
   bool json = false;
 };

@@ -293,6 +293,10 @@ int main(int argc, char** argv) {
       ->add_flag("--unpressed-rest,!--no-unpressed-rest", eval_support.unpressed_rest,
                  "After a removal, an object must rest without pushes from movable objects above it if it could "
                  "before (default: on)");
+  eval_support_cmd
+      ->add_flag("--level-steep-pushes,!--no-level-steep-pushes", eval_support.level_steep_pushes,
+                 "Where the steep rule makes a contact normal-only, its push is horizontal: it carries no weight "
+                 "(default: on)");
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--trace", eval_support.trace,

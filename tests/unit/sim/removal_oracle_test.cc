@@ -21,7 +21,7 @@ const char* const kRestingScenes[] = {"stack_of_three.json",          "plank_on_
                                       "two_planks_leaning.json",      "slope_stopper_mu05.json",
                                       "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
                                       "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
-                                      "plank_levered_by_heavy_stack.json"};
+                                      "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"};
 
 // removed id -> ids that Bullet moves, for every movable object of the scene.
 Moves OracleMoves(const Scene& scene) {
@@ -108,7 +108,8 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
                            "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
                            "slope_stopper_mu05.json", "board_on_braced_light_box.json",
                            "box_hung_between_leaning_slabs.json",
-                           "plank_with_stack_on_short_end.json", "plank_levered_by_heavy_stack.json"}) {
+                           "plank_with_stack_on_short_end.json", "plank_levered_by_heavy_stack.json",
+                           "box_wedged_between_near_vertical_walls.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);
     const std::string name = file;
@@ -124,6 +125,13 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
     bounded.bound_outside_pushes = true;
     EXPECT_EQ(PilesafeMoves(scene, bounded), physics) << file << ", pressed, outside pushes bounded";
   }
+}
+
+TEST(RemovalOracleTest, LightWallsGiveWayUnderAWedgedBox) {
+  // Without its support, the 20 kg box spreads the 1 kg walls (and the rows of boxes outside
+  // them) by millimetres and drops; nothing else moves past the thresholds.
+  const Scene scene = ReadSceneFile(kData / "box_wedged_between_near_vertical_walls.json");
+  EXPECT_EQ(OracleMoves(scene).at("support"), std::vector<std::string>{"wedge"});
 }
 
 TEST(RemovalOracleTest, HeavyStackLeversAPlankThatTheUnpressedRuleDrops) {

@@ -96,7 +96,7 @@ TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
   for (const char* file : {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json",
                            "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
                            "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
-                           "plank_levered_by_heavy_stack.json"}) {
+                           "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
     Scene scene = ReadSceneFile(kData / file);
     SupportOptions pressed = Defaults(scene);
     pressed.unpressed_rest = false;
@@ -134,6 +134,28 @@ TEST(SupportAnalyzerTest, NeitherUnpressedRestNorBoundedPushesLetAStackClampAPla
   SupportOptions stack_pressed = Defaults(stack);
   stack_pressed.unpressed_rest = false;
   EXPECT_EQ(Cascades(stack, Defaults(stack)), Cascades(stack, stack_pressed));
+}
+
+TEST(SupportAnalyzerTest, LevelSteepPushesLetNoWedgeHangOnNearVerticalWalls) {
+  // A 20 kg box stands on a low support between two 1 kg walls whose inner faces lean 3°
+  // out of vertical (|n_z| = 0.05), touching them along its bottom edges; outside each wall
+  // stand two 1 kg boxes in a row. Without the support, the steep rule leaves those edges
+  // normal force only, and their push has an upward part of 0.05: with the walls held, or
+  // in a joint equilibrium with the boxes beyond them held (outside the neighbourhood), the
+  // walls can press 10 times the box's weight and hang it. Levelled (default), the walls
+  // carry none of it: the box falls, as in Bullet (removal_oracle_test), where the light
+  // walls and boxes give way.
+  const Scene scene = ReadSceneFile(kData / "box_wedged_between_near_vertical_walls.json");
+  SupportOptions sloped = Defaults(scene);
+  sloped.level_steep_pushes = false;
+  EXPECT_EQ(Cascades(scene, sloped).at("support"), std::vector<std::string>{}) << "the wedge hangs";
+  const Moves moves = Cascades(scene, Defaults(scene));
+  EXPECT_EQ(moves.at("support"), std::vector<std::string>{"wedge"});
+  for (const char* id : {"wedge", "left", "right", "left_out", "right_out", "left_far", "right_far"}) {
+    EXPECT_EQ(moves.at(id), std::vector<std::string>{}) << id;
+  }
+  // The thesis' statics (full friction on every contact, neighbours held) hangs it too.
+  EXPECT_EQ(Cascades(scene, Thesis(scene)).at("support"), std::vector<std::string>{});
 }
 
 TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
