@@ -61,7 +61,7 @@ struct SupportOptions {
   /// needs (a plane 0.6° off vertical must push 95 times the weight). In physics those
   /// neighbours give way and it slides down. So where the steep rule makes a contact carry
   /// normal force only, its push is also taken as horizontal: it carries no weight. Only
-  /// with steep_normal_only > kVerticalPlaneBound. Chosen on generated piles against the
+  /// with steep_normal_only > kVerticalPlaneBound. Checked on generated piles against the
   /// removal oracle (README).
   bool level_steep_pushes = true;
 
@@ -129,12 +129,11 @@ class SupportAnalyzer {
   /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
   /// Both checks judge each object by the strictest model that holds it with nothing
-  /// removed, of: friction margin and steep contacts normal only (and level,
-  /// level_steep_pushes), friction margin, full
-  /// friction (SupportOptions); alone, first of all, those rules and no pushes from
-  /// movable objects above it (unpressed_rest). Objects alone are settled first; then
-  /// every object whose neighbourhood fails moves, all judged on the same objects gone (so
-  /// the order of the objects does not matter), and so on.
+  /// removed, of: friction margin and steep contacts normal only (and level), friction
+  /// margin, full friction (SupportOptions); alone, first of all, those rules and no
+  /// pushes from movable objects above it (unpressed_rest). Objects alone are settled
+  /// first; then every object whose neighbourhood fails moves, all judged on the same
+  /// objects gone (so the order of the objects does not matter), and so on.
   std::vector<int> WouldMove(int z, const std::vector<int>& held = {}) const;
 
   /// WouldMove(z) of every object (empty for static ones), in parallel over z.
