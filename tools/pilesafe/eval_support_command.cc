@@ -179,14 +179,15 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>6} | {:>10} {:>10} {:>6} {:>10} | {:>8} {:>8}\n",
-               "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "found", "alone",
-               "ACT-only", "found", "topmost", "unstable", "fragile");
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} | {:>8} {:>8} "
+               "{:>7}\n",
+               "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found",
+               "alone", "ACT-only", "found", "topmost", "unstable", "fragile", "refused");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
-      Score pilesafe, robust, alone, act_only, topmost;
-      int unstable = 0, fragile_objects = 0, piles = 0;
+      Score pilesafe, robust, accepted, alone, act_only, topmost;
+      int unstable = 0, fragile_objects = 0, piles = 0, refused = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
         // Physics with every pair at friction_max, the statics' assumption.
@@ -204,6 +205,16 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
         const SupportAnalyzer analyzer_alone(polyhedra, is_static,
                                              SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
+        // pilesafe decide refuses a scene with an object that our statics cannot hold even
+        // with nothing removed (inconsistent input): it calls nothing safe there.
+        const auto inconsistency = analyzer.FindInconsistency();
+        if (inconsistency) {
+          ++refused;
+          if (options.trace) {
+            fmt::print(stderr, "refused: {} seed {}: {} {}\n", kind, scene.generator->seed,
+                       scene.objects[inconsistency->object].id, inconsistency->reason);
+          }
+        }
         const auto act = analyzer.Act();
         std::vector<int> movable;
         for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
@@ -250,6 +261,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
             TraceDangerous(scene, analyzer, z, moved, oracle);
           }
           robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
+          if (!inconsistency) accepted.Add(without(would_move, creeping), moved);
           alone.Add(without(analyzer_alone.WouldMove(z), creeping), moved);
           act_only.Add(without(ObjectsAbove(z, act, is_static), creeping), moved);
         }
@@ -258,16 +270,17 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                       {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
                       {"bound_outside_pushes", options.bound_outside_pushes}, {"unpressed_rest", options.unpressed_rest},
                       {"level_steep_pushes", options.level_steep_pushes},
-                      {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()}, {"alone", alone.Json()},
+                      {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()},
+                      {"pilesafe_accepted", accepted.Json()}, {"alone", alone.Json()},
                       {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable},
-                      {"fragile_objects", fragile_objects}});
+                      {"fragile_objects", fragile_objects}, {"refused_piles", refused}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>5.0f}% | {:>9.1f}% {:>9.1f}% {:>5.0f}% "
-                   "{:>9.1f}% | {:>8} {:>8}\n",
+        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
+                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% | {:>8} {:>8} {:>7}\n",
                    kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
-                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * pilesafe.safe_found(),
-                   100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(), 100 * act_only.safe_found(),
-                   100 * topmost.dangerous_rate(), unstable, fragile_objects);
+                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(),
+                   100 * pilesafe.safe_found(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
+                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), unstable, fragile_objects, refused);
         std::fflush(stdout);
       }
     }
@@ -282,6 +295,8 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
                "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
                "by {} mm ({} runs), also left out of robust (pilesafe's dangerous errors without them).\n"
+               "refused: piles with an object our statics cannot hold with nothing removed, which pilesafe\n"
+               "decide refuses as inconsistent; accepted: pilesafe's dangerous errors on the other piles.\n"
                "{:.0f} s\n", kFragileJitter * 1e3, kFragileRuns, seconds);
   }
   return 0;
