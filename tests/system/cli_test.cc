@@ -179,6 +179,28 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
 }
 
+TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
+  const RunResult run = Pilesafe("eval support --kinds box --sizes 6 --piles 1 --seed 3 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto rows = nlohmann::json::parse(run.out)["rows"];
+  ASSERT_EQ(rows.size(), 1u) << run.out;
+  const auto& row = rows[0];
+  EXPECT_EQ(row["kind"], "box");
+  EXPECT_EQ(row["piles"], 1);
+  const auto& pilesafe = row["pilesafe"];
+  EXPECT_EQ(pilesafe["removals"], 6) << "every object of a pile this small";
+  EXPECT_EQ(row["act_only"]["removals"], 6);
+  EXPECT_EQ(row["topmost"]["removals"], 1);
+  EXPECT_LE(pilesafe["dangerous"].get<int>(), pilesafe["called_safe"].get<int>());
+  // A consistent pile: decide accepts it, so the accepted score is the whole score.
+  EXPECT_EQ(row["refused_piles"], 0);
+  EXPECT_EQ(row["pilesafe_accepted"], pilesafe);
+  const RunResult tyre = Pilesafe("eval support --kinds tyre --sizes 6 --piles 1");
+  EXPECT_EQ(tyre.exit_code, 2);
+  EXPECT_EQ(tyre.out, "") << "refused before any row";
+  EXPECT_NE(tyre.err.find("tyre"), std::string::npos) << tyre.err;
+}
+
 TEST(CliTest, RefineLeavesNoOverlap) {
   const std::string out = (std::filesystem::temp_directory_path() / "pilesafe_cli_refined.json").string();
   for (const char* algo : {"dls", "astar"}) {

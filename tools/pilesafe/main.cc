@@ -190,7 +190,9 @@ int main(int argc, char** argv) {
       "dataset",
       "Labelled pairs for the ICSO support classifier: generated piles, a simulated Kinect scan each, incomplete "
       "detections from the visible layer, labels from the CSO cascade of the complete pile. Writes KIND.csv per kind.");
-  dataset_cmd->add_option("--kinds", dataset.kinds, "Kinds of pile")->capture_default_str();
+  dataset_cmd->add_option("--kinds", dataset.kinds, "Kinds of pile")
+      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->capture_default_str();
   dataset_cmd->add_option("--piles", dataset.piles, "Piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
   dataset_cmd->add_option("--objects", dataset.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
   dataset_cmd->add_option("--detect", dataset.detected, "Objects per incomplete detection (m)")
@@ -264,8 +266,12 @@ int main(int argc, char** argv) {
   EvalSupportOptions eval_support;
   CLI::App* eval_support_cmd = eval_cmd->add_subcommand(
       "support", "Support analysis against Bullet: precision and recall of would_move, dangerous errors, baselines.");
-  eval_support_cmd->add_option("--kinds", eval_support.kinds, "Kinds of pile")->capture_default_str();
-  eval_support_cmd->add_option("--sizes", eval_support.sizes, "Objects per pile")->capture_default_str();
+  eval_support_cmd->add_option("--kinds", eval_support.kinds, "Kinds of pile")
+      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->capture_default_str();
+  eval_support_cmd->add_option("--sizes", eval_support.sizes, "Objects per pile")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   eval_support_cmd->add_option("--piles", eval_support.piles, "Piles per kind and size")->capture_default_str();
   eval_support_cmd->add_option("--max-removals", eval_support.max_removals, "Removals sampled per pile")
       ->capture_default_str();
@@ -309,7 +315,9 @@ int main(int argc, char** argv) {
       "Thesis 5.5.4: the ICSO decision of each classifier against random and highest-centroid choices on held-apart "
       "test piles: MSE of the chosen cost, classifier success and BER, Bullet's verdict on each choice.");
   eval_decide_cmd->add_option("--models", eval_decide.models, "Model files to compare")->required()->check(CLI::ExistingFile);
-  eval_decide_cmd->add_option("--kinds", eval_decide.kinds, "Kinds of pile")->capture_default_str();
+  eval_decide_cmd->add_option("--kinds", eval_decide.kinds, "Kinds of pile")
+      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->capture_default_str();
   eval_decide_cmd->add_option("--piles", eval_decide.piles, "Test piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
   eval_decide_cmd->add_option("--objects", eval_decide.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
   eval_decide_cmd->add_option("--detect", eval_decide.detected, "Objects detected per pile (m)")->check(CLI::Range(2, 10))->capture_default_str();
