@@ -12,6 +12,9 @@
 // InputError for bad input (main maps it to exit code 2).
 namespace pilesafe::cli {
 
+/// The kinds of generated pile (PileOptions::kind), for defaults and option checks.
+inline const std::vector<std::string> kPileKinds = {"box", "cylinder", "barrel", "mix"};
+
 struct OverlapsOptions {
   std::string scene_path;
   double tolerance = 1e-9;  // metres
@@ -60,7 +63,7 @@ struct GenerateOptions {
 int RunGenerate(const GenerateOptions& options);
 
 struct EvalSupportOptions {
-  std::vector<std::string> kinds = {"box", "cylinder", "barrel", "mix"};
+  std::vector<std::string> kinds = kPileKinds;
   std::vector<int> sizes = {10, 25, 50, 100};
   int piles = 10;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
@@ -96,7 +99,7 @@ int RunEvalRefine(const EvalRefineOptions& options);
 
 struct EvalDecideOptions {
   std::vector<std::string> models;  ///< classifiers to compare (pilesafe train)
-  std::vector<std::string> kinds = {"box", "cylinder", "barrel", "mix"};
+  std::vector<std::string> kinds = kPileKinds;
   int piles = 100;     ///< test piles per kind
   int objects = 20;    ///< per pile
   int detected = 5;    ///< m
@@ -146,7 +149,7 @@ struct OracleCommandOptions : SceneOptions {
 int RunOracle(const OracleCommandOptions& options);
 
 struct DatasetOptions {
-  std::vector<std::string> kinds = {"box", "cylinder", "barrel", "mix"};
+  std::vector<std::string> kinds = kPileKinds;
   int piles = 200;     ///< per kind
   int objects = 20;    ///< per pile
   int detected = 5;    ///< m, objects per incomplete detection

@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
   CLI::App* generate_cmd = app.add_subcommand(
       "generate", "Drop objects into a 20-foot container with Bullet until they rest; write the scene.");
   generate_cmd->add_option("--kind", generate.kind, "box, cylinder, barrel or mix")
-      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
   generate_cmd->add_option("--objects", generate.objects, "Number of objects, 1 to 100")
       ->check(CLI::Range(1, 100))
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
       "Labelled pairs for the ICSO support classifier: generated piles, a simulated Kinect scan each, incomplete "
       "detections from the visible layer, labels from the CSO cascade of the complete pile. Writes KIND.csv per kind.");
   dataset_cmd->add_option("--kinds", dataset.kinds, "Kinds of pile")
-      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
   dataset_cmd->add_option("--piles", dataset.piles, "Piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
   dataset_cmd->add_option("--objects", dataset.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
   CLI::App* eval_support_cmd = eval_cmd->add_subcommand(
       "support", "Support analysis against Bullet: precision and recall of would_move, dangerous errors, baselines.");
   eval_support_cmd->add_option("--kinds", eval_support.kinds, "Kinds of pile")
-      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
   eval_support_cmd->add_option("--sizes", eval_support.sizes, "Objects per pile")
       ->check(CLI::Range(1, 100))
@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
       "test piles: MSE of the chosen cost, classifier success and BER, Bullet's verdict on each choice.");
   eval_decide_cmd->add_option("--models", eval_decide.models, "Model files to compare")->required()->check(CLI::ExistingFile);
   eval_decide_cmd->add_option("--kinds", eval_decide.kinds, "Kinds of pile")
-      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
   eval_decide_cmd->add_option("--piles", eval_decide.piles, "Test piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
   eval_decide_cmd->add_option("--objects", eval_decide.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
@@ -335,7 +335,7 @@ int main(int argc, char** argv) {
   eval_refine_cmd->add_option("--sizes", eval_refine.sizes, "Objects per pile")->capture_default_str();
   eval_refine_cmd->add_option("--piles", eval_refine.piles, "Piles per size")->capture_default_str();
   eval_refine_cmd->add_option("--kind", eval_refine.kind, "Kind of pile")
-      ->check(CLI::IsMember({"box", "cylinder", "barrel", "mix"}))
+      ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
   eval_refine_cmd->add_option("--noise-t", eval_refine.noise_t, "σ of positions, metres")->capture_default_str();
   eval_refine_cmd->add_option("--noise-r-deg", eval_refine.noise_r_deg, "σ of angles, degrees")->capture_default_str();
