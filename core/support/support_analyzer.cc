@@ -16,9 +16,6 @@ namespace {
 
 double LengthScale(const ConvexPolyhedron& body) { return std::max(body.bounding_box().diagonal().norm() / 2.0, 1e-6); }
 
-// A normal-only push with its vertical part dropped (level_steep_pushes); |u_z| < 1.
-Eigen::Vector3d Level(const Eigen::Vector3d& u) { return Eigen::Vector3d(u.x(), u.y(), 0.0).normalized(); }
-
 bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
   return std::any_of(objects.begin(), objects.end(), [&](int y) { return flag[y]; });
 }
@@ -56,6 +53,12 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
+}
+
+Eigen::Vector3d SupportAnalyzer::Strictness::Push(const Eigen::Vector3d& n) const {
+  // A normal-only push with its vertical part dropped (level_steep_pushes); |n_z| < 1 there.
+  if (level_normal_only && NormalOnly(n)) return Eigen::Vector3d(n.x(), n.y(), 0.0).normalized();
+  return n;
 }
 
 std::vector<SupportAnalyzer::Strictness> SupportAnalyzer::CascadeModels(bool alone) const {
@@ -146,9 +149,8 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, c
       if (act && act->first == other) continue;
     }
     // n points from a to b: the other object pushes x away from itself.
-    Eigen::Vector3d push = contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W;
-    const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
-    if (normal_only && strictness.level_normal_only) push = Level(push);
+    const Eigen::Vector3d push = strictness.Push(contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W);
+    const bool normal_only = strictness.NormalOnly(contact.n_W);
     const double scale = is_static_[other] ? 1.0 : strictness.movable_friction;
     for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
@@ -201,8 +203,8 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       if (seen[k] || gone[contact.a] || gone[contact.b]) continue;
       seen[k] = true;
       // n points from a to b: a pushes b along n, and b pushes a back.
-      const bool normal_only = std::abs(contact.n_W.z()) < strictness.vertical_bound;
-      const Eigen::Vector3d push = normal_only && strictness.level_normal_only ? Level(contact.n_W) : contact.n_W;
+      const bool normal_only = strictness.NormalOnly(contact.n_W);
+      const Eigen::Vector3d push = strictness.Push(contact.n_W);
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
       const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;
       for (const auto& p : PointsOfAction(contact)) {

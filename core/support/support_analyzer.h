@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -149,6 +150,12 @@ class SupportAnalyzer {
     double vertical_bound = kVerticalPlaneBound;
     bool pressed_from_above = true;
     bool level_normal_only = false;  // normal-only pushes taken as horizontal
+
+    // Whether a contact with normal n carries normal force only.
+    bool NormalOnly(const Eigen::Vector3d& n) const { return std::abs(n.z()) < vertical_bound; }
+    // The direction in which a contact with normal n pushes along n: n itself, or levelled
+    // where it is normal-only and level_normal_only.
+    Eigen::Vector3d Push(const Eigen::Vector3d& n) const;
   };
   // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
   // (NeighbourhoodOf; objects outside it held).
