@@ -5,12 +5,15 @@
 #include <iterator>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/common/parallel_for.h"
 #include "core/geometry/shape.h"
 #include "core/sim/physics_world.h"
 #include "core/sim/pile_generator.h"
@@ -97,20 +100,30 @@ void TraceDangerous(const Scene& scene, const SupportAnalyzer& analyzer, int z, 
   }
 }
 
-// The piles of one kind and size, seeds options.seed + 1000 p; a pile that cannot be made
-// is skipped with a message on stderr (and missing from the count of piles).
+// The piles of one kind and size, seeds options.seed + 1000 p, generated on every core (each
+// in its own Bullet world; the same seed gives the same pile on any thread). A pile that
+// cannot be made is skipped with a message on stderr (and missing from the count of piles).
 std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects) {
+  std::vector<std::optional<Scene>> made(static_cast<size_t>(std::max(options.piles, 0)));
+  std::vector<std::string> failures(made.size());
+  ParallelFor(
+      static_cast<int>(made.size()),
+      [&](unsigned, int p) {
+        PileOptions pile;
+        pile.kind = kind;
+        pile.objects = objects;
+        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+        try {
+          made[p] = GeneratePile(pile);
+        } catch (const std::runtime_error& e) {
+          failures[p] = e.what();
+        }
+      },
+      std::thread::hardware_concurrency());
   std::vector<Scene> piles;
-  for (int p = 0; p < options.piles; ++p) {
-    PileOptions pile;
-    pile.kind = kind;
-    pile.objects = objects;
-    pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-    try {
-      piles.push_back(GeneratePile(pile));
-    } catch (const std::runtime_error& e) {
-      fmt::print(stderr, "eval support: skipped a pile: {}\n", e.what());
-    }
+  for (size_t p = 0; p < made.size(); ++p) {
+    if (made[p]) piles.push_back(std::move(*made[p]));
+    else fmt::print(stderr, "eval support: skipped a pile: {}\n", failures[p]);
   }
   return piles;
 }
@@ -180,12 +193,13 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
     fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} | {:>8} {:>8} "
-               "{:>7}\n",
+               "{:>7} {:>7}\n",
                "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found",
-               "alone", "ACT-only", "found", "topmost", "unstable", "fragile", "refused");
+               "alone", "ACT-only", "found", "topmost", "unstable", "fragile", "refused", "seconds");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
+      const auto row_start = std::chrono::steady_clock::now();
       Score pilesafe, robust, accepted, alone, act_only, topmost;
       int unstable = 0, fragile_objects = 0, piles = 0, refused = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
@@ -266,6 +280,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
           act_only.Add(without(ObjectsAbove(z, act, is_static), creeping), moved);
         }
       }
+      const double row_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_start).count();
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
                       {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
                       {"bound_outside_pushes", options.bound_outside_pushes}, {"unpressed_rest", options.unpressed_rest},
@@ -273,14 +288,15 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                       {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()},
                       {"pilesafe_accepted", accepted.Json()}, {"alone", alone.Json()},
                       {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable},
-                      {"fragile_objects", fragile_objects}, {"refused_piles", refused}});
+                      {"fragile_objects", fragile_objects}, {"refused_piles", refused},
+                      {"seconds", row_seconds}});
       if (!options.json) {
         fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
-                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% | {:>8} {:>8} {:>7}\n",
+                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
                    kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
                    100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(),
                    100 * pilesafe.safe_found(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
-                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), unstable, fragile_objects, refused);
+                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), unstable, fragile_objects, refused, row_seconds);
         std::fflush(stdout);
       }
     }
