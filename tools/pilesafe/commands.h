@@ -65,7 +65,9 @@ int RunGenerate(const GenerateOptions& options);
 struct EvalSupportOptions {
   std::vector<std::string> kinds = kPileKinds;
   std::vector<int> sizes = {10, 25, 50, 100};
-  int piles = 10;
+  /// 4 piles a kind and size: the default protocol (16 rows, 1,120 removals) must finish
+  /// within 45 min on the 2-core machine; 10 piles take about twice the time (README).
+  int piles = 4;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
   unsigned long long seed = 1;
   bool analysis_only = false;  ///< thesis Table 5.4: counts and times, no physics

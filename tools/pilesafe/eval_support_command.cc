@@ -1,6 +1,7 @@
 // pilesafe eval support: the support analysis against Bullet physics on generated piles.
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <iostream>
 #include <iterator>
 #include <map>
@@ -248,6 +249,11 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         if (std::find(removals.begin(), removals.end(), top) == removals.end()) runs.push_back(top);
         OracleOptions oracle;
         oracle.physics.friction = scene.friction_max;
+        // The jittered baselines (below) run beside the removals, so that no core idles
+        // while the last of either finishes.
+        auto jittered = std::async(std::launch::async, [&] {
+          return FragileObjects(scene.objects, kFragileJitter, kFragileRuns, scene.generator->seed, oracle);
+        });
         const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
         // Objects that move with nothing removed say nothing about support: left out. Nor,
         // in the robust count, do those that move from poses jittered by 0.1 mm: any jolt tips
@@ -255,7 +261,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         const std::set<int> creeping(physics.front().moved.begin(), physics.front().moved.end());
         unstable += static_cast<int>(creeping.size());
         std::set<int> fragile = creeping;
-        for (int i : FragileObjects(scene.objects, kFragileJitter, kFragileRuns, scene.generator->seed, oracle)) {
+        for (int i : jittered.get()) {
           if (fragile.insert(i).second) ++fragile_objects;
         }
         const auto without = [](const auto& objects, const std::set<int>& left_out) {

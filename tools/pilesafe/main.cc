@@ -272,8 +272,13 @@ int main(int argc, char** argv) {
   eval_support_cmd->add_option("--sizes", eval_support.sizes, "Objects per pile")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  eval_support_cmd->add_option("--piles", eval_support.piles, "Piles per kind and size")->capture_default_str();
-  eval_support_cmd->add_option("--max-removals", eval_support.max_removals, "Removals sampled per pile")
+  eval_support_cmd->add_option("--piles", eval_support.piles, "Piles per kind and size, seeds SEED + 1000 p")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  eval_support_cmd
+      ->add_option("--max-removals", eval_support.max_removals,
+                   "Removals tried per pile; a pile with more movable objects has this many sampled")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   eval_support_cmd->add_option("--seed", eval_support.seed, "First seed")->capture_default_str();
   eval_support_cmd
