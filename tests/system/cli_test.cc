@@ -187,6 +187,7 @@ TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
   const auto& row = rows[0];
   EXPECT_EQ(row["kind"], "box");
   EXPECT_EQ(row["piles"], 1);
+  EXPECT_TRUE(row["seconds"].is_number()) << "each row says how long it took";
   const auto& pilesafe = row["pilesafe"];
   EXPECT_EQ(pilesafe["removals"], 6) << "every object of a pile this small";
   EXPECT_EQ(row["act_only"]["removals"], 6);
@@ -199,6 +200,10 @@ TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
   EXPECT_EQ(tyre.exit_code, 2);
   EXPECT_EQ(tyre.out, "") << "refused before any row";
   EXPECT_NE(tyre.err.find("tyre"), std::string::npos) << tyre.err;
+  const RunResult no_piles = Pilesafe("eval support --kinds box --sizes 6 --piles 0");
+  EXPECT_EQ(no_piles.exit_code, 2);
+  EXPECT_EQ(no_piles.out, "") << "refused before any row";
+  EXPECT_NE(no_piles.err.find("--piles"), std::string::npos) << no_piles.err;
 }
 
 TEST(CliTest, RefineLeavesNoOverlap) {
