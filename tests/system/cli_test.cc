@@ -192,7 +192,10 @@ TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
   EXPECT_EQ(pilesafe["removals"], 6) << "every object of a pile this small";
   EXPECT_EQ(row["act_only"]["removals"], 6);
   EXPECT_EQ(row["topmost"]["removals"], 1);
+  EXPECT_EQ(row["decided"]["removals"], 1) << "decide's one choice on the one pile";
   EXPECT_LE(pilesafe["dangerous"].get<int>(), pilesafe["called_safe"].get<int>());
+  // Every removal was tried, the choice among them: it errs only where pilesafe does.
+  EXPECT_LE(row["decided"]["dangerous"].get<int>(), pilesafe["dangerous"].get<int>());
   // A consistent pile: decide accepts it, so the accepted score is the whole score.
   EXPECT_EQ(row["refused_piles"], 0);
   EXPECT_EQ(row["pilesafe_accepted"], pilesafe);

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/parallel_for.h"
+#include "core/decide/cso_decision.h"
 #include "core/geometry/shape.h"
 #include "core/sim/physics_world.h"
 #include "core/sim/pile_generator.h"
@@ -193,15 +194,15 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} | {:>8} {:>8} "
-               "{:>7} {:>7}\n",
+    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} {:>8} | {:>8} "
+               "{:>8} {:>7} {:>7}\n",
                "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found",
-               "alone", "ACT-only", "found", "topmost", "unstable", "fragile", "refused", "seconds");
+               "alone", "ACT-only", "found", "topmost", "decided", "unstable", "fragile", "refused", "seconds");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
       const auto row_start = std::chrono::steady_clock::now();
-      Score pilesafe, robust, accepted, alone, act_only, topmost;
+      Score pilesafe, robust, accepted, alone, act_only, topmost, decided;
       int unstable = 0, fragile_objects = 0, piles = 0, refused = 0;
       for (Scene& scene : GeneratePiles(options, kind, n)) {
         ++piles;
@@ -244,9 +245,19 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         const int top = *std::max_element(movable.begin(), movable.end(), [&](int a, int b) {
           return analyzer.polyhedra()[a].centroid().z() < analyzer.polyhedra()[b].centroid().z();
         });
+        // What pilesafe decide would have the arm remove: its first-ranked object (none on a
+        // refused pile), the counterpart of the topmost baseline's one removal.
+        std::optional<int> choice;
+        if (!inconsistency) {
+          std::vector<std::string> ids;
+          for (const auto& o : scene.objects) ids.push_back(o.id);
+          choice = DecideCso(analyzer, ids).ranking.front().object;
+        }
         std::vector<int> runs = {-1};
         runs.insert(runs.end(), removals.begin(), removals.end());
-        if (std::find(removals.begin(), removals.end(), top) == removals.end()) runs.push_back(top);
+        for (const std::optional<int> extra : {std::optional<int>(top), choice}) {
+          if (extra && std::find(runs.begin(), runs.end(), *extra) == runs.end()) runs.push_back(*extra);
+        }
         OracleOptions oracle;
         oracle.physics.friction = scene.friction_max;
         // The jittered baselines (below) run beside the removals, so that no core idles
@@ -274,9 +285,10 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         for (size_t k = 1; k < physics.size(); ++k) {
           const int z = physics[k].removed;
           const std::set<int> moved = without(physics[k].moved, creeping);
-          if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
-          if (k > removals.size()) continue;     // the topmost run only served the baseline
           const auto would_move = analyzer.WouldMove(z);
+          if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
+          if (z == choice) decided.Add(without(would_move, creeping), moved);
+          if (k > removals.size()) continue;  // runs beyond the sample only served those two
           if (pilesafe.Add(without(would_move, creeping), moved) && options.trace) {
             TraceDangerous(scene, analyzer, z, moved, oracle);
           }
@@ -293,16 +305,17 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                       {"level_steep_pushes", options.level_steep_pushes},
                       {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()},
                       {"pilesafe_accepted", accepted.Json()}, {"alone", alone.Json()},
-                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"unstable_objects", unstable},
+                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"decided", decided.Json()},
+                      {"unstable_objects", unstable},
                       {"fragile_objects", fragile_objects}, {"refused_piles", refused},
                       {"seconds", row_seconds}});
       if (!options.json) {
         fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
-                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
+                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% {:>7.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
                    kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
                    100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(),
                    100 * pilesafe.safe_found(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
-                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), unstable, fragile_objects, refused, row_seconds);
+                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), 100 * decided.dangerous_rate(), unstable, fragile_objects, refused, row_seconds);
         std::fflush(stdout);
       }
     }
@@ -314,7 +327,8 @@ int RunEvalSupport(const EvalSupportOptions& options) {
     fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried.\n"
                "found: of the removals that move nothing in physics, the share called safe.\n"
                "(alone: the thesis' statics, each object with its neighbours held).\n"
-               "(topmost: of the piles, its one removal). unstable: objects that moved with nothing removed,\n"
+               "(topmost: of the piles, its one removal; decided: of the piles not refused, the one removal\n"
+               "pilesafe decide ranks first). unstable: objects that moved with nothing removed,\n"
                "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
                "by {} mm ({} runs), also left out of robust (pilesafe's dangerous errors without them).\n"
                "refused: piles with an object our statics cannot hold with nothing removed, which pilesafe\n"
