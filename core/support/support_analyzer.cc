@@ -103,6 +103,13 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
   return strictness;
 }
 
+bool SupportAnalyzer::NormalOnly(const Contact& contact, const Strictness& strictness) const {
+  if (!strictness.NormalOnly(contact.n_W)) return false;
+  // A wall's friction, but not where the steep rule makes the contact normal-only.
+  const bool wall = is_static_[contact.a] || is_static_[contact.b];
+  return !(options_.wall_friction && wall && strictness.vertical_bound <= kVerticalPlaneBound);
+}
+
 std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& contact) const {
   if (!options_.single_point_of_action) return contact.points_W;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -150,7 +157,7 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, c
     }
     // n points from a to b: the other object pushes x away from itself.
     const Eigen::Vector3d push = strictness.Push(contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W);
-    const bool normal_only = strictness.NormalOnly(contact.n_W);
+    const bool normal_only = NormalOnly(contact, strictness);
     const double scale = is_static_[other] ? 1.0 : strictness.movable_friction;
     for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
@@ -203,7 +210,7 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       if (seen[k] || gone[contact.a] || gone[contact.b]) continue;
       seen[k] = true;
       // n points from a to b: a pushes b along n, and b pushes a back.
-      const bool normal_only = strictness.NormalOnly(contact.n_W);
+      const bool normal_only = NormalOnly(contact, strictness);
       const Eigen::Vector3d push = strictness.Push(contact.n_W);
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
       const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;

@@ -65,11 +65,17 @@ struct SupportOptions {
   /// with steep_normal_only > kVerticalPlaneBound. Checked on generated piles against the
   /// removal oracle (README).
   bool level_steep_pushes = true;
+  /// Friction on the (near-)vertical planes of contacts with static objects, such as the
+  /// container's walls, where DESIGN.md's model gives normal force only. Proposition 5.1
+  /// leaves ACT unidentified on such a plane, but a static object's side is known: it
+  /// acts, it is never supported. Off by default (DESIGN.md's model); an experiment on the
+  /// piles that model refuses (README).
+  bool wall_friction = false;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false, false};
+    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false, false, false};
   }
 };
 
@@ -160,6 +166,8 @@ class SupportAnalyzer {
   // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
   // (NeighbourhoodOf; objects outside it held).
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, const Strictness& strictness) const;
+  // Whether a contact carries normal force only under `strictness` (wall_friction aside).
+  bool NormalOnly(const Contact& contact, const Strictness& strictness) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
   // `loaded`, when given and at rest: the contacts whose forces in the solution are not zero.

@@ -77,6 +77,7 @@ struct EvalSupportOptions {
   bool bound_outside_pushes = SupportOptions{}.bound_outside_pushes;  ///< the joint equilibria's bounds
   bool unpressed_rest = SupportOptions{}.unpressed_rest;  ///< the cascade's rule on pushes from above
   bool level_steep_pushes = SupportOptions{}.level_steep_pushes;  ///< the steep rule's pushes horizontal
+  bool wall_friction = SupportOptions{}.wall_friction;  ///< friction on static objects' vertical planes
   bool trace = false;  ///< describe every dangerous case on stderr
   bool json = false;
 };

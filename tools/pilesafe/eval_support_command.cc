@@ -216,7 +216,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
                                        {scene.contact_tolerance, scene.friction_max, options.joint_hops,
                                         options.friction_margin, options.steep_normal_only, false,
                                         options.bound_outside_pushes, options.unpressed_rest,
-                                        options.level_steep_pushes},
+                                        options.level_steep_pushes, options.wall_friction},
                                        masses);
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
         const SupportAnalyzer analyzer_alone(polyhedra, is_static,
@@ -302,7 +302,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
       rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
                       {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
                       {"bound_outside_pushes", options.bound_outside_pushes}, {"unpressed_rest", options.unpressed_rest},
-                      {"level_steep_pushes", options.level_steep_pushes},
+                      {"level_steep_pushes", options.level_steep_pushes}, {"wall_friction", options.wall_friction},
                       {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()},
                       {"pilesafe_accepted", accepted.Json()}, {"alone", alone.Json()},
                       {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"decided", decided.Json()},

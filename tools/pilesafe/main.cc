@@ -308,6 +308,9 @@ int main(int argc, char** argv) {
       ->add_flag("--level-steep-pushes,!--no-level-steep-pushes", eval_support.level_steep_pushes,
                  "Where the steep rule makes a contact normal-only, its push is horizontal: it carries no weight "
                  "(default: on)");
+  eval_support_cmd->add_flag("--wall-friction", eval_support.wall_friction,
+                             "Contacts with static objects (the container's walls) carry friction on vertical "
+                             "planes too, where the design's statics gives normal force only (default: off)");
   eval_support_cmd->add_flag("--analysis-only", eval_support.analysis_only,
                              "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
   eval_support_cmd->add_flag("--trace", eval_support.trace,

@@ -173,4 +173,31 @@ TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
 }
 
 }  // namespace
+TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
+  // A box touching two fixed vertical walls, nothing under it. DESIGN.md's statics gives
+  // vertical planes normal force only, so it cannot rest there: inconsistent input. With
+  // friction on the walls' planes (wall_friction), their squeeze holds it.
+  const Scene scene = ParseSceneJson(R"({
+    "name": "box-gripped-between-two-walls", "friction_max": 0.8, "contact_tolerance": 0.002,
+    "complete": true, "objects": [
+      {"id": "left", "static": true, "shape": {"box": {"size": [0.2, 1, 1]}},
+       "pose": {"position": [-0.3, 0, 0.5], "orientation": [1, 0, 0, 0]}},
+      {"id": "right", "static": true, "shape": {"box": {"size": [0.2, 1, 1]}},
+       "pose": {"position": [0.3, 0, 0.5], "orientation": [1, 0, 0, 0]}},
+      {"id": "box", "shape": {"box": {"size": [0.4, 0.3, 0.3]}},
+       "pose": {"position": [0, 0, 0.5], "orientation": [1, 0, 0, 0]}}]})",
+                                     "gripped");
+  const auto inconsistency = Analyse(scene, Defaults(scene)).FindInconsistency();
+  ASSERT_TRUE(inconsistency.has_value());
+  EXPECT_EQ(inconsistency->object, Index(scene, "box"));
+  SupportOptions walls = Defaults(scene);
+  walls.wall_friction = true;
+  EXPECT_FALSE(Analyse(scene, walls).FindInconsistency().has_value());
+  // Only a static object's side: between two movable boards (held) the box still falls.
+  Scene boards = scene;
+  for (auto& o : boards.objects) o.is_static = false;
+  const std::vector<bool> none(boards.objects.size(), false);
+  EXPECT_FALSE(Analyse(boards, walls).CheckObject(Index(boards, "box"), none).at_rest);
+}
+
 }  // namespace pilesafe
