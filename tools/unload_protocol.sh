@@ -4,9 +4,10 @@
 #
 #   tools/unload_protocol.sh [OBJECTS] [FIRST_SEED] [PILES] [KIND...]
 #       (defaults: 50 objects, seed 21, 3 piles, every kind; about 1.5 min a run on 2 cores)
+#   UNLOAD_ARGS="--wall-friction" tools/unload_protocol.sh ...   (options for every run)
 #
 # Piles go to build/unload/KIND_OBJECTS_SEED.json (kept, so a rerun reuses them), each
-# run's steps to build/unload/KIND_OBJECTS_SEED.POLICY.txt.
+# run's steps to build/unload/KIND_OBJECTS_SEED.POLICY[UNLOAD_ARGS].txt.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 pilesafe="${PILESAFE:-$here/build/release/tools/pilesafe/pilesafe}"  # or another build
@@ -15,6 +16,8 @@ objects="${1:-50}" first="${2:-21}" piles="${3:-3}"
 shift $(( $# < 3 ? $# : 3 ))
 kinds=("$@")
 (( ${#kinds[@]} )) || kinds=(box cylinder barrel mix)
+read -r -a extra <<< "${UNLOAD_ARGS:-}"
+tag="$(tr -d ' -' <<< "${UNLOAD_ARGS:-}")"
 work="$here/build/unload"
 mkdir -p "$work"
 for kind in "${kinds[@]}"; do
@@ -22,11 +25,11 @@ for kind in "${kinds[@]}"; do
     pile="$work/${kind}_${objects}_${seed}.json"
     [[ -f "$pile" ]] || "$pilesafe" generate --kind "$kind" --objects "$objects" --seed "$seed" -o "$pile" > /dev/null
     for policy in pilesafe topmost; do
-      steps="$work/${kind}_${objects}_${seed}.$policy.txt"
-      "$pilesafe" unload "$pile" --policy "$policy" > "$steps"
+      steps="$work/${kind}_${objects}_${seed}.$policy${tag:+.$tag}.txt"
+      "$pilesafe" unload "$pile" --policy "$policy" "${extra[@]}" > "$steps"
       # Removals that moved something although the policy expected nothing to move.
       unexpected=$(grep -c "expected cost 0 .*physics: moved" "$steps" || true)
-      echo "$kind $objects seed $seed: $(tail -n 1 "$steps" | cut -d';' -f1-2); $unexpected unexpected"
+      echo "$kind $objects seed $seed ${UNLOAD_ARGS:-}: $(tail -n 1 "$steps" | cut -d';' -f1-2); $unexpected unexpected"
     done
   done
 done

@@ -57,7 +57,8 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& opt
   return out;
 }
 
-SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const IcsoInputs& icso) {
+SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const IcsoInputs& icso,
+                             const CsoSettings& cso) {
   const auto start = std::chrono::steady_clock::now();
   SupportGraph graph;
   auto polyhedra = ValidPolyhedra(scene, source, &graph.status, &graph.reason);
@@ -86,8 +87,9 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     return graph;
   }
   std::vector<double> masses = ObjectMasses(scene.objects, *polyhedra);
-  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static, {scene.contact_tolerance, scene.friction_max},
-                           std::move(masses));
+  SupportOptions options{scene.contact_tolerance, scene.friction_max};
+  options.wall_friction = cso.wall_friction;
+  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static, options, std::move(masses));
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {
     graph.status = StageStatus::kInconsistent;

@@ -77,12 +77,19 @@ struct IcsoInputs {
   const std::vector<Eigen::Vector3f>* cloud_W = nullptr;  ///< the detection's scan, world frame
 };
 
+/// How the complete-set (CSO) analysis departs from DESIGN.md's statics: experiments, none
+/// by default.
+struct CsoSettings {
+  bool wall_friction = false;  ///< SupportOptions::wall_friction
+};
+
 /// Validates the scene and analyses its support. A complete scene gets the CSO analysis:
 /// status kInconsistent when objects penetrate by more than ε or one cannot rest at all. An
 /// incomplete one (ICSO, thesis §5.3) gets the classifier's P(SUPP(a, b)) for every ordered
 /// pair of detected movable objects, as relations with that probability; kInvalid when no
 /// classifier or no point cloud is given. kInvalid for a scene that breaks the rules.
-SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const IcsoInputs& icso = {});
+SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const IcsoInputs& icso = {},
+                             const CsoSettings& cso = {});
 
 struct CandidateRanking {
   StageStatus status = StageStatus::kOk;

@@ -119,6 +119,7 @@ struct UnloadCommandOptions {
   std::string scene_path;
   CellOptions cell;
   std::string model;  ///< ICSO classifier for incomplete detections; empty: the shipped default
+  bool wall_friction = false;  ///< the CSO analysis with friction on the walls (CsoSettings)
   UnloadOptions loop;
   bool json = false;
 };

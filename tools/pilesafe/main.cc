@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
   add_unload_options(unload_cmd, &unload);
   unload_cmd->add_option("--model", unload.model, "Support classifier for incomplete detections (default: the shipped one)")
       ->check(CLI::ExistingFile);
+  unload_cmd->add_flag("--wall-friction", unload.wall_friction,
+                       "The complete-set analysis with friction on the container walls' vertical planes, where "
+                       "the design's statics gives normal force only (default: off)");
   CellCommandOptions cell;
   CLI::App* cell_cmd = app.add_subcommand(
       "cell", "The simulated cell over DDS: publishes detections, takes pilesafed's candidates, removes in Bullet.");

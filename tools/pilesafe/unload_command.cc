@@ -25,13 +25,13 @@ ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<s
 }
 
 std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t scan_id, const RefineOptions& refine,
-                                           const IcsoInputs& icso) {
+                                           const IcsoInputs& icso, const CsoSettings& cso) {
   const auto start = std::chrono::steady_clock::now();
   const std::string scan = "scan " + std::to_string(scan_id);
   const RefineStageResult refined = RunRefineStage(detection, refine, scan);
   SupportGraph graph;
   if (refined.status == StageStatus::kOk) {
-    graph = RunSupportStage(refined.scene, scan, icso);
+    graph = RunSupportStage(refined.scene, scan, icso, cso);
   } else {
     graph.status = refined.status;
     graph.reason = refined.reason;
@@ -56,7 +56,8 @@ int RunUnload(const UnloadCommandOptions& options) {
   const auto decide = [&](const Scene& detection, std::uint64_t scan) {
     std::vector<Eigen::Vector3f> cloud_W;
     if (cell.last_scan() != nullptr) cloud_W = ScanPointsInWorld(cell.last_scan()->points_S, DefaultSensorPose());
-    return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W});
+    return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W},
+                          {options.wall_friction});
   };
   const auto result = RunUnloadLoop(cell, decide, loop);
   if (options.json) std::cout << result.dump(2) << "\n";

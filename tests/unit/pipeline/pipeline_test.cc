@@ -1,6 +1,7 @@
 #include "core/pipeline/pipeline.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +46,16 @@ TEST(PipelineTest, RefinementMovesASunkObjectOutAndKeepsItsOrientation) {
   EXPECT_EQ(refined.scene.objects[3].pose.q_WB.coeffs(), scene.objects[3].pose.q_WB.coeffs());
   EXPECT_EQ(RunSupportStage(refined.scene, "stack").status, StageStatus::kOk);
   EXPECT_EQ(RunSupportStage(scene, "stack").status, StageStatus::kInconsistent);
+}
+
+TEST(PipelineTest, WallFrictionIsTheCallersChoice) {
+  // A box gripped between two walls is inconsistent under DESIGN.md's statics, and rests
+  // with friction on the walls (SupportAnalyzerTest has the mechanism).
+  const Scene scene = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "box_gripped_between_walls.json");
+  const SupportGraph strict = RunSupportStage(scene, "gripped");
+  EXPECT_EQ(strict.status, StageStatus::kInconsistent);
+  EXPECT_NE(strict.reason.find("\"box\""), std::string::npos) << strict.reason;
+  EXPECT_EQ(RunSupportStage(scene, "gripped", {}, {.wall_friction = true}).status, StageStatus::kOk);
 }
 
 TEST(PipelineTest, InvalidAndIncompleteScenesGetTheirStatusAndReason) {

@@ -177,16 +177,7 @@ TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   // A box touching two fixed vertical walls, nothing under it. DESIGN.md's statics gives
   // vertical planes normal force only, so it cannot rest there: inconsistent input. With
   // friction on the walls' planes (wall_friction), their squeeze holds it.
-  const Scene scene = ParseSceneJson(R"({
-    "name": "box-gripped-between-two-walls", "friction_max": 0.8, "contact_tolerance": 0.002,
-    "complete": true, "objects": [
-      {"id": "left", "static": true, "shape": {"box": {"size": [0.2, 1, 1]}},
-       "pose": {"position": [-0.3, 0, 0.5], "orientation": [1, 0, 0, 0]}},
-      {"id": "right", "static": true, "shape": {"box": {"size": [0.2, 1, 1]}},
-       "pose": {"position": [0.3, 0, 0.5], "orientation": [1, 0, 0, 0]}},
-      {"id": "box", "shape": {"box": {"size": [0.4, 0.3, 0.3]}},
-       "pose": {"position": [0, 0, 0.5], "orientation": [1, 0, 0, 0]}}]})",
-                                     "gripped");
+  const Scene scene = ReadSceneFile(kData / "box_gripped_between_walls.json");
   const auto inconsistency = Analyse(scene, Defaults(scene)).FindInconsistency();
   ASSERT_TRUE(inconsistency.has_value());
   EXPECT_EQ(inconsistency->object, Index(scene, "box"));
