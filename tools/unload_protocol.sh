@@ -5,6 +5,7 @@
 #   tools/unload_protocol.sh [OBJECTS] [FIRST_SEED] [PILES] [KIND...]
 #       (defaults: 50 objects, seed 21, 3 piles, every kind; about 1.5 min a run on 2 cores)
 #   UNLOAD_ARGS="--wall-friction" tools/unload_protocol.sh ...   (options for every run)
+#   POLICIES="pilesafe" tools/unload_protocol.sh ...              (default: pilesafe topmost)
 #
 # Piles go to build/unload/KIND_OBJECTS_SEED.json (kept, so a rerun reuses them), each
 # run's steps to build/unload/KIND_OBJECTS_SEED.POLICY[UNLOAD_ARGS].txt.
@@ -24,7 +25,7 @@ for kind in "${kinds[@]}"; do
   for (( seed = first; seed < first + piles; ++seed )); do
     pile="$work/${kind}_${objects}_${seed}.json"
     [[ -f "$pile" ]] || "$pilesafe" generate --kind "$kind" --objects "$objects" --seed "$seed" -o "$pile" > /dev/null
-    for policy in pilesafe topmost; do
+    for policy in ${POLICIES:-pilesafe topmost}; do
       steps="$work/${kind}_${objects}_${seed}.$policy${tag:+.$tag}.txt"
       "$pilesafe" unload "$pile" --policy "$policy" "${extra[@]}" > "$steps"
       # Removals that moved something although the policy expected nothing to move.
