@@ -166,7 +166,7 @@ class SupportAnalyzer {
   // CheckObject (the default Strictness), and the joint equilibrium of a neighbourhood
   // (NeighbourhoodOf; objects outside it held).
   EquilibriumResult Alone(int x, const std::vector<bool>& gone, const Strictness& strictness) const;
-  // Whether a contact carries normal force only under `strictness` (wall_friction aside).
+  // Whether a contact carries normal force only, under `strictness` and wall_friction.
   bool NormalOnly(const Contact& contact, const Strictness& strictness) const;
   // The points where a contact pushes: its point-set, or its centroid (single_point_of_action).
   std::vector<Eigen::Vector3d> PointsOfAction(const Contact& contact) const;
