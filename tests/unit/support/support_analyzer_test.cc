@@ -1,5 +1,6 @@
 // The cascade of the support analysis on hand-built scenes: joint equilibrium, the friction
-// margin, the thesis' point of action, and independence of the order of the objects.
+// margin, the thesis' point of action, friction on the walls, and independence of the order
+// of the objects.
 #include "core/support/support_analyzer.h"
 
 #include <algorithm>
@@ -172,7 +173,6 @@ TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
   EXPECT_FALSE(Analyse(scene, thesis).CheckObject(top, none).at_rest);
 }
 
-}  // namespace
 TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   // A box touching two fixed vertical walls, nothing under it. DESIGN.md's statics gives
   // vertical planes normal force only, so it cannot rest there: inconsistent input. With
@@ -191,4 +191,5 @@ TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   EXPECT_FALSE(Analyse(boards, walls).CheckObject(Index(boards, "box"), none).at_rest);
 }
 
+}  // namespace
 }  // namespace pilesafe
