@@ -249,6 +249,25 @@ TEST(CliTest, UnloadEmptiesThePileAndPhysicsConfirmsNothingMoved) {
   EXPECT_TRUE(json["totals"]["stopped"].is_null());
 }
 
+TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
+  // Under DESIGN.md's statics the gripped box cannot rest: every scan is refused, the loop
+  // stops, and the detection it stopped on is left for pilesafe support to examine.
+  const std::string stop = (std::filesystem::temp_directory_path() / "pilesafe_cli_stop.json").string();
+  std::filesystem::remove(stop);
+  const RunResult run = Pilesafe("unload --json --save-stop " + stop + " " + (kData / "box_gripped_between_walls.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["totals"]["removed"], 0);
+  EXPECT_NE(json["totals"]["stopped"].get<std::string>().find(stop), std::string::npos) << run.out;
+  const RunResult support = Pilesafe("support " + stop);
+  EXPECT_NE(support.exit_code, 0);
+  EXPECT_NE(support.err.find("\"box\" cannot rest"), std::string::npos) << support.err;
+  // With friction on the walls the box is explained, and taken out.
+  const RunResult walls = Pilesafe("unload --json --wall-friction " + (kData / "box_gripped_between_walls.json").string());
+  ASSERT_EQ(walls.exit_code, 0) << walls.err;
+  EXPECT_EQ(nlohmann::json::parse(walls.out)["totals"]["removed"], 1) << walls.out;
+}
+
 TEST(CliTest, UnloadTopmostKnocksThePlankOverWherePilesafeDoesNot) {
   const RunResult run = Pilesafe("unload --json --policy topmost " + (kData / "plank_on_tall_box.json").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;

@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
     command->add_option("--seed", o->cell.seed, "Seed of the detections' noise and the random policy")
         ->capture_default_str();
     command->add_option("--max-steps", o->loop.max_steps, "Stop after this many removals")->capture_default_str();
+    command->add_option("--save-stop", o->loop.stop_scene_path,
+                        "When the loop stops for want of a ranking, write the last detection to this scene file");
     command->add_flag("--json", o->json, "Print one JSON document on stdout");
   };
   UnloadCommandOptions unload;

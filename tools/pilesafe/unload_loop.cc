@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "core/io/scene_io.h"
+
 namespace pilesafe::cli {
 
 nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide, const UnloadOptions& options,
@@ -29,8 +31,9 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     const bool needs_ranking = options.policy == "pilesafe";
     std::optional<ScanDecision> decision;
     int detected = 0;
+    Scene detection;
     for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
-      const Scene detection = cell.Detect();
+      detection = cell.Detect();
       detected = static_cast<int>(std::count_if(detection.objects.begin(), detection.objects.end(),
                                                 [](const SceneObject& o) { return !o.is_static; }));
       decision = decide(detection, ++scan);
@@ -48,6 +51,10 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     }
     if (!decision) {
       stopped = fmt::format("no ranking after {} scans in a row", options.max_rescans + 1);
+      if (!options.stop_scene_path.empty()) {
+        WriteSceneFile(detection, options.stop_scene_path);
+        stopped += "; the last detection is in " + options.stop_scene_path;
+      }
       break;
     }
     latencies.push_back(decision->latency_ms);

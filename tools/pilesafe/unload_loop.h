@@ -36,6 +36,9 @@ struct UnloadOptions {
   int max_rescans = 3;  ///< per step, when a scan gets no ranking (policy pilesafe only)
   std::uint64_t seed = 1;  ///< the random policy's choices
   bool print = true;       ///< one line per step on stdout, and the totals
+  /// When the loop stops for want of a ranking, the last detection is written here (a scene
+  /// file, to examine with pilesafe support); empty: not written.
+  std::string stop_scene_path;
 };
 
 /// Unloads the cell's pile until it is empty: scan, decide, remove the policy's choice in
