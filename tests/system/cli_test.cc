@@ -262,6 +262,13 @@ TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
   const RunResult support = Pilesafe("support " + stop);
   EXPECT_NE(support.exit_code, 0);
   EXPECT_NE(support.err.find("\"box\" cannot rest"), std::string::npos) << support.err;
+  // A file that cannot be written is reported, and the loop's report is still printed.
+  const RunResult unwritable =
+      Pilesafe("unload --json --save-stop /nonexistent/stop.json " + (kData / "box_gripped_between_walls.json").string());
+  ASSERT_EQ(unwritable.exit_code, 0) << unwritable.err;
+  EXPECT_NE(nlohmann::json::parse(unwritable.out)["totals"]["stopped"].get<std::string>().find("not saved"),
+            std::string::npos)
+      << unwritable.out;
   // With friction on the walls the box is explained, and taken out.
   const RunResult walls = Pilesafe("unload --json --wall-friction " + (kData / "box_gripped_between_walls.json").string());
   ASSERT_EQ(walls.exit_code, 0) << walls.err;

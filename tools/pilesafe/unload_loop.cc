@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <random>
 
 #include <fmt/format.h>
@@ -52,8 +53,13 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     if (!decision) {
       stopped = fmt::format("no ranking after {} scans in a row", options.max_rescans + 1);
       if (!options.stop_scene_path.empty()) {
-        WriteSceneFile(detection, options.stop_scene_path);
-        stopped += "; the last detection is in " + options.stop_scene_path;
+        // A file that cannot be written must not cost the loop's report.
+        try {
+          WriteSceneFile(detection, options.stop_scene_path);
+          stopped += "; the last detection is in " + options.stop_scene_path;
+        } catch (const std::exception& e) {
+          stopped += fmt::format("; the last detection was not saved ({})", e.what());
+        }
       }
       break;
     }
