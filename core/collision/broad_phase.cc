@@ -5,13 +5,11 @@
 
 namespace pilesafe {
 
-std::vector<std::pair<int, int>> FindOverlappingBoxes(const std::vector<Eigen::AlignedBox3d>& boxes,
-                                                      double margin) {
+std::vector<std::pair<int, int>> FindOverlappingBoxes(const std::vector<Eigen::AlignedBox3d>& boxes, double margin) {
   const int n = static_cast<int>(boxes.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int i, int j) { return boxes[i].min().x() < boxes[j].min().x(); });
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return boxes[i].min().x() < boxes[j].min().x(); });
 
   const auto overlaps = [&](int i, int j) {
     for (int k = 1; k < 3; ++k) {
@@ -36,8 +34,7 @@ std::vector<std::pair<int, int>> FindOverlappingBoxes(const std::vector<Eigen::A
   return pairs;
 }
 
-std::vector<std::pair<int, int>> FindNearbyPairs(const std::vector<ConvexPolyhedron>& polyhedra,
-                                                 double margin) {
+std::vector<std::pair<int, int>> FindNearbyPairs(const std::vector<ConvexPolyhedron>& polyhedra, double margin) {
   std::vector<Eigen::AlignedBox3d> boxes;
   boxes.reserve(polyhedra.size());
   for (const auto& p : polyhedra) boxes.push_back(p.bounding_box());

@@ -16,7 +16,6 @@ std::vector<std::pair<int, int>> FindOverlappingBoxes(const std::vector<Eigen::A
                                                       double margin = 0.0);
 
 /// FindOverlappingBoxes over the polyhedra's bounding boxes.
-std::vector<std::pair<int, int>> FindNearbyPairs(const std::vector<ConvexPolyhedron>& polyhedra,
-                                                 double margin = 0.0);
+std::vector<std::pair<int, int>> FindNearbyPairs(const std::vector<ConvexPolyhedron>& polyhedra, double margin = 0.0);
 
 }  // namespace pilesafe

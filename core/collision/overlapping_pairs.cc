@@ -7,8 +7,7 @@
 namespace pilesafe {
 
 std::vector<OverlappingPair> FindOverlappingPairs(const std::vector<ConvexPolyhedron>& polyhedra,
-                                                  const std::vector<bool>& is_static,
-                                                  double tolerance) {
+                                                  const std::vector<bool>& is_static, double tolerance) {
   assert(is_static.size() == polyhedra.size());
   std::vector<OverlappingPair> out;
   for (const auto& [a, b] : FindNearbyPairs(polyhedra)) {

@@ -18,7 +18,6 @@ struct OverlappingPair {
 /// sweep-and-prune broad phase), sorted by (a, b). Pairs of two static objects are left out.
 /// @pre is_static.size() == polyhedra.size(), tolerance ≥ 0.
 std::vector<OverlappingPair> FindOverlappingPairs(const std::vector<ConvexPolyhedron>& polyhedra,
-                                                  const std::vector<bool>& is_static,
-                                                  double tolerance);
+                                                  const std::vector<bool>& is_static, double tolerance);
 
 }  // namespace pilesafe

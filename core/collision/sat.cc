@@ -50,8 +50,7 @@ bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop
 
 }  // namespace
 
-std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                                           double tolerance) {
+std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tolerance) {
   if (!a.bounding_box().intersects(b.bounding_box())) return std::nullopt;
   Best best;
   if (!VisitAxes(a, b, tolerance, &best)) return std::nullopt;

@@ -13,9 +13,9 @@ enum class SatAxisKind { kFaceOfA, kFaceOfB, kEdgeEdge };
 
 /// Inter-penetration of two convex polyhedra (thesis Algorithm 4.1, corrected).
 struct Penetration {
-  double depth = 0.0;              ///< depth of penetration (DOP), metres, > 0
-  Eigen::Vector3d mtv_W;           ///< minimum translation that moves `a` out of `b`; |mtv| = depth
-  Eigen::Vector3d axis_W;          ///< unit axis of least overlap from a towards b; mtv_W = −depth · axis_W
+  double depth = 0.0;      ///< depth of penetration (DOP), metres, > 0
+  Eigen::Vector3d mtv_W;   ///< minimum translation that moves `a` out of `b`; |mtv| = depth
+  Eigen::Vector3d axis_W;  ///< unit axis of least overlap from a towards b; mtv_W = −depth · axis_W
   SatAxisKind axis_kind = SatAxisKind::kFaceOfA;
 };
 
@@ -27,8 +27,8 @@ struct Penetration {
 /// edge family's direction of `b` (pairs that are parallel to within
 /// ConvexPolyhedron::kParallelTolerance are skipped: their axes are covered by the face
 /// normals), and so are pairs whose edges' arcs on the Gauss map do not cross (their axis
-/// is no face normal of the Minkowski difference). On each axis the overlap is the shorter of the two slides that pull the
-/// projections apart; the depth is the least overlap over all axes.
+/// is no face normal of the Minkowski difference). On each axis the overlap is the shorter of the two slides that pull
+/// the projections apart; the depth is the least overlap over all axes.
 ///
 /// Returns std::nullopt when the polyhedra are separated or touching, i.e. when some axis
 /// has an overlap ≤ `tolerance` (metres); the search stops at the first such axis.

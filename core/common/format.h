@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include <Eigen/Core>
 #include <fmt/format.h>
+#include <Eigen/Core>
 
 namespace pilesafe {
 

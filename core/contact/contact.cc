@@ -23,9 +23,8 @@ double Cross(const Point2& o, const Point2& a, const Point2& b) {
 
 // Convex hull, counter-clockwise, collinear points dropped (Andrew's monotone chain).
 std::vector<Point2> Hull2(std::vector<Point2> points) {
-  std::sort(points.begin(), points.end(), [](const Point2& p, const Point2& q) {
-    return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
-  });
+  std::sort(points.begin(), points.end(),
+            [](const Point2& p, const Point2& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); });
   if (points.size() < 3) return points;
   std::vector<Point2> hull(2 * points.size());
   size_t k = 0;
@@ -203,8 +202,7 @@ const char* ContactTypeName(ContactType type) {
   return "?";
 }
 
-std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                                   double tolerance) {
+std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tolerance) {
   assert(tolerance > 0.0);
   const Separation separation = CalcSeparation(a, b);
   if (std::abs(separation.signed_distance) > tolerance) return std::nullopt;
@@ -240,8 +238,9 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
   Contact contact;
   contact.a = 0;
   contact.b = 1;
-  contact.type = set.size() >= 3 ? ContactType::kPolygon
-                                 : set.size() == 2 ? ContactType::kSegment : ContactType::kPoint;
+  contact.type = set.size() >= 3   ? ContactType::kPolygon
+                 : set.size() == 2 ? ContactType::kSegment
+                                   : ContactType::kPoint;
   for (const auto& p : set) contact.points_W.push_back(p.x() * t1 + p.y() * t2 + offset * n);
   contact.n_W = n;
   if (contact.type == ContactType::kSegment) {
@@ -253,8 +252,8 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
   return contact;
 }
 
-std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra,
-                                  const std::vector<bool>& is_static, double tolerance) {
+std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                                  double tolerance) {
   assert(is_static.size() == polyhedra.size());
   std::vector<Contact> contacts;
   for (const auto& [i, j] : FindNearbyPairs(polyhedra, tolerance / 2.0)) {

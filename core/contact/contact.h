@@ -24,7 +24,7 @@ struct Contact {
   /// about n_W, a segment's two ends, or the single point.
   std::vector<Eigen::Vector3d> points_W;
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the plane, from a towards b
-  double signed_distance = 0.0;  ///< gap (> 0) or penetration (< 0) along n_W, metres
+  double signed_distance = 0.0;                    ///< gap (> 0) or penetration (< 0) along n_W, metres
 };
 
 /// The contact between two convex polyhedra in the world frame (thesis Algorithm 5.1), or
@@ -38,13 +38,12 @@ struct Contact {
 /// polygon, edge on face a segment, vertex on face a point, edge across edge a point (two
 /// parallel edges side by side give a segment).
 /// @pre tolerance > 0. The returned a, b are 0 and 1.
-std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                                   double tolerance);
+std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tolerance);
 
 /// Every contact of a scene (the contact point-set network), with a sweep-and-prune broad
 /// phase; a and b index `polyhedra` (a < b). Pairs of two static objects are left out.
 /// @pre is_static.size() == polyhedra.size(), tolerance > 0.
-std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra,
-                                  const std::vector<bool>& is_static, double tolerance);
+std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                                  double tolerance);
 
 }  // namespace pilesafe

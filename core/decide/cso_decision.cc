@@ -7,8 +7,7 @@ namespace pilesafe {
 
 std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
                                           const std::vector<double>& centroid_heights,
-                                          const std::vector<bool>& is_static,
-                                          const std::vector<std::string>& ids) {
+                                          const std::vector<bool>& is_static, const std::vector<std::string>& ids) {
   std::vector<RankedObject> ranking;
   for (size_t x = 0; x < would_move.size(); ++x) {
     if (is_static[x]) continue;

@@ -34,8 +34,7 @@ struct Decision {
 /// @pre would_move, centroid_heights, is_static and ids have one entry per object.
 std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
                                           const std::vector<double>& centroid_heights,
-                                          const std::vector<bool>& is_static,
-                                          const std::vector<std::string>& ids);
+                                          const std::vector<bool>& is_static, const std::vector<std::string>& ids);
 
 /// The decision with the complete set of objects (thesis §5.4, CSO): the cost of removing X
 /// is |would_move(X)| (Eq. 5.23 in the one, transitively closed, world), p_safe is 1 or 0.

@@ -74,8 +74,7 @@ struct Accumulator {
   std::int64_t worlds = 0;
   std::vector<char> supports;  // scratch: per object, whether it supports anything in this world
 
-  explicit Accumulator(const Variables& v)
-      : vars(v), ones(v.order.size(), 0.0), safe(v.n, 0.0), supports(v.n, 0) {}
+  explicit Accumulator(const Variables& v) : vars(v), ones(v.order.size(), 0.0), safe(v.n, 0.0), supports(v.n, 0) {}
 
   void Add(const std::vector<char>& value, double weight) {
     ++worlds;
@@ -136,8 +135,8 @@ void Enumerate(const Variables& vars, const std::vector<double>& prob, Visit&& v
       continue;
     }
     value[v] = state[v]++;
-    const bool ok = std::none_of(vars.checks[v].begin(), vars.checks[v].end(),
-                                 [&](const auto& t) { return Violates(t, value); });
+    const bool ok =
+        std::none_of(vars.checks[v].begin(), vars.checks[v].end(), [&](const auto& t) { return Violates(t, value); });
     if (!ok) continue;
     weight[v + 1] = weight[v] * (value[v] ? prob[v] : 1.0 - prob[v]);
     ++v;
@@ -186,7 +185,7 @@ WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t
       for (char x = 0; x < 2; ++x) {
         value[v] = x;
         allowed[static_cast<int>(x)] = std::none_of(vars.checks[v].begin(), vars.checks[v].end(),
-                                  [&](const auto& t) { return Violates(t, value); });
+                                                    [&](const auto& t) { return Violates(t, value); });
       }
       if (allowed[0] && allowed[1]) {
         value[v] = uniform(rng) < prob[v] ? 1 : 0;

@@ -57,8 +57,7 @@ WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t
 /// highest centroids (`heights`, metres) only. Their costs count only each other; the others
 /// are not candidates (expected cost +∞, p_safe 0, marginals 0).
 /// @throws std::invalid_argument as EnumerateWorlds, or when heights.size() != p.rows().
-WorldSummary SummariseHighestWorlds(const Eigen::MatrixXd& p, const std::vector<double>& heights,
-                                    int k = 6);
+WorldSummary SummariseHighestWorlds(const Eigen::MatrixXd& p, const std::vector<double>& heights, int k = 6);
 
 /// Exact up to kMaxExactObjects, estimated with `samples` beyond.
 inline constexpr int kMaxExactObjects = 6;

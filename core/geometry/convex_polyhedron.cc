@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <numbers>
+#include <numeric>
 
 #include <LinearMath/btConvexHullComputer.h>
 #include <fmt/format.h>
@@ -59,8 +59,8 @@ Interval ProjectRing(const internal::RingSupport& ring, const Eigen::Vector3d& a
   return out;
 }
 
-internal::RingSupport MakeRingSupport(const Eigen::Matrix3d& R_WB, int segments, double end_radius,
-                                      double mid_radius, double half_height) {
+internal::RingSupport MakeRingSupport(const Eigen::Matrix3d& R_WB, int segments, double end_radius, double mid_radius,
+                                      double half_height) {
   internal::RingSupport ring{R_WB, segments, end_radius, mid_radius, half_height, {}, {}};
   for (int k = -1; k <= segments; ++k) {
     const int wrapped = (k + segments) % segments;  // the same doubles as ShapePoints
@@ -83,9 +83,8 @@ Eigen::Vector3d NewellNormal(const std::vector<Eigen::Vector3d>& vertices, const
   return n;
 }
 
-void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices,
-                        const std::vector<std::vector<int>>& loops, double distance_tolerance,
-                        std::vector<Eigen::Vector3d>* merged_vertices,
+void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::vector<int>>& loops,
+                        double distance_tolerance, std::vector<Eigen::Vector3d>* merged_vertices,
                         std::vector<std::vector<int>>* merged_loops) {
   const int num_faces = static_cast<int>(loops.size());
   std::vector<Eigen::Vector3d> normals;
@@ -214,11 +213,10 @@ ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_W
   if (const auto* box = std::get_if<Box>(&shape)) {
     polyhedron.support_ = internal::BoxSupport{R_WB, box->size / 2.0};
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
-    polyhedron.support_ =
-        MakeRingSupport(R_WB, cylinder->segments, cylinder->radius, 0.0, cylinder->height / 2.0);
+    polyhedron.support_ = MakeRingSupport(R_WB, cylinder->segments, cylinder->radius, 0.0, cylinder->height / 2.0);
   } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
-    polyhedron.support_ = MakeRingSupport(R_WB, barrel->segments, barrel->end_radius,
-                                          barrel->mid_radius, barrel->height / 2.0);
+    polyhedron.support_ =
+        MakeRingSupport(R_WB, barrel->segments, barrel->end_radius, barrel->mid_radius, barrel->height / 2.0);
   }
   return polyhedron;
 }
@@ -228,8 +226,7 @@ void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_
     throw InputError(fmt::format("a polyhedron needs at least 4 points, got {}", points_W.size()));
   }
   btConvexHullComputer hull;
-  hull.compute(points_W.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points_W.size()),
-               0.0, 0.0);
+  hull.compute(points_W.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points_W.size()), 0.0, 0.0);
   if (hull.faces.size() < 4) {
     throw InputError("the points are coplanar or collinear: they span no volume");
   }
@@ -239,10 +236,9 @@ void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_
   std::vector<Eigen::Vector3d> hull_vertices;
   for (int i = 0; i < hull.vertices.size(); ++i) {
     const Eigen::Vector3d q(hull.vertices[i].x(), hull.vertices[i].y(), hull.vertices[i].z());
-    const auto nearest = std::min_element(points_W.begin(), points_W.end(),
-                                          [&](const auto& a, const auto& b) {
-                                            return (a - q).squaredNorm() < (b - q).squaredNorm();
-                                          });
+    const auto nearest = std::min_element(points_W.begin(), points_W.end(), [&](const auto& a, const auto& b) {
+      return (a - q).squaredNorm() < (b - q).squaredNorm();
+    });
     hull_vertices.push_back(*nearest);
   }
   std::vector<std::vector<int>> hull_loops;
@@ -335,8 +331,7 @@ void ConvexPolyhedron::BuildFromLoops(const std::vector<Eigen::Vector3d>& points
     }
     if (tail < head) edges_.push_back(Edge{tail, head, face, reverse->second});
   }
-  if (static_cast<int>(vertices_W_.size()) - static_cast<int>(edges_.size()) +
-          static_cast<int>(faces_.size()) != 2) {
+  if (static_cast<int>(vertices_W_.size()) - static_cast<int>(edges_.size()) + static_cast<int>(faces_.size()) != 2) {
     throw InputError("the hull is not a closed surface (Euler characteristic is not 2)");
   }
 

@@ -48,9 +48,8 @@ Eigen::Vector3d NewellNormal(const std::vector<Eigen::Vector3d>& vertices, const
 /// ConvexPolyhedron::kParallelTolerance, vertices within `distance_tolerance` of the plane)
 /// and drops the vertices that are then no corner of any face.
 /// @throws InputError when the faces do not form a closed surface.
-void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices,
-                        const std::vector<std::vector<int>>& loops, double distance_tolerance,
-                        std::vector<Eigen::Vector3d>* merged_vertices,
+void MergeCoplanarFaces(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::vector<int>>& loops,
+                        double distance_tolerance, std::vector<Eigen::Vector3d>* merged_vertices,
                         std::vector<std::vector<int>>* merged_loops);
 
 }  // namespace internal
@@ -97,16 +96,16 @@ class ConvexPolyhedron {
   static constexpr double kParallelTolerance = 1e-7;
 
   struct Face {
-    Eigen::Vector3d n_W;      ///< outward unit normal
-    double offset = 0.0;      ///< the face's plane is {x : n_W·x = offset}
-    std::vector<int> loop;    ///< vertex indices, counter-clockwise seen from outside
+    Eigen::Vector3d n_W;    ///< outward unit normal
+    double offset = 0.0;    ///< the face's plane is {x : n_W·x = offset}
+    std::vector<int> loop;  ///< vertex indices, counter-clockwise seen from outside
   };
 
   struct Edge {
-    int tail = 0;          ///< vertex index
-    int head = 0;          ///< vertex index
-    int left_face = 0;     ///< face whose loop runs tail → head
-    int right_face = 0;    ///< face whose loop runs head → tail
+    int tail = 0;        ///< vertex index
+    int head = 0;        ///< vertex index
+    int left_face = 0;   ///< face whose loop runs tail → head
+    int right_face = 0;  ///< face whose loop runs head → tail
   };
 
   /// The convex hull of `points_W`.
@@ -137,8 +136,7 @@ class ConvexPolyhedron {
   void BuildFromHull(const std::vector<Eigen::Vector3d>& points_W);
   // Builds from face loops (counter-clockwise seen from outside) over `points_W`, merging
   // coplanar faces, and validates the result. @throws InputError.
-  void BuildFromLoops(const std::vector<Eigen::Vector3d>& points_W,
-                      const std::vector<std::vector<int>>& loops);
+  void BuildFromLoops(const std::vector<Eigen::Vector3d>& points_W, const std::vector<std::vector<int>>& loops);
 
   std::vector<Eigen::Vector3d> vertices_W_;
   std::vector<Face> faces_;

@@ -17,9 +17,7 @@ struct Pose {
     return X_WB;
   }
 
-  bool operator==(const Pose& other) const {
-    return p_WB == other.p_WB && q_WB.coeffs() == other.q_WB.coeffs();
-  }
+  bool operator==(const Pose& other) const { return p_WB == other.p_WB && q_WB.coeffs() == other.q_WB.coeffs(); }
 };
 
 /// The rotation of roll, then pitch, then yaw (radians) about the fixed x, y, z axes

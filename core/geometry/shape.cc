@@ -36,37 +36,33 @@ std::string ShapeKindName(const Shape& shape) {
 void ValidateShape(const Shape& shape) {
   if (const auto* box = std::get_if<Box>(&shape)) {
     if (!(IsPositive(box->size.x()) && IsPositive(box->size.y()) && IsPositive(box->size.z()))) {
-      throw InputError(fmt::format("box size {} has a non-positive, non-finite or absurd (> 1 km) edge",
-                                   FormatVector(box->size)));
+      throw InputError(
+          fmt::format("box size {} has a non-positive, non-finite or absurd (> 1 km) edge", FormatVector(box->size)));
     }
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
     if (!IsPositive(cylinder->radius) || !IsPositive(cylinder->height)) {
-      throw InputError(fmt::format("cylinder radius {} and height {} must be positive",
-                                   cylinder->radius, cylinder->height));
+      throw InputError(
+          fmt::format("cylinder radius {} and height {} must be positive", cylinder->radius, cylinder->height));
     }
     CheckSegments("cylinder", cylinder->segments);
   } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
-    if (!IsPositive(barrel->end_radius) || !IsPositive(barrel->mid_radius) ||
-        !IsPositive(barrel->height)) {
-      throw InputError(fmt::format(
-          "barrel end_radius {}, mid_radius {} and height {} must be positive",
-          barrel->end_radius, barrel->mid_radius, barrel->height));
+    if (!IsPositive(barrel->end_radius) || !IsPositive(barrel->mid_radius) || !IsPositive(barrel->height)) {
+      throw InputError(fmt::format("barrel end_radius {}, mid_radius {} and height {} must be positive",
+                                   barrel->end_radius, barrel->mid_radius, barrel->height));
     }
     if (barrel->mid_radius < barrel->end_radius) {
-      throw InputError(fmt::format(
-          "barrel mid_radius {} is smaller than end_radius {}: the barrel would not be convex",
-          barrel->mid_radius, barrel->end_radius));
+      throw InputError(fmt::format("barrel mid_radius {} is smaller than end_radius {}: the barrel would not be convex",
+                                   barrel->mid_radius, barrel->end_radius));
     }
     CheckSegments("barrel", barrel->segments);
   } else {
     const auto& convex = std::get<Convex>(shape);
     if (convex.vertices_B.size() > static_cast<size_t>(kMaxConvexVertices)) {
-      throw InputError(fmt::format("convex shape has {} vertices; at most {} are allowed",
-                                   convex.vertices_B.size(), kMaxConvexVertices));
+      throw InputError(fmt::format("convex shape has {} vertices; at most {} are allowed", convex.vertices_B.size(),
+                                   kMaxConvexVertices));
     }
     if (convex.vertices_B.size() < 4) {
-      throw InputError(fmt::format("convex shape has {} vertices; at least 4 are needed",
-                                   convex.vertices_B.size()));
+      throw InputError(fmt::format("convex shape has {} vertices; at least 4 are needed", convex.vertices_B.size()));
     }
     for (const auto& v : convex.vertices_B) {
       if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxExtent) {

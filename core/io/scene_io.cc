@@ -33,19 +33,17 @@ class Context {
   std::string object_;
 };
 
-Eigen::Vector3d ToVector3(const google::protobuf::RepeatedField<double>& values,
-                          std::string_view field, const Context& context) {
+Eigen::Vector3d ToVector3(const google::protobuf::RepeatedField<double>& values, std::string_view field,
+                          const Context& context) {
   if (values.size() != 3) context.Fail(field, fmt::format("has {} numbers, expected 3", values.size()));
-  return {context.Finite(values[0], field), context.Finite(values[1], field),
-          context.Finite(values[2], field)};
+  return {context.Finite(values[0], field), context.Finite(values[1], field), context.Finite(values[2], field)};
 }
 
 Shape ToShape(const proto::Object& object, const Context& context) {
   const proto::Shape& shape = object.shape();
   const auto segments = [](uint32_t s) { return s == 0 ? kDefaultSegments : static_cast<int>(s); };
   switch (shape.kind_case()) {
-    case proto::Shape::kBox:
-      return Box{ToVector3(shape.box().size(), "shape.box.size", context)};
+    case proto::Shape::kBox: return Box{ToVector3(shape.box().size(), "shape.box.size", context)};
     case proto::Shape::kCylinder:
       return Cylinder{context.Finite(shape.cylinder().radius(), "shape.cylinder.radius"),
                       context.Finite(shape.cylinder().height(), "shape.cylinder.height"),
@@ -70,8 +68,7 @@ Shape ToShape(const proto::Object& object, const Context& context) {
       }
       return convex;
     }
-    case proto::Shape::KIND_NOT_SET:
-      break;
+    case proto::Shape::KIND_NOT_SET: break;
   }
   context.Fail("shape", "missing (one of box, cylinder, barrel, convex)");
 }
@@ -95,8 +92,8 @@ Pose ToPose(const proto::Object& object, const Context& context) {
   return pose;
 }
 
-std::vector<SceneObject> ToObjects(const google::protobuf::RepeatedPtrField<proto::Object>& in,
-                                   std::string_view source, std::string_view list) {
+std::vector<SceneObject> ToObjects(const google::protobuf::RepeatedPtrField<proto::Object>& in, std::string_view source,
+                                   std::string_view list) {
   std::vector<SceneObject> out;
   for (int i = 0; i < in.size(); ++i) {
     const proto::Object& object = in[i];
@@ -174,9 +171,9 @@ Scene ParseSceneJson(std::string_view json, std::string_view source) {
   scene.truth = ToObjects(message.truth().objects(), source, "truth.objects");
   if (message.has_generator()) {
     const proto::Generator& g = message.generator();
-    scene.generator = GeneratorInfo{g.seed(), static_cast<int>(g.tries()), g.max_penetration(), g.kind(),
-                                    static_cast<int>(g.objects()), g.noise_t(), g.noise_r_deg(),
-                                    static_cast<int>(g.detect())};
+    scene.generator = GeneratorInfo{g.seed(),        static_cast<int>(g.tries()),   g.max_penetration(),
+                                    g.kind(),        static_cast<int>(g.objects()), g.noise_t(),
+                                    g.noise_r_deg(), static_cast<int>(g.detect())};
   }
   ValidateScene(scene, source);
   return scene;

@@ -18,9 +18,10 @@ SupportClassifier LoadClassifierOrDefault(const std::string& path) {
   if (!path.empty()) return SupportClassifier::Load(path);
   const std::filesystem::path file = DefaultModelFile();
   if (!std::filesystem::exists(file)) {
-    throw InputError(fmt::format("no support classifier at {} (the default); train one with `pilesafe train` and "
-                                 "name it with --model",
-                                 file.string()));
+    throw InputError(
+        fmt::format("no support classifier at {} (the default); train one with `pilesafe train` and "
+                    "name it with --model",
+                    file.string()));
   }
   return SupportClassifier::Load(file);
 }
@@ -42,9 +43,9 @@ Eigen::MatrixXd PredictSupport(const SupportClassifier& classifier, const std::v
   return out;
 }
 
-MovableSupport PredictMovableSupport(const SupportClassifier& classifier, const std::vector<ConvexPolyhedron>& polyhedra,
-                                     const std::vector<bool>& is_static, const std::vector<Eigen::Vector3f>& cloud_W,
-                                     double floor_z) {
+MovableSupport PredictMovableSupport(const SupportClassifier& classifier,
+                                     const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                                     const std::vector<Eigen::Vector3f>& cloud_W, double floor_z) {
   MovableSupport out;
   std::vector<ConvexPolyhedron> movable;
   for (size_t i = 0; i < polyhedra.size(); ++i) {

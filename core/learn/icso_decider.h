@@ -31,9 +31,9 @@ struct MovableSupport {
   std::vector<int> objects;
   Eigen::MatrixXd probabilities;
 };
-MovableSupport PredictMovableSupport(const SupportClassifier& classifier, const std::vector<ConvexPolyhedron>& polyhedra,
-                                     const std::vector<bool>& is_static, const std::vector<Eigen::Vector3f>& cloud_W,
-                                     double floor_z);
+MovableSupport PredictMovableSupport(const SupportClassifier& classifier,
+                                     const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+                                     const std::vector<Eigen::Vector3f>& cloud_W, double floor_z);
 
 struct IcsoDecision {
   std::vector<int> objects;       ///< the movable objects decided, indices into the detection

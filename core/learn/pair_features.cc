@@ -33,9 +33,9 @@ std::vector<ObjectDescriptor> DescribeObjects(const std::vector<ConvexPolyhedron
   if (!positive(parameters.sigma) || !positive(parameters.offset) || !positive(parameters.cutoff)) {
     throw std::invalid_argument("pair features: sigma, offset and cutoff must be finite and positive");
   }
-  static const Eigen::Vector3d kDirections[6] = {Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(),
-                                                 Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitY(),
-                                                 Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
+  static const Eigen::Vector3d kDirections[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                                 Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+                                                 Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
   std::vector<ObjectDescriptor> out(objects.size());
   std::vector<Eigen::Vector3d> probes;
   for (size_t o = 0; o < objects.size(); ++o) {

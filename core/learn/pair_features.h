@@ -30,16 +30,16 @@ inline constexpr int kPairFeatureCount = 20;
 using PairFeatureVector = std::array<float, kPairFeatureCount>;
 
 struct FeatureParameters {
-  double sigma = 0.05;   ///< σ of the activation kernel, metres
-  double offset = 0.3;   ///< d, metres: distance of the six probe points from the centroid
-  double cutoff = 4.0;   ///< the kernel is truncated beyond cutoff·σ
+  double sigma = 0.05;  ///< σ of the activation kernel, metres
+  double offset = 0.3;  ///< d, metres: distance of the six probe points from the centroid
+  double cutoff = 4.0;  ///< the kernel is truncated beyond cutoff·σ
   bool operator==(const FeatureParameters&) const = default;
 };
 
 /// What the pair features need of one object.
 struct ObjectDescriptor {
-  double height = 0.0;              ///< centroid above the floor, metres
-  Eigen::AlignedBox3d box_W;        ///< axis-aligned bounding box
+  double height = 0.0;                 ///< centroid above the floor, metres
+  Eigen::AlignedBox3d box_W;           ///< axis-aligned bounding box
   std::array<double, 6> activation{};  ///< DBAF at the six probe points, in the order above
 };
 

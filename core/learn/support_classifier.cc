@@ -71,7 +71,9 @@ struct XgbMatrix {
 
 struct XgbBooster {
   BoosterHandle handle = nullptr;
-  XgbBooster(const DMatrixHandle* train, bst_ulong count) { CheckXgb(XGBoosterCreate(train, count, &handle), "creating a booster"); }
+  XgbBooster(const DMatrixHandle* train, bst_ulong count) {
+    CheckXgb(XGBoosterCreate(train, count, &handle), "creating a booster");
+  }
   ~XgbBooster() { XGBoosterFree(handle); }
   XgbBooster(const XgbBooster&) = delete;
   XgbBooster& operator=(const XgbBooster&) = delete;
@@ -149,7 +151,7 @@ struct SupportClassifier::Impl {
   ClassifierKind kind = ClassifierKind::kRandomForest;
   FeatureParameters features;
   std::string description;
-  std::string payload;  // XGBoost UBJSON bytes or LibSVM model text
+  std::string payload;                                    // XGBoost UBJSON bytes or LibSVM model text
   std::array<double, kPairFeatureCount> mean{}, scale{};  // SVM standardisation
   std::unique_ptr<XgbBooster> booster;
   SvmModel svm;
@@ -302,8 +304,11 @@ void SupportClassifier::Save(const std::filesystem::path& path) const {
       {"format", kFormat},
       {"version", kVersion},
       {"features",
-       {{"definition", kFeatureDefinition}, {"count", kPairFeatureCount}, {"sigma", impl_->features.sigma},
-        {"offset", impl_->features.offset}, {"cutoff", impl_->features.cutoff}}},
+       {{"definition", kFeatureDefinition},
+        {"count", kPairFeatureCount},
+        {"sigma", impl_->features.sigma},
+        {"offset", impl_->features.offset},
+        {"cutoff", impl_->features.cutoff}}},
       {"classifier", ClassifierName(impl_->kind)},
       {"description", impl_->description},
   };
@@ -324,8 +329,8 @@ SupportClassifier SupportClassifier::Load(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     // The parser quotes what it last read, which can be most of a damaged file.
     const std::string what = e.what();
-    throw InputError(fmt::format("{}: not a JSON model file: {}", source,
-                                 what.size() > 300 ? what.substr(0, 300) + "…" : what));
+    throw InputError(
+        fmt::format("{}: not a JSON model file: {}", source, what.size() > 300 ? what.substr(0, 300) + "…" : what));
   }
   try {
     if (!j.is_object() || j.value("format", "") != kFormat) {

@@ -30,9 +30,9 @@ ClassifierKind ClassifierByName(std::string_view name);
 
 struct TrainingOptions {
   ClassifierKind kind = ClassifierKind::kRandomForest;
-  int trees = 200;       ///< forest size, or boosting rounds
-  int max_depth = 10;    ///< trees' depth (forest); boosted trees use min(max_depth, 6)
-  double svm_c = 1.0;    ///< LibSVM's C
+  int trees = 200;         ///< forest size, or boosting rounds
+  int max_depth = 10;      ///< trees' depth (forest); boosted trees use min(max_depth, 6)
+  double svm_c = 1.0;      ///< LibSVM's C
   double svm_gamma = 0.0;  ///< RBF γ on standardised features; 0 means 1 / feature count
   int threads = 2;
   std::uint64_t seed = 1;

@@ -38,8 +38,8 @@ std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, cons
   const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max},
                                  ObjectMasses(pile.objects, polyhedra));
   if (const auto bad = analyzer.FindInconsistency()) {
-    throw InputError(fmt::format("{}: pile is inconsistent at {}: {}", pile.name, pile.objects[bad->object].id,
-                                 bad->reason));
+    throw InputError(
+        fmt::format("{}: pile is inconsistent at {}: {}", pile.name, pile.objects[bad->object].id, bad->reason));
   }
   const int n = static_cast<int>(pile.objects.size());
   std::vector<std::vector<bool>> moves(n, std::vector<bool>(n, false));  // moves[x][y]: y ∈ would_move(x)

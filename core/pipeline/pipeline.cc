@@ -42,8 +42,7 @@ std::optional<std::vector<ConvexPolyhedron>> ValidPolyhedra(const Scene& scene, 
 
 }  // namespace
 
-RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options,
-                                 std::string_view source) {
+RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options, std::string_view source) {
   RefineStageResult out;
   out.scene = detected;
   const auto polyhedra = ValidPolyhedra(detected, source, &out.status, &out.reason);
@@ -72,9 +71,10 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     graph.mode = "icso";
     if (icso.classifier == nullptr || icso.cloud_W == nullptr || icso.cloud_W->empty()) {
       graph.status = StageStatus::kInvalid;
-      graph.reason = fmt::format("{}: the detection is incomplete and the incomplete-set analysis (ICSO) needs {}",
-                                 source, icso.classifier == nullptr ? "a support classifier (model), none is configured"
-                                                                    : "the scan's point cloud, none has arrived");
+      graph.reason =
+          fmt::format("{}: the detection is incomplete and the incomplete-set analysis (ICSO) needs {}", source,
+                      icso.classifier == nullptr ? "a support classifier (model), none is configured"
+                                                 : "the scan's point cloud, none has arrived");
       return graph;
     }
     const MovableSupport support =
@@ -93,10 +93,8 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {
     graph.status = StageStatus::kInconsistent;
-    const std::string other =
-        problem->other >= 0 ? fmt::format(" (\"{}\")", graph.ids[problem->other]) : std::string();
-    graph.reason = fmt::format("{}: object \"{}\" {}{}", source, graph.ids[problem->object],
-                               problem->reason, other);
+    const std::string other = problem->other >= 0 ? fmt::format(" (\"{}\")", graph.ids[problem->other]) : std::string();
+    graph.reason = fmt::format("{}: object \"{}\" {}{}", source, graph.ids[problem->object], problem->reason, other);
     return graph;
   }
   graph.act = analyzer.Act();
@@ -160,8 +158,8 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph) {
   for (const auto& relation : graph.supp) {
     if (relation.a < 0 || relation.b < 0 || static_cast<size_t>(relation.a) >= n ||
         static_cast<size_t>(relation.b) >= n || relation.a == relation.b) {
-      throw InputError(fmt::format("support graph: relation ({}, {}) does not name two objects of {}",
-                                   relation.a, relation.b, n));
+      throw InputError(
+          fmt::format("support graph: relation ({}, {}) does not name two objects of {}", relation.a, relation.b, n));
     }
     if (!(relation.probability >= 0.0 && relation.probability <= 1.0)) {
       throw InputError(fmt::format("support graph: relation (\"{}\", \"{}\") has probability {}, not within [0, 1]",

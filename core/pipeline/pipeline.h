@@ -25,10 +25,10 @@ namespace pilesafe {
 /// Values match idl/pilesafe_msgs/msg/Status.idl.
 enum class StageStatus : std::uint8_t {
   kOk = 0,
-  kNoSafeObject = 1,   ///< ranked, but removing any object moves another
-  kStale = 2,          ///< older than allowed, or superseded by a newer scan
-  kInconsistent = 3,   ///< objects penetrate by more than ε, or one cannot rest at all
-  kInvalid = 4,        ///< the input breaks the scene rules (NaN, zero size, duplicate ids, ...)
+  kNoSafeObject = 1,  ///< ranked, but removing any object moves another
+  kStale = 2,         ///< older than allowed, or superseded by a newer scan
+  kInconsistent = 3,  ///< objects penetrate by more than ε, or one cannot rest at all
+  kInvalid = 4,       ///< the input breaks the scene rules (NaN, zero size, duplicate ids, ...)
 };
 
 /// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT".
@@ -44,8 +44,7 @@ struct RefineStageResult {
 /// Validates `detected` (ValidateScene) and resolves its inter-penetrations by moving the
 /// movable objects (chapter 4). A search that fails keeps status kOk: the support stage
 /// decides whether what is left is consistent. `source` names the input in messages.
-RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options,
-                                 std::string_view source);
+RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options, std::string_view source);
 
 /// A support relation a → b (SUPP(a, b): b would move if a were removed).
 struct SupportRelation {
@@ -73,7 +72,7 @@ struct SupportGraph {
 
 /// What the incomplete-set analysis (ICSO) needs besides the detection.
 struct IcsoInputs {
-  const SupportClassifier* classifier = nullptr;           ///< none configured: nullptr
+  const SupportClassifier* classifier = nullptr;          ///< none configured: nullptr
   const std::vector<Eigen::Vector3f>* cloud_W = nullptr;  ///< the detection's scan, world frame
 };
 

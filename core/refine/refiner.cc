@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -112,9 +112,8 @@ class Search {
       for (const auto& [key, p] : s.pairs) add(key, p);
       return actions;
     }
-    const auto deepest = std::max_element(s.pairs.begin(), s.pairs.end(), [](const auto& a, const auto& b) {
-      return a.second.depth < b.second.depth;
-    });
+    const auto deepest = std::max_element(s.pairs.begin(), s.pairs.end(),
+                                          [](const auto& a, const auto& b) { return a.second.depth < b.second.depth; });
     add(deepest->first, deepest->second);
     if (options_.actions == RefineOptions::Actions::kDeepestPairAndEscapes) {
       for (int object : {deepest->first.first, deepest->first.second}) {
@@ -171,7 +170,8 @@ class Search {
     next.g += action.cost;
     ++next.depth;
     for (auto it = next.pairs.begin(); it != next.pairs.end();) {
-      it = (it->first.first == action.object || it->first.second == action.object) ? next.pairs.erase(it) : std::next(it);
+      it = (it->first.first == action.object || it->first.second == action.object) ? next.pairs.erase(it)
+                                                                                   : std::next(it);
     }
     const int i = action.object;
     const Eigen::AlignedBox3d box_i = Moved(base_[i].bounding_box(), next.t_W[i]);

@@ -22,8 +22,8 @@ namespace pilesafe {
 struct RefineOptions {
   enum class Algorithm { kDepthLimited, kAStar };
   Algorithm algorithm = Algorithm::kAStar;
-  int max_nodes = 5000;   ///< expanded nodes (thesis: 5,000)
-  int max_depth = 1000;   ///< depth-limited search only (thesis: 1,000)
+  int max_nodes = 5000;  ///< expanded nodes (thesis: 5,000)
+  int max_depth = 1000;  ///< depth-limited search only (thesis: 1,000)
   /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
   /// Default 10: along a productive path g grows about as h falls, so with w = 1 every
   /// order of the same moves ties and A* spreads over them (eval refine, README).
@@ -55,9 +55,9 @@ std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name);
 
 struct RefineResult {
   bool success = false;
-  std::string why;           ///< when not: the limit that stopped the search
-  int nodes = 0;             ///< expanded
-  int depth = 0;             ///< actions on the path to the result
+  std::string why;  ///< when not: the limit that stopped the search
+  int nodes = 0;    ///< expanded
+  int depth = 0;    ///< actions on the path to the result
   double time_ms = 0.0;
   double initial_total_dop = 0.0;  ///< sum of the depths of all penetrating pairs, metres
   double final_total_dop = 0.0;

@@ -11,8 +11,7 @@
 namespace pilesafe {
 namespace {
 
-void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source,
-                     std::string_view list) {
+void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source, std::string_view list) {
   std::set<std::string> ids;
   for (size_t i = 0; i < objects.size(); ++i) {
     const SceneObject& object = objects[i];
@@ -33,8 +32,7 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
     }
     const double norm = object.pose.q_WB.norm();
     if (!object.pose.q_WB.coeffs().allFinite() || std::abs(norm - 1.0) > 1e-9) {
-      fail(fmt::format("orientation {} is not a unit quaternion",
-                       FormatVector(object.pose.q_WB.coeffs())));
+      fail(fmt::format("orientation {} is not a unit quaternion", FormatVector(object.pose.q_WB.coeffs())));
     }
     if (object.mass && !(std::isfinite(*object.mass) && *object.mass > 0.0)) {
       fail(fmt::format("mass {} must be positive", *object.mass));
@@ -60,25 +58,23 @@ std::optional<int> Scene::FindObject(std::string_view id) const {
 
 void ValidateScene(const Scene& scene, std::string_view source) {
   if (!(std::isfinite(scene.friction_max) && scene.friction_max >= 0.0)) {
-    throw InputError(
-        fmt::format("{}: friction_max {} must be finite and non-negative", source, scene.friction_max));
+    throw InputError(fmt::format("{}: friction_max {} must be finite and non-negative", source, scene.friction_max));
   }
   if (!(std::isfinite(scene.contact_tolerance) && scene.contact_tolerance > 0.0)) {
-    throw InputError(fmt::format("{}: contact_tolerance {} must be finite and positive", source,
-                                 scene.contact_tolerance));
+    throw InputError(
+        fmt::format("{}: contact_tolerance {} must be finite and positive", source, scene.contact_tolerance));
   }
   for (const auto* list : {&scene.objects, &scene.truth}) {
     if (list->size() > static_cast<size_t>(Scene::kMaxObjects)) {
-      throw InputError(fmt::format("{}: {} objects, more than the limit of {}", source,
-                                   list->size(), Scene::kMaxObjects));
+      throw InputError(
+          fmt::format("{}: {} objects, more than the limit of {}", source, list->size(), Scene::kMaxObjects));
     }
   }
   ValidateObjects(scene.objects, source, "objects");
   ValidateObjects(scene.truth, source, "truth.objects");
 }
 
-std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects,
-                                             std::string_view source) {
+std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects, std::string_view source) {
   std::vector<ConvexPolyhedron> polyhedra;
   polyhedra.reserve(objects.size());
   for (const auto& object : objects) {
@@ -102,7 +98,8 @@ std::vector<double> ObjectMasses(const std::vector<SceneObject>& objects,
   }
   const double density = given_volume > 0.0 ? given_mass / given_volume : kDefaultDensity;
   std::vector<double> masses;
-  for (size_t i = 0; i < objects.size(); ++i) masses.push_back(objects[i].mass.value_or(density * polyhedra[i].volume()));
+  for (size_t i = 0; i < objects.size(); ++i)
+    masses.push_back(objects[i].mass.value_or(density * polyhedra[i].volume()));
   return masses;
 }
 

@@ -17,10 +17,10 @@ struct SceneObject {
   std::string id;
   bool is_static = false;
   Shape shape;
-  Pose pose;                        ///< X_WB: object frame B, centred on the shape, to world
-  std::optional<double> mass;       ///< kg, for the simulator
-  std::optional<double> friction;   ///< Coulomb coefficient, for the simulator
-  std::string surface;              ///< "carton", "metal", "rubber" or empty
+  Pose pose;                       ///< X_WB: object frame B, centred on the shape, to world
+  std::optional<double> mass;      ///< kg, for the simulator
+  std::optional<double> friction;  ///< Coulomb coefficient, for the simulator
+  std::string surface;             ///< "carton", "metal", "rubber" or empty
   bool operator==(const SceneObject&) const = default;
 };
 
@@ -45,10 +45,10 @@ struct Scene {
   std::string name;
   double friction_max = kDefaultFrictionMax;
   double contact_tolerance = kDefaultContactTolerance;  ///< ε of DESIGN.md, metres
-  bool complete = true;  ///< the objects are the whole pile (CSO) or a detection (ICSO)
+  bool complete = true;                                 ///< the objects are the whole pile (CSO) or a detection (ICSO)
   std::vector<SceneObject> objects;
-  std::string points;                    ///< path of a point cloud, or empty
-  std::vector<SceneObject> truth;        ///< ground-truth objects, or empty
+  std::string points;              ///< path of a point cloud, or empty
+  std::vector<SceneObject> truth;  ///< ground-truth objects, or empty
   std::optional<GeneratorInfo> generator;
 
   /// Index of the object with this id in `objects`, or std::nullopt.
@@ -64,8 +64,7 @@ void ValidateScene(const Scene& scene, std::string_view source);
 
 /// The objects' polyhedra in the world frame, in the order of `objects`.
 /// @throws InputError naming the object whose shape is degenerate.
-std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects,
-                                             std::string_view source);
+std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects, std::string_view source);
 
 /// Each object's mass, kg: its `mass` where given, else its volume (from `polyhedra`, in
 /// the same order) times the mean density of the objects whose mass is given, or times

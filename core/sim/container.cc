@@ -26,8 +26,8 @@ std::vector<SceneObject> Container::Walls() {
 }
 
 bool Container::Contains(const Eigen::Vector3d& p, double slack) {
-  return p.x() >= -kLength - slack && p.x() <= slack && std::abs(p.y()) <= kWidth / 2 + slack &&
-         p.z() >= -slack && p.z() <= kHeight + slack;
+  return p.x() >= -kLength - slack && p.x() <= slack && std::abs(p.y()) <= kWidth / 2 + slack && p.z() >= -slack &&
+         p.z() <= kHeight + slack;
 }
 
 }  // namespace pilesafe

@@ -28,8 +28,9 @@ Scene SelectDetection(const Scene& pile, const RangeScan& scan, int m, std::uint
   if (m < 1) throw InputError(fmt::format("--detect {}: at least one object must be detected", m));
   std::vector<int> visible = VisibleObjects(pile, scan, layer);
   if (static_cast<int>(visible.size()) < m) {
-    throw InputError(fmt::format("cannot detect {} objects: only {} are in the visible layer (≥ {:.0f} % seen, ≥ {} returns)",
-                                 m, visible.size(), 100 * layer.min_visible_fraction, layer.min_returns));
+    throw InputError(
+        fmt::format("cannot detect {} objects: only {} are in the visible layer (≥ {:.0f} % seen, ≥ {} returns)", m,
+                    visible.size(), 100 * layer.min_visible_fraction, layer.min_returns));
   }
   std::mt19937_64 rng(seed);
   std::shuffle(visible.begin(), visible.end(), rng);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <btBulletDynamicsCommon.h>
 #include <LinearMath/btConvexHullComputer.h>
+#include <btBulletDynamicsCommon.h>
 
 #include "core/geometry/convex_polyhedron.h"
 #include "core/sim/ring_hull_shape.h"
@@ -73,7 +73,8 @@ int PhysicsWorld::Add(const SceneObject& object) {
     } else {
       const auto& barrel = std::get<Barrel>(object.shape);
       segments = barrel.segments;
-      rings = {{barrel.end_radius, -barrel.height / 2}, {barrel.mid_radius, 0.0}, {barrel.end_radius, barrel.height / 2}};
+      rings = {
+          {barrel.end_radius, -barrel.height / 2}, {barrel.mid_radius, 0.0}, {barrel.end_radius, barrel.height / 2}};
     }
     shape = std::make_unique<RingHullShape>(rings, segments, margin, ToBt(InertiaDiagonalPerKg(local, centre_B)));
   } else {
@@ -172,7 +173,8 @@ bool PhysicsWorld::Settle(double max_seconds, const SettleCriteria& criteria) {
     bool calm = true;
     for (int i = 0; i < size() && calm; ++i) {
       if (!impl_->present[i] || !impl_->movable[i]) continue;
-      if (!criteria.region.isEmpty() && !criteria.region.contains(FromBt(impl_->bodies[i]->getCenterOfMassPosition()))) {
+      if (!criteria.region.isEmpty() &&
+          !criteria.region.contains(FromBt(impl_->bodies[i]->getCenterOfMassPosition()))) {
         continue;
       }
       calm = linear_speed(i) < criteria.max_linear && angular_speed(i) < criteria.max_angular;

@@ -152,7 +152,8 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   Draw draw{std::mt19937_64(seed)};
   const std::vector<SceneObject> walls = Container::Walls();
   std::vector<SceneObject> pending;
-  for (int i = 0; i < options.objects; ++i) pending.push_back(RandomObject(options.kind, i + 1, options.friction_max, draw));
+  for (int i = 0; i < options.objects; ++i)
+    pending.push_back(RandomObject(options.kind, i + 1, options.friction_max, draw));
   // The drop region deepens with the number of objects, from the open end inwards.
   const double depth = std::clamp(1.0 + 0.08 * options.objects, 1.4, Container::kLength - 0.05);
 
@@ -192,9 +193,8 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
     }
   }
   if (!pending.empty()) {
-    return top > Container::kHeight
-               ? fmt::format("the pile does not fit under the ceiling (its top at {:.2f} m)", top)
-               : std::string("objects kept rolling out of the open end");
+    return top > Container::kHeight ? fmt::format("the pile does not fit under the ceiling (its top at {:.2f} m)", top)
+                                    : std::string("objects kept rolling out of the open end");
   }
 
   Scene scene;
@@ -206,10 +206,9 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
     scene.objects.push_back(placed[k]);
   }
   // Objects in the order of their ids, whatever order they were dropped in.
-  std::sort(scene.objects.begin() + static_cast<std::ptrdiff_t>(walls.size()), scene.objects.end(),
-            [](const SceneObject& a, const SceneObject& b) {
-              return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1));
-            });
+  std::sort(
+      scene.objects.begin() + static_cast<std::ptrdiff_t>(walls.size()), scene.objects.end(),
+      [](const SceneObject& a, const SceneObject& b) { return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1)); });
   // Sleeping bodies and loose speeds can hide a pile that is not at rest. With every body
   // awake and the oracle's physics, as the oracle and the simulated cell run it, nothing may
   // move in 2 s. When something does, the check's own end poses are checked again, from
@@ -220,7 +219,8 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
     check.Step(rest_check.seconds);
     if (MovedObjects(scene.objects, check, -1, rest_check).empty()) break;
     if (round + 1 == kRestChecks) return "keeps moving with every body awake";
-    for (size_t i = walls.size(); i < scene.objects.size(); ++i) scene.objects[i].pose = check.pose(static_cast<int>(i));
+    for (size_t i = walls.size(); i < scene.objects.size(); ++i)
+      scene.objects[i].pose = check.pose(static_cast<int>(i));
   }
   const double max_penetration = MaxPenetration(scene.objects);
   if (max_penetration >= options.contact_tolerance / 2.0) {

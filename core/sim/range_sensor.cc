@@ -16,8 +16,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Entry distance of the ray o + t·d (t ≥ 0) into a convex polyhedron, or +inf; the entry
 // face's normal in n_W.
-double Intersect(const ConvexPolyhedron& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                 Eigen::Vector3d* n_W) {
+double Intersect(const ConvexPolyhedron& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* n_W) {
   double t_in = 0.0, t_out = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d* entry = nullptr;
   for (const auto& face : p.faces()) {

@@ -40,8 +40,8 @@ struct RangeSensor {
   double max_range = 0.0;  ///< metres; farther surfaces give no return
   double frame_rate_hz = 0.0;
   Model model = Model::kTimeOfFlight;
-  double sigma = 0.0;  ///< random range error, metres (time of flight, laser)
-  double bias = 0.0;   ///< bound of the systematic range error, metres (laser)
+  double sigma = 0.0;          ///< random range error, metres (time of flight, laser)
+  double bias = 0.0;           ///< bound of the systematic range error, metres (laser)
   bool has_intensity = false;  ///< amplitude / remission
 };
 

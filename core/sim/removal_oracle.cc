@@ -51,8 +51,8 @@ std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, c
   return out;
 }
 
-std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs,
-                                std::uint64_t seed, const OracleOptions& options) {
+std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs, std::uint64_t seed,
+                                const OracleOptions& options) {
   std::vector<std::vector<SceneObject>> starts(static_cast<size_t>(std::max(runs, 0)), objects);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> offset(-jitter, jitter);
@@ -62,7 +62,8 @@ std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double 
       if (o.is_static) continue;
       o.pose.p_WB += Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
       const Eigen::Vector3d w(axis(rng), axis(rng), axis(rng));
-      o.pose.q_WB = (Eigen::Quaterniond(Eigen::AngleAxisd(std::abs(offset(rng)), w.normalized())) * o.pose.q_WB).normalized();
+      o.pose.q_WB =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(std::abs(offset(rng)), w.normalized())) * o.pose.q_WB).normalized();
     }
   }
   // Each start's baseline (nothing removed) is one oracle run; the starts share the cores.

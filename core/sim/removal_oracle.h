@@ -25,8 +25,8 @@ struct OracleOptions {
 };
 
 struct Removal {
-  int removed = -1;         ///< -1: nothing removed (the baseline)
-  std::vector<int> moved;   ///< sorted indices into the objects
+  int removed = -1;        ///< -1: nothing removed (the baseline)
+  std::vector<int> moved;  ///< sorted indices into the objects
 };
 
 /// The movable objects of `before` (other than `skip`) that `world`, simulated from them,
@@ -46,7 +46,7 @@ std::vector<Removal> RunRemovalOracle(const std::vector<SceneObject>& objects, c
 /// `jitter` metres along each axis (and turned by up to jitter / 1 m radians about a random
 /// axis): objects at rest only at a knife's edge, which any jolt — a removal anywhere near —
 /// tips, whatever holds them up. Seeded: the same arguments give the same answer.
-std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs,
-                                std::uint64_t seed, const OracleOptions& options);
+std::vector<int> FragileObjects(const std::vector<SceneObject>& objects, double jitter, int runs, std::uint64_t seed,
+                                const OracleOptions& options);
 
 }  // namespace pilesafe

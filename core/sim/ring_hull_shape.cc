@@ -79,8 +79,8 @@ btVector3 RingHullShape::localGetSupportingVertexWithoutMargin(const btVector3& 
   // distance search: no integer division, no lround.
   const int n = segments_;
   double t = RoughAtan2(d.y(), d.x()) * (n / kTwoPi) + 0.5;  // in [−n/2, n/2 + 1]
-  if (!(t >= -n && t <= n)) t = 0.0;                           // NaN directions
-  int k = static_cast<int>(t + n) - n;                         // floor(t)
+  if (!(t >= -n && t <= n)) t = 0.0;                         // NaN directions
+  int k = static_cast<int>(t + n) - n;                       // floor(t)
   if (k < 0) k += n;
   if (k >= n) k -= n;
   int best_k = k;
@@ -107,7 +107,7 @@ btVector3 RingHullShape::localGetSupportingVertexWithoutMargin(const btVector3& 
 }
 
 void RingHullShape::batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* directions, btVector3* out,
-                                                                       int count) const {
+                                                                      int count) const {
   for (int i = 0; i < count; ++i) out[i] = localGetSupportingVertexWithoutMargin(directions[i]);
 }
 

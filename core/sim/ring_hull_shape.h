@@ -41,8 +41,8 @@ class RingHullShape final : public btConvexInternalAabbCachingShape {
 
  private:
   std::vector<btVector3> vertices_;
-  std::vector<double> cos_, sin_;      // of vertex k's angle at index k + 1, k = −1 … segments
-  std::vector<double> radius_, z_;    // of each ring
+  std::vector<double> cos_, sin_;   // of vertex k's angle at index k + 1, k = −1 … segments
+  std::vector<double> radius_, z_;  // of each ring
   int segments_;
   btVector3 inertia_per_kg_;
 };

@@ -66,7 +66,8 @@ CellRemoval SimulatedCell::Remove(const std::string& id) {
   world.Step(options_.physics.seconds);
   CellRemoval removal;
   removal.removed = id;
-  for (int i : MovedObjects(scene_.objects, world, *index, options_.physics)) removal.moved.push_back(scene_.objects[i].id);
+  for (int i : MovedObjects(scene_.objects, world, *index, options_.physics))
+    removal.moved.push_back(scene_.objects[i].id);
   removal.settled = SettleDamped(world, options_.max_settle_seconds, options_.physics.physics);
   std::vector<SceneObject> left;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {

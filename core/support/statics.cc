@@ -34,7 +34,9 @@ Eigen::VectorXd Lift(const std::vector<Body>& bodies, const std::vector<double>&
 }
 
 // The row of bound g.
-Eigen::Index BoundRow(const std::vector<Body>& bodies, Eigen::Index g) { return 6 * static_cast<Eigen::Index>(bodies.size()) + g; }
+Eigen::Index BoundRow(const std::vector<Body>& bodies, Eigen::Index g) {
+  return 6 * static_cast<Eigen::Index>(bodies.size()) + g;
+}
 
 // The wrench rows of a force f at `point` on body i: (f, (p − c_i)/L_i × f).
 Vector6 WrenchOn(const Body& body, const Eigen::Vector3d& p_W, const Eigen::Vector3d& f) {
@@ -309,10 +311,12 @@ bool TryPyramid(const std::vector<Body>& bodies, const std::vector<ContactPoint>
 
 // The cone condition at one point for a dual vector y; ≥ 0 means v lies in the dual cone.
 // The gradient, when asked for, is written to the entries of the point's body and reaction.
-double DualSlack(const Eigen::VectorXd& y, const std::vector<Body>& bodies, const ContactPoint& point,
-                 double scene_mu, double smoothing, Eigen::VectorXd* gradient) {
+double DualSlack(const Eigen::VectorXd& y, const std::vector<Body>& bodies, const ContactPoint& point, double scene_mu,
+                 double smoothing, Eigen::VectorXd* gradient) {
   const double mu = scene_mu * point.friction_scale;
-  const auto lever = [&](int i) { return Eigen::Vector3d((point.p_W - bodies[i].centroid_W) / bodies[i].length_scale); };
+  const auto lever = [&](int i) {
+    return Eigen::Vector3d((point.p_W - bodies[i].centroid_W) / bodies[i].length_scale);
+  };
   const auto motion = [&](int i) {
     return Eigen::Vector3d(y.segment<3>(6 * i) + y.segment<3>(6 * i + 3).cross(lever(i)));
   };

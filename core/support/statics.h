@@ -8,9 +8,9 @@ namespace pilesafe {
 
 /// A point where a neighbour can push on the target object.
 struct ContactPoint {
-  Eigen::Vector3d p_W;          ///< where the force acts, world frame, metres
-  Eigen::Vector3d u_W;          ///< unit direction in which the neighbour pushes the target
-  bool normal_only = false;     ///< no friction (a (near-)vertical contact plane)
+  Eigen::Vector3d p_W;       ///< where the force acts, world frame, metres
+  Eigen::Vector3d u_W;       ///< unit direction in which the neighbour pushes the target
+  bool normal_only = false;  ///< no friction (a (near-)vertical contact plane)
   /// In a joint problem: the body pushed along u, and the body pushed back by the same force
   /// (action = reaction), or −1 when the other side is held where it is.
   int body = 0;
@@ -66,8 +66,8 @@ EquilibriumResult CheckEquilibrium(const Eigen::Vector3d& centroid_W, double len
                                    const std::vector<ContactPoint>& points, double mu);
 
 /// Whether `y` proves that no admissible forces at `points` hold the body (see above).
-bool IsFallCertificate(const Eigen::Matrix<double, 6, 1>& y, const Eigen::Vector3d& centroid_W,
-                       double length_scale, const std::vector<ContactPoint>& points, double mu);
+bool IsFallCertificate(const Eigen::Matrix<double, 6, 1>& y, const Eigen::Vector3d& centroid_W, double length_scale,
+                       const std::vector<ContactPoint>& points, double mu);
 
 /// Static equilibrium of several bodies at once: each must balance its weight with the
 /// forces at the points that push it, and a point between two bodies of the problem pushes
@@ -89,8 +89,7 @@ EquilibriumResult CheckJointEquilibrium(const std::vector<Body>& bodies, const s
 /// Whether `y` (six entries per body, one per bound) proves that no admissible forces hold
 /// the bodies.
 bool IsJointFallCertificate(const Eigen::VectorXd& y, const std::vector<Body>& bodies,
-                            const std::vector<ContactPoint>& points, double mu,
-                            const std::vector<double>& bounds = {});
+                            const std::vector<ContactPoint>& points, double mu, const std::vector<double>& bounds = {});
 
 constexpr double kRestResidual = 1e-9;
 constexpr double kCertificateSlack = 1e-12;

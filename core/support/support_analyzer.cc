@@ -24,7 +24,10 @@ bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
 
 SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static,
                                  SupportOptions options, std::vector<double> masses)
-    : polyhedra_(std::move(polyhedra)), is_static_(std::move(is_static)), options_(options), masses_(std::move(masses)) {
+    : polyhedra_(std::move(polyhedra)),
+      is_static_(std::move(is_static)),
+      options_(options),
+      masses_(std::move(masses)) {
   assert(is_static_.size() == polyhedra_.size());
   assert(masses_.empty() || masses_.size() == polyhedra_.size());
   if (masses_.empty()) {
@@ -49,7 +52,8 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
   neighbours_.resize(polyhedra_.size());
   for (size_t x = 0; x < polyhedra_.size(); ++x) {
     auto& out = neighbours_[x];
-    for (int k : contacts_of_[x]) out.push_back(contacts_[k].a == static_cast<int>(x) ? contacts_[k].b : contacts_[k].a);
+    for (int k : contacts_of_[x])
+      out.push_back(contacts_[k].a == static_cast<int>(x) ? contacts_[k].b : contacts_[k].a);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
@@ -134,8 +138,8 @@ std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
     const EquilibriumResult rest = CheckObject(static_cast<int>(x), none);
     if (!rest.at_rest && !rest.marginal) {
       return Inconsistency{static_cast<int>(x), -1,
-                           fmt::format("cannot rest on its {} contacts with friction up to {}",
-                                       contacts_of_[x].size(), options_.friction_max)};
+                           fmt::format("cannot rest on its {} contacts with friction up to {}", contacts_of_[x].size(),
+                                       options_.friction_max)};
     }
   }
   return std::nullopt;
@@ -315,11 +319,13 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       // The forces that held the neighbourhood with nothing removed still do when none of
       // them came from an object now gone (a member gone took its loaded contacts with it).
       const auto& loaded = strictness.joint_loaded[x];
-      if (std::none_of(loaded.begin(), loaded.end(), [&](int k) { return gone[contacts_[k].a] || gone[contacts_[k].b]; })) {
+      if (std::none_of(loaded.begin(), loaded.end(),
+                       [&](int k) { return gone[contacts_[k].a] || gone[contacts_[k].b]; })) {
         continue;
       }
       const std::vector<int> members = NeighbourhoodOf(x, gone, fixed);
-      const bool near_gone = std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
+      const bool near_gone =
+          std::any_of(members.begin(), members.end(), [&](int m) { return AnyOf(Neighbours(m), gone); });
       if (near_gone && !Jointly(members, gone, fixed, *strictness.jointly[x]).at_rest) failed.push_back(x);
     }
     for (int x : failed) move(x);

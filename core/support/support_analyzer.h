@@ -101,8 +101,8 @@ class SupportAnalyzer {
   /// Finds the contact network. `masses` (kg, one per object) weigh the objects in joint
   /// equilibria; empty: uniform density, mass proportional to volume.
   /// @pre is_static.size() == polyhedra.size(), masses empty or of the same size and > 0.
-  SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static,
-                  SupportOptions options, std::vector<double> masses = {});
+  SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static, SupportOptions options,
+                  std::vector<double> masses = {});
 
   const std::vector<ConvexPolyhedron>& polyhedra() const { return polyhedra_; }
   const std::vector<bool>& is_static() const { return is_static_; }

@@ -53,7 +53,8 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   DriverConfig c;
   c.dds = services::config::Dds(p.dds(), path, dir.string());
   if (p.has_backend()) c.backend = p.backend();
-  if (c.backend != "sim" && c.backend != "device") fail("backend", fmt::format("\"{}\" is not \"sim\" or \"device\"", c.backend));
+  if (c.backend != "sim" && c.backend != "device")
+    fail("backend", fmt::format("\"{}\" is not \"sim\" or \"device\"", c.backend));
   c.frame_id = p.has_frame_id() ? p.frame_id() : sensor.name;
   if (c.frame_id.empty()) fail("frame_id", "is empty");
   c.X_WS = DefaultSensorPose();
@@ -68,9 +69,11 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   }
   c.rate_hz = p.has_rate_hz() ? p.rate_hz() : sensor.frame_rate_hz;
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1000.0)) fail("rate_hz", fmt::format("{} is not in (0, 1000] Hz", c.rate_hz));
-  if (p.has_scene()) c.scene = (fs::path(p.scene()).is_relative() ? dir / p.scene() : fs::path(p.scene())).lexically_normal().string();
+  if (p.has_scene())
+    c.scene = (fs::path(p.scene()).is_relative() ? dir / p.scene() : fs::path(p.scene())).lexically_normal().string();
   c.cell = p.cell();
-  if (c.cell && !c.scene.empty()) fail("cell, scene", "the sim backend looks at the live cell or at a scene file, not both");
+  if (c.cell && !c.scene.empty())
+    fail("cell, scene", "the sim backend looks at the live cell or at a scene file, not both");
   if (c.backend == "sim" && c.scene.empty() && !c.cell) {
     fail("scene", "the sim backend needs the scene file it looks at (or \"cell\": true for the live simulated cell)");
   }
@@ -86,11 +89,13 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   if (cam.has_cx()) c.camera.cx = cam.cx();
   if (cam.has_cy()) c.camera.cy = cam.cy();
   for (const auto& [key, f] : {std::pair{"camera.fx", c.camera.fx}, {"camera.fy", c.camera.fy}}) {
-    if (f && !(*f > 0.0 && std::isfinite(*f))) fail(key, fmt::format("{} is not a positive focal length in pixels", *f));
+    if (f && !(*f > 0.0 && std::isfinite(*f)))
+      fail(key, fmt::format("{} is not a positive focal length in pixels", *f));
   }
   if (cam.has_amplitude_min()) c.camera.amplitude_min = cam.amplitude_min();
   if (cam.has_confidence_min()) c.camera.confidence_min = cam.confidence_min();
-  if (!(c.camera.confidence_min >= 0.0 && c.camera.confidence_min <= 1.0)) fail("camera.confidence_min", "is not in [0, 1]");
+  if (!(c.camera.confidence_min >= 0.0 && c.camera.confidence_min <= 1.0))
+    fail("camera.confidence_min", "is not in [0, 1]");
   if (cam.has_edge_jump_m()) c.camera.edge_jump_m = cam.edge_jump_m();
   if (!(c.camera.edge_jump_m >= 0.0)) fail("camera.edge_jump_m", "is negative");
   if (cam.has_library()) c.camera.library = cam.library();
@@ -99,7 +104,8 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
 
   const auto& l = p.lms200();
   if (l.has_baud()) c.lms200.baud = static_cast<int>(l.baud());
-  if (!lms2xx::BaudMode(c.lms200.baud)) fail("lms200.baud", fmt::format("{} is not 9600, 19200, 38400 or 500000", c.lms200.baud));
+  if (!lms2xx::BaudMode(c.lms200.baud))
+    fail("lms200.baud", fmt::format("{} is not 9600, 19200, 38400 or 500000", c.lms200.baud));
   if (l.has_angle_deg()) c.lms200.angle_deg = static_cast<int>(l.angle_deg());
   if (l.has_resolution_cdeg()) c.lms200.resolution_cdeg = static_cast<int>(l.resolution_cdeg());
   if (!lms2xx::IsVariant(c.lms200.angle_deg, c.lms200.resolution_cdeg)) {
@@ -116,7 +122,8 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
   if (l.has_mixed_jump_m()) c.lms200.mixed_jump_m = l.mixed_jump_m();
   if (!(c.lms200.mixed_jump_m >= 0.0)) fail("lms200.mixed_jump_m", "is negative");
   if (l.has_answer_timeout_s()) c.lms200.answer_timeout_s = l.answer_timeout_s();
-  if (!(c.lms200.answer_timeout_s > 0.0 && c.lms200.answer_timeout_s <= 60.0)) fail("lms200.answer_timeout_s", "is not in (0, 60] s");
+  if (!(c.lms200.answer_timeout_s > 0.0 && c.lms200.answer_timeout_s <= 60.0))
+    fail("lms200.answer_timeout_s", "is not in (0, 60] s");
   if (p.has_retry_max_s()) c.retry_max_s = p.retry_max_s();
   if (!(c.retry_max_s >= 0.5 && c.retry_max_s <= 3600.0)) fail("retry_max_s", "is not in [0.5, 3600] s");
   return c;
@@ -215,10 +222,11 @@ SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, 
   source_ = open_();  // fails fast: a device absent at start-up is an error, not a retry loop
   mounting_.Publish(services::ToPoseStamped(config.X_WS, "world", Clock::now()));
   health_.Ready();
-  logger_->info("{} publishing from {} ({:.1f} Hz{}) at [{:.3f}, {:.3f}, {:.3f}] in the world, frame \"{}\"",
-                sensor_.name, source_->description(), config.rate_hz,
-                config.backend == "sim" ? fmt::format(", looking at {}", config.cell ? "the live cell" : config.scene) : "", config.X_WS.p_WB.x(),
-                config.X_WS.p_WB.y(), config.X_WS.p_WB.z(), config.frame_id);
+  logger_->info(
+      "{} publishing from {} ({:.1f} Hz{}) at [{:.3f}, {:.3f}, {:.3f}] in the world, frame \"{}\"", sensor_.name,
+      source_->description(), config.rate_hz,
+      config.backend == "sim" ? fmt::format(", looking at {}", config.cell ? "the live cell" : config.scene) : "",
+      config.X_WS.p_WB.x(), config.X_WS.p_WB.y(), config.X_WS.p_WB.z(), config.frame_id);
   thread_ = std::jthread([this](std::stop_token stop) { Run(stop); });
 }
 
@@ -268,8 +276,8 @@ void SensorDriver::Reconnect(std::stop_token stop, const std::string& why) {
       return;
     } catch (const std::exception& e) {  // DeviceError, or a config the device now refuses
       const double wait = std::min(config_.retry_max_s, 0.5 * std::pow(2.0, std::min(attempt - 1, 30)));
-      const std::string state = fmt::format("lost ({}); attempt {} failed: {}; next in {:.1f} s", why, attempt,
-                                            e.what(), wait);
+      const std::string state =
+          fmt::format("lost ({}); attempt {} failed: {}; next in {:.1f} s", why, attempt, e.what(), wait);
       logger_->warn("{}: {}", sensor_.name, state);
       health_.Answered(frames_, 0.0, false, Detail(state));
       SleepFor(stop, wait);

@@ -24,11 +24,11 @@ namespace pilesafe::drivers {
 /// the time-of-flight filters of a depth camera.
 struct CameraOptions {
   std::optional<double> fx, fy, cx, cy;
-  double amplitude_min = 0.0;   ///< time of flight: weaker returns are dropped
-  double confidence_min = 0.0;  ///< SR-4000: confidence 0..1 below this is dropped
-  double edge_jump_m = 0.05;    ///< mixed-pixel rejection at depth edges, metres; 0 = off
-  std::string library;          ///< time of flight: the vendor SDK; empty = its usual name
-  double modulation_mhz = 30.0; ///< SR-4000: sets the distance full scale c / 2f
+  double amplitude_min = 0.0;    ///< time of flight: weaker returns are dropped
+  double confidence_min = 0.0;   ///< SR-4000: confidence 0..1 below this is dropped
+  double edge_jump_m = 0.05;     ///< mixed-pixel rejection at depth edges, metres; 0 = off
+  std::string library;           ///< time of flight: the vendor SDK; empty = its usual name
+  double modulation_mhz = 30.0;  ///< SR-4000: sets the distance full scale c / 2f
 };
 
 /// The actuated LMS-200 (the laser's port is DriverConfig::device).
@@ -55,10 +55,10 @@ struct DriverConfig {
   std::uint64_t seed = 1;
   double health_period_s = 1.0;
   std::string log_level = "info";
-  std::string device;           ///< device: USB index, serial port or serial number
+  std::string device;  ///< device: USB index, serial port or serial number
   CameraOptions camera;
   Lms200Config lms200;
-  double retry_max_s = 10.0;    ///< device: longest wait between reconnection attempts
+  double retry_max_s = 10.0;  ///< device: longest wait between reconnection attempts
 };
 
 /// `nominal` with the focal lengths and principal point the config gives.

@@ -20,15 +20,19 @@ void CheckSize(std::size_t size, std::size_t pixels, const char* what) {
 }  // namespace
 
 PinholeIntrinsics IntrinsicsFromFieldOfView(int width, int height, double h_fov, double v_fov) {
-  return {width, height, width / 2.0 / std::tan(h_fov / 2.0), height / 2.0 / std::tan(v_fov / 2.0), (width - 1) / 2.0,
+  return {width,
+          height,
+          width / 2.0 / std::tan(h_fov / 2.0),
+          height / 2.0 / std::tan(v_fov / 2.0),
+          (width - 1) / 2.0,
           (height - 1) / 2.0};
 }
 
 Frame TofToFrame(const TofImage& image, const PinholeIntrinsics& k, const TofFilter& filter, TofFilterCounts* counts) {
   const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
   if (image.width != k.width || image.height != k.height) {
-    throw DeviceError(fmt::format("frame of {} × {} pixels from a camera of {} × {}", image.width, image.height,
-                                  k.width, k.height));
+    throw DeviceError(
+        fmt::format("frame of {} × {} pixels from a camera of {} × {}", image.width, image.height, k.width, k.height));
   }
   CheckSize(image.distance_m.size(), pixels, "distance image");
   CheckSize(image.amplitude.size(), pixels, "amplitude image");
@@ -60,7 +64,8 @@ Frame TofToFrame(const TofImage& image, const PinholeIntrinsics& k, const TofFil
       }
     }
   }
-  Frame frame{image.width, image.height, std::vector<Eigen::Vector3f>(pixels), std::vector<float>(pixels, 0.0f), std::nullopt};
+  Frame frame{image.width, image.height, std::vector<Eigen::Vector3f>(pixels), std::vector<float>(pixels, 0.0f),
+              std::nullopt};
   for (int v = 0; v < image.height; ++v) {
     for (int u = 0; u < image.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * image.width + u;

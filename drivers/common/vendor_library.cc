@@ -12,9 +12,10 @@ VendorLibrary::VendorLibrary(const std::string& file, const std::string& needed_
   handle_ = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle_ == nullptr) {
     const char* why = dlerror();
-    throw DeviceError(fmt::format("{} cannot be loaded ({}): {} needs it; it is not in Debian: install the vendor's "
-                                  "SDK, or name its library in the config (camera.library), or use backend \"sim\"",
-                                  file, why ? why : "no reason given", needed_for));
+    throw DeviceError(
+        fmt::format("{} cannot be loaded ({}): {} needs it; it is not in Debian: install the vendor's "
+                    "SDK, or name its library in the config (camera.library), or use backend \"sim\"",
+                    file, why ? why : "no reason given", needed_for));
   }
 }
 

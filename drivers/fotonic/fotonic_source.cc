@@ -46,7 +46,8 @@ constexpr int kFormatBzxyInterleaved = 0x0001 | 0x0004 | 0x0008 | 0x0100;  // B,
 class FotonicSource final : public FrameSource {
  public:
   FotonicSource(const DriverConfig& config, const RangeSensor& sensor)
-      : library_(config.camera.library.empty() ? "libfz_api.so" : config.camera.library, "the Fotonic B70's device backend"),
+      : library_(config.camera.library.empty() ? "libfz_api.so" : config.camera.library,
+                 "the Fotonic B70's device backend"),
         init_(library_.Get<InitFn>({"FZ_Init", "_Z7FZ_Initv"})),
         exit_(library_.Get<InitFn>({"FZ_Exit", "_Z7FZ_Exitv"})),
         enumerate_(library_.Get<EnumFn>({"FZ_EnumDevices2", "_Z15FZ_EnumDevices2P14FZ_DEVICE_INFOPi"})),
@@ -70,11 +71,13 @@ class FotonicSource final : public FrameSource {
         }
         path_.assign(devices[0].path, strnlen(devices[0].path, sizeof devices[0].path));
       }
-      if (open_(path_.c_str(), 0, &handle_) != kSuccess) throw DeviceError(fmt::format("fz_api: cannot open {}", path_));
+      if (open_(path_.c_str(), 0, &handle_) != kSuccess)
+        throw DeviceError(fmt::format("fz_api: cannot open {}", path_));
       opened_ = true;
       if (format_(handle_, 0, 0, k_.width, k_.height, kFormatBzxyInterleaved) != kSuccess ||
           ioctl_(handle_, kSensorStart, nullptr, 0, nullptr, nullptr, nullptr) != kSuccess) {
-        throw DeviceError(fmt::format("fz_api: {} did not start B, Z, X, Y frames at {} × {}", path_, k_.width, k_.height));
+        throw DeviceError(
+            fmt::format("fz_api: {} did not start B, Z, X, Y frames at {} × {}", path_, k_.width, k_.height));
       }
     } catch (...) {
       Close();

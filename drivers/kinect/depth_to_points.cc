@@ -5,7 +5,8 @@
 namespace pilesafe::drivers {
 
 std::vector<Eigen::Vector3f> DepthToPoints(std::span<const std::uint16_t> depth_mm, const PinholeIntrinsics& k) {
-  std::vector<Eigen::Vector3f> points(depth_mm.size(), Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Eigen::Vector3f> points(depth_mm.size(),
+                                      Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * k.width + u;

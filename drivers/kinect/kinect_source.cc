@@ -28,11 +28,14 @@ class KinectSource final : public FrameSource {
       freenect_set_log_level(context_, FREENECT_LOG_ERROR);
       freenect_select_subdevices(context_, FREENECT_DEVICE_CAMERA);
       const int count = freenect_num_devices(context_);
-      if (count <= 0) throw DeviceError("libfreenect: no Kinect on USB (0 devices found; is it plugged in and powered?)");
+      if (count <= 0)
+        throw DeviceError("libfreenect: no Kinect on USB (0 devices found; is it plugged in and powered?)");
       if (index >= count) throw DeviceError(fmt::format("libfreenect: no Kinect {} ({} found)", index, count));
       if (freenect_open_device(context_, &device_, index) < 0) {
-        throw DeviceError(fmt::format("libfreenect: cannot open Kinect {} (in use by another process, or no "
-                                      "permission on its USB device?)", index));
+        throw DeviceError(
+            fmt::format("libfreenect: cannot open Kinect {} (in use by another process, or no "
+                        "permission on its USB device?)",
+                        index));
       }
       const freenect_frame_mode mode = freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_DEPTH_REGISTERED);
       if (!mode.is_valid || freenect_set_depth_mode(device_, mode) < 0) {
@@ -57,7 +60,8 @@ class KinectSource final : public FrameSource {
       freenect_set_depth_callback(device_, [](freenect_device* device, void* depth, std::uint32_t) {
         static_cast<KinectSource*>(freenect_get_user(device))->OnDepth(static_cast<const std::uint16_t*>(depth));
       });
-      if (freenect_start_depth(device_) < 0) throw DeviceError(fmt::format("libfreenect: Kinect {} did not start depth", index));
+      if (freenect_start_depth(device_) < 0)
+        throw DeviceError(fmt::format("libfreenect: Kinect {} did not start depth", index));
     } catch (...) {
       Close();
       throw;

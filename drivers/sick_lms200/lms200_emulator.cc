@@ -5,8 +5,8 @@
 
 #include <cerrno>
 
-#include "drivers/sick_lms200/serial_port.h"
 #include "drivers/sick_lms200/lms2xx_protocol.h"
+#include "drivers/sick_lms200/serial_port.h"
 
 namespace pilesafe::drivers {
 
@@ -61,19 +61,27 @@ void Lms200Emulator::Run(std::stop_token stop) {
       if (t->command == kChangeMode && t->data.size() == 1) {
         const std::uint8_t mode = t->data[0];
         bool ok = true;
-        if (mode == kMode9600) new_baud = 9600;
-        else if (mode == kMode19200) new_baud = 19200;
-        else if (mode == kMode38400) new_baud = 38400;
-        else if (mode == kMode500k) new_baud = 500000;
-        else if (mode == kModeContinuous) continuous_ = true;
-        else if (mode == kModeStopOutput) continuous_ = false;
-        else ok = false;
+        if (mode == kMode9600)
+          new_baud = 9600;
+        else if (mode == kMode19200)
+          new_baud = 19200;
+        else if (mode == kMode38400)
+          new_baud = 38400;
+        else if (mode == kMode500k)
+          new_baud = 500000;
+        else if (mode == kModeContinuous)
+          continuous_ = true;
+        else if (mode == kModeStopOutput)
+          continuous_ = false;
+        else
+          ok = false;
         answer.data = {static_cast<std::uint8_t>(ok ? 0x00 : 0x01), 0x10};
       } else if (t->command == kSwitchVariant && t->data.size() == 4) {
         const int a = t->data[0] | (t->data[1] << 8), r = t->data[2] | (t->data[3] << 8);
         const bool ok = IsVariant(a, r);
         if (ok) angle_deg_ = a, resolution_cdeg_ = r;
-        answer.data = {static_cast<std::uint8_t>(ok ? 0x01 : 0x00), t->data[0], t->data[1], t->data[2], t->data[3], 0x10};
+        answer.data = {
+            static_cast<std::uint8_t>(ok ? 0x01 : 0x00), t->data[0], t->data[1], t->data[2], t->data[3], 0x10};
       } else {
         Write({kNak});
         continue;

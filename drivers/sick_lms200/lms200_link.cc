@@ -26,8 +26,10 @@ Lms200Link::Lms200Link(const Lms200Options& options) : options_(options) {
   try {
     Request({kHostAddress, kChangeMode, {*BaudMode(options.baud)}}, kChangeModeAnswer, "switching the baud rate");
     SetBaud(options.baud);
-    const auto a = static_cast<std::uint16_t>(options.angle_deg), r = static_cast<std::uint16_t>(options.resolution_cdeg);
-    const Telegram variant = Request({kHostAddress, kSwitchVariant,
+    const auto a = static_cast<std::uint16_t>(options.angle_deg),
+               r = static_cast<std::uint16_t>(options.resolution_cdeg);
+    const Telegram variant = Request({kHostAddress,
+                                      kSwitchVariant,
                                       {static_cast<std::uint8_t>(a & 0xff), static_cast<std::uint8_t>(a >> 8),
                                        static_cast<std::uint8_t>(r & 0xff), static_cast<std::uint8_t>(r >> 8)}},
                                      kSwitchVariantAnswer, "switching the angular variant");

@@ -11,10 +11,10 @@
 namespace pilesafe::drivers {
 
 struct Lms200Options {
-  std::string port;             ///< serial device, e.g. /dev/ttyUSB0
-  int baud = 38400;             ///< 9600, 19200, 38400 or 500000 (the sensor starts at 9600)
-  int angle_deg = 180;          ///< 100 or 180
-  int resolution_cdeg = 50;     ///< 25, 50 or 100 hundredths of a degree (25 only with 100°)
+  std::string port;          ///< serial device, e.g. /dev/ttyUSB0
+  int baud = 38400;          ///< 9600, 19200, 38400 or 500000 (the sensor starts at 9600)
+  int angle_deg = 180;       ///< 100 or 180
+  int resolution_cdeg = 50;  ///< 25, 50 or 100 hundredths of a degree (25 only with 100°)
   std::chrono::milliseconds answer_timeout{1000};
 };
 

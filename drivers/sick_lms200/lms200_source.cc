@@ -34,8 +34,10 @@ class Lms200Source final : public FrameSource {
       tilt_.Poll(std::chrono::milliseconds(20));
     }
     if (!tilt_.angle()) {
-      throw DeviceError(fmt::format("{}: no tilt angle within {} ms (is the actuator's angle stream on this port and "
-                                    "baud rate?)", tilt_.port(), timeout_.count()));
+      throw DeviceError(
+          fmt::format("{}: no tilt angle within {} ms (is the actuator's angle stream on this port and "
+                      "baud rate?)",
+                      tilt_.port(), timeout_.count()));
     }
   }
 
@@ -50,7 +52,8 @@ class Lms200Source final : public FrameSource {
       }
       if (!scan) {
         if (now - last_scan_ > timeout_) {
-          throw DeviceError(fmt::format("{}: no scan for {} ms (the sensor stopped answering)", port_, timeout_.count()));
+          throw DeviceError(
+              fmt::format("{}: no scan for {} ms (the sensor stopped answering)", port_, timeout_.count()));
         }
         continue;
       }
@@ -94,7 +97,8 @@ class Lms200Source final : public FrameSource {
     frame.height = static_cast<int>(lines_.size());
     frame.points_S.reserve(points.size());
     for (int row = 0; row < frame.height; ++row) {
-      for (int column = frame.width - 1; column >= 0; --column) frame.points_S.push_back(points[row * frame.width + column]);
+      for (int column = frame.width - 1; column >= 0; --column)
+        frame.points_S.push_back(points[row * frame.width + column]);
     }
     frame.intensity.assign(frame.points_S.size(), 0.0f);
     frame.stamp = sweep_start_;

@@ -21,14 +21,14 @@ inline constexpr std::uint8_t kSensorAddress = 0x80;
 inline constexpr std::size_t kMaxLength = 812;  ///< the longest telegram body the LMS2xx sends
 
 // Commands (host → sensor) and the answers' codes (sensor → host).
-inline constexpr std::uint8_t kChangeMode = 0x20;        ///< data: one mode byte
-inline constexpr std::uint8_t kChangeModeAnswer = 0xA0;  ///< data: 0x00 accepted, else refused
-inline constexpr std::uint8_t kSwitchVariant = 0x3B;     ///< data: angle (u16, °), resolution (u16, 1/100 °)
+inline constexpr std::uint8_t kChangeMode = 0x20;           ///< data: one mode byte
+inline constexpr std::uint8_t kChangeModeAnswer = 0xA0;     ///< data: 0x00 accepted, else refused
+inline constexpr std::uint8_t kSwitchVariant = 0x3B;        ///< data: angle (u16, °), resolution (u16, 1/100 °)
 inline constexpr std::uint8_t kSwitchVariantAnswer = 0xBB;  ///< data: 0x01 accepted, angle, resolution
-inline constexpr std::uint8_t kMeasuredValues = 0xB0;    ///< continuous output: count word, values
+inline constexpr std::uint8_t kMeasuredValues = 0xB0;       ///< continuous output: count word, values
 
 // Operating modes (data of kChangeMode).
-inline constexpr std::uint8_t kModeContinuous = 0x24;   ///< continuous output of all measured values
+inline constexpr std::uint8_t kModeContinuous = 0x24;  ///< continuous output of all measured values
 inline constexpr std::uint8_t kModeStopOutput = 0x25;
 inline constexpr std::uint8_t kMode38400 = 0x40;
 inline constexpr std::uint8_t kMode19200 = 0x41;

@@ -26,8 +26,11 @@ speed_t Speed(int baud) {
     case 115200: return B115200;
     case 230400: return B230400;
     case 500000: return B500000;
-    default: throw std::invalid_argument(fmt::format("baud rate {} is not one of 9600, 19200, 38400, 57600, "
-                                                     "115200, 230400, 500000", baud));
+    default:
+      throw std::invalid_argument(
+          fmt::format("baud rate {} is not one of 9600, 19200, 38400, 57600, "
+                      "115200, 230400, 500000",
+                      baud));
   }
 }
 

@@ -24,7 +24,8 @@ void TiltStream::Poll(std::chrono::milliseconds timeout) {
   if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return;
   char buffer[512];
   const ssize_t n = ::read(fd_, buffer, sizeof buffer);
-  if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) throw DeviceError(fmt::format("{}: the line closed", port_));
+  if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
+    throw DeviceError(fmt::format("{}: the line closed", port_));
   for (ssize_t i = 0; i < n; ++i) {
     const char c = buffer[i];
     if (c == '\r') continue;

@@ -26,7 +26,8 @@ constexpr unsigned char kDistanceImage = 0, kAmplitudeImage = 1, kConfidenceImag
 class Sr4000Source final : public FrameSource {
  public:
   Sr4000Source(const DriverConfig& config, const RangeSensor& sensor, unsigned int serial)
-      : library_(config.camera.library.empty() ? "libmesasr.so" : config.camera.library, "the SR-4000's device backend"),
+      : library_(config.camera.library.empty() ? "libmesasr.so" : config.camera.library,
+                 "the SR-4000's device backend"),
         open_(library_.Get<OpenUsbFn>({"SR_OpenUSB"})),
         close_(library_.Get<CloseFn>({"SR_Close"})),
         acquire_(library_.Get<AcquireFn>({"SR_Acquire"})),
@@ -36,7 +37,7 @@ class Sr4000Source final : public FrameSource {
         get_mode_(library_.Get<GetModeFn>({"SR_GetMode"})),
         set_mode_(library_.Get<SetModeFn>({"SR_SetMode"})),
         k_(ConfiguredIntrinsics(IntrinsicsFromFieldOfView(sensor.width, sensor.height, sensor.h_fov, sensor.v_fov),
-                                 config.camera)),
+                                config.camera)),
         filter_{config.camera.amplitude_min, config.camera.confidence_min, config.camera.edge_jump_m},
         modulation_hz_(config.camera.modulation_mhz * 1e6),
         serial_(serial) {
@@ -63,10 +64,10 @@ class Sr4000Source final : public FrameSource {
     const auto* amplitude = static_cast<const std::uint16_t*>(image_(camera_, kAmplitudeImage));
     const auto* confidence = static_cast<const std::uint16_t*>(image_(camera_, kConfidenceImage));
     if (distance == nullptr || amplitude == nullptr) throw DeviceError("libmesasr: the camera gave no distance image");
-    const TofImage image = DecodeSr4000({distance, n}, {amplitude, n},
-                                        confidence ? std::span<const std::uint16_t>(confidence, n)
-                                                   : std::span<const std::uint16_t>(),
-                                        k_.width, k_.height, modulation_hz_);
+    const TofImage image =
+        DecodeSr4000({distance, n}, {amplitude, n},
+                     confidence ? std::span<const std::uint16_t>(confidence, n) : std::span<const std::uint16_t>(),
+                     k_.width, k_.height, modulation_hz_);
     Frame frame = TofToFrame(image, k_, filter_);
     frame.stamp = stamp;
     return frame;

@@ -91,8 +91,8 @@ const std::map<std::string, TopicEntry>& Table() {
     for (const char* sensor : {"kinect", "sr4000", "fotonic", "sick_lms200"}) {
       add(topics::Points(sensor), Bind<sensor_msgs::msg::PointCloud2PubSubType>("sensor_msgs/msg/PointCloud2.idl"),
           profiles::kSensorData);
-      add(topics::Mounting(sensor), Bind<geometry_msgs::msg::PoseStampedPubSubType>("geometry_msgs/msg/PoseStamped.idl"),
-          profiles::kLatched);
+      add(topics::Mounting(sensor),
+          Bind<geometry_msgs::msg::PoseStampedPubSubType>("geometry_msgs/msg/PoseStamped.idl"), profiles::kLatched);
     }
     return t;
   }();
@@ -125,7 +125,8 @@ std::int64_t NowNs() {
 
 std::vector<CaptureTopic> KnownTopics() {
   std::vector<CaptureTopic> out;
-  for (const auto& [name, entry] : Table()) out.push_back({name, entry.binding.type_name, ReadIdl(entry.binding.idl_file), entry.profile});
+  for (const auto& [name, entry] : Table())
+    out.push_back({name, entry.binding.type_name, ReadIdl(entry.binding.idl_file), entry.profile});
   return out;
 }
 
@@ -191,8 +192,8 @@ CaptureRecorder::CaptureRecorder(DdsNode& node, const std::filesystem::path& pat
   for (size_t i = 0; i < topics.size(); ++i) {
     State* state = state_.get();
     const auto index = static_cast<std::uint32_t>(i);
-    subscriptions_.push_back(entries[i]->binding.subscribe(
-        node, topics[i], entries[i]->profile, [state, index](RawSample&& sample) {
+    subscriptions_.push_back(
+        entries[i]->binding.subscribe(node, topics[i], entries[i]->profile, [state, index](RawSample&& sample) {
           CapturedSample captured{static_cast<int>(index), NowNs(), std::move(sample)};
           {
             std::lock_guard lock(state->mutex);
@@ -294,8 +295,8 @@ bool CaptureReader::Next(CapturedSample* sample) {
                                   offset, impl_->good));
   }
   if (record.topic() >= impl_->topics.size() || record.payload().size() < 4) {
-    return impl_->Bad(fmt::format("{}: record at byte {} names topic {} of {} or has no payload", impl_->source,
-                                  offset, record.topic(), impl_->topics.size()));
+    return impl_->Bad(fmt::format("{}: record at byte {} names topic {} of {} or has no payload", impl_->source, offset,
+                                  record.topic(), impl_->topics.size()));
   }
   sample->topic = static_cast<int>(record.topic());
   sample->receive_time_ns = record.receive_time_ns();
@@ -346,8 +347,8 @@ ReplayControl::Release ReplayControl::WaitWhilePaused(std::stop_token stop) {
   return Release::kStepped;
 }
 
-std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, const ReplayOptions& options,
-                           bool salvage, std::stop_token stop, ReplayControl* control) {
+std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, const ReplayOptions& options, bool salvage,
+                           std::stop_token stop, ReplayControl* control) {
   auto reader = std::make_unique<CaptureReader>(path, salvage);
   const std::vector<CaptureTopic> topics = reader->topics();
   std::vector<RawPublish> writers(topics.size());
@@ -376,9 +377,10 @@ std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, con
       if (!t0) t0 = s.receive_time_ns + static_cast<std::int64_t>(options.start_offset_s * 1e9);
       if (s.receive_time_ns < *t0 || !wanted[s.topic]) continue;
       // Where this sample is on the replay clock (0 when replaying as fast as possible).
-      const auto offset = options.rate > 0.0 ? std::chrono::duration_cast<SteadyClock::duration>(std::chrono::nanoseconds(
-                                                   static_cast<std::int64_t>((s.receive_time_ns - *t0) / options.rate)))
-                                             : SteadyClock::duration::zero();
+      const auto offset = options.rate > 0.0
+                              ? std::chrono::duration_cast<SteadyClock::duration>(std::chrono::nanoseconds(
+                                    static_cast<std::int64_t>((s.receive_time_ns - *t0) / options.rate)))
+                              : SteadyClock::duration::zero();
       while (!stop.stop_requested()) {
         if (control != nullptr && control->paused()) {
           const auto paused_at = SteadyClock::now();
@@ -392,7 +394,8 @@ std::int64_t ReplayCapture(DdsNode& node, const std::filesystem::path& path, con
         }
         const auto now = SteadyClock::now();
         if (now >= start + offset) break;
-        std::this_thread::sleep_for(std::min<SteadyClock::duration>(start + offset - now, std::chrono::milliseconds(50)));
+        std::this_thread::sleep_for(
+            std::min<SteadyClock::duration>(start + offset - now, std::chrono::milliseconds(50)));
       }
       if (stop.stop_requested()) break;
       if (writers[s.topic](s.sample)) ++published;

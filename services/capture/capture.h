@@ -28,7 +28,7 @@ std::vector<CaptureTopic> KnownTopics();
 
 /// One recorded sample.
 struct CapturedSample {
-  int topic = 0;                  ///< index into Capture::topics
+  int topic = 0;                     ///< index into Capture::topics
   std::int64_t receive_time_ns = 0;  ///< system clock
   RawSample sample;
 };
@@ -97,10 +97,10 @@ class CaptureRecorder {
 };
 
 struct ReplayOptions {
-  double rate = 1.0;             ///< 2: twice as fast; 0: as fast as possible
+  double rate = 1.0;  ///< 2: twice as fast; 0: as fast as possible
   bool loop = false;
-  bool paused = false;           ///< start paused (pilesafe replay: keys or signals resume and step)
-  double start_offset_s = 0.0;   ///< skip this much of the capture's beginning
+  bool paused = false;              ///< start paused (pilesafe replay: keys or signals resume and step)
+  double start_offset_s = 0.0;      ///< skip this much of the capture's beginning
   std::vector<std::string> topics;  ///< empty: all
 };
 

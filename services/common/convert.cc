@@ -75,8 +75,8 @@ Shape FromShapeMsg(const msg::Shape& shape, const std::string& where) {
       return Barrel{shape.end_radius(), shape.mid_radius(), shape.height(), Segments(shape.segments(), where)};
     case msg::Shape_Constants::CONVEX: {
       if (shape.vertices().size() > static_cast<size_t>(kMaxConvexVertices)) {
-        throw InputError(fmt::format("{}: {} vertices, more than {}", where, shape.vertices().size(),
-                                     kMaxConvexVertices));
+        throw InputError(
+            fmt::format("{}: {} vertices, more than {}", where, shape.vertices().size(), kMaxConvexVertices));
       }
       Convex convex;
       for (const auto& v : shape.vertices()) convex.vertices_B.push_back(FromXyz(v));
@@ -148,8 +148,8 @@ builtin_interfaces::msg::Time ToTime(Clock::time_point t) {
 }
 
 Clock::time_point FromTime(const builtin_interfaces::msg::Time& t) {
-  return Clock::time_point(std::chrono::duration_cast<Clock::duration>(
-      std::chrono::seconds(t.sec()) + std::chrono::nanoseconds(t.nanosec())));
+  return Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::seconds(t.sec()) +
+                                                                       std::chrono::nanoseconds(t.nanosec())));
 }
 
 geometry_msgs::msg::PoseStamped ToPoseStamped(const Pose& X_FB, const std::string& frame_id, Clock::time_point stamp) {
@@ -308,7 +308,8 @@ SupportGraph GraphFromMsg(const msg::SupportGraph& message) {
     }
     graph.supp.push_back({find(r.a(), "a SUPP relation"), find(r.b(), "a SUPP relation"), r.probability(), r.direct()});
   }
-  for (const auto& r : message.act()) graph.act.emplace_back(find(r.a(), "an ACT relation"), find(r.b(), "an ACT relation"));
+  for (const auto& r : message.act())
+    graph.act.emplace_back(find(r.a(), "an ACT relation"), find(r.b(), "an ACT relation"));
   graph.time_ms = message.time_ms();
   return graph;
 }

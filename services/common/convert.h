@@ -5,9 +5,9 @@
 #include <string>
 
 #include "builtin_interfaces/msg/Time.h"
-#include "geometry_msgs/msg/PoseStamped.h"
 #include "core/pipeline/pipeline.h"
 #include "core/scene/scene.h"
+#include "geometry_msgs/msg/PoseStamped.h"
 #include "pilesafe_msgs/msg/Candidates.h"
 #include "pilesafe_msgs/msg/DetectedObjects.h"
 #include "pilesafe_msgs/msg/RefinedObjects.h"

@@ -49,8 +49,8 @@ sensor_msgs::msg::PointCloud2 ToPointCloud2(std::span<const Eigen::Vector3f> poi
 std::vector<Eigen::Vector4f> FromPointCloud2(const sensor_msgs::msg::PointCloud2& cloud) {
   const auto& fields = cloud.fields();
   if (fields.size() < 4 || cloud.point_step() < kPointStep || cloud.is_bigendian()) {
-    throw InputError(fmt::format("point cloud \"{}\": expected little-endian x, y, z, intensity",
-                                 cloud.header().frame_id()));
+    throw InputError(
+        fmt::format("point cloud \"{}\": expected little-endian x, y, z, intensity", cloud.header().frame_id()));
   }
   for (std::uint32_t i = 0; i < 4; ++i) {
     if (fields[i].name() != kFields[i] || fields[i].offset() != 4 * i ||

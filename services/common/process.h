@@ -13,9 +13,9 @@
 namespace pilesafe::services {
 
 /// Exit codes a supervisor can act on (systemd: RestartPreventExitStatus=2).
-inline constexpr int kExitOk = 0;        ///< stopped by SIGINT or SIGTERM
-inline constexpr int kExitFailure = 1;   ///< DDS or another runtime failure: restarting may help
-inline constexpr int kExitBadConfig = 2; ///< bad command line or config: restarting will not help
+inline constexpr int kExitOk = 0;         ///< stopped by SIGINT or SIGTERM
+inline constexpr int kExitFailure = 1;    ///< DDS or another runtime failure: restarting may help
+inline constexpr int kExitBadConfig = 2;  ///< bad command line or config: restarting will not help
 
 /// A logger writing one line per event to stderr: time, level, service, message.
 std::shared_ptr<spdlog::logger> MakeLogger(const std::string& name, const std::string& level);
@@ -56,8 +56,8 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
   logger->set_level(spdlog::level::from_str(config.log_level));
   try {
     auto running = run(config, logger);
-    logger->info("running on DDS domain {} with profile {} ({})", config.dds.domain_id,
-                 config.dds.participant_profile, config.dds.qos_file);
+    logger->info("running on DDS domain {} with profile {} ({})", config.dds.domain_id, config.dds.participant_profile,
+                 config.dds.qos_file);
     const int signal = WaitForShutdownSignal();
     logger->info("signal {} received, stopping", signal);
   } catch (const InputError& e) {

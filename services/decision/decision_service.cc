@@ -58,8 +58,8 @@ void DecisionService::Process(msg::SupportGraph&& message) {
   } catch (const InputError& e) {
     ranking = CandidateRanking{StageStatus::kInvalid, e.what(), message.mode(), {}};
   } catch (const std::exception& e) {
-    ranking = CandidateRanking{StageStatus::kInvalid, scan + ": internal error in the decision: " + e.what(),
-                               message.mode(), {}};
+    ranking = CandidateRanking{
+        StageStatus::kInvalid, scan + ": internal error in the decision: " + e.what(), message.mode(), {}};
     logger_->error("{}", ranking.reason);
   }
   Publish(ToCandidatesMsg(ranking, ids, message.header(), message.scan_id()));
@@ -77,7 +77,8 @@ void DecisionService::Process(msg::SupportGraph&& message) {
 }
 
 void DecisionService::OnCellEvent(const msg::CellEvent& event) {
-  if (event.kind() != msg::CellEvent_Constants::OBJECT_REMOVED && event.kind() != msg::CellEvent_Constants::GRASP_FAILED) {
+  if (event.kind() != msg::CellEvent_Constants::OBJECT_REMOVED &&
+      event.kind() != msg::CellEvent_Constants::GRASP_FAILED) {
     return;
   }
   std::lock_guard lock(mutex_);

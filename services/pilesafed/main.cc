@@ -13,20 +13,22 @@ int main(int argc, char** argv) {
     std::unique_ptr<SupportService> support;
     std::unique_ptr<DecisionService> decision;
   };
-  return ServiceMain(
-      argc, argv, "pilesafed",
-      "pilesafed: the pilesafe services (refiner, support, decision) in one process; each runs when its "
-      "section's \"enabled\" is true (the default).",
-      [](const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger) {
-        auto running = std::make_unique<Running>();
-        running->node = std::make_unique<DdsNode>(config.dds, "pilesafed");
-        if (config.refiner.enabled) running->refiner = std::make_unique<RefinerService>(*running->node, config, logger);
-        if (config.support.enabled) running->support = std::make_unique<SupportService>(*running->node, config, logger);
-        if (config.decision.enabled) {
-          running->decision = std::make_unique<DecisionService>(*running->node, config, logger);
-        }
-        logger->info("services: refiner {}, support {}, decision {}", config.refiner.enabled ? "on" : "off",
-                     config.support.enabled ? "on" : "off", config.decision.enabled ? "on" : "off");
-        return running;
-      });
+  return ServiceMain(argc, argv, "pilesafed",
+                     "pilesafed: the pilesafe services (refiner, support, decision) in one process; each runs when its "
+                     "section's \"enabled\" is true (the default).",
+                     [](const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger) {
+                       auto running = std::make_unique<Running>();
+                       running->node = std::make_unique<DdsNode>(config.dds, "pilesafed");
+                       if (config.refiner.enabled)
+                         running->refiner = std::make_unique<RefinerService>(*running->node, config, logger);
+                       if (config.support.enabled)
+                         running->support = std::make_unique<SupportService>(*running->node, config, logger);
+                       if (config.decision.enabled) {
+                         running->decision = std::make_unique<DecisionService>(*running->node, config, logger);
+                       }
+                       logger->info("services: refiner {}, support {}, decision {}",
+                                    config.refiner.enabled ? "on" : "off", config.support.enabled ? "on" : "off",
+                                    config.decision.enabled ? "on" : "off");
+                       return running;
+                     });
 }

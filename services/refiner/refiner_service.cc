@@ -16,11 +16,11 @@ RefinerService::RefinerService(DdsNode& node, const ServiceConfig& config, std::
       health_(node, "refiner", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::RefinedObjectsPubSubType>(topics::kRefined, profiles::kObjects)),
       worker_([this](msg::DetectedObjects&& input) { Process(std::move(input)); }),
-      subscription_(node.Subscribe<msg::DetectedObjectsPubSubType>(
-          topics::kDetected, profiles::kObjects, [this](msg::DetectedObjects&& input) {
-            health_.Received();
-            worker_.Push(std::move(input));
-          })) {
+      subscription_(node.Subscribe<msg::DetectedObjectsPubSubType>(topics::kDetected, profiles::kObjects,
+                                                                   [this](msg::DetectedObjects&& input) {
+                                                                     health_.Received();
+                                                                     worker_.Push(std::move(input));
+                                                                   })) {
   health_.Ready();
 }
 

@@ -70,7 +70,8 @@ SupportService::SupportService(DdsNode& node, const ServiceConfig& config, std::
 
 std::uint64_t SupportService::latest_cloud_points() const {
   std::lock_guard lock(cloud_mutex_);
-  return clouds_.empty() ? 0 : static_cast<std::uint64_t>(clouds_.back().message.width()) * clouds_.back().message.height();
+  return clouds_.empty() ? 0
+                         : static_cast<std::uint64_t>(clouds_.back().message.width()) * clouds_.back().message.height();
 }
 
 std::variant<std::vector<Eigen::Vector3f>, std::string> SupportService::CloudFor(Clock::time_point stamp) {
@@ -87,8 +88,10 @@ std::variant<std::vector<Eigen::Vector3f>, std::string> SupportService::CloudFor
   const Cloud* cloud = nullptr;
   cloud_arrived_.wait_for(lock, cloud_wait_, [&] { return (cloud = find()) != nullptr && cloud->stamp == stamp; });
   if (cloud == nullptr) cloud = find();
-  if (cloud == nullptr) return fmt::format("no {} point cloud within 0.5 s of the detection's stamp", reference_sensor_);
-  if (!mounting_) return fmt::format("no mounting pose received for {} ({})", reference_sensor_, topics::Mounting(reference_sensor_));
+  if (cloud == nullptr)
+    return fmt::format("no {} point cloud within 0.5 s of the detection's stamp", reference_sensor_);
+  if (!mounting_)
+    return fmt::format("no mounting pose received for {} ({})", reference_sensor_, topics::Mounting(reference_sensor_));
   std::vector<Eigen::Vector3f> points_W;
   try {
     std::vector<Eigen::Vector3f> points_S;
@@ -113,8 +116,10 @@ void SupportService::Process(Input&& input) {
     } else {
       const Scene scene = std::visit(
           [](const auto& m) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(m)>, msg::RefinedObjects>) return SceneFromRefined(m);
-            else return SceneFromDetected(m);
+            if constexpr (std::is_same_v<std::decay_t<decltype(m)>, msg::RefinedObjects>)
+              return SceneFromRefined(m);
+            else
+              return SceneFromDetected(m);
           },
           input);
       if (scene.complete) {

@@ -3,15 +3,15 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
-#include <optional>
-#include <string>
-#include <vector>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <variant>
+#include <vector>
 
-#include <Eigen/Core>
 #include <spdlog/logger.h>
+#include <Eigen/Core>
 
 #include "core/geometry/pose.h"
 #include "core/learn/support_classifier.h"

@@ -46,8 +46,8 @@ void BM_RecordClouds(benchmark::State& state) {
     std::unique_ptr<services::Subscription> subscription;
     std::unique_ptr<services::CaptureRecorder> recorder;
     if (record) {
-      recorder = std::make_unique<services::CaptureRecorder>(receiver, file,
-                                                             std::vector<std::string>{services::topics::Points("kinect")});
+      recorder = std::make_unique<services::CaptureRecorder>(
+          receiver, file, std::vector<std::string>{services::topics::Points("kinect")});
     } else {
       subscription = receiver.Subscribe<sensor_msgs::msg::PointCloud2PubSubType>(
           services::topics::Points("kinect"), services::profiles::kSensorData,
@@ -55,7 +55,7 @@ void BM_RecordClouds(benchmark::State& state) {
     }
     services::DdsNode sender(config.dds, "bench-sender");
     auto writer = sender.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
-                                                                              services::profiles::kSensorData);
+                                                                               services::profiles::kSensorData);
     const auto give_up = std::chrono::steady_clock::now() + 10s;
     while (writer.matched() == 0 && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(5ms);
     std::this_thread::sleep_for(300ms);
@@ -72,7 +72,8 @@ void BM_RecordClouds(benchmark::State& state) {
       }
     }
     const auto received = [&] { return record ? static_cast<int>(recorder->samples()) : counted.load(); };
-    for (auto until = std::chrono::steady_clock::now() + 10s; received() < kClouds && std::chrono::steady_clock::now() < until;) {
+    for (auto until = std::chrono::steady_clock::now() + 10s;
+         received() < kClouds && std::chrono::steady_clock::now() < until;) {
       std::this_thread::sleep_for(5ms);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -84,7 +85,13 @@ void BM_RecordClouds(benchmark::State& state) {
   }
   std::filesystem::remove(file);
 }
-BENCHMARK(BM_RecordClouds)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RecordClouds)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pilesafe

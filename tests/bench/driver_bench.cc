@@ -79,7 +79,8 @@ void BM_KinectDriverToSubscriber(benchmark::State& state) {
     std::mutex mutex;
     std::vector<double> latencies_ms;
     auto subscription = receiver.Subscribe<sensor_msgs::msg::PointCloud2PubSubType>(
-        services::topics::Points("kinect"), services::profiles::kSensorData, [&](sensor_msgs::msg::PointCloud2&& cloud) {
+        services::topics::Points("kinect"), services::profiles::kSensorData,
+        [&](sensor_msgs::msg::PointCloud2&& cloud) {
           const double ms = std::chrono::duration<double, std::milli>(services::Clock::now() -
                                                                       services::FromTime(cloud.header().stamp()))
                                 .count();
@@ -87,7 +88,8 @@ void BM_KinectDriverToSubscriber(benchmark::State& state) {
           latencies_ms.push_back(ms);
         });
     services::DdsNode node(config.dds, "bench-driver");
-    auto driver = std::make_unique<drivers::SensorDriver>(node, config, kinect, fixed, services::MakeLogger("bench", "warn"));
+    auto driver =
+        std::make_unique<drivers::SensorDriver>(node, config, kinect, fixed, services::MakeLogger("bench", "warn"));
     std::this_thread::sleep_for(1s);  // discovery and the first frames
     {
       std::lock_guard lock(mutex);

@@ -141,7 +141,8 @@ void BM_ActivationUntruncated(benchmark::State& state) {
       for (int k = 0; k < 6; ++k) {
         Eigen::Vector3d probe = o.centroid();
         probe[k / 2] += (k % 2 == 0 ? 1.0 : -1.0) * f.offset;
-        for (const auto& q : c.points) total += std::exp(-(probe - q.cast<double>()).squaredNorm() / (2 * f.sigma * f.sigma));
+        for (const auto& q : c.points)
+          total += std::exp(-(probe - q.cast<double>()).squaredNorm() / (2 * f.sigma * f.sigma));
       }
     }
     benchmark::DoNotOptimize(total);

@@ -50,14 +50,20 @@ const char* const kCloudProfiles[] = {"pilesafe_loopback", "pilesafe_loopback_ud
 // n / 2 columns of two boxes (0.4 × 0.4 × 0.3 m), 5 cm apart, on a floor.
 Scene Columns(int n) {
   Scene scene;
-  scene.objects.push_back({"floor", true, Box{{10, 10, 0.2}}, {{0, 0, -0.1}, Eigen::Quaterniond::Identity()}, {}, {}, ""});
+  scene.objects.push_back(
+      {"floor", true, Box{{10, 10, 0.2}}, {{0, 0, -0.1}, Eigen::Quaterniond::Identity()}, {}, {}, ""});
   const int columns = n / 2;
   const int side = static_cast<int>(std::ceil(std::sqrt(columns)));
   for (int c = 0; c < columns; ++c) {
     const double x = (c % side) * 0.45, y = (c / side) * 0.45;
     for (int level = 0; level < 2; ++level) {
-      scene.objects.push_back({fmt::format("B{}", 2 * c + level + 1), false, Box{{0.4, 0.4, 0.3}},
-                               {{x, y, 0.15 + 0.3 * level}, Eigen::Quaterniond::Identity()}, {}, {}, ""});
+      scene.objects.push_back({fmt::format("B{}", 2 * c + level + 1),
+                               false,
+                               Box{{0.4, 0.4, 0.3}},
+                               {{x, y, 0.15 + 0.3 * level}, Eigen::Quaterniond::Identity()},
+                               {},
+                               {},
+                               ""});
     }
   }
   return scene;
@@ -96,17 +102,19 @@ void BM_ThroughDds(benchmark::State& state) {
   auto support = std::make_unique<services::SupportService>(services_node, config, logger);
   auto decision = std::make_unique<services::DecisionService>(services_node, config, logger);
   services::DdsNode cell(config.dds, "bench-cell");
-  auto writer = cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
+  auto writer =
+      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
   std::mutex mutex;
   std::condition_variable arrived;
   std::uint64_t answered = 0;
-  auto reader = cell.Subscribe<msg::CandidatesPubSubType>(
-      services::topics::kCandidates, services::profiles::kCandidates, [&](msg::Candidates&& c) {
-        std::lock_guard lock(mutex);
-        answered = std::max(answered, c.scan_id());
-        arrived.notify_all();
-      });
-  while (writer.matched() == 0 || reader->matched() == 0 || support->graph_readers() == 0) std::this_thread::sleep_for(5ms);
+  auto reader = cell.Subscribe<msg::CandidatesPubSubType>(services::topics::kCandidates,
+                                                          services::profiles::kCandidates, [&](msg::Candidates&& c) {
+                                                            std::lock_guard lock(mutex);
+                                                            answered = std::max(answered, c.scan_id());
+                                                            arrived.notify_all();
+                                                          });
+  while (writer.matched() == 0 || reader->matched() == 0 || support->graph_readers() == 0)
+    std::this_thread::sleep_for(5ms);
   std::this_thread::sleep_for(200ms);
   std::vector<double> ms;
   std::uint64_t scan = 0;
@@ -167,7 +175,7 @@ void BM_KinectCloudsAt30Hz(benchmark::State& state) {
     close(pipe_fd[1]);
     services::DdsNode node(BenchConfig(kCloudDomain, profile).dds, "cloud-sender");
     auto writer = node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
-                                                                            services::profiles::kSensorData);
+                                                                             services::profiles::kSensorData);
     const auto give_up = std::chrono::steady_clock::now() + 10s;
     while (writer.matched() == 0 && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(5ms);
     std::this_thread::sleep_for(300ms);
@@ -203,7 +211,8 @@ int ReceiveClouds(int fd, const std::string& profile) { return ReceiveCloudsFrom
 }  // namespace pilesafe
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::string(argv[1]) == "--receive-clouds") return pilesafe::ReceiveClouds(std::stoi(argv[2]), argv[3]);
+  if (argc == 4 && std::string(argv[1]) == "--receive-clouds")
+    return pilesafe::ReceiveClouds(std::stoi(argv[2]), argv[3]);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "core/common/format.h"
 #include "core/common/input_error.h"
@@ -12,15 +12,13 @@ namespace pilesafe::test {
 
 /// Passes when every component of `actual` is within `tolerance` of `expected`; prints both.
 template <typename A, typename B>
-::testing::AssertionResult VectorsNear(const Eigen::MatrixBase<A>& actual,
-                                       const Eigen::MatrixBase<B>& expected, double tolerance) {
-  if (actual.size() == expected.size() &&
-      ((actual - expected).cwiseAbs().array() <= tolerance).all()) {
+::testing::AssertionResult VectorsNear(const Eigen::MatrixBase<A>& actual, const Eigen::MatrixBase<B>& expected,
+                                       double tolerance) {
+  if (actual.size() == expected.size() && ((actual - expected).cwiseAbs().array() <= tolerance).all()) {
     return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << "actual " << FormatVector(actual) << " vs expected "
-                                       << FormatVector(expected) << " (tolerance " << tolerance
-                                       << ")";
+  return ::testing::AssertionFailure() << "actual " << FormatVector(actual) << " vs expected " << FormatVector(expected)
+                                       << " (tolerance " << tolerance << ")";
 }
 
 /// Runs `f`, expecting an InputError whose message contains every one of `parts`.

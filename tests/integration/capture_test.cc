@@ -28,12 +28,12 @@ std::filesystem::path Temp(const std::string& name) {
 void RecordSome(int domain, const std::filesystem::path& file) {
   const auto config = test::LoopbackConfig(domain);
   services::DdsNode recorder_node(config.dds, "test-recorder");
-  services::CaptureRecorder recorder(recorder_node, file,
-                                     {services::topics::kDetected, services::topics::kCellEvents});
+  services::CaptureRecorder recorder(recorder_node, file, {services::topics::kDetected, services::topics::kCellEvents});
   services::DdsNode cell(config.dds, "test-cell");
-  auto detected = cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
-                                                                     services::profiles::kObjects);
-  auto events = cell.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
+  auto detected =
+      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
+  auto events =
+      cell.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
   ASSERT_TRUE(test::WaitMatched([&] { return detected.matched(); }));
   ASSERT_TRUE(test::WaitMatched([&] { return events.matched(); }));
   const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json");

@@ -30,7 +30,8 @@ using namespace std::chrono_literals;
 /// A service config on `domain` with the loopback profile; `sections` adds JSON members
 /// (e.g. R"("decision": {"max_age_s": 1})").
 inline services::ServiceConfig LoopbackConfig(int domain, const std::string& sections = "") {
-  if (!IsSafeTestDomain(domain)) throw std::invalid_argument(fmt::format("test domain {} is not in 1–100 (or is 42)", domain));
+  if (!IsSafeTestDomain(domain))
+    throw std::invalid_argument(fmt::format("test domain {} is not in 1–100 (or is 42)", domain));
   const std::string json = fmt::format(
       R"({{"dds": {{"domain_id": {}, "participant_profile": "pilesafe_loopback"}}, "log_level": "warn",
            "health_period_s": 0.2{}{}}})",
@@ -51,8 +52,7 @@ class Inbox {
         })) {}
 
   /// Waits up to `timeout` for a message that satisfies `accept`; returns a copy of it.
-  std::optional<Message> WaitFor(std::function<bool(const Message&)> accept,
-                                 std::chrono::milliseconds timeout = 10s) {
+  std::optional<Message> WaitFor(std::function<bool(const Message&)> accept, std::chrono::milliseconds timeout = 10s) {
     std::unique_lock lock(mutex_);
     std::optional<Message> found;
     arrived_.wait_for(lock, timeout, [&] {

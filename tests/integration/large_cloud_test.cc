@@ -64,7 +64,7 @@ TEST(LargeCloudTest, KinectSizeCloudsCrossSharedMemoryAt30Hz) {
   const auto config = LoopbackConfig(kDomain);
   services::DdsNode node(config.dds, "cloud-sender");
   auto writer = node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
-                                                                          services::profiles::kSensorData);
+                                                                           services::profiles::kSensorData);
   ASSERT_TRUE(WaitMatched([&] { return writer.matched(); }));
   std::this_thread::sleep_for(200ms);  // let the reader's side of discovery settle too
   std::vector<Eigen::Vector3f> points(kWidth * kHeight);

@@ -119,7 +119,8 @@ TEST(Lms200DriverTest, PublishesOneOrganisedCloudPerSweepFromTheEmulatedDevices)
       const auto& p = points[row * sweep.width() + 180];
       return std::atan2(p.z(), p.x()) / kDeg;
     };
-    for (std::size_t row = 1; row < sweep.height(); ++row) ASSERT_LE(elevation(row), elevation(row - 1) + 1e-4) << row;  // float points: 1e-4°
+    for (std::size_t row = 1; row < sweep.height(); ++row)
+      ASSERT_LE(elevation(row), elevation(row - 1) + 1e-4) << row;  // float points: 1e-4°
     EXPECT_LE(elevation(0), 10.0 + 1e-6);
     EXPECT_GE(elevation(sweep.height() - 1), -30.0 - 1e-6);
   }
@@ -159,7 +160,8 @@ TEST(Lms200DriverTest, ASensorThatStopsAnsweringIsReportedAndReconnectedWhenItIs
   EXPECT_GT(cell.driver.reconnections(), before);
   const auto ok = health.WaitFor(
       [](const pilesafe_msgs::msg::Health& m) {
-        return m.state() == pilesafe_msgs::msg::Health_Constants::OK && m.detail().find("device ok (LMS-200 on") != std::string::npos;
+        return m.state() == pilesafe_msgs::msg::Health_Constants::OK &&
+               m.detail().find("device ok (LMS-200 on") != std::string::npos;
       },
       5s);
   EXPECT_TRUE(ok);

@@ -16,10 +16,10 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "pilesafe_msgs/msg/HealthPubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "services/common/point_cloud.h"
-#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "services/refiner/refiner_service.h"
 #include "services/support/support_service.h"
 #include "tests/integration/dds_test_helpers.h"
@@ -33,9 +33,7 @@ namespace msg = pilesafe_msgs::msg;
 namespace fs = std::filesystem;
 using services::Clock;
 
-std::string ServiceBinary(const std::string& name) {
-  return std::string(PILESAFE_BINARY_DIR) + "/services/" + name;
-}
+std::string ServiceBinary(const std::string& name) { return std::string(PILESAFE_BINARY_DIR) + "/services/" + name; }
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path);
@@ -173,8 +171,8 @@ TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidate
   services::RefinerService refiner(services_node, config, logger);
   services::SupportService support(services_node, config, logger);
   services::DdsNode cell(config.dds, "test-cell");
-  auto detected = cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
-                                                                     services::profiles::kObjects);
+  auto detected =
+      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
   Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
   const Scene scene = ReadTestScene("stack_of_three.json");
   // Candidates for this scan or a later one: the decision's writer may match our reader only
@@ -266,15 +264,16 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
     std::uint32_t width, height;
   };
   int domain = 70;
-  for (const Expected& e : {Expected{"sr4000", "sr4000", 176, 144}, Expected{"kinect", "kinect", 640, 480},
-                            Expected{"fotonic", "fotonic", 160, 120}, Expected{"sick_lms200", "sick-lms200", 181, 850}}) {
+  for (const Expected& e :
+       {Expected{"sr4000", "sr4000", 176, 144}, Expected{"kinect", "kinect", 640, 480},
+        Expected{"fotonic", "fotonic", 160, 120}, Expected{"sick_lms200", "sick-lms200", 181, 850}}) {
     SCOPED_TRACE(e.sensor);
-    const fs::path config = WriteConfig("driver.json", fmt::format(R"({{
+    const fs::path config =
+        WriteConfig("driver.json", fmt::format(R"({{
         "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback"}},
         "frame_id": "{}_left", "mounting_xyz": [3.0, 0.0, 0.6], "mounting_rpy_deg": [0, 0, 180], "rate_hz": 4,
         "scene": "{}/stack_of_three.json", "health_period_s": 0.2}})",
-                                                                   domain, services::DefaultQosFile(), e.sensor,
-                                                                   PILESAFE_TEST_DATA_DIR));
+                                               domain, services::DefaultQosFile(), e.sensor, PILESAFE_TEST_DATA_DIR));
     auto settings = LoopbackConfig(domain++);
     services::DdsNode node(settings.dds, "test-arm");
     Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(node, services::topics::Points(e.sensor),
@@ -282,9 +281,9 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
     Inbox<geometry_msgs::msg::PoseStampedPubSubType> mounting(node, services::topics::Mounting(e.sensor),
                                                               services::profiles::kLatched);
     Inbox<pilesafe_msgs::msg::HealthPubSubType> health(node, services::topics::kHealth, services::profiles::kHealth);
-    Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + e.binary, "--config",
-                  config.string()},
-                 dir_ / "driver.txt");
+    Child driver(
+        {std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + e.binary, "--config", config.string()},
+        dir_ / "driver.txt");
 
     const auto cloud = clouds.WaitFor([](const auto&) { return true; }, 20s);
     ASSERT_TRUE(cloud) << driver.log();
@@ -306,9 +305,8 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
     EXPECT_DOUBLE_EQ(pose->pose().position().x(), 3.0);
     EXPECT_NEAR(std::abs(pose->pose().orientation().z()), 1.0, 1e-12) << "yaw 180°";
     const std::string service = fmt::format("driver/{}", e.sensor);
-    const auto h = health.WaitFor([&](const pilesafe_msgs::msg::Health& m) {
-      return m.service() == service && m.published() > 0;
-    });
+    const auto h = health.WaitFor(
+        [&](const pilesafe_msgs::msg::Health& m) { return m.service() == service && m.published() > 0; });
     ASSERT_TRUE(h);
     EXPECT_NE(h->detail().find("Hz of 4.0"), std::string::npos) << h->detail();
     EXPECT_NE(h->detail().find("device ok (sim)"), std::string::npos) << h->detail();
@@ -329,19 +327,20 @@ TEST_F(ProcessTest, ADriverWithoutItsDeviceFailsFastSayingWhy) {
     int exit_code;
     const char* message;
   };
-  for (const Case& c : {Case{"kinect", "", services::kExitFailure, "libfreenect: "},
-                        Case{"sr4000", "", services::kExitFailure, "libmesasr.so cannot be loaded"},
-                        Case{"fotonic", "", services::kExitFailure, "libfz_api.so cannot be loaded"},
-                        Case{"sick-lms200", R"(, "device": "/dev/pilesafe-absent", "lms200": {"tilt_port": "/dev/x"})",
-                             services::kExitFailure, "/dev/pilesafe-absent: cannot open"},
-                        Case{"sick-lms200", "", services::kExitBadConfig, "device: the LMS-200's serial port"},
-                        Case{"sick-lms200", R"(, "lms200": {"angle_deg": 100, "resolution_cdeg": 33})",
-                             services::kExitBadConfig, "33"},
-                        Case{"kinect", R"(, "device": "first")", services::kExitBadConfig, "is not a Kinect's USB index"}}) {
+  for (const Case& c :
+       {Case{"kinect", "", services::kExitFailure, "libfreenect: "},
+        Case{"sr4000", "", services::kExitFailure, "libmesasr.so cannot be loaded"},
+        Case{"fotonic", "", services::kExitFailure, "libfz_api.so cannot be loaded"},
+        Case{"sick-lms200", R"(, "device": "/dev/pilesafe-absent", "lms200": {"tilt_port": "/dev/x"})",
+             services::kExitFailure, "/dev/pilesafe-absent: cannot open"},
+        Case{"sick-lms200", "", services::kExitBadConfig, "device: the LMS-200's serial port"},
+        Case{"sick-lms200", R"(, "lms200": {"angle_deg": 100, "resolution_cdeg": 33})", services::kExitBadConfig, "33"},
+        Case{"kinect", R"(, "device": "first")", services::kExitBadConfig, "is not a Kinect's USB index"}}) {
     SCOPED_TRACE(fmt::format("{}{}", c.binary, c.extra));
     const fs::path config = WriteConfig("device.json", fmt::format(R"({{{}, "backend": "device"{}}})", dds, c.extra));
-    Child driver({std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + c.binary, "--config", config.string()},
-                 dir_ / "driver.txt");
+    Child driver(
+        {std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-" + c.binary, "--config", config.string()},
+        dir_ / "driver.txt");
     EXPECT_EQ(driver.Wait(10s), std::optional<int>(c.exit_code)) << driver.log();
     EXPECT_NE(driver.log().find(c.message), std::string::npos) << driver.log();
   }

@@ -13,16 +13,16 @@
 #include "core/sim/range_sensor.h"
 #include "core/support/support_analyzer.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
-#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
-#include "services/common/point_cloud.h"
-#include "tests/common/learn_helpers.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "pilesafe_msgs/msg/HealthPubSubTypes.h"
+#include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "services/common/point_cloud.h"
 #include "services/decision/decision_service.h"
 #include "services/refiner/refiner_service.h"
 #include "services/support/support_service.h"
+#include "tests/common/learn_helpers.h"
 #include "tests/integration/dds_test_helpers.h"
 
 namespace pilesafe::test {
@@ -46,7 +46,8 @@ class Pipeline {
                                                                   services::profiles::kObjects)),
         candidates_(cell_node_, services::topics::kCandidates, services::profiles::kCandidates),
         health_(cell_node_, services::topics::kHealth, services::profiles::kHealth) {
-    if (config_.refiner.enabled) refiner_ = std::make_unique<services::RefinerService>(services_node_, config_, logger_);
+    if (config_.refiner.enabled)
+      refiner_ = std::make_unique<services::RefinerService>(services_node_, config_, logger_);
     support_ = std::make_unique<services::SupportService>(services_node_, config_, logger_);
     decision_ = std::make_unique<services::DecisionService>(services_node_, config_, logger_);
     EXPECT_TRUE(WaitMatched([&] { return detected_.matched(); }));
@@ -306,8 +307,8 @@ TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   const RangeScan scan = SimulateScan(scene, kinect, X_WS, 1);
   scene.complete = false;
   const auto stamp = Clock::now();
-  ASSERT_TRUE(points.Publish(services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height,
-                                                     "kinect", stamp)));
+  ASSERT_TRUE(points.Publish(
+      services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp)));
   pipeline.Publish(scene, 1, stamp);
   auto candidates = pipeline.CandidatesFor(1);
   ASSERT_TRUE(candidates);
@@ -349,9 +350,8 @@ TEST(ServicesTest, EveryServiceReportsItsHealth) {
   ASSERT_TRUE(pipeline.CandidatesFor(5));
   for (const char* service : {"refiner", "support", "decision"}) {
     SCOPED_TRACE(service);
-    const auto health = pipeline.health().WaitFor([&](const msg::Health& h) {
-      return h.service() == service && h.last_scan_id() == 5;
-    });
+    const auto health = pipeline.health().WaitFor(
+        [&](const msg::Health& h) { return h.service() == service && h.last_scan_id() == 5; });
     ASSERT_TRUE(health);
     EXPECT_EQ(health->state(), msg::Health_Constants::OK);
     EXPECT_EQ(health->received(), 1u);

@@ -34,7 +34,7 @@ TEST(SimDriverTest, FollowsTheLiveCellsTrueScene) {
   auto truth = cell.CreateWriter<pilesafe_msgs::msg::DetectedObjectsPubSubType>(services::topics::kCellTruth,
                                                                                 services::profiles::kLatched);
   test::Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(cell, services::topics::Points("sr4000"),
-                                                        services::profiles::kSensorData);
+                                                              services::profiles::kSensorData);
   services::DdsNode node(config.dds, "test-driver");
   SensorDriver driver(node, config, SensorByName("sr4000"), none, services::MakeLogger("sim", "warn"));
   std::this_thread::sleep_for(500ms);

@@ -66,8 +66,8 @@ TEST(CliTest, OverlapsJsonListsThePenetratingPairs) {
   EXPECT_NEAR(a_c["mtv"][2].get<double>(), -0.01, 1e-12) << "mtv moves A down, out of C";
   for (const auto& pair : json["pairs"]) {
     const double depth = pair["depth"];
-    const double length = std::hypot(pair["mtv"][0].get<double>(), pair["mtv"][1].get<double>(),
-                                      pair["mtv"][2].get<double>());
+    const double length =
+        std::hypot(pair["mtv"][0].get<double>(), pair["mtv"][1].get<double>(), pair["mtv"][2].get<double>());
     EXPECT_NEAR(length, depth, 1e-12);
   }
 }
@@ -171,7 +171,8 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   EXPECT_EQ(nlohmann::json::parse(decide.out)["ranking"].size(), 4u);
   EXPECT_EQ(Pilesafe("generate --kind tyre --objects 4 -o " + pile).exit_code, 2);
   EXPECT_EQ(Pilesafe("generate --objects 4 --noise-t -0.1 -o " + pile).exit_code, 2);
-  const RunResult noisy = Pilesafe("generate --kind box --objects 4 --seed 3 --noise-t 0.05 --noise-r-deg 5 -o " + pile);
+  const RunResult noisy =
+      Pilesafe("generate --kind box --objects 4 --seed 3 --noise-t 0.05 --noise-r-deg 5 -o " + pile);
   ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
   const RunResult refined = Pilesafe("refine --json " + pile);
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
@@ -212,8 +213,8 @@ TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
 TEST(CliTest, RefineLeavesNoOverlap) {
   const std::string out = (std::filesystem::temp_directory_path() / "pilesafe_cli_refined.json").string();
   for (const char* algo : {"dls", "astar"}) {
-    const RunResult run =
-        Pilesafe(std::string("refine --json --algo ") + algo + " -o " + out + " " + (kData / "overlapping_boxes.json").string());
+    const RunResult run = Pilesafe(std::string("refine --json --algo ") + algo + " -o " + out + " " +
+                                   (kData / "overlapping_boxes.json").string());
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const auto json = nlohmann::json::parse(run.out);
     EXPECT_EQ(json["success"], true) << algo;
@@ -254,7 +255,8 @@ TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
   // stops, and the detection it stopped on is left for pilesafe support to examine.
   const std::string stop = (std::filesystem::temp_directory_path() / "pilesafe_cli_stop.json").string();
   std::filesystem::remove(stop);
-  const RunResult run = Pilesafe("unload --json --save-stop " + stop + " " + (kData / "box_gripped_between_walls.json").string());
+  const RunResult run =
+      Pilesafe("unload --json --save-stop " + stop + " " + (kData / "box_gripped_between_walls.json").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto json = nlohmann::json::parse(run.out);
   EXPECT_EQ(json["totals"]["removed"], 0);
@@ -263,14 +265,15 @@ TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
   EXPECT_NE(support.exit_code, 0);
   EXPECT_NE(support.err.find("\"box\" cannot rest"), std::string::npos) << support.err;
   // A file that cannot be written is reported, and the loop's report is still printed.
-  const RunResult unwritable =
-      Pilesafe("unload --json --save-stop /nonexistent/stop.json " + (kData / "box_gripped_between_walls.json").string());
+  const RunResult unwritable = Pilesafe("unload --json --save-stop /nonexistent/stop.json " +
+                                        (kData / "box_gripped_between_walls.json").string());
   ASSERT_EQ(unwritable.exit_code, 0) << unwritable.err;
   EXPECT_NE(nlohmann::json::parse(unwritable.out)["totals"]["stopped"].get<std::string>().find("not saved"),
             std::string::npos)
       << unwritable.out;
   // With friction on the walls the box is explained, and taken out.
-  const RunResult walls = Pilesafe("unload --json --wall-friction " + (kData / "box_gripped_between_walls.json").string());
+  const RunResult walls =
+      Pilesafe("unload --json --wall-friction " + (kData / "box_gripped_between_walls.json").string());
   ASSERT_EQ(walls.exit_code, 0) << walls.err;
   EXPECT_EQ(nlohmann::json::parse(walls.out)["totals"]["removed"], 1) << walls.out;
 }
@@ -308,8 +311,10 @@ TEST(CliTest, UnloadWithIncompleteDetectionRedetectsAfterEveryRemoval) {
 // The capture commands end to end on an idle loopback domain of their own: nothing is
 // published, so the capture holds the header of every topic and no sample.
 TEST(CliTest, RecordThenCaptureInfo) {
-  const std::string config = WriteTemp("pilesafe_capture_config.json", R"({"dds": {"domain_id": 50,
-      "qos_file": ")" + std::string(PILESAFE_DEPLOY_DIR) + R"(/dds/pilesafe_qos.xml", "participant_profile": "pilesafe_loopback"}})");
+  const std::string config = WriteTemp("pilesafe_capture_config.json",
+                                       R"({"dds": {"domain_id": 50,
+      "qos_file": ")" + std::string(PILESAFE_DEPLOY_DIR) +
+                                           R"(/dds/pilesafe_qos.xml", "participant_profile": "pilesafe_loopback"}})");
   const std::string capture = (std::filesystem::temp_directory_path() / "pilesafe_cli.capture").string();
   RunResult run = Pilesafe("record --json --seconds 0.5 --config " + config + " -o " + capture);
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -339,7 +344,8 @@ TEST(CliTest, UnloadRejectsAnUnknownPolicy) {
 namespace {
 
 TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
-  const std::string pcd = (std::filesystem::temp_directory_path() / ("scan_" + std::to_string(getpid()) + ".pcd")).string();
+  const std::string pcd =
+      (std::filesystem::temp_directory_path() / ("scan_" + std::to_string(getpid()) + ".pcd")).string();
   // The stack seen from 3 m away along −x, 0.6 m up, looking back at it.
   const RunResult run = Pilesafe("scan --json --sensor sr4000 --pose 3 0 0.6 0 0 180 -o " + pcd + " " +
                                  (kData / "stack_of_three.json").string());
@@ -395,8 +401,8 @@ TEST(CliTest, GenerateDetectKeepsVisibleObjectsAndSavesTheScan) {
 TEST(CliTest, DatasetTrainAndDecideWithTheModel) {
   const auto dir = std::filesystem::temp_directory_path() / ("learn_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  RunResult run = Pilesafe("dataset --json --kinds box --piles 3 --objects 10 --detect 3 --subsets 2 --jobs 2 -o " +
-                           dir.string());
+  RunResult run =
+      Pilesafe("dataset --json --kinds box --piles 3 --objects 10 --detect 3 --subsets 2 --jobs 2 -o " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto report = nlohmann::json::parse(run.out);
   const auto& box = report["kinds"][0];
@@ -450,7 +456,8 @@ namespace {
 
 TEST(CliTest, GenerateCountMakesTheSamePilesOnTwoThreadsAsOneByOne) {
   const auto dir = std::filesystem::temp_directory_path() / ("batch_" + std::to_string(getpid()));
-  const RunResult run = Pilesafe("generate --json --kind box --objects 4 --seed 20 --count 3 --jobs 2 -o " + dir.string());
+  const RunResult run =
+      Pilesafe("generate --json --kind box --objects 4 --seed 20 --count 3 --jobs 2 -o " + dir.string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto json = nlohmann::json::parse(run.out);
   EXPECT_EQ(json["piles"], 3);
@@ -458,9 +465,9 @@ TEST(CliTest, GenerateCountMakesTheSamePilesOnTwoThreadsAsOneByOne) {
   EXPECT_NE(run.err.find("[3/3]"), std::string::npos) << "progress on stderr";
   for (int seed = 20; seed < 23; ++seed) {
     const auto single = dir / ("single_" + std::to_string(seed) + ".json");
-    ASSERT_EQ(Pilesafe("generate --kind box --objects 4 --seed " + std::to_string(seed) + " -o " + single.string())
-                  .exit_code,
-              0);
+    ASSERT_EQ(
+        Pilesafe("generate --kind box --objects 4 --seed " + std::to_string(seed) + " -o " + single.string()).exit_code,
+        0);
     EXPECT_EQ(Slurp(dir / ("box_4_" + std::to_string(seed) + ".json")), Slurp(single)) << seed;
   }
   std::filesystem::remove_all(dir);

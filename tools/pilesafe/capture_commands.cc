@@ -41,8 +41,11 @@ int RunRecord(const RecordOptions& options) {
   const auto bytes = recorder.bytes();
   const auto dropped = recorder.dropped();
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"file", options.output}, {"topics", topics}, {"samples", samples},
-                                        {"payload_bytes", bytes}, {"dropped", dropped}}
+    std::cout << nlohmann::ordered_json{{"file", options.output},
+                                        {"topics", topics},
+                                        {"samples", samples},
+                                        {"payload_bytes", bytes},
+                                        {"dropped", dropped}}
                      .dump(2)
               << "\n";
   } else {
@@ -116,7 +119,8 @@ int RunReplay(const ReplayCommandOptions& options) {
   std::exception_ptr error;
   std::jthread player([&] {
     try {
-      published = services::ReplayCapture(node, options.input, options.replay, options.salvage, stop.get_token(), &control);
+      published =
+          services::ReplayCapture(node, options.input, options.replay, options.salvage, stop.get_token(), &control);
     } catch (...) {
       error = std::current_exception();
     }
@@ -149,12 +153,16 @@ int RunCaptureInfo(const CaptureInfoOptions& options) {
   const double duration = (last - first) * 1e-9;
   const std::string& damage = reader.damage();
   if (options.json) {
-    nlohmann::ordered_json out = {{"file", options.input}, {"samples", total},
-                                  {"duration_s", duration}, {"damage", damage},
+    nlohmann::ordered_json out = {{"file", options.input},
+                                  {"samples", total},
+                                  {"duration_s", duration},
+                                  {"damage", damage},
                                   {"topics", nlohmann::ordered_json::array()}};
     for (size_t i = 0; i < topics.size(); ++i) {
-      out["topics"].push_back({{"name", topics[i].name}, {"type", topics[i].type_name},
-                               {"profile", topics[i].profile}, {"samples", counts[i].samples},
+      out["topics"].push_back({{"name", topics[i].name},
+                               {"type", topics[i].type_name},
+                               {"profile", topics[i].profile},
+                               {"samples", counts[i].samples},
                                {"payload_bytes", counts[i].bytes}});
     }
     std::cout << out.dump(2) << "\n";
@@ -163,8 +171,8 @@ int RunCaptureInfo(const CaptureInfoOptions& options) {
   fmt::print("{}: {} samples over {:.3f} s{}\n", options.input, total, duration,
              damage.empty() ? "" : " (salvaged: " + damage + ")");
   for (size_t i = 0; i < topics.size(); ++i) {
-    fmt::print("  {:<34} {:<44} {:>7} samples {:>10.3f} MB  ({})\n", topics[i].name,
-               topics[i].type_name, counts[i].samples, counts[i].bytes / 1e6, topics[i].profile);
+    fmt::print("  {:<34} {:<44} {:>7} samples {:>10.3f} MB  ({})\n", topics[i].name, topics[i].type_name,
+               counts[i].samples, counts[i].bytes / 1e6, topics[i].profile);
   }
   return 0;
 }

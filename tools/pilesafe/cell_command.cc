@@ -18,8 +18,8 @@
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
-#include "services/common/convert.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "services/common/convert.h"
 #include "services/common/dds_node.h"
 #include "services/common/point_cloud.h"
 #include "services/common/service_config.h"
@@ -31,9 +31,7 @@ namespace {
 namespace msg = pilesafe_msgs::msg;
 using services::Clock;
 
-std::string StatusName(std::uint8_t code) {
-  return std::string(StageStatusName(static_cast<StageStatus>(code)));
-}
+std::string StatusName(std::uint8_t code) { return std::string(StageStatusName(static_cast<StageStatus>(code))); }
 
 // Keeps the newest candidates and lets the loop wait for those of one scan.
 class CandidatesInbox {
@@ -65,18 +63,20 @@ int RunCell(const CellCommandOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
   SimulatedCell cell(ReadSceneFile(options.unload.scene_path), options.unload.cell);
   services::DdsNode node(config.dds, "pilesafe-cell");
-  auto detected = node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected,
-                                                                     services::profiles::kObjects);
-  auto events = node.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
+  auto detected =
+      node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
+  auto events =
+      node.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
   auto points = node.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
-                                                                          services::profiles::kSensorData);
+                                                                           services::profiles::kSensorData);
   const RangeSensor kinect = SensorByName("kinect");
   // The Kinect's mounting, latched, so the support service can place its clouds (ICSO).
   auto mounting = node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(services::topics::Mounting("kinect"),
-                                                                              services::profiles::kLatched);
+                                                                               services::profiles::kLatched);
   mounting.Publish(services::ToPoseStamped(DefaultSensorPose(), "world", Clock::now()));
   // The true scene, latched, for simulated drivers looking at the live cell ("cell": true).
-  auto truth = node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kCellTruth, services::profiles::kLatched);
+  auto truth =
+      node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kCellTruth, services::profiles::kLatched);
   truth.Publish(services::ToDetectedMsg(cell.scene(), 0, Clock::now()));
   CandidatesInbox inbox;
   auto subscription = node.Subscribe<msg::CandidatesPubSubType>(
@@ -87,9 +87,10 @@ int RunCell(const CellCommandOptions& options) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (detected.matched() == 0 || subscription->matched() == 0) {
     if (std::chrono::steady_clock::now() > deadline) {
-      throw InputError(fmt::format("no pilesafe services answer on DDS domain {} (profile {}) within {} s: "
-                                   "start pilesafed with the same config first",
-                                   config.dds.domain_id, config.dds.participant_profile, options.timeout_s));
+      throw InputError(
+          fmt::format("no pilesafe services answer on DDS domain {} (profile {}) within {} s: "
+                      "start pilesafed with the same config first",
+                      config.dds.domain_id, config.dds.participant_profile, options.timeout_s));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -102,9 +103,11 @@ int RunCell(const CellCommandOptions& options) {
     truth.Publish(services::ToDetectedMsg(cell.scene(), scan_id, stamp));
     if (options.publish_cloud) {
       // The scan the detection was drawn from when there is one (incomplete detections).
-      const RangeScan scan =
-          cell.last_scan() != nullptr ? *cell.last_scan() : SimulateScan(cell.scene(), kinect, DefaultSensorPose(), scan_id);
-      points.Publish(services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp));
+      const RangeScan scan = cell.last_scan() != nullptr
+                                 ? *cell.last_scan()
+                                 : SimulateScan(cell.scene(), kinect, DefaultSensorPose(), scan_id);
+      points.Publish(
+          services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp));
     }
     const auto start = std::chrono::steady_clock::now();
     detected.Publish(services::ToDetectedMsg(detection, scan_id, stamp));

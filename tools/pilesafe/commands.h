@@ -40,7 +40,7 @@ struct RefineCommandOptions {
   int max_nodes = 5000;
   int max_depth = 1000;
   std::string actions = "escape";  // escape, deepest, or every (the thesis)
-  double heuristic_weight = 10.0;   // A*: f = g + w·h (thesis: 1)
+  double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
   std::string output;
   bool json = false;
 };
@@ -70,15 +70,15 @@ struct EvalSupportOptions {
   int piles = 4;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
   unsigned long long seed = 1;
-  bool analysis_only = false;  ///< thesis Table 5.4: counts and times, no physics
-  int joint_hops = SupportOptions{}.joint_hops;  ///< the cascade's joint equilibrium (SupportOptions)
-  double friction_margin = SupportOptions{}.friction_margin;  ///< the cascade's friction margin
+  bool analysis_only = false;                                     ///< thesis Table 5.4: counts and times, no physics
+  int joint_hops = SupportOptions{}.joint_hops;                   ///< the cascade's joint equilibrium (SupportOptions)
+  double friction_margin = SupportOptions{}.friction_margin;      ///< the cascade's friction margin
   double steep_normal_only = SupportOptions{}.steep_normal_only;  ///< the cascade's steep-contact rule
   bool bound_outside_pushes = SupportOptions{}.bound_outside_pushes;  ///< the joint equilibria's bounds
-  bool unpressed_rest = SupportOptions{}.unpressed_rest;  ///< the cascade's rule on pushes from above
-  bool level_steep_pushes = SupportOptions{}.level_steep_pushes;  ///< the steep rule's pushes horizontal
-  bool wall_friction = SupportOptions{}.wall_friction;  ///< friction on static objects' vertical planes
-  bool trace = false;  ///< describe every dangerous case on stderr
+  bool unpressed_rest = SupportOptions{}.unpressed_rest;              ///< the cascade's rule on pushes from above
+  bool level_steep_pushes = SupportOptions{}.level_steep_pushes;      ///< the steep rule's pushes horizontal
+  bool wall_friction = SupportOptions{}.wall_friction;                ///< friction on static objects' vertical planes
+  bool trace = false;                                                 ///< describe every dangerous case on stderr
   bool json = false;
 };
 /// The support analysis against the Bullet removal oracle on generated piles.
@@ -92,9 +92,9 @@ struct EvalRefineOptions {
   double noise_r_deg = 5.0;  // degrees
   unsigned long long seed = 1;
   std::string actions = "escape";  // escape, deepest, or every (the thesis); RefineOptions::Actions
-  double heuristic_weight = 10.0;   // A*: f = g + w·h (thesis: 1)
-  bool floor_only = false;        // drop the container's walls and ceiling before refining
-  std::string plots;              // folder for gnuplot data and script (Figs. 4.6–4.7); empty: none
+  double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
+  bool floor_only = false;         // drop the container's walls and ceiling before refining
+  std::string plots;               // folder for gnuplot data and script (Figs. 4.6–4.7); empty: none
   bool json = false;
 };
 /// Thesis §4.3: both searches on generated noisy piles.
@@ -103,9 +103,9 @@ int RunEvalRefine(const EvalRefineOptions& options);
 struct EvalDecideOptions {
   std::vector<std::string> models;  ///< classifiers to compare (pilesafe train)
   std::vector<std::string> kinds = kPileKinds;
-  int piles = 100;     ///< test piles per kind
-  int objects = 20;    ///< per pile
-  int detected = 5;    ///< m
+  int piles = 100;                    ///< test piles per kind
+  int objects = 20;                   ///< per pile
+  int detected = 5;                   ///< m
   unsigned long long seed = 1000001;  ///< test piles' first seed, apart from the training seeds
   int jobs = 2;
   bool oracle = true;  ///< also ask Bullet whether each chosen object moves anything
@@ -118,7 +118,7 @@ int RunEvalDecide(const EvalDecideOptions& options);
 struct UnloadCommandOptions {
   std::string scene_path;
   CellOptions cell;
-  std::string model;  ///< ICSO classifier for incomplete detections; empty: the shipped default
+  std::string model;           ///< ICSO classifier for incomplete detections; empty: the shipped default
   bool wall_friction = false;  ///< the CSO analysis with friction on the walls (CsoSettings)
   UnloadOptions loop;
   bool json = false;
@@ -128,8 +128,8 @@ int RunUnload(const UnloadCommandOptions& options);
 
 struct CellCommandOptions {
   UnloadCommandOptions unload;
-  std::string config_path;  ///< service config whose "dds" section says where pilesafed runs
-  double timeout_s = 30.0;  ///< per scan, and for finding the services
+  std::string config_path;    ///< service config whose "dds" section says where pilesafed runs
+  double timeout_s = 30.0;    ///< per scan, and for finding the services
   bool publish_cloud = true;  ///< a simulated Kinect cloud on rt/pilesafe/kinect/points per scan
 };
 /// The same loop over DDS against running pilesafe services (pilesafed).
@@ -154,14 +154,14 @@ int RunOracle(const OracleCommandOptions& options);
 
 struct DatasetOptions {
   std::vector<std::string> kinds = kPileKinds;
-  int piles = 200;     ///< per kind
-  int objects = 20;    ///< per pile
-  int detected = 5;    ///< m, objects per incomplete detection
-  int subsets = 10;    ///< detections drawn per pile
+  int piles = 200;              ///< per kind
+  int objects = 20;             ///< per pile
+  int detected = 5;             ///< m, objects per incomplete detection
+  int subsets = 10;             ///< detections drawn per pile
   unsigned long long seed = 1;  ///< piles use seeds seed … seed + piles − 1
   int jobs = 2;
   double sigma = 0.05, offset = 0.3, cutoff = 4.0;  ///< feature parameters (metres, σ units)
-  std::string output;  ///< folder: <kind>.csv per kind and dataset.json
+  std::string output;                               ///< folder: <kind>.csv per kind and dataset.json
   bool json = false;
 };
 /// Labelled pairs for the ICSO classifier from generated piles and simulated Kinect scans.
@@ -172,11 +172,11 @@ struct TrainOptions {
   std::string classifier = "random_forest";
   int trees = 200;
   int max_depth = 10;
-  int folds = 5;        ///< cross-validation folds (grouped by pile); < 2: none
-  int max_train = -1;   ///< pairs a model is trained on, subsampled; −1: all (8000 for the SVM)
+  int folds = 5;       ///< cross-validation folds (grouped by pile); < 2: none
+  int max_train = -1;  ///< pairs a model is trained on, subsampled; −1: all (8000 for the SVM)
   bool learning_curve = false;
   unsigned long long seed = 1;
-  std::string output;   ///< model file
+  std::string output;  ///< model file
   bool json = false;
 };
 /// Trains a support classifier, cross-validates it, writes the model file.

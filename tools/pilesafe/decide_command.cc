@@ -26,7 +26,9 @@ std::vector<std::string> Names(const std::vector<int>& objects, const std::vecto
 nlohmann::ordered_json RankingJson(const std::vector<RankedObject>& ranking, const std::vector<std::string>& ids) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const auto& r : ranking) {
-    out.push_back({{"id", ids[r.object]}, {"expected_cost", r.expected_cost}, {"p_safe", r.p_safe},
+    out.push_back({{"id", ids[r.object]},
+                   {"expected_cost", r.expected_cost},
+                   {"p_safe", r.p_safe},
                    {"would_move", Names(r.would_move, ids)}});
   }
   return out;
@@ -42,15 +44,19 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& ids = loaded.ids;
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", loaded.path}, {"mode", "icso"}, {"classifier", classifier.description()},
-                                  {"worlds", decision.worlds.worlds}, {"exact", decision.worlds.exact},
+    nlohmann::ordered_json out = {{"scene", loaded.path},
+                                  {"mode", "icso"},
+                                  {"classifier", classifier.description()},
+                                  {"worlds", decision.worlds.worlds},
+                                  {"exact", decision.worlds.exact},
                                   {"ranking", RankingJson(decision.ranking, ids)},
                                   {"probabilities", nlohmann::ordered_json::array()}};
     const int n = static_cast<int>(decision.objects.size());
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         if (i != j) {
-          out["probabilities"].push_back({{"supporter", ids[decision.objects[i]]}, {"supported", ids[decision.objects[j]]},
+          out["probabilities"].push_back({{"supporter", ids[decision.objects[i]]},
+                                          {"supported", ids[decision.objects[j]]},
                                           {"p", decision.probabilities(i, j)}});
         }
     out["time_ms"] = time_ms;
@@ -58,8 +64,8 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
     return 0;
   }
   fmt::print("{}: {} detected movable objects, incomplete set (ICSO), {} {} worlds, {:.1f} ms\n", loaded.path,
-             decision.ranking.size(), decision.worlds.exact ? "exact over" : "estimated from",
-             decision.worlds.worlds, time_ms);
+             decision.ranking.size(), decision.worlds.exact ? "exact over" : "estimated from", decision.worlds.worlds,
+             time_ms);
   fmt::print("  classifier: {}\n", classifier.description());
   for (size_t i = 0; i < decision.ranking.size(); ++i) {
     const auto& r = decision.ranking[i];
@@ -80,7 +86,9 @@ int RunDecide(const DecideOptions& options) {
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& ids = loaded.ids;
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", loaded.path}, {"mode", "cso"}, {"safe", decision.any_safe},
+    nlohmann::ordered_json out = {{"scene", loaded.path},
+                                  {"mode", "cso"},
+                                  {"safe", decision.any_safe},
                                   {"ranking", RankingJson(decision.ranking, ids)},
                                   {"two_arm", nlohmann::ordered_json::array()}};
     for (const auto& pair : decision.two_arm) {

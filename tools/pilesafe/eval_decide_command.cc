@@ -30,11 +30,11 @@ namespace {
 // What one decision maker did over the test piles of one kind.
 struct MakerScore {
   int decisions = 0;
-  double squared_error = 0.0;  // Σ (cost(chosen) − min cost)², costs over the detected objects
-  int optimal = 0;             // chose a minimum-cost object
+  double squared_error = 0.0;              // Σ (cost(chosen) − min cost)², costs over the detected objects
+  int optimal = 0;                         // chose a minimum-cost object
   int oracle_moved = 0, oracle_asked = 0;  // Bullet: the chosen object's removal moved something
-  BinaryScore pairs;           // classifiers only: SUPP between the detected objects
-  double entropy = 0.0;        // Σ over pairs of the prediction's entropy (bits)
+  BinaryScore pairs;                       // classifiers only: SUPP between the detected objects
+  double entropy = 0.0;                    // Σ over pairs of the prediction's entropy (bits)
   double mse() const { return decisions ? squared_error / decisions : 0.0; }
   double average_entropy() const { return pairs.total() ? entropy / pairs.total() : 0.0; }
 };
@@ -47,7 +47,7 @@ double Entropy(double p) {
 // One test pile's ground truth and everyone's choice.
 struct PileOutcome {
   bool ok = false;
-  std::vector<int> cost;  // per detected object: detected objects in its cascade
+  std::vector<int> cost;    // per detected object: detected objects in its cascade
   std::vector<int> chosen;  // per maker
   std::vector<BinaryScore> pairs;
   std::vector<double> entropy;
@@ -70,9 +70,10 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
             "set ylabel 'MSE of the chosen cost'\nset grid\nset key off\n";
   const char* axes[3][2] = {{"4", "average entropy (bits)"}, {"5", "balanced error rate"}, {"6", "success rate"}};
   for (const auto& [column, label] : axes) {
-    script << fmt::format("set xlabel '{}'\nplot 'eval_decide.dat' using {}:3:(stringcolumn(1).' '.stringcolumn(2)) "
-                          "with labels point pt 7 offset char 0,1\n",
-                          label, column);
+    script << fmt::format(
+        "set xlabel '{}'\nplot 'eval_decide.dat' using {}:3:(stringcolumn(1).' '.stringcolumn(2)) "
+        "with labels point pt 7 offset char 0,1\n",
+        label, column);
   }
   script << "unset multiplot\n";
 }
@@ -197,14 +198,18 @@ int RunEvalDecide(const EvalDecideOptions& options) {
       }
     }
     if (!options.json) {
-      fmt::print("{}: {} test piles of {} objects, {} detected each ({} skipped); a safe detected object exists in {}\n",
-                 kind, piles, options.objects, options.detected, failures.size(), min_cost_zero);
-      fmt::print("  {:<28} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10}\n", "decision maker", "MSE", "optimal",
-                 "success", "BER", "TPR", "entropy", "moved(Bu)");
+      fmt::print(
+          "{}: {} test piles of {} objects, {} detected each ({} skipped); a safe detected object exists in {}\n", kind,
+          piles, options.objects, options.detected, failures.size(), min_cost_zero);
+      fmt::print("  {:<28} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10}\n", "decision maker", "MSE", "optimal", "success",
+                 "BER", "TPR", "entropy", "moved(Bu)");
     }
     for (int d = 0; d < count; ++d) {
       const MakerScore& s = scores[d];
-      nlohmann::ordered_json row = {{"kind", kind}, {"maker", makers[d]}, {"piles", s.decisions}, {"mse", s.mse()},
+      nlohmann::ordered_json row = {{"kind", kind},
+                                    {"maker", makers[d]},
+                                    {"piles", s.decisions},
+                                    {"mse", s.mse()},
                                     {"optimal", s.decisions ? double(s.optimal) / s.decisions : 0.0}};
       if (d < learned) {
         row["success"] = s.pairs.success();
@@ -219,8 +224,8 @@ int RunEvalDecide(const EvalDecideOptions& options) {
           return row.contains(key) ? fmt::format("{:.3f}", row[key].get<double>()) : std::string("-");
         };
         fmt::print("  {:<28} {:>9.4f} {:>8.3f} {:>8} {:>8} {:>8} {:>8} {:>10}\n", makers[d], s.mse(),
-                   row["optimal"].get<double>(), field("success"), field("ber"), field("tpr"),
-                   field("average_entropy"), field("oracle_moved_rate"));
+                   row["optimal"].get<double>(), field("success"), field("ber"), field("tpr"), field("average_entropy"),
+                   field("oracle_moved_rate"));
       }
       rows.push_back(row);
     }
@@ -230,10 +235,11 @@ int RunEvalDecide(const EvalDecideOptions& options) {
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
   } else {
-    fmt::print("MSE: mean squared difference between the chosen object's cost and the least cost among the detected "
-               "objects (thesis Eq. 5.28); moved(Bu): share of choices whose removal moved something in Bullet; "
-               "{:.0f} s\n",
-               seconds);
+    fmt::print(
+        "MSE: mean squared difference between the chosen object's cost and the least cost among the detected "
+        "objects (thesis Eq. 5.28); moved(Bu): share of choices whose removal moved something in Bullet; "
+        "{:.0f} s\n",
+        seconds);
   }
   return 0;
 }

@@ -40,7 +40,8 @@ struct PileRun {
 
 // Thesis Figs. 4.6–4.7: PER and time against N (means per row) and against the initial
 // overlaps (one point per pile), for both algorithms.
-void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows, const std::vector<PileRun>& runs) {
+void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows,
+                const std::vector<PileRun>& runs) {
   std::filesystem::create_directories(dir);
   // One block per algorithm (gnuplot's `index` 0: DLS, 1: A*).
   const char* algorithms[] = {"dls", "astar"};
@@ -76,23 +77,25 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
     const char* xlabel;
     bool time;  // else PER
   };
-  for (const Panel& p : {Panel{"eval_refine_rows.dat", 1, 5, "objects N", false},
-                         Panel{"eval_refine_rows.dat", 1, 3, "objects N", true},
-                         Panel{"eval_refine_piles.dat", 2, 3, "initial overlapping pairs", false},
-                         Panel{"eval_refine_piles.dat", 2, 4, "initial overlapping pairs", true}}) {
+  for (const Panel& p :
+       {Panel{"eval_refine_rows.dat", 1, 5, "objects N", false}, Panel{"eval_refine_rows.dat", 1, 3, "objects N", true},
+        Panel{"eval_refine_piles.dat", 2, 3, "initial overlapping pairs", false},
+        Panel{"eval_refine_piles.dat", 2, 4, "initial overlapping pairs", true}}) {
     const bool per_row = std::string(p.file) == "eval_refine_rows.dat";
     const char* style = per_row ? "linespoints" : "points";
     panels += fmt::format("set xlabel '{}'\nset ylabel '{}{}'\n{}\n", p.xlabel, per_row ? "mean " : "",
                           p.time ? "time (ms)" : "PER", p.time ? "set logscale y" : "unset logscale y");
-    panels += fmt::format("plot '{0}' index 0 using {1}:{2} with {3} title 'DLS', "
-                          "'{0}' index 1 using {1}:{2} with {3} title 'A*'\n",
-                          p.file, p.x, p.y, style);
+    panels += fmt::format(
+        "plot '{0}' index 0 using {1}:{2} with {3} title 'DLS', "
+        "'{0}' index 1 using {1}:{2} with {3} title 'A*'\n",
+        p.file, p.x, p.y, style);
   }
   panels += "unset multiplot\n";
   std::ofstream script(dir / "eval_refine.gp");
   script << "# gnuplot eval_refine.gp → eval_refine.png and eval_refine.svg (thesis Figs. 4.6–4.7)\n"
-         << "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\n" << panels
-         << "set terminal svg size 1400,900\nset output 'eval_refine.svg'\n" << panels;
+         << "set terminal pngcairo size 1400,900\nset output 'eval_refine.png'\n"
+         << panels << "set terminal svg size 1400,900\nset output 'eval_refine.svg'\n"
+         << panels;
 }
 
 // Removes the container's static objects but the floor and the ground, from objects and truth.
@@ -112,8 +115,8 @@ int RunEvalRefine(const EvalRefineOptions& options) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   std::vector<PileRun> runs;
   if (!options.json) {
-    fmt::print("{:>4} {:<6} {:>5} {:>8} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "N", "algo", "piles", "success",
-               "mean ms", "median ms", "nodes", "PER", "overlaps");
+    fmt::print("{:>4} {:<6} {:>5} {:>8} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "N", "algo", "piles", "success", "mean ms",
+               "median ms", "nodes", "PER", "overlaps");
   }
   for (int n : options.sizes) {
     // The same noisy piles for both algorithms, generated on both cores.
@@ -155,8 +158,8 @@ int RunEvalRefine(const EvalRefineOptions& options) {
       for (const Pile& pile : piles) {
         const Scene& scene = pile.scene;
         RefineOptions refine;
-        refine.algorithm = std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar
-                                                        : RefineOptions::Algorithm::kDepthLimited;
+        refine.algorithm =
+            std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
         refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
         refine.heuristic_weight = options.heuristic_weight;
         const RefineResult r = Refine(pile.polyhedra, pile.is_static, refine);
@@ -176,9 +179,15 @@ int RunEvalRefine(const EvalRefineOptions& options) {
         runs.push_back({n, algo, pile.overlaps, reduction, r.time_ms, r.success});
       }
       const double rate = piles.empty() ? 0.0 : static_cast<double>(successes) / piles.size();
-      rows.push_back({{"objects", n}, {"algorithm", algo}, {"piles", piles.size()}, {"success_rate", rate},
-                      {"mean_ms", Mean(times)}, {"median_ms", Median(times)}, {"median_nodes", Median(nodes)},
-                      {"mean_per", Mean(per)}, {"mean_initial_overlaps", Mean(overlaps)}});
+      rows.push_back({{"objects", n},
+                      {"algorithm", algo},
+                      {"piles", piles.size()},
+                      {"success_rate", rate},
+                      {"mean_ms", Mean(times)},
+                      {"median_ms", Median(times)},
+                      {"median_nodes", Median(nodes)},
+                      {"mean_per", Mean(per)},
+                      {"mean_initial_overlaps", Mean(overlaps)}});
       if (!options.json) {
         fmt::print("{:>4} {:<6} {:>5} {:>7.1f}% {:>10.1f} {:>10.1f} {:>8.0f} {:>8.3f} {:>9.1f}\n", n, algo,
                    piles.size(), 100 * rate, Mean(times), Median(times), Median(nodes), Mean(per), Mean(overlaps));

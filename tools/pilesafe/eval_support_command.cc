@@ -59,8 +59,8 @@ struct Score {
   // rule costs the decision.
   double safe_found() const { return physics_safe ? double(found_safe) / physics_safe : 1.0; }
   nlohmann::ordered_json Json() const {
-    return {{"removals", removals}, {"precision", precision()}, {"recall", recall()},
-            {"called_safe", called_safe}, {"dangerous", dangerous}, {"dangerous_rate", dangerous_rate()},
+    return {{"removals", removals},         {"precision", precision()},  {"recall", recall()},
+            {"called_safe", called_safe},   {"dangerous", dangerous},    {"dangerous_rate", dangerous_rate()},
             {"physics_safe", physics_safe}, {"safe_found", safe_found()}};
   }
 };
@@ -124,8 +124,10 @@ std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::s
       std::thread::hardware_concurrency());
   std::vector<Scene> piles;
   for (size_t p = 0; p < made.size(); ++p) {
-    if (made[p]) piles.push_back(std::move(*made[p]));
-    else fmt::print(stderr, "eval support: skipped a pile: {}\n", failures[p]);
+    if (made[p])
+      piles.push_back(std::move(*made[p]));
+    else
+      fmt::print(stderr, "eval support: skipped a pile: {}\n", failures[p]);
   }
   return piles;
 }
@@ -171,14 +173,24 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
         }
       }
       const double k = std::max(piles, 1);
-      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"point", points / k}, {"segment", segments / k},
-                      {"polygon", polygons / k}, {"act", act / k}, {"supp", supp / k},
-                      {"supp_single_point_of_action", thesis_supp / k}, {"disagree", disagree / k}, {"get_ms", get_ms / k},
+      rows.push_back({{"kind", kind},
+                      {"objects", n},
+                      {"piles", piles},
+                      {"point", points / k},
+                      {"segment", segments / k},
+                      {"polygon", polygons / k},
+                      {"act", act / k},
+                      {"supp", supp / k},
+                      {"supp_single_point_of_action", thesis_supp / k},
+                      {"disagree", disagree / k},
+                      {"get_ms", get_ms / k},
                       {"set_ms", set_ms / k}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} | {:>7.1f} {:>8.1f} {:>8.1f} | {:>6.1f} {:>6.1f} {:>7.1f} {:>8.1f} | {:>9.1f} {:>9.1f}\n",
-                   kind, n, piles, points / k, segments / k, polygons / k, act / k, supp / k, thesis_supp / k,
-                   disagree / k, get_ms / k, set_ms / k);
+        fmt::print(
+            "{:<9} {:>4} {:>5} | {:>7.1f} {:>8.1f} {:>8.1f} | {:>6.1f} {:>6.1f} {:>7.1f} {:>8.1f} | {:>9.1f} "
+            "{:>9.1f}\n",
+            kind, n, piles, points / k, segments / k, polygons / k, act / k, supp / k, thesis_supp / k, disagree / k,
+            get_ms / k, set_ms / k);
         std::fflush(stdout);
       }
     }
@@ -194,10 +206,11 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (!options.json) {
-    fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} {:>8} | {:>8} "
-               "{:>8} {:>7} {:>7}\n",
-               "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found",
-               "alone", "ACT-only", "found", "topmost", "decided", "unstable", "fragile", "refused", "seconds");
+    fmt::print(
+        "{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} {:>8} | {:>8} "
+        "{:>8} {:>7} {:>7}\n",
+        "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found", "alone",
+        "ACT-only", "found", "topmost", "decided", "unstable", "fragile", "refused", "seconds");
   }
   for (const auto& kind : options.kinds) {
     for (int n : options.sizes) {
@@ -212,15 +225,15 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         for (const auto& o : scene.objects) is_static.push_back(o.is_static);
         const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
         const auto masses = ObjectMasses(scene.objects, polyhedra);
-        const SupportAnalyzer analyzer(polyhedra, is_static,
-                                       {scene.contact_tolerance, scene.friction_max, options.joint_hops,
-                                        options.friction_margin, options.steep_normal_only, false,
-                                        options.bound_outside_pushes, options.unpressed_rest,
-                                        options.level_steep_pushes, options.wall_friction},
-                                       masses);
+        const SupportAnalyzer analyzer(
+            polyhedra, is_static,
+            {scene.contact_tolerance, scene.friction_max, options.joint_hops, options.friction_margin,
+             options.steep_normal_only, false, options.bound_outside_pushes, options.unpressed_rest,
+             options.level_steep_pushes, options.wall_friction},
+            masses);
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
-        const SupportAnalyzer analyzer_alone(polyhedra, is_static,
-                                             SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
+        const SupportAnalyzer analyzer_alone(
+            polyhedra, is_static, SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
         // pilesafe decide refuses a scene with an object that our statics cannot hold even
         // with nothing removed (inconsistent input): it calls nothing safe there.
         const auto inconsistency = analyzer.FindInconsistency();
@@ -299,23 +312,36 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         }
       }
       const double row_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_start).count();
-      rows.push_back({{"kind", kind}, {"objects", n}, {"piles", piles}, {"joint_hops", options.joint_hops},
-                      {"friction_margin", options.friction_margin}, {"steep_normal_only", options.steep_normal_only},
-                      {"bound_outside_pushes", options.bound_outside_pushes}, {"unpressed_rest", options.unpressed_rest},
-                      {"level_steep_pushes", options.level_steep_pushes}, {"wall_friction", options.wall_friction},
-                      {"pilesafe", pilesafe.Json()}, {"pilesafe_robust", robust.Json()},
-                      {"pilesafe_accepted", accepted.Json()}, {"alone", alone.Json()},
-                      {"act_only", act_only.Json()}, {"topmost", topmost.Json()}, {"decided", decided.Json()},
+      rows.push_back({{"kind", kind},
+                      {"objects", n},
+                      {"piles", piles},
+                      {"joint_hops", options.joint_hops},
+                      {"friction_margin", options.friction_margin},
+                      {"steep_normal_only", options.steep_normal_only},
+                      {"bound_outside_pushes", options.bound_outside_pushes},
+                      {"unpressed_rest", options.unpressed_rest},
+                      {"level_steep_pushes", options.level_steep_pushes},
+                      {"wall_friction", options.wall_friction},
+                      {"pilesafe", pilesafe.Json()},
+                      {"pilesafe_robust", robust.Json()},
+                      {"pilesafe_accepted", accepted.Json()},
+                      {"alone", alone.Json()},
+                      {"act_only", act_only.Json()},
+                      {"topmost", topmost.Json()},
+                      {"decided", decided.Json()},
                       {"unstable_objects", unstable},
-                      {"fragile_objects", fragile_objects}, {"refused_piles", refused},
+                      {"fragile_objects", fragile_objects},
+                      {"refused_piles", refused},
                       {"seconds", row_seconds}});
       if (!options.json) {
-        fmt::print("{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
-                   "{:>9.1f}% {:>5.0f}% {:>9.1f}% {:>7.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
-                   kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(),
-                   100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(),
-                   100 * pilesafe.safe_found(), 100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(),
-                   100 * act_only.safe_found(), 100 * topmost.dangerous_rate(), 100 * decided.dangerous_rate(), unstable, fragile_objects, refused, row_seconds);
+        fmt::print(
+            "{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
+            "{:>9.1f}% {:>5.0f}% {:>9.1f}% {:>7.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
+            kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(),
+            100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(), 100 * pilesafe.safe_found(),
+            100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(), 100 * act_only.safe_found(),
+            100 * topmost.dangerous_rate(), 100 * decided.dangerous_rate(), unstable, fragile_objects, refused,
+            row_seconds);
         std::fflush(stdout);
       }
     }
@@ -324,16 +350,18 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
   } else {
-    fmt::print("dangerous: removals called safe that physics shows moving something, of all removals tried.\n"
-               "found: of the removals that move nothing in physics, the share called safe.\n"
-               "(alone: the thesis' statics, each object with its neighbours held).\n"
-               "(topmost: of the piles, its one removal; decided: of the piles not refused, the one removal\n"
-               "pilesafe decide ranks first). unstable: objects that moved with nothing removed,\n"
-               "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
-               "by {} mm ({} runs), also left out of robust (pilesafe's dangerous errors without them).\n"
-               "refused: piles with an object our statics cannot hold with nothing removed, which pilesafe\n"
-               "decide refuses as inconsistent; accepted: pilesafe's dangerous errors on the other piles.\n"
-               "{:.0f} s\n", kFragileJitter * 1e3, kFragileRuns, seconds);
+    fmt::print(
+        "dangerous: removals called safe that physics shows moving something, of all removals tried.\n"
+        "found: of the removals that move nothing in physics, the share called safe.\n"
+        "(alone: the thesis' statics, each object with its neighbours held).\n"
+        "(topmost: of the piles, its one removal; decided: of the piles not refused, the one removal\n"
+        "pilesafe decide ranks first). unstable: objects that moved with nothing removed,\n"
+        "left out of every count. fragile: objects that moved with nothing removed from poses jittered\n"
+        "by {} mm ({} runs), also left out of robust (pilesafe's dangerous errors without them).\n"
+        "refused: piles with an object our statics cannot hold with nothing removed, which pilesafe\n"
+        "decide refuses as inconsistent; accepted: pilesafe's dangerous errors on the other piles.\n"
+        "{:.0f} s\n",
+        kFragileJitter * 1e3, kFragileRuns, seconds);
   }
   return 0;
 }

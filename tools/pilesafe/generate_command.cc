@@ -36,8 +36,12 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
     const RangeScan scan = SimulateScan(scene, kinect, X_WS, options.seed);
     scene = SelectDetection(scene, scan, options.detect, options.seed);
     const std::filesystem::path pcd = std::filesystem::path(options.output).replace_extension(".pcd");
-    WritePcdFile({static_cast<std::uint32_t>(scan.width), static_cast<std::uint32_t>(scan.height), scan.points_S,
-                  scan.intensity, {scan.object.begin(), scan.object.end()}, X_WS},
+    WritePcdFile({static_cast<std::uint32_t>(scan.width),
+                  static_cast<std::uint32_t>(scan.height),
+                  scan.points_S,
+                  scan.intensity,
+                  {scan.object.begin(), scan.object.end()},
+                  X_WS},
                  pcd);
     scene.points = pcd.filename().string();  // beside the scene file
     points = pcd.string();
@@ -47,8 +51,11 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
   const GeneratorInfo& g = *scene.generator;
   if (quiet) return 0;
   if (options.json) {
-    nlohmann::ordered_json out = {{"objects", g.objects}, {"tries", g.tries}, {"max_penetration", g.max_penetration},
-                                  {"file", options.output}, {"seconds", seconds}};
+    nlohmann::ordered_json out = {{"objects", g.objects},
+                                  {"tries", g.tries},
+                                  {"max_penetration", g.max_penetration},
+                                  {"file", options.output},
+                                  {"seconds", seconds}};
     if (options.detect > 0) {
       out["detected"] = options.detect;
       out["points"] = points;
@@ -84,7 +91,9 @@ int GenerateBatch(const GenerateOptions& options) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"piles", options.count - static_cast<int>(failures.size())},
-                                        {"failed", failures}, {"folder", dir.string()}, {"jobs", jobs},
+                                        {"failed", failures},
+                                        {"folder", dir.string()},
+                                        {"jobs", jobs},
                                         {"seconds", seconds}}
                      .dump(2)
               << "\n";

@@ -58,8 +58,12 @@ int RunDataset(const DatasetOptions& options) {
       total += counts[k];
       supporting += positives[k];
     }
-    report["kinds"].push_back({{"kind", kind}, {"file", file.string()}, {"piles", options.piles - static_cast<int>(failures.size())},
-                               {"pairs", total}, {"supporting", supporting}, {"skipped", failures}});
+    report["kinds"].push_back({{"kind", kind},
+                               {"file", file.string()},
+                               {"piles", options.piles - static_cast<int>(failures.size())},
+                               {"pairs", total},
+                               {"supporting", supporting},
+                               {"skipped", failures}});
     if (!options.json) {
       fmt::print("{}: {} pairs ({} supporting, {:.1f} %) from {} piles of {} {} objects; {} piles skipped\n",
                  file.string(), total, supporting, total ? 100.0 * supporting / total : 0.0,
@@ -95,8 +99,10 @@ int RunTrain(const TrainOptions& options) {
   training.seed = options.seed;
   const int max_train = options.max_train >= 0 ? options.max_train : (training.kind == ClassifierKind::kSvm ? 8000 : 0);
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::ordered_json report = {{"classifier", ClassifierName(training.kind)}, {"kinds", kinds},
-                                   {"pairs", data.pairs.size()}, {"max_train", max_train}};
+  nlohmann::ordered_json report = {{"classifier", ClassifierName(training.kind)},
+                                   {"kinds", kinds},
+                                   {"pairs", data.pairs.size()},
+                                   {"max_train", max_train}};
   if (options.folds >= 2) {
     const BinaryScore cv = CrossValidate(data, training, options.folds, max_train);
     report["cross_validation"] = cv.Json();
@@ -105,27 +111,33 @@ int RunTrain(const TrainOptions& options) {
   if (options.learning_curve) {
     // Fold 0 of 5 held out; growing random subsets of the other folds.
     std::vector<LabelledPair> train, test;
-    for (size_t i = 0; i < data.pairs.size(); ++i) (FoldOf(data.pile[i], 5) == 0 ? test : train).push_back(data.pairs[i]);
+    for (size_t i = 0; i < data.pairs.size(); ++i)
+      (FoldOf(data.pile[i], 5) == 0 ? test : train).push_back(data.pairs[i]);
     report["learning_curve"] = nlohmann::ordered_json::array();
     std::vector<int> sizes;
     const int most = max_train > 0 ? std::min<int>(max_train, train.size()) : static_cast<int>(train.size());
     for (int size = 250; size < most; size *= 2) sizes.push_back(size);
     sizes.push_back(most);
     for (int size : sizes) {
-      const SupportClassifier model = SupportClassifier::Train(Subsample(train, size, options.seed), data.features, training);
+      const SupportClassifier model =
+          SupportClassifier::Train(Subsample(train, size, options.seed), data.features, training);
       const BinaryScore score = ScoreOn(model, test);
       report["learning_curve"].push_back({{"train_pairs", size}, {"success", score.success()}, {"ber", score.ber()}});
-      if (!options.json) fmt::print(stderr, "learning curve: {} pairs, success {:.3f}, BER {:.3f}\n", size, score.success(), score.ber());
+      if (!options.json)
+        fmt::print(stderr, "learning curve: {} pairs, success {:.3f}, BER {:.3f}\n", size, score.success(),
+                   score.ber());
     }
   }
   const std::vector<LabelledPair> final_pairs = Subsample(data.pairs, max_train, options.seed);
   const std::string settings =
       training.kind == ClassifierKind::kSvm
           ? fmt::format("RBF, C {}, gamma 1/{}", training.svm_c, kPairFeatureCount)
-          : fmt::format("{} trees, depth {}", training.trees,
-                        training.kind == ClassifierKind::kBoostedTrees ? std::min(training.max_depth, 6) : training.max_depth);
-  const std::string description = fmt::format("{} trained on {} pairs of {} ({}, seed {})", ClassifierName(training.kind),
-                                              final_pairs.size(), fmt::join(kinds, "+"), settings, options.seed);
+          : fmt::format(
+                "{} trees, depth {}", training.trees,
+                training.kind == ClassifierKind::kBoostedTrees ? std::min(training.max_depth, 6) : training.max_depth);
+  const std::string description =
+      fmt::format("{} trained on {} pairs of {} ({}, seed {})", ClassifierName(training.kind), final_pairs.size(),
+                  fmt::join(kinds, "+"), settings, options.seed);
   const SupportClassifier model = SupportClassifier::Train(final_pairs, data.features, training, description);
   model.Save(options.output);
   report["model"] = options.output;

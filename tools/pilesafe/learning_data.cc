@@ -15,16 +15,18 @@ namespace pilesafe::cli {
 
 void WritePairFileHeader(std::ostream& out, const std::string& kind, const FeatureParameters& features,
                          const PairDatasetOptions& options, int objects) {
-  out << fmt::format("# pilesafe pairs: definition={} sigma={} offset={} cutoff={} kind={} objects={} detected={} "
-                     "subsets={}\n",
-                     kFeatureDefinition, features.sigma, features.offset, features.cutoff, kind, objects,
-                     options.detected, options.subsets);
+  out << fmt::format(
+      "# pilesafe pairs: definition={} sigma={} offset={} cutoff={} kind={} objects={} detected={} "
+      "subsets={}\n",
+      kFeatureDefinition, features.sigma, features.offset, features.cutoff, kind, objects, options.detected,
+      options.subsets);
   out << "pile,subset,x,y";
   for (const auto name : PairFeatureNames()) out << ',' << name;
   out << ",supports\n";
 }
 
-void WritePairRows(std::ostream& out, std::uint64_t pile_seed, const Scene& pile, const std::vector<PileSample>& samples) {
+void WritePairRows(std::ostream& out, std::uint64_t pile_seed, const Scene& pile,
+                   const std::vector<PileSample>& samples) {
   for (const auto& s : samples) {
     out << pile_seed << ',' << s.subset << ',' << pile.objects[s.x].id << ',' << pile.objects[s.y].id;
     for (float f : s.pair.features) out << ',' << fmt::format("{:.6g}", f);
@@ -61,8 +63,8 @@ PairFile ReadPairFile(const std::filesystem::path& path) {
   std::getline(in, header);
   std::getline(in, columns);
   if (header.rfind("# pilesafe pairs:", 0) != 0) {
-    throw InputError(fmt::format("{}: not a pair file of `pilesafe dataset` (line 1 should start '# pilesafe pairs:')",
-                                 source));
+    throw InputError(
+        fmt::format("{}: not a pair file of `pilesafe dataset` (line 1 should start '# pilesafe pairs:')", source));
   }
   const std::string definition = HeaderValue(header, "definition", source);
   if (definition != kFeatureDefinition) {
@@ -124,8 +126,12 @@ double BinaryScore::tpr() const { return tp + fn ? double(tp) / (tp + fn) : 0.0;
 double BinaryScore::fpr() const { return fp + tn ? double(fp) / (fp + tn) : 0.0; }
 double BinaryScore::ber() const { return 0.5 * ((1.0 - tpr()) + fpr()); }
 nlohmann::ordered_json BinaryScore::Json() const {
-  return {{"pairs", total()},   {"positives", tp + fn}, {"success", success()},
-          {"ber", ber()},       {"tpr", tpr()},         {"fpr", fpr()},
+  return {{"pairs", total()},
+          {"positives", tp + fn},
+          {"success", success()},
+          {"ber", ber()},
+          {"tpr", tpr()},
+          {"fpr", fpr()},
           {"confusion", {{"tp", tp}, {"fp", fp}, {"tn", tn}, {"fn", fn}}}};
 }
 

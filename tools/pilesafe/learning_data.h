@@ -26,7 +26,8 @@ struct PairFile {
 /// Appends one pile's pairs. @pre `out` was started with WritePairFileHeader.
 void WritePairFileHeader(std::ostream& out, const std::string& kind, const FeatureParameters& features,
                          const PairDatasetOptions& options, int objects);
-void WritePairRows(std::ostream& out, std::uint64_t pile_seed, const Scene& pile, const std::vector<PileSample>& samples);
+void WritePairRows(std::ostream& out, std::uint64_t pile_seed, const Scene& pile,
+                   const std::vector<PileSample>& samples);
 
 /// @throws InputError naming the file and line of what is wrong: another feature definition,
 /// a wrong column count, a value that is not a number.

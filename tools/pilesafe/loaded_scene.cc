@@ -25,9 +25,10 @@ LoadedScene LoadScene(const std::string& path) {
 
 std::vector<Eigen::Vector3f> LoadSceneCloud(const LoadedScene& loaded) {
   if (loaded.scene.points.empty()) {
-    throw InputError(fmt::format("{}: the scene names no point cloud (points); deciding over possible worlds needs the "
-                                 "scan the detection came from",
-                                 loaded.path));
+    throw InputError(
+        fmt::format("{}: the scene names no point cloud (points); deciding over possible worlds needs the "
+                    "scan the detection came from",
+                    loaded.path));
   }
   const std::filesystem::path cloud = std::filesystem::path(loaded.path).parent_path() / loaded.scene.points;
   const PcdCloud pcd = ReadPcdFile(cloud);
@@ -41,8 +42,8 @@ SupportAnalyzer AnalyseConsistentScene(const LoadedScene& loaded) {
   if (const auto problem = analyzer.FindInconsistency()) {
     const std::string other =
         problem->other >= 0 ? fmt::format(" (\"{}\")", loaded.ids[problem->other]) : std::string();
-    throw InputError(fmt::format("{}: inconsistent scene: object \"{}\" {}{}", loaded.path,
-                                 loaded.ids[problem->object], problem->reason, other));
+    throw InputError(fmt::format("{}: inconsistent scene: object \"{}\" {}{}", loaded.path, loaded.ids[problem->object],
+                                 problem->reason, other));
   }
   return analyzer;
 }

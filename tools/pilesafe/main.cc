@@ -3,13 +3,13 @@
 // Exit codes: 0 success, 2 bad usage or bad input (message names the file and the
 // problem), 1 internal failure. Results go to stdout (text, or one JSON document with
 // --json); logs and errors go to stderr.
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "core/common/input_error.h"
 #include "tools/pilesafe/commands.h"
@@ -43,11 +43,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "pilesafe 0.1.0");
 
   OverlapsOptions overlaps;
-  CLI::App* overlaps_cmd = app.add_subcommand(
-      "overlaps", "List every pair of objects that inter-penetrate (exact separating-axis test).");
+  CLI::App* overlaps_cmd =
+      app.add_subcommand("overlaps", "List every pair of objects that inter-penetrate (exact separating-axis test).");
   overlaps_cmd->add_option("scene", overlaps.scene_path, "Scene file (JSON)")->required();
-  overlaps_cmd->add_option("--tolerance", overlaps.tolerance,
-                           "Report pairs penetrating deeper than this, metres")
+  overlaps_cmd->add_option("--tolerance", overlaps.tolerance, "Report pairs penetrating deeper than this, metres")
       ->capture_default_str();
   overlaps_cmd->add_flag("--json", overlaps.json, "Print one JSON document on stdout");
 
@@ -62,17 +61,18 @@ int main(int argc, char** argv) {
   SceneOptions support;
   OracleCommandOptions oracle;
   DecideOptions decide;
-  CLI::App* support_cmd = add_scene_command(
-      "support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).", "Scene file (JSON)",
-      &support);
+  CLI::App* support_cmd =
+      add_scene_command("support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).",
+                        "Scene file (JSON)", &support);
   CLI::App* decide_cmd = add_scene_command(
       "decide",
       "Rank the movable objects by the cost of removing them, safest first: CSO for a complete scene, ICSO "
       "(learned support probabilities over possible worlds) for an incomplete one or with --model.",
       "Scene file (JSON)", &decide);
-  decide_cmd->add_option("--model", decide.model,
-                         "Support classifier (pilesafe train); default for incomplete scenes: "
-                         "deploy/models/support_random_forest.json")
+  decide_cmd
+      ->add_option("--model", decide.model,
+                   "Support classifier (pilesafe train); default for incomplete scenes: "
+                   "deploy/models/support_random_forest.json")
       ->check(CLI::ExistingFile);
   CLI::App* oracle_cmd = add_scene_command(
       "oracle",
@@ -95,13 +95,15 @@ int main(int argc, char** argv) {
     command->add_option("--noise-r-deg", o->cell.noise_r_deg, "Detections' roll-pitch-yaw noise sigma, degrees")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    command->add_option("--miss-rate", o->cell.miss_rate,
-                        "Probability that a detection misses an object (incomplete: decided by ICSO)")
+    command
+        ->add_option("--miss-rate", o->cell.miss_rate,
+                     "Probability that a detection misses an object (incomplete: decided by ICSO)")
         ->check(CLI::Range(0.0, 0.99))
         ->capture_default_str();
-    command->add_option("--detect", o->cell.detect_visible,
-                        "Each detection keeps M objects of what the Kinect sees (the thesis' incomplete detection, "
-                        "decided by ICSO)")
+    command
+        ->add_option("--detect", o->cell.detect_visible,
+                     "Each detection keeps M objects of what the Kinect sees (the thesis' incomplete detection, "
+                     "decided by ICSO)")
         ->check(CLI::Range(1, 100));
     command->add_option("--seed", o->cell.seed, "Seed of the detections' noise and the random policy")
         ->capture_default_str();
@@ -114,7 +116,8 @@ int main(int argc, char** argv) {
   CLI::App* unload_cmd = app.add_subcommand(
       "unload", "Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until the pile is empty.");
   add_unload_options(unload_cmd, &unload);
-  unload_cmd->add_option("--model", unload.model, "Support classifier for incomplete detections (default: the shipped one)")
+  unload_cmd
+      ->add_option("--model", unload.model, "Support classifier for incomplete detections (default: the shipped one)")
       ->check(CLI::ExistingFile);
   unload_cmd->add_flag("--wall-friction", unload.wall_friction,
                        "The complete-set analysis with friction on the container walls' vertical planes, where "
@@ -138,9 +141,10 @@ int main(int argc, char** argv) {
   scan_cmd->add_option("--sensor", scan.sensor, "kinect, sr4000, fotonic or sick_lms200")
       ->check(CLI::IsMember({"kinect", "sr4000", "fotonic", "sick_lms200"}))
       ->capture_default_str();
-  scan_cmd->add_option("--pose", scan.pose,
-                       "Sensor pose X Y Z ROLL PITCH YAW (metres, degrees about fixed x, y, z; sensor x forward, "
-                       "z up); default 1.5 m in front of the open end, 1.6 m high, looking in, 20 degrees down")
+  scan_cmd
+      ->add_option("--pose", scan.pose,
+                   "Sensor pose X Y Z ROLL PITCH YAW (metres, degrees about fixed x, y, z; sensor x forward, "
+                   "z up); default 1.5 m in front of the open end, 1.6 m high, looking in, 20 degrees down")
       ->expected(6);
   scan_cmd->add_option("--seed", scan.seed, "Seed of the range noise")->capture_default_str();
   scan_cmd->add_option("-o,--output", scan.output, "PCD file to write (x, y, z, intensity, label)")->required();
@@ -169,19 +173,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   generate_cmd->add_option("--seed", generate.seed, "Random seed")->capture_default_str();
-  generate_cmd->add_option("--noise-t", generate.noise_t,
-                            "Gaussian σ of each position component, metres (thesis: 0.05); truth keeps the rest poses")
+  generate_cmd
+      ->add_option("--noise-t", generate.noise_t,
+                   "Gaussian σ of each position component, metres (thesis: 0.05); truth keeps the rest poses")
       ->capture_default_str();
-  generate_cmd->add_option("--noise-r-deg", generate.noise_r_deg,
-                            "Gaussian σ of each roll-pitch-yaw angle, degrees (thesis: 5)")
+  generate_cmd
+      ->add_option("--noise-r-deg", generate.noise_r_deg,
+                   "Gaussian σ of each roll-pitch-yaw angle, degrees (thesis: 5)")
       ->capture_default_str();
-  generate_cmd->add_option("--detect", generate.detect,
-                           "Keep only M objects drawn from what a Kinect at the open end sees (complete: false); "
-                           "the scan goes beside the scene as FILE.pcd")
+  generate_cmd
+      ->add_option("--detect", generate.detect,
+                   "Keep only M objects drawn from what a Kinect at the open end sees (complete: false); "
+                   "the scan goes beside the scene as FILE.pcd")
       ->check(CLI::PositiveNumber);
-  generate_cmd->add_option("--count", generate.count,
-                           "Generate this many piles (seeds SEED, SEED+1, ...) into the folder given by -o, "
-                           "named KIND_N_SEED.json, with progress on stderr")
+  generate_cmd
+      ->add_option("--count", generate.count,
+                   "Generate this many piles (seeds SEED, SEED+1, ...) into the folder given by -o, "
+                   "named KIND_N_SEED.json, with progress on stderr")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   generate_cmd->add_option("--jobs", generate.jobs, "Threads for --count (one Bullet world each)")
@@ -198,17 +206,25 @@ int main(int argc, char** argv) {
   dataset_cmd->add_option("--kinds", dataset.kinds, "Kinds of pile")
       ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
-  dataset_cmd->add_option("--piles", dataset.piles, "Piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
-  dataset_cmd->add_option("--objects", dataset.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
+  dataset_cmd->add_option("--piles", dataset.piles, "Piles per kind")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  dataset_cmd->add_option("--objects", dataset.objects, "Objects per pile")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
   dataset_cmd->add_option("--detect", dataset.detected, "Objects per incomplete detection (m)")
       ->check(CLI::Range(2, 10))
       ->capture_default_str();
-  dataset_cmd->add_option("--subsets", dataset.subsets, "Detections drawn per pile")->check(CLI::PositiveNumber)->capture_default_str();
+  dataset_cmd->add_option("--subsets", dataset.subsets, "Detections drawn per pile")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   dataset_cmd->add_option("--seed", dataset.seed, "First pile seed")->capture_default_str();
-  dataset_cmd->add_option("--jobs", dataset.jobs, "Threads")->check(CLI::Range(1, 64))->default_val(
-      std::max(1u, std::thread::hardware_concurrency()));
+  dataset_cmd->add_option("--jobs", dataset.jobs, "Threads")
+      ->check(CLI::Range(1, 64))
+      ->default_val(std::max(1u, std::thread::hardware_concurrency()));
   dataset_cmd->add_option("--sigma", dataset.sigma, "σ of the activation kernel, metres")->capture_default_str();
-  dataset_cmd->add_option("--offset", dataset.offset, "d: probe distance from the centroid, metres")->capture_default_str();
+  dataset_cmd->add_option("--offset", dataset.offset, "d: probe distance from the centroid, metres")
+      ->capture_default_str();
   dataset_cmd->add_option("--cutoff", dataset.cutoff, "Kernel truncated beyond this many σ")->capture_default_str();
   dataset_cmd->add_option("-o,--output", dataset.output, "Folder to write")->required();
   dataset_cmd->add_flag("--json", dataset.json, "Print one JSON document on stdout");
@@ -216,13 +232,21 @@ int main(int argc, char** argv) {
   TrainOptions train;
   CLI::App* train_cmd = app.add_subcommand(
       "train", "Train a support classifier on pair files, cross-validate it by pile, and write the model file.");
-  train_cmd->add_option("pairs", train.inputs, "Pair files of `pilesafe dataset`")->required()->check(CLI::ExistingFile);
+  train_cmd->add_option("pairs", train.inputs, "Pair files of `pilesafe dataset`")
+      ->required()
+      ->check(CLI::ExistingFile);
   train_cmd->add_option("--classifier", train.classifier, "random_forest (rf), boosted_trees (gbt) or svm")
       ->check(CLI::IsMember({"random_forest", "rf", "boosted_trees", "gbt", "svm"}))
       ->capture_default_str();
-  train_cmd->add_option("--trees", train.trees, "Trees of the forest, or boosting rounds")->check(CLI::Range(1, 5000))->capture_default_str();
-  train_cmd->add_option("--max-depth", train.max_depth, "Depth of the trees")->check(CLI::Range(1, 30))->capture_default_str();
-  train_cmd->add_option("--folds", train.folds, "Cross-validation folds; 0 or 1 for none")->check(CLI::Range(0, 20))->capture_default_str();
+  train_cmd->add_option("--trees", train.trees, "Trees of the forest, or boosting rounds")
+      ->check(CLI::Range(1, 5000))
+      ->capture_default_str();
+  train_cmd->add_option("--max-depth", train.max_depth, "Depth of the trees")
+      ->check(CLI::Range(1, 30))
+      ->capture_default_str();
+  train_cmd->add_option("--folds", train.folds, "Cross-validation folds; 0 or 1 for none")
+      ->check(CLI::Range(0, 20))
+      ->capture_default_str();
   train_cmd->add_option("--max-train", train.max_train, "Pairs to train on, subsampled; default all (8000 for svm)");
   train_cmd->add_flag("--learning-curve", train.learning_curve, "Also measure success against training size");
   train_cmd->add_option("--seed", train.seed, "Seed of subsampling and training")->capture_default_str();
@@ -241,9 +265,11 @@ int main(int argc, char** argv) {
   record_cmd->add_flag("--json", record.json, "Print one JSON document on stdout");
 
   ReplayCommandOptions replay;
-  CLI::App* replay_cmd = app.add_subcommand(
-      "replay", "Republish a capture with its recorded timing and QoS profiles; Ctrl-C stops.");
-  replay_cmd->add_option("capture", replay.input, "Capture file (pilesafe record)")->required()->check(CLI::ExistingFile);
+  CLI::App* replay_cmd =
+      app.add_subcommand("replay", "Republish a capture with its recorded timing and QoS profiles; Ctrl-C stops.");
+  replay_cmd->add_option("capture", replay.input, "Capture file (pilesafe record)")
+      ->required()
+      ->check(CLI::ExistingFile);
   replay_cmd->add_option("--config", replay.config_path, "Service config naming the DDS domain and profile")
       ->required()
       ->check(CLI::ExistingFile);
@@ -261,7 +287,8 @@ int main(int argc, char** argv) {
   CLI::App* capture_cmd = app.add_subcommand("capture", "Inspect capture files.");
   capture_cmd->require_subcommand(1);
   CaptureInfoOptions capture_info;
-  CLI::App* capture_info_cmd = capture_cmd->add_subcommand("info", "Topics, types, sample counts and duration of a capture.");
+  CLI::App* capture_info_cmd =
+      capture_cmd->add_subcommand("info", "Topics, types, sample counts and duration of a capture.");
   capture_info_cmd->add_option("capture", capture_info.input, "Capture file")->required()->check(CLI::ExistingFile);
   capture_info_cmd->add_flag("--salvage", capture_info.salvage, "Report what precedes a corrupt or truncated record");
   capture_info_cmd->add_flag("--json", capture_info.json, "Print one JSON document on stdout");
@@ -292,8 +319,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 10))
       ->capture_default_str();
   eval_support_cmd
-      ->add_option("--friction-margin", eval_support.friction_margin,
-                   "After a removal, an object must rest with this fraction of friction_max if it could before (1: none)")
+      ->add_option(
+          "--friction-margin", eval_support.friction_margin,
+          "After a removal, an object must rest with this fraction of friction_max if it could before (1: none)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   eval_support_cmd
@@ -305,14 +333,14 @@ int main(int argc, char** argv) {
   eval_support_cmd->add_flag("--bounded-outside-pushes", eval_support.bound_outside_pushes,
                              "In a joint equilibrium, movable objects outside the neighbourhood push no harder than "
                              "the weight they and the objects above them have (default: without bound, as if held)");
-  eval_support_cmd
-      ->add_flag("--unpressed-rest,!--no-unpressed-rest", eval_support.unpressed_rest,
-                 "After a removal, an object must rest without pushes from movable objects above it if it could "
-                 "before (default: on)");
-  eval_support_cmd
-      ->add_flag("--level-steep-pushes,!--no-level-steep-pushes", eval_support.level_steep_pushes,
-                 "Where the steep rule makes a contact normal-only, its push is horizontal: it carries no weight "
-                 "(default: on)");
+  eval_support_cmd->add_flag(
+      "--unpressed-rest,!--no-unpressed-rest", eval_support.unpressed_rest,
+      "After a removal, an object must rest without pushes from movable objects above it if it could "
+      "before (default: on)");
+  eval_support_cmd->add_flag(
+      "--level-steep-pushes,!--no-level-steep-pushes", eval_support.level_steep_pushes,
+      "Where the steep rule makes a contact normal-only, its push is horizontal: it carries no weight "
+      "(default: on)");
   eval_support_cmd->add_flag("--wall-friction", eval_support.wall_friction,
                              "Contacts with static objects (the container's walls) carry friction on vertical "
                              "planes too, where the design's statics gives normal force only (default: off)");
@@ -327,17 +355,26 @@ int main(int argc, char** argv) {
       "decide",
       "Thesis 5.5.4: the ICSO decision of each classifier against random and highest-centroid choices on held-apart "
       "test piles: MSE of the chosen cost, classifier success and BER, Bullet's verdict on each choice.");
-  eval_decide_cmd->add_option("--models", eval_decide.models, "Model files to compare")->required()->check(CLI::ExistingFile);
+  eval_decide_cmd->add_option("--models", eval_decide.models, "Model files to compare")
+      ->required()
+      ->check(CLI::ExistingFile);
   eval_decide_cmd->add_option("--kinds", eval_decide.kinds, "Kinds of pile")
       ->check(CLI::IsMember(kPileKinds))
       ->capture_default_str();
-  eval_decide_cmd->add_option("--piles", eval_decide.piles, "Test piles per kind")->check(CLI::PositiveNumber)->capture_default_str();
-  eval_decide_cmd->add_option("--objects", eval_decide.objects, "Objects per pile")->check(CLI::Range(2, 100))->capture_default_str();
-  eval_decide_cmd->add_option("--detect", eval_decide.detected, "Objects detected per pile (m)")->check(CLI::Range(2, 10))->capture_default_str();
+  eval_decide_cmd->add_option("--piles", eval_decide.piles, "Test piles per kind")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  eval_decide_cmd->add_option("--objects", eval_decide.objects, "Objects per pile")
+      ->check(CLI::Range(2, 100))
+      ->capture_default_str();
+  eval_decide_cmd->add_option("--detect", eval_decide.detected, "Objects detected per pile (m)")
+      ->check(CLI::Range(2, 10))
+      ->capture_default_str();
   eval_decide_cmd->add_option("--seed", eval_decide.seed, "First test pile seed (keep apart from the training seeds)")
       ->capture_default_str();
-  eval_decide_cmd->add_option("--jobs", eval_decide.jobs, "Threads")->check(CLI::Range(1, 64))->default_val(
-      std::max(1u, std::thread::hardware_concurrency()));
+  eval_decide_cmd->add_option("--jobs", eval_decide.jobs, "Threads")
+      ->check(CLI::Range(1, 64))
+      ->default_val(std::max(1u, std::thread::hardware_concurrency()));
   eval_decide_cmd->add_flag("!--no-oracle", eval_decide.oracle, "Skip the Bullet check of each choice");
   eval_decide_cmd->add_option("--plots", eval_decide.plots, "Folder for gnuplot data and script (Figs. 5.17-5.19)");
   eval_decide_cmd->add_flag("--json", eval_decide.json, "Print one JSON document on stdout");

@@ -29,7 +29,9 @@ int RunOracle(const OracleCommandOptions& options) {
     return out;
   };
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", loaded.path}, {"seconds", oracle.seconds}, {"unstable", names(results.front().moved)},
+    nlohmann::ordered_json out = {{"scene", loaded.path},
+                                  {"seconds", oracle.seconds},
+                                  {"unstable", names(results.front().moved)},
                                   {"removals", nlohmann::ordered_json::array()}};
     for (size_t k = 1; k < results.size(); ++k) {
       out["removals"].push_back({{"removed", objects[results[k].removed].id}, {"moved", names(results[k].moved)}});
@@ -37,10 +39,11 @@ int RunOracle(const OracleCommandOptions& options) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  fmt::print("{}: {} removals, {} s of Bullet physics each (moved: > {} m or > {}°)\n", loaded.path,
-             results.size() - 1, oracle.seconds, oracle.move_threshold, oracle.turn_threshold_deg);
+  fmt::print("{}: {} removals, {} s of Bullet physics each (moved: > {} m or > {}°)\n", loaded.path, results.size() - 1,
+             oracle.seconds, oracle.move_threshold, oracle.turn_threshold_deg);
   if (!results.front().moved.empty()) {
-    fmt::print("  warning: with nothing removed these move already: [{}]\n", fmt::join(names(results.front().moved), ", "));
+    fmt::print("  warning: with nothing removed these move already: [{}]\n",
+               fmt::join(names(results.front().moved), ", "));
   }
   for (size_t k = 1; k < results.size(); ++k) {
     fmt::print("  remove {}: moves [{}]\n", objects[results[k].removed].id, fmt::join(names(results[k].moved), ", "));

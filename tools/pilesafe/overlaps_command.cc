@@ -13,17 +13,15 @@ namespace pilesafe::cli {
 
 int RunOverlaps(const OverlapsOptions& options) {
   if (!(options.tolerance >= 0.0)) {
-    throw InputError(fmt::format("--tolerance {} must be a non-negative number of metres",
-                                 options.tolerance));
+    throw InputError(fmt::format("--tolerance {} must be a non-negative number of metres", options.tolerance));
   }
   const LoadedScene loaded = LoadScene(options.scene_path);
   const Scene& scene = loaded.scene;
   const auto pairs = FindOverlappingPairs(loaded.polyhedra, loaded.is_static, options.tolerance);
 
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", options.scene_path},
-                          {"tolerance", options.tolerance},
-                          {"pairs", nlohmann::ordered_json::array()}};
+    nlohmann::ordered_json out = {
+        {"scene", options.scene_path}, {"tolerance", options.tolerance}, {"pairs", nlohmann::ordered_json::array()}};
     for (const auto& pair : pairs) {
       const Eigen::Vector3d& mtv = pair.penetration.mtv_W;
       out["pairs"].push_back({{"a", scene.objects[pair.a].id},
@@ -34,8 +32,8 @@ int RunOverlaps(const OverlapsOptions& options) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  fmt::print("{}: {} objects, {} overlapping pair{} (tolerance {} m)\n", options.scene_path,
-             scene.objects.size(), pairs.size(), pairs.size() == 1 ? "" : "s", options.tolerance);
+  fmt::print("{}: {} objects, {} overlapping pair{} (tolerance {} m)\n", options.scene_path, scene.objects.size(),
+             pairs.size(), pairs.size() == 1 ? "" : "s", options.tolerance);
   for (const auto& pair : pairs) {
     // Say which movable object to move: a, or b by the opposite translation.
     const bool move_b = scene.objects[pair.a].is_static;

@@ -13,12 +13,13 @@ namespace pilesafe::cli {
 
 int RunRefine(const RefineCommandOptions& options) {
   if (options.max_nodes < 1 || options.max_depth < 1) {
-    throw InputError(fmt::format("--max-nodes {} and --max-depth {} must be positive", options.max_nodes, options.max_depth));
+    throw InputError(
+        fmt::format("--max-nodes {} and --max-depth {} must be positive", options.max_nodes, options.max_depth));
   }
   const LoadedScene loaded = LoadScene(options.scene_path);
   RefineOptions refine;
-  refine.algorithm = options.algorithm == "astar" ? RefineOptions::Algorithm::kAStar
-                                                  : RefineOptions::Algorithm::kDepthLimited;
+  refine.algorithm =
+      options.algorithm == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
   refine.max_nodes = options.max_nodes;
   refine.max_depth = options.max_depth;
   refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
@@ -31,8 +32,11 @@ int RunRefine(const RefineCommandOptions& options) {
     WriteSceneFile(refined, options.output);
   }
   if (options.json) {
-    nlohmann::ordered_json out = {{"success", result.success}, {"algorithm", options.algorithm},
-                                  {"nodes", result.nodes}, {"depth", result.depth}, {"time_ms", result.time_ms},
+    nlohmann::ordered_json out = {{"success", result.success},
+                                  {"algorithm", options.algorithm},
+                                  {"nodes", result.nodes},
+                                  {"depth", result.depth},
+                                  {"time_ms", result.time_ms},
                                   {"initial_total_dop", result.initial_total_dop},
                                   {"final_total_dop", result.final_total_dop},
                                   {"objects", nlohmann::ordered_json::array()}};

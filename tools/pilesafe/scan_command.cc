@@ -17,8 +17,8 @@ namespace pilesafe::cli {
 Pose SensorPose(const std::vector<double>& xyz_rpy_deg) {
   if (xyz_rpy_deg.empty()) return DefaultSensorPose();
   if (xyz_rpy_deg.size() != 6) {
-    throw InputError(fmt::format("--pose takes 6 numbers (x y z metres, roll pitch yaw degrees), got {}",
-                                 xyz_rpy_deg.size()));
+    throw InputError(
+        fmt::format("--pose takes 6 numbers (x y z metres, roll pitch yaw degrees), got {}", xyz_rpy_deg.size()));
   }
   const double deg = std::numbers::pi / 180.0;
   Pose X_WS;
@@ -35,8 +35,12 @@ int RunScan(const ScanOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const RangeScan scan = SimulateScan(scene, sensor, X_WS, options.seed);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  PcdCloud cloud{static_cast<std::uint32_t>(scan.width), static_cast<std::uint32_t>(scan.height), scan.points_S,
-                 scan.intensity, {scan.object.begin(), scan.object.end()}, X_WS};
+  PcdCloud cloud{static_cast<std::uint32_t>(scan.width),
+                 static_cast<std::uint32_t>(scan.height),
+                 scan.points_S,
+                 scan.intensity,
+                 {scan.object.begin(), scan.object.end()},
+                 X_WS};
   WritePcdFile(cloud, options.output);
 
   nlohmann::ordered_json visible = nlohmann::ordered_json::object();
@@ -44,8 +48,8 @@ int RunScan(const ScanOptions& options) {
     if (!scene.objects[i].is_static) visible[scene.objects[i].id] = scan.visible_fraction[i];
   }
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"points", scan.returns()}, {"width", scan.width}, {"height", scan.height},
-                                        {"sensor", sensor.name}, {"file", options.output}, {"time_ms", ms},
+    std::cout << nlohmann::ordered_json{{"points", scan.returns()}, {"width", scan.width},    {"height", scan.height},
+                                        {"sensor", sensor.name},    {"file", options.output}, {"time_ms", ms},
                                         {"visible", visible}}
                      .dump(2)
               << "\n";

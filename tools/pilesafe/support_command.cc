@@ -24,13 +24,18 @@ int RunSupport(const SceneOptions& options) {
   const auto& ids = loaded.ids;
 
   if (options.json) {
-    nlohmann::ordered_json out = {{"scene", loaded.path}, {"contacts", nlohmann::ordered_json::array()},
-                                  {"act", nlohmann::ordered_json::array()}, {"supp", nlohmann::ordered_json::array()}};
+    nlohmann::ordered_json out = {{"scene", loaded.path},
+                                  {"contacts", nlohmann::ordered_json::array()},
+                                  {"act", nlohmann::ordered_json::array()},
+                                  {"supp", nlohmann::ordered_json::array()}};
     for (const auto& c : analyzer.contacts()) {
       nlohmann::ordered_json points = nlohmann::ordered_json::array();
       for (const auto& p : c.points_W) points.push_back(Point(p));
-      out["contacts"].push_back({{"a", ids[c.a]}, {"b", ids[c.b]}, {"type", ContactTypeName(c.type)},
-                                 {"points", points}, {"normal", Point(c.n_W)}});
+      out["contacts"].push_back({{"a", ids[c.a]},
+                                 {"b", ids[c.b]},
+                                 {"type", ContactTypeName(c.type)},
+                                 {"points", points},
+                                 {"normal", Point(c.n_W)}});
     }
     for (const auto& [upper, lower] : act) out["act"].push_back({ids[upper], ids[lower]});
     for (const auto& [z, x] : supp) out["supp"].push_back({ids[z], ids[x]});
@@ -38,14 +43,16 @@ int RunSupport(const SceneOptions& options) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  fmt::print("{}: {} objects, {} contacts, {} ACT and {} direct SUPP relations ({:.1f} ms)\n", loaded.path,
-             ids.size(), analyzer.contacts().size(), act.size(), supp.size(), time_ms);
+  fmt::print("{}: {} objects, {} contacts, {} ACT and {} direct SUPP relations ({:.1f} ms)\n", loaded.path, ids.size(),
+             analyzer.contacts().size(), act.size(), supp.size(), time_ms);
   for (const auto& c : analyzer.contacts()) {
-    fmt::print("  contact {} / {}: {} of {} point{}\n", ids[c.a], ids[c.b], ContactTypeName(c.type),
-               c.points_W.size(), c.points_W.size() == 1 ? "" : "s");
+    fmt::print("  contact {} / {}: {} of {} point{}\n", ids[c.a], ids[c.b], ContactTypeName(c.type), c.points_W.size(),
+               c.points_W.size() == 1 ? "" : "s");
   }
-  for (const auto& [upper, lower] : act) fmt::print("  ACT({}, {}): {} presses on {}\n", ids[upper], ids[lower], ids[upper], ids[lower]);
-  for (const auto& [z, x] : supp) fmt::print("  SUPP({}, {}): without {}, {} cannot rest\n", ids[z], ids[x], ids[z], ids[x]);
+  for (const auto& [upper, lower] : act)
+    fmt::print("  ACT({}, {}): {} presses on {}\n", ids[upper], ids[lower], ids[upper], ids[lower]);
+  for (const auto& [z, x] : supp)
+    fmt::print("  SUPP({}, {}): without {}, {} cannot rest\n", ids[z], ids[x], ids[z], ids[x]);
   return 0;
 }
 

@@ -77,16 +77,16 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       }
       choice = movable[std::uniform_int_distribution<size_t>(0, movable.size() - 1)(rng)];
     }
-    const auto ranked = std::find_if(decision->ranking.begin(), decision->ranking.end(),
-                                     [&](const auto& c) { return c.id == choice; });
+    const auto ranked =
+        std::find_if(decision->ranking.begin(), decision->ranking.end(), [&](const auto& c) { return c.id == choice; });
     const CellRemoval removal = cell.Remove(choice);
     if (on_removed) on_removed(choice, scan);
     disturbing_steps += removal.moved.empty() ? 0 : 1;
     disturbed += static_cast<int>(removal.moved.size());
     unsettled += removal.settled ? 0 : 1;
 
-    nlohmann::ordered_json line = {{"step", step}, {"scan", scan}, {"mode", decision->mode}, {"detected", detected},
-                                   {"removed", choice}};
+    nlohmann::ordered_json line = {
+        {"step", step}, {"scan", scan}, {"mode", decision->mode}, {"detected", detected}, {"removed", choice}};
     line["expected_cost"] = ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->expected_cost)
                                                               : nlohmann::ordered_json(nullptr);
     line["expected_to_move"] = ranked != decision->ranking.end() ? ranked->would_move : std::vector<std::string>{};
@@ -104,23 +104,26 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   }
   std::sort(latencies.begin(), latencies.end());
   const auto percentile = [&](double p) {
-    return latencies.empty() ? 0.0 : latencies[std::min(latencies.size() - 1, static_cast<size_t>(p * latencies.size()))];
+    return latencies.empty() ? 0.0
+                             : latencies[std::min(latencies.size() - 1, static_cast<size_t>(p * latencies.size()))];
   };
-  nlohmann::ordered_json totals = {{"policy", options.policy},
-                                   {"objects", initial},
-                                   {"removed", initial - cell.remaining()},
-                                   {"steps_that_moved_something", disturbing_steps},
-                                   {"objects_disturbed", disturbed},
-                                   {"unsettled_steps", unsettled},
-                                   {"rescans", rescans},
-                                   {"latency_ms_p50", percentile(0.5)},
-                                   {"latency_ms_max", latencies.empty() ? 0.0 : latencies.back()},
-                                   {"stopped", stopped.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(stopped)}};
+  nlohmann::ordered_json totals = {
+      {"policy", options.policy},
+      {"objects", initial},
+      {"removed", initial - cell.remaining()},
+      {"steps_that_moved_something", disturbing_steps},
+      {"objects_disturbed", disturbed},
+      {"unsettled_steps", unsettled},
+      {"rescans", rescans},
+      {"latency_ms_p50", percentile(0.5)},
+      {"latency_ms_max", latencies.empty() ? 0.0 : latencies.back()},
+      {"stopped", stopped.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(stopped)}};
   if (options.print) {
-    fmt::print("{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; "
-               "decision latency p50 {:.1f} ms, max {:.1f} ms{}\n",
-               options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed, percentile(0.5),
-               latencies.empty() ? 0.0 : latencies.back(), stopped.empty() ? std::string() : fmt::format("; {}", stopped));
+    fmt::print(
+        "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; "
+        "decision latency p50 {:.1f} ms, max {:.1f} ms{}\n",
+        options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed, percentile(0.5),
+        latencies.empty() ? 0.0 : latencies.back(), stopped.empty() ? std::string() : fmt::format("; {}", stopped));
   }
   return {{"steps", steps}, {"totals", totals}};
 }

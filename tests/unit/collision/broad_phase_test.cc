@@ -35,10 +35,9 @@ TEST(BroadPhaseTest, MatchesAllPairsOnRandomBoxes) {
 }
 
 TEST(BroadPhaseTest, TouchingBoxesArePaired) {
-  const std::vector<Eigen::AlignedBox3d> boxes = {
-      {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)},
-      {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 1, 1)},
-      {Eigen::Vector3d(2.5, 0, 0), Eigen::Vector3d(3, 1, 1)}};
+  const std::vector<Eigen::AlignedBox3d> boxes = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)},
+                                                  {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 1, 1)},
+                                                  {Eigen::Vector3d(2.5, 0, 0), Eigen::Vector3d(3, 1, 1)}};
   EXPECT_EQ(FindOverlappingBoxes(boxes), (std::vector<std::pair<int, int>>{{0, 1}}));
   EXPECT_EQ(FindOverlappingBoxes(boxes, 0.25), (std::vector<std::pair<int, int>>{{0, 1}, {1, 2}}));
 }

@@ -23,8 +23,8 @@ namespace {
 
 constexpr std::uint64_t kSeed = 20261213;
 constexpr int kPairsPerCategory = 2000;
-constexpr double kHair = 1e-5;          // metres: above FCL's GJK tolerance of 1e-6
-constexpr double kAgreement = 1e-6;     // metres: |SAT − FCL| within this counts as agreement
+constexpr double kHair = 1e-5;       // metres: above FCL's GJK tolerance of 1e-6
+constexpr double kAgreement = 1e-6;  // metres: |SAT − FCL| within this counts as agreement
 constexpr int kDirectionsPerCheck = 64;
 
 struct Body {
@@ -37,8 +37,7 @@ using test::ToFcl;
 class FclPair {
  public:
   FclPair(const Body& a, const Body& b)
-      : a_(ToFcl(a.shape), a.pose.ToIsometry()), b_(ToFcl(b.shape), b.pose.ToIsometry()),
-        X_a_(a.pose.ToIsometry()) {}
+      : a_(ToFcl(a.shape), a.pose.ToIsometry()), b_(ToFcl(b.shape), b.pose.ToIsometry()), X_a_(a.pose.ToIsometry()) {}
 
   /// FCL's penetration depth, or nullopt when it finds no collision.
   std::optional<double> Depth() {
@@ -80,8 +79,7 @@ class PairGenerator {
 
   std::pair<Body, Body> Make(Category category) {
     switch (category) {
-      case Category::kRandom:
-        return Near(RandomBox(), RandomBox());
+      case Category::kRandom: return Near(RandomBox(), RandomBox());
       case Category::kRandomPrisms: {
         const Shape shapes[] = {RandomBox(), RandomCylinder(), RandomBarrel()};
         return Near(shapes[Index(3)], shapes[1 + Index(2)]);
@@ -91,8 +89,9 @@ class PairGenerator {
         const Box a = RandomBox(), b = RandomBox();
         const double overlap = Uniform(1e-4, 0.05);
         const Eigen::Vector3d p_a(Uniform(-0.2, 0.2), Uniform(-0.2, 0.2), (a.size.z() + b.size.z()) / 2 - overlap);
-        const Eigen::Quaterniond q = Index(2) ? Eigen::Quaterniond::Identity()
-                                              : Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+        const Eigen::Quaterniond q =
+            Index(2) ? Eigen::Quaterniond::Identity()
+                     : Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
         return {{a, {p_a, q}}, {b, {}}};
       }
       case Category::kBoxInBox: {
@@ -173,14 +172,14 @@ TEST(SatFclOracleTest, AgreesWithFclOrIsProvenRight) {
   };
   std::map<Category, Tally> tallies;
   int compared = 0;
-  for (Category category : {Category::kRandom, Category::kRandomPrisms, Category::kStackedAligned,
-                            Category::kBoxInBox, Category::kEdgeCrossing}) {
+  for (Category category : {Category::kRandom, Category::kRandomPrisms, Category::kStackedAligned, Category::kBoxInBox,
+                            Category::kEdgeCrossing}) {
     Tally& tally = tallies[category];
     for (int attempt = 0; tally.compared < kPairsPerCategory; ++attempt) {
       ASSERT_LT(attempt, 50 * kPairsPerCategory) << Name(category) << ": too few overlapping pairs";
       const auto [a, b] = generator.Make(category);
-      const auto sat = CalcPenetration(ConvexPolyhedron::FromShape(a.shape, a.pose),
-                                       ConvexPolyhedron::FromShape(b.shape, b.pose));
+      const auto sat =
+          CalcPenetration(ConvexPolyhedron::FromShape(a.shape, a.pose), ConvexPolyhedron::FromShape(b.shape, b.pose));
       FclPair fcl(a, b);
       const std::optional<double> fcl_depth = fcl.Depth();
       if (!sat && !fcl_depth) continue;  // not an overlapping pair
@@ -209,12 +208,12 @@ TEST(SatFclOracleTest, AgreesWithFclOrIsProvenRight) {
       }
     }
     compared += tally.compared;
-    std::cout << fmt::format("{:>26}: {} pairs, {} agree with FCL (worst {:.1e} m); FCL wrong depth {} "
-                             "(up to {:.1e} m too deep, {:.1e} m too shallow), FCL missed {}; "
-                             "SAT proven right on all {} disagreements\n",
-                             Name(category), tally.compared, tally.agreed, tally.worst_agreed,
-                             tally.fcl_wrong_depth, tally.fcl_deeper, tally.fcl_shallower, tally.fcl_missed,
-                             tally.sat_checked);
+    std::cout << fmt::format(
+        "{:>26}: {} pairs, {} agree with FCL (worst {:.1e} m); FCL wrong depth {} "
+        "(up to {:.1e} m too deep, {:.1e} m too shallow), FCL missed {}; "
+        "SAT proven right on all {} disagreements\n",
+        Name(category), tally.compared, tally.agreed, tally.worst_agreed, tally.fcl_wrong_depth, tally.fcl_deeper,
+        tally.fcl_shallower, tally.fcl_missed, tally.sat_checked);
   }
   EXPECT_GE(compared, 10000);
 }

@@ -34,8 +34,8 @@ Eigen::Quaterniond RandomRotation(std::mt19937_64& rng) {
 
 // Trial `trial`'s pair: shapes cycled by trial, b at the origin, a within `spread` of it
 // along each axis, both randomly rotated.
-std::pair<ConvexPolyhedron, ConvexPolyhedron> RandomPair(const std::vector<Shape>& shapes, int trial,
-                                                         double spread, std::mt19937_64& rng) {
+std::pair<ConvexPolyhedron, ConvexPolyhedron> RandomPair(const std::vector<Shape>& shapes, int trial, double spread,
+                                                         std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   const int n = static_cast<int>(shapes.size());
   const Eigen::Vector3d p_a = spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
@@ -99,8 +99,11 @@ std::vector<AxisCase> AxisCases() {
   const Eigen::Quaterniond roll = Rotation(std::numbers::pi / 4, {1, 0, 0});
   const Eigen::Quaterniond pitch = Rotation(std::numbers::pi / 4, {0, 1, 0});
   // Each reaches s = √½ (half a unit square's diagonal) from its centre.
-  cases.push_back({"edge-edge", Make(Box{{1, 1, 1}}, {0, 0, 2 * s - 0.01}, pitch),
-                   Make(Box{{1, 1, 1}}, {0, 0, 0}, roll), {0, 0, 1}, SatAxisKind::kEdgeEdge});
+  cases.push_back({"edge-edge",
+                   Make(Box{{1, 1, 1}}, {0, 0, 2 * s - 0.01}, pitch),
+                   Make(Box{{1, 1, 1}}, {0, 0, 0}, roll),
+                   {0, 0, 1},
+                   SatAxisKind::kEdgeEdge});
   return cases;
 }
 
@@ -154,8 +157,8 @@ TEST(SatTest, InvariantUnderACommonRigidMotion) {
     const Eigen::Vector3d t(u(rng), u(rng), u(rng));
     const auto moved = [&](const Pose& p) { return Pose{q * p.p_WB + t, q * p.q_WB}; };
     const auto before = CalcPenetration(ConvexPolyhedron::FromShape(sa, pa), ConvexPolyhedron::FromShape(sb, pb));
-    const auto after = CalcPenetration(ConvexPolyhedron::FromShape(sa, moved(pa)),
-                                       ConvexPolyhedron::FromShape(sb, moved(pb)));
+    const auto after =
+        CalcPenetration(ConvexPolyhedron::FromShape(sa, moved(pa)), ConvexPolyhedron::FromShape(sb, moved(pb)));
     ASSERT_EQ(before.has_value(), after.has_value()) << "trial " << trial;
     if (!before) continue;
     EXPECT_NEAR(before->depth, after->depth, 1e-9) << "trial " << trial;
@@ -196,8 +199,8 @@ double BruteForceDepth(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
   }
   for (const auto& ea : a.edges()) {
     for (const auto& eb : b.edges()) {
-      const Eigen::Vector3d axis = (a.vertices()[ea.head] - a.vertices()[ea.tail])
-                                       .cross(b.vertices()[eb.head] - b.vertices()[eb.tail]);
+      const Eigen::Vector3d axis =
+          (a.vertices()[ea.head] - a.vertices()[ea.tail]).cross(b.vertices()[eb.head] - b.vertices()[eb.tail]);
       if (axis.norm() > 1e-9) test(axis.normalized());
     }
   }

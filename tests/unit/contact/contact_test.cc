@@ -99,7 +99,8 @@ TEST(ContactTest, BoxOnACornerGivesAPoint) {
   EXPECT_TRUE(VectorsNear(c->points_W[0], Eigen::Vector3d(0.1, 0.2, 0.0), kTol));
 
   // The same corner on the corner of another such box, upside down: vertex on vertex, dropped.
-  const Eigen::Quaterniond down = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 0, -1));
+  const Eigen::Quaterniond down =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 0, -1));
   const auto under = Make(Box{{0.3, 0.3, 0.3}}, {0.1, 0.2, -reach}, down);
   EXPECT_FALSE(FindContact(box, under, kEpsilon)) << "vertex on vertex is unstable";
 }
@@ -186,10 +187,9 @@ TEST(ContactTest, RandomRestingBoxesGiveTheirFootprintOrTheOverlap) {
 }
 
 TEST(ContactTest, NetworkOfAStackOfThree) {
-  std::vector<ConvexPolyhedron> scene = {kFloor, Make(Box{{0.6, 0.6, 0.4}}, {0, 0, 0.2}),
-                                         Make(Box{{0.5, 0.5, 0.3}}, {0, 0, 0.55}),
-                                         Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.8}),
-                                         Make(Box{{0.4, 0.4, 0.2}}, {1.5, 1.5, 0.5})};  // floating
+  std::vector<ConvexPolyhedron> scene = {
+      kFloor, Make(Box{{0.6, 0.6, 0.4}}, {0, 0, 0.2}), Make(Box{{0.5, 0.5, 0.3}}, {0, 0, 0.55}),
+      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.8}), Make(Box{{0.4, 0.4, 0.2}}, {1.5, 1.5, 0.5})};  // floating
   const auto contacts = FindContacts(scene, {true, false, false, false, false}, kEpsilon);
   ASSERT_EQ(contacts.size(), 3u);
   EXPECT_EQ(std::make_pair(contacts[0].a, contacts[0].b), std::make_pair(0, 1));

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace pilesafe::drivers {
 namespace {
@@ -16,7 +16,8 @@ std::vector<std::uint16_t> PlaneImage(const Eigen::Vector3d& n, double d, const 
       // Ray through pixel (u, v) with optical depth 1: optical (x, y, 1) → sensor (1, −x, −y).
       const Eigen::Vector3d ray(1.0, -(u - k.cx) / k.fx, -(v - k.cy) / k.fy);
       const double t = d / n.dot(ray);  // optical depth of the hit
-      if (t > 0.4 && t < 4.0) image[static_cast<std::size_t>(v) * k.width + u] = static_cast<std::uint16_t>(std::lround(t * 1e3));
+      if (t > 0.4 && t < 4.0)
+        image[static_cast<std::size_t>(v) * k.width + u] = static_cast<std::uint16_t>(std::lround(t * 1e3));
     }
   }
   return image;

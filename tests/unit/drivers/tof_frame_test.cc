@@ -58,7 +58,8 @@ TEST(TofFrameTest, RadialDistancesOfAWallComeBackOnTheWallInTheSensorFrame) {
 }
 
 TEST(TofFrameTest, AxialDepthsAreAlongTheOpticalAxis) {
-  const PinholeIntrinsics k = IntrinsicsFromFieldOfView(160, 120, 70.0 * std::numbers::pi / 180, 50.0 * std::numbers::pi / 180);
+  const PinholeIntrinsics k =
+      IntrinsicsFromFieldOfView(160, 120, 70.0 * std::numbers::pi / 180, 50.0 * std::numbers::pi / 180);
   TofImage image{160, 120, false, std::vector<float>(160 * 120, 1.5f), std::vector<float>(160 * 120, 1.0f), {}};
   const Frame frame = TofToFrame(image, k, {});
   for (const auto& p : frame.points_S) ASSERT_FLOAT_EQ(p.x(), 1.5f);
@@ -70,9 +71,9 @@ TEST(TofFrameTest, WeakAndUnconfidentReturnsAreDropped) {
   const PinholeIntrinsics k = Sr4000();
   TofImage image = WallAndBox(k, 3.0, 3.0, 0, 0);
   image.confidence.assign(image.distance_m.size(), 0.9f);
-  image.amplitude[10] = 5.0f;    // weak
-  image.confidence[20] = 0.1f;   // unconfident
-  image.distance_m[30] = 0.0f;   // no reading
+  image.amplitude[10] = 5.0f;   // weak
+  image.confidence[20] = 0.1f;  // unconfident
+  image.distance_m[30] = 0.0f;  // no reading
   TofFilterCounts counts;
   const Frame frame = TofToFrame(image, k, {10.0, 0.5, 0.05}, &counts);
   EXPECT_EQ(counts.weak, 1);

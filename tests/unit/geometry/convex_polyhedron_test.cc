@@ -112,21 +112,28 @@ TEST(ConvexPolyhedronTest, HullOfPointsDropsInteriorPoints) {
 
 TEST(ConvexPolyhedronTest, DegeneratePointSetsAreRejected) {
   EXPECT_TRUE(ThrowsInputError(
-      [] { ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}); },
+      [] {
+        ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}});
+      },
       {"no volume"}));
-  EXPECT_TRUE(ThrowsInputError([] { ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}); },
-                               {"no volume"}));
-  EXPECT_TRUE(ThrowsInputError([] { ConvexPolyhedron::FromShape(Barrel{0.3, 0.2, 1, 36}, Pose{}); },
-                               {"not be convex"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ConvexPolyhedron::FromPoints({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}});
+      },
+      {"no volume"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ConvexPolyhedron::FromShape(Barrel{0.3, 0.2, 1, 36}, Pose{});
+      },
+      {"not be convex"}));
 }
 
 // The closed-form projections of boxes, cylinders and barrels agree with scanning vertices.
 TEST(ConvexPolyhedronTest, ClosedFormProjectionMatchesVertexScan) {
   std::mt19937_64 rng(42);
   std::normal_distribution<double> g;
-  const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36},
-                                     Cylinder{0.2, 0.5, 7}, Barrel{0.2, 0.3, 0.9, 36},
-                                     Barrel{0.2, 0.25, 0.4, 5}};
+  const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36}, Cylinder{0.2, 0.5, 7},
+                                     Barrel{0.2, 0.3, 0.9, 36}, Barrel{0.2, 0.25, 0.4, 5}};
   for (const auto& shape : shapes) {
     for (int trial = 0; trial < 200; ++trial) {
       const auto p = ConvexPolyhedron::FromShape(shape, RandomPose(rng));

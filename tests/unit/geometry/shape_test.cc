@@ -22,7 +22,8 @@ TEST(ShapeTest, CylinderVerticesLieAtTheDesignAngles) {
   for (int k = 0; k < 36; ++k) {
     const double angle = 2.0 * std::numbers::pi * k / 36;
     EXPECT_TRUE(VectorsNear(points[k], Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), 0.5), kExact));
-    EXPECT_TRUE(VectorsNear(points[36 + k], Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), -0.5), kExact));
+    EXPECT_TRUE(
+        VectorsNear(points[36 + k], Eigen::Vector3d(0.3 * std::cos(angle), 0.3 * std::sin(angle), -0.5), kExact));
   }
   EXPECT_TRUE(VectorsNear(points[0], Eigen::Vector3d(0.3, 0, 0.5), kExact)) << "vertex 0 on +x";
 }
@@ -44,20 +45,31 @@ TEST(ShapeTest, BoxCornersAreHalfTheSize) {
 }
 
 TEST(ShapeTest, InvalidShapesAreRejectedWithTheValue) {
-  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, 0.0, 0.3}}); },
-                               {"box size [0.6, 0, 0.3]", "non-positive"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ValidateShape(Box{{0.6, 0.0, 0.3}});
+      },
+      {"box size [0.6, 0, 0.3]", "non-positive"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, NAN, 0.3}}); }, {"box size"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Box{{0.6, 1e300, 0.3}}); }, {"box size", "absurd"}));
-  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1e300}}}); },
-                               {"beyond 1000 m"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1e300}}});
+      },
+      {"beyond 1000 m"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{-0.1, 1.0, 36}); }, {"cylinder radius -0.1"}));
   EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Cylinder{0.1, 1.0, 2}); }, {"2 segments"}));
-  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Barrel{0.1, 0.2, 1.0, 1000000000}); },
-                               {"1000000000 segments", "3 to 1024"}));
-  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Barrel{0.3, 0.2, 1.0, 36}); },
-                               {"mid_radius 0.2", "end_radius 0.3", "not be convex"}));
-  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}); },
-                               {"3 vertices"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ValidateShape(Barrel{0.1, 0.2, 1.0, 1000000000});
+      },
+      {"1000000000 segments", "3 to 1024"}));
+  EXPECT_TRUE(ThrowsInputError(
+      [] {
+        ValidateShape(Barrel{0.3, 0.2, 1.0, 36});
+      },
+      {"mid_radius 0.2", "end_radius 0.3", "not be convex"}));
+  EXPECT_TRUE(ThrowsInputError([] { ValidateShape(Convex{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}); }, {"3 vertices"}));
   EXPECT_NO_THROW(ValidateShape(Barrel{0.3, 0.3, 1.0, 36})) << "mid = end is a cylinder: convex";
 }
 

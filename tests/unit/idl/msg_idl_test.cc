@@ -29,8 +29,8 @@ struct Definition {
 // ROS 2 field type → IDL type.
 std::string IdlType(std::string type) {
   static const std::map<std::string, std::string> kPrimitives = {
-      {"float64", "double"}, {"bool", "boolean"}, {"string", "string"}, {"uint8", "uint8"},
-      {"uint32", "uint32"}, {"uint64", "uint64"}, {"int32", "int32"}};
+      {"float64", "double"}, {"bool", "boolean"},  {"string", "string"}, {"uint8", "uint8"},
+      {"uint32", "uint32"},  {"uint64", "uint64"}, {"int32", "int32"}};
   const bool sequence = type.ends_with("[]");
   if (sequence) type.resize(type.size() - 2);
   std::string idl;

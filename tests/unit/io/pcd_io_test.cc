@@ -96,7 +96,8 @@ TEST(PcdIoTest, TruncatedOrForeignFilesAreRefusedByName) {
   EXPECT_THROW(ReadPcdFile(path), InputError);
   std::ofstream(path) << "VERSION 0.7\nWIDTH lots\n";
   EXPECT_THROW(ReadPcdFile(path), InputError);
-  std::ofstream(path) << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+  std::ofstream(path)
+      << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
   EXPECT_THROW(ReadPcdFile(path), InputError);  // no z
   EXPECT_THROW(ReadPcdFile(path.string() + ".missing"), InputError);
   std::filesystem::remove(path);

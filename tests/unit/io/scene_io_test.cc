@@ -30,7 +30,8 @@ TEST(SceneIoTest, ReadsEveryField) {
     "truth": {"objects": [{"id": "A", "shape": {"convex": {"vertices": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}},
                            "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]},
     "generator": {"seed": 7, "tries": 2, "max_penetration": 0.0004, "kind": "mix", "objects": 1}
-  })", "all.json");
+  })",
+                                     "all.json");
   EXPECT_EQ(scene.name, "all");
   EXPECT_EQ(scene.friction_max, 0.5);
   EXPECT_EQ(scene.contact_tolerance, 0.001);
@@ -82,25 +83,27 @@ TEST(SceneIoTest, NearlyUnitQuaternionsAreNormalised) {
 TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
   const auto parse = [](const std::string& json) { return [json] { ParseSceneJson(json, "scene.json"); }; };
   EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "colour": "red")")), {"scene.json", "colour", "unknown field"}));
-  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [{"id": "B3", "pose": {"position": [0,0,0], "orientation": [1,0,0,0]}}]})"),
-                               {"scene.json", "\"B3\"", "shape", "missing"}));
+  EXPECT_TRUE(
+      ThrowsInputError(parse(R"({"objects": [{"id": "B3", "pose": {"position": [0,0,0], "orientation": [1,0,0,0]}}]})"),
+                       {"scene.json", "\"B3\"", "shape", "missing"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", "{}")),
                                {"\"B3\"", "pose.position", "expected 3"}));
   EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [{"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}}]})"),
                                {"\"B3\"", "pose", "missing"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [0.6, 0, 0.3]}})")),
                                {"scene.json", "\"B3\"", "box size [0.6, 0, 0.3]", "non-positive"}));
-  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"barrel": {"end_radius": 0.3, "mid_radius": 0.2, "height": 1}})")),
-                               {"\"B3\"", "not be convex"}));
-  EXPECT_TRUE(ThrowsInputError(
-      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, 0, 0], "orientation": [0, 0, 0, 0]})")),
-      {"\"B3\"", "pose.orientation", "zero quaternion"}));
-  EXPECT_TRUE(ThrowsInputError(
-      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, 0, 0], "orientation": [2, 0, 0, 0]})")),
-      {"\"B3\"", "not a unit quaternion"}));
-  EXPECT_TRUE(ThrowsInputError(
-      parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})", R"({"position": [0, "NaN", 0], "orientation": [1, 0, 0, 0]})")),
-      {"\"B3\"", "pose.position", "not a finite number"}));
+  EXPECT_TRUE(
+      ThrowsInputError(parse(OneObject("", R"({"barrel": {"end_radius": 0.3, "mid_radius": 0.2, "height": 1}})")),
+                       {"\"B3\"", "not be convex"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})",
+                                               R"({"position": [0, 0, 0], "orientation": [0, 0, 0, 0]})")),
+                               {"\"B3\"", "pose.orientation", "zero quaternion"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})",
+                                               R"({"position": [0, 0, 0], "orientation": [2, 0, 0, 0]})")),
+                               {"\"B3\"", "not a unit quaternion"}));
+  EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, 1, 1]}})",
+                                               R"({"position": [0, "NaN", 0], "orientation": [1, 0, 0, 0]})")),
+                               {"\"B3\"", "pose.position", "not a finite number"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject("", R"({"box": {"size": [1, "Infinity", 1]}})")),
                                {"\"B3\"", "shape.box.size", "not a finite number"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "surface": "velvet")")), {"\"B3\"", "velvet"}));
@@ -110,7 +113,8 @@ TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
       {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}},
       {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]})";
   EXPECT_TRUE(ThrowsInputError(parse(two), {"scene.json", "\"B3\"", "duplicate id"}));
-  EXPECT_TRUE(ThrowsInputError([] { ReadSceneFile("/nonexistent/scene.json"); }, {"/nonexistent/scene.json", "cannot open"}));
+  EXPECT_TRUE(
+      ThrowsInputError([] { ReadSceneFile("/nonexistent/scene.json"); }, {"/nonexistent/scene.json", "cannot open"}));
 }
 
 TEST(SceneIoTest, TooManyObjectsAreRejected) {
@@ -119,7 +123,8 @@ TEST(SceneIoTest, TooManyObjectsAreRejected) {
     if (i > 0) json += ",";
     json += R"({"id": "o)";
     json += std::to_string(i);
-    json += R"(", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}})";
+    json +=
+        R"(", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}})";
   }
   json += "]}";
   EXPECT_TRUE(ThrowsInputError([&] { ParseSceneJson(json, "big.json"); }, {"big.json", "10001 objects", "10000"}));

@@ -34,7 +34,8 @@ TEST_P(ClassifierTest, LearnsARuleAndSurvivesSaveAndLoad) {
   options.trees = 50;
   const auto train = Synthetic(1500, 1);
   const auto test = Synthetic(500, 2);
-  const SupportClassifier model = SupportClassifier::Train(train, FeatureParameters{0.04, 0.25, 3.5}, options, "unit test");
+  const SupportClassifier model =
+      SupportClassifier::Train(train, FeatureParameters{0.04, 0.25, 3.5}, options, "unit test");
   std::vector<PairFeatureVector> rows;
   for (const auto& p : test) rows.push_back(p.features);
   const std::vector<double> p = model.Predict(rows);
@@ -48,7 +49,8 @@ TEST_P(ClassifierTest, LearnsARuleAndSurvivesSaveAndLoad) {
   EXPECT_GT(right, 0.85 * test.size()) << ClassifierName(GetParam());
 
   // One file per classifier: ctest runs the three in parallel.
-  const auto path = std::filesystem::path(::testing::TempDir()) / fmt::format("model_{}.json", ClassifierName(GetParam()));
+  const auto path =
+      std::filesystem::path(::testing::TempDir()) / fmt::format("model_{}.json", ClassifierName(GetParam()));
   model.Save(path);
   const SupportClassifier loaded = SupportClassifier::Load(path);
   EXPECT_EQ(loaded.kind(), GetParam());

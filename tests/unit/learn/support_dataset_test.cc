@@ -48,8 +48,8 @@ TEST(SupportDatasetTest, PairsAreLabelledWithTheCascadeOfTheCompletePile) {
   for (const auto& s : samples) {
     EXPECT_TRUE(seen.contains({s.subset, s.y, s.x})) << "both orders of each pair";
     // Swapping the pair swaps the heights and negates the box differences.
-    const auto reverse = std::find_if(samples.begin(), samples.end(),
-                                      [&](const PileSample& r) { return r.x == s.y && r.y == s.x; });
+    const auto reverse =
+        std::find_if(samples.begin(), samples.end(), [&](const PileSample& r) { return r.x == s.y && r.y == s.x; });
     EXPECT_FLOAT_EQ(reverse->pair.features[0], s.pair.features[1]);
     EXPECT_FLOAT_EQ(reverse->pair.features[2], -s.pair.features[2]);
     EXPECT_FLOAT_EQ(reverse->pair.features[8], s.pair.features[14]);

@@ -94,8 +94,8 @@ TEST_P(RefinerTest, ThesisFigure4_2PushesBAndThenC) {
   // A touches a fixed wall; B overlaps A by 5 cm; C touches B. Moving A would push it
   // into the wall, so B must move, and then C.
   const Shape slab = Box{{0.5, 1.0, 1.0}};
-  const Case c({{Box{{0.1, 1.0, 1.0}}, {-0.05, 0, 0}, true},
-                {slab, {0.25, 0, 0}}, {slab, {0.70, 0, 0}}, {slab, {1.20, 0, 0}}});
+  const Case c(
+      {{Box{{0.1, 1.0, 1.0}}, {-0.05, 0, 0}, true}, {slab, {0.25, 0, 0}}, {slab, {0.70, 0, 0}}, {slab, {1.20, 0, 0}}});
   const auto r = c.Run(GetParam());
   ASSERT_TRUE(r.success) << r.why;
   EXPECT_TRUE(VectorsNear(r.translations_W[1], Eigen::Vector3d::Zero(), kTol)) << "A stays";
@@ -105,8 +105,11 @@ TEST_P(RefinerTest, ThesisFigure4_2PushesBAndThenC) {
 }
 
 TEST_P(RefinerTest, TwoBoxesOverlappingInACorner) {
-  const Case c({kFloor, {Box{{0.1, 2, 1}}, {-0.55, 0, 0.5}, true}, {Box{{2, 0.1, 1}}, {0, -0.55, 0.5}, true},
-                {Box{{0.4, 0.4, 0.4}}, {-0.29, -0.29, 0.19}}, {Box{{0.4, 0.4, 0.4}}, {0.05, -0.25, 0.2}}});
+  const Case c({kFloor,
+                {Box{{0.1, 2, 1}}, {-0.55, 0, 0.5}, true},
+                {Box{{2, 0.1, 1}}, {0, -0.55, 0.5}, true},
+                {Box{{0.4, 0.4, 0.4}}, {-0.29, -0.29, 0.19}},
+                {Box{{0.4, 0.4, 0.4}}, {0.05, -0.25, 0.2}}});
   const auto r = c.Run(GetParam());
   ASSERT_TRUE(r.success) << r.why;
   EXPECT_TRUE(c.Clean(r));
@@ -114,7 +117,8 @@ TEST_P(RefinerTest, TwoBoxesOverlappingInACorner) {
 }
 
 TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
-  const Case c({{Box{{0.1, 1, 1}}, {-0.25, 0, 0}, true}, {Box{{0.1, 1, 1}}, {0.25, 0, 0}, true},
+  const Case c({{Box{{0.1, 1, 1}}, {-0.25, 0, 0}, true},
+                {Box{{0.1, 1, 1}}, {0.25, 0, 0}, true},
                 {Box{{0.5, 0.5, 0.5}}, {0, 0, 0}}});
   const auto r = c.Run(GetParam(), 200);
   EXPECT_FALSE(r.success);

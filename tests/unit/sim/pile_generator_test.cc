@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "core/collision/overlapping_pairs.h"
+#include "core/common/input_error.h"
 #include "core/contact/contact.h"
 #include "core/io/scene_io.h"
-#include "core/common/input_error.h"
 #include "core/sim/container.h"
 
 namespace pilesafe {
@@ -52,7 +52,8 @@ TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating)
       const auto polyhedra = BuildPolyhedra(scene.objects, "pile");
       // Penetrations below ε/2 (exact SAT), recorded in the file.
       double worst = 0.0;
-      for (const auto& pair : FindOverlappingPairs(polyhedra, is_static, 0.0)) worst = std::max(worst, pair.penetration.depth);
+      for (const auto& pair : FindOverlappingPairs(polyhedra, is_static, 0.0))
+        worst = std::max(worst, pair.penetration.depth);
       EXPECT_LT(worst, scene.contact_tolerance / 2);
       EXPECT_DOUBLE_EQ(worst, scene.generator->max_penetration);
       // Every object rests on something: in contact within ε.

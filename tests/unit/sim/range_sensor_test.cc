@@ -129,7 +129,8 @@ TEST(RangeSensorTest, TimeOfFlightAndLaserErrorsHaveTheirSigmaAndBias) {
   }
   std::vector<double> biases;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const auto [mean, std] = MeanStd(WallErrors(SimulateScan(Wall(3.0), SensorByName("sick_lms200"), Pose{}, seed), 3.0));
+    const auto [mean, std] =
+        MeanStd(WallErrors(SimulateScan(Wall(3.0), SensorByName("sick_lms200"), Pose{}, seed), 3.0));
     EXPECT_NEAR(std, 0.005, 5e-4);
     EXPECT_LE(std::abs(mean), 0.015 + 1e-3) << "systematic error within ±15 mm";
     biases.push_back(mean);

@@ -17,11 +17,16 @@ namespace {
 const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
 using Moves = std::map<std::string, std::vector<std::string>>;
 // Hand-built scenes in which nothing moves with nothing removed.
-const char* const kRestingScenes[] = {"stack_of_three.json",          "plank_on_tall_box.json",
-                                      "two_planks_leaning.json",      "slope_stopper_mu05.json",
-                                      "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
-                                      "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
-                                      "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"};
+const char* const kRestingScenes[] = {"stack_of_three.json",
+                                      "plank_on_tall_box.json",
+                                      "two_planks_leaning.json",
+                                      "slope_stopper_mu05.json",
+                                      "board_on_braced_light_box.json",
+                                      "board_on_mat_with_stopper.json",
+                                      "box_hung_between_leaning_slabs.json",
+                                      "plank_with_stack_on_short_end.json",
+                                      "plank_levered_by_heavy_stack.json",
+                                      "box_wedged_between_near_vertical_walls.json"};
 
 // removed id -> ids that Bullet moves, for every movable object of the scene.
 Moves OracleMoves(const Scene& scene) {
@@ -104,12 +109,11 @@ TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
 // (support_analyzer_test); and without it, with outside pushes bounded instead
 // (SupportOptions::bound_outside_pushes), on every one.
 TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
-  for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json",
-                           "plank_on_tall_box.json", "two_planks_leaning.json", "slope_stopper_mu08.json",
-                           "slope_stopper_mu05.json", "board_on_braced_light_box.json",
-                           "box_hung_between_leaning_slabs.json",
-                           "plank_with_stack_on_short_end.json", "plank_levered_by_heavy_stack.json",
-                           "box_wedged_between_near_vertical_walls.json"}) {
+  for (const char* file :
+       {"stack_of_three.json", "plank_across_gap.json", "plank_over_one_support.json", "plank_on_tall_box.json",
+        "two_planks_leaning.json", "slope_stopper_mu08.json", "slope_stopper_mu05.json",
+        "board_on_braced_light_box.json", "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
+        "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
     const Scene scene = ReadSceneFile(kData / file);
     const Moves physics = OracleMoves(scene);
     const std::string name = file;
@@ -140,7 +144,8 @@ TEST(RemovalOracleTest, HeavyStackLeversAPlankThatTheUnpressedRuleDrops) {
   // to rest without them, as it could before, and calls the prop a support.
   const Scene scene = ReadSceneFile(kData / "plank_levered_by_heavy_stack.json");
   EXPECT_EQ(OracleMoves(scene).at("prop"), std::vector<std::string>{});
-  EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)).at("prop"), (std::vector<std::string>{"plank", "low", "middle", "top"}));
+  EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)).at("prop"),
+            (std::vector<std::string>{"plank", "low", "middle", "top"}));
 }
 
 }  // namespace

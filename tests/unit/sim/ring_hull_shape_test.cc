@@ -48,7 +48,8 @@ TEST(RingHullShape, IsTheHullWithEveryFaceMovedInwardsByTheMargin) {
     for (const auto& face : hull.faces()) {
       // Every vertex inside the moved plane, and the plane touched: no face lost or tilted.
       double farthest = -1.0;
-      for (const auto& v : rings.vertices()) farthest = std::max(farthest, face.n_W.dot(Eigen::Vector3d(v.x(), v.y(), v.z())));
+      for (const auto& v : rings.vertices())
+        farthest = std::max(farthest, face.n_W.dot(Eigen::Vector3d(v.x(), v.y(), v.z())));
       EXPECT_NEAR(farthest, face.offset - kMargin, 1e-12);
       int on_plane = 0;
       for (const auto& v : rings.vertices()) {

@@ -54,7 +54,7 @@ TEST(SimulatedCellTest, DetectionsCarryNoiseAndMissesWithTheTruthKept) {
     EXPECT_EQ(d.complete, d.objects.size() == 4);
     EXPECT_EQ(d.truth.size(), 4u);
   }
-  EXPECT_NEAR(missed / 600.0, 0.5, 0.08);   // 3 movable objects per scan
+  EXPECT_NEAR(missed / 600.0, 0.5, 0.08);      // 3 movable objects per scan
   EXPECT_NEAR(complete / 200.0, 0.125, 0.06);  // all three kept: 0.5³
 }
 

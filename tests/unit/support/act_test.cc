@@ -50,12 +50,12 @@ TEST(ActTest, ObjectsAboveWalksUpToMovableObjectsOnly) {
   // Floor, a stack of three boxes, a static ceiling on the top box, and a box beside the
   // stack on the floor.
   const std::vector<ConvexPolyhedron> scene = {
-      Make(Box{{4, 4, 0.2}}, {0, 0, -0.1}),         // 0 floor
-      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.1}),      // 1 bottom
-      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.3}),      // 2 middle
-      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.5}),      // 3 top
-      Make(Box{{4, 4, 0.2}}, {0, 0, 0.7}),          // 4 ceiling
-      Make(Box{{0.4, 0.4, 0.2}}, {1.5, 0, 0.1}),    // 5 beside
+      Make(Box{{4, 4, 0.2}}, {0, 0, -0.1}),       // 0 floor
+      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.1}),    // 1 bottom
+      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.3}),    // 2 middle
+      Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.5}),    // 3 top
+      Make(Box{{4, 4, 0.2}}, {0, 0, 0.7}),        // 4 ceiling
+      Make(Box{{0.4, 0.4, 0.2}}, {1.5, 0, 0.1}),  // 5 beside
   };
   const std::vector<bool> is_static = {true, false, false, false, true, false};
   const auto act = FindActRelations(FindContacts(scene, is_static, kEpsilon));

@@ -139,32 +139,64 @@ TEST(StaticsTest, RestIsProvenWhereTheCholeskyFactorRefusesANeededColumn) {
   const Eigen::Vector3d c(-2.7642415671936305, 0.95436274533389076, 1.0446037332990461);
   const double L = 0.63407774184963106;
   const std::vector<ContactPoint> points = {
-      {{-2.9509741413271069, 1.1760001306515817, 1.4932536835140033},
-       {-0, -1, -0}, true, 0, -1, 1.0},
-      {{-3.1536571840422871, 1.1760001306515817, 0.75389527150245872},
-       {-0, -1, -0}, true, 0, -1, 1.0},
-      {{-2.5775091069653366, 1.1760001306515817, 0.59595367860331971},
-       {-0, -1, -0}, true, 0, -1, 1.0},
-      {{-2.3748260642501569, 1.1760001306515817, 1.3353120906148641},
-       {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.9509741413271069, 1.1760001306515817, 1.4932536835140033}, {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-3.1536571840422871, 1.1760001306515817, 0.75389527150245872}, {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.5775091069653366, 1.1760001306515817, 0.59595367860331971}, {-0, -1, -0}, true, 0, -1, 1.0},
+      {{-2.3748260642501569, 1.1760001306515817, 1.3353120906148641}, {-0, -1, -0}, true, 0, -1, 1.0},
       {{-2.7144460597448381, 0.73272546004921091, 0.63349284517537974},
-       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07}, true, 0, -1, 0.5},
+       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07},
+       true,
+       0,
+       -1,
+       0.5},
       {{-2.7144455931651392, 0.73272525142611589, 0.95228207510979135},
-       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07}, true, 0, -1, 0.5},
+       {-1.294961885007168e-08, 0.99999999999978573, 6.5442330386564276e-07},
+       true,
+       0,
+       -1,
+       0.5},
       {{-2.9924329990035679, 0.73272401854625968, 0.70969348991015191},
-       {0.25582515213578538, 0.25232201817772182, 0.93321331467002955}, false, 0, -1, 0.5},
+       {0.25582515213578538, 0.25232201817772182, 0.93321331467002955},
+       false,
+       0,
+       -1,
+       0.5},
       {{-3.153657006970306, 1.0847914463673158, 0.75389525417152259},
-       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487}, false, 0, -1, 0.5},
+       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487},
+       false,
+       0,
+       -1,
+       0.5},
       {{-3.1536569165023263, 0.73272522936464801, 0.75389533715426393},
-       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487}, false, 0, -1, 0.5},
+       {0.96951526110869057, 1.9137521636097992e-07, -0.24503093371513487},
+       false,
+       0,
+       -1,
+       0.5},
       {{-3.0482005869289241, 0.99531086985113859, 1.1385853409299156},
-       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953}, false, 0, -1, 0.5},
+       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953},
+       false,
+       0,
+       -1,
+       0.5},
       {{-3.0311139085450427, 0.73272536621710282, 1.2009148870214112},
-       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953}, false, 0, -1, 0.5},
+       {0.96441868694084454, 1.855050544459237e-07, -0.26437964422258953},
+       false,
+       0,
+       -1,
+       0.5},
       {{-2.5588045362239975, 0.73272558145555855, 1.3857469219811911},
-       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06}, true, 0, -1, 0.5},
+       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06},
+       true,
+       0,
+       -1,
+       0.5},
       {{-2.5588046865805998, 0.73272492464433059, 0.95228156915299045},
-       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06}, true, 0, -1, 0.5},
+       {-6.0773189311785605e-07, 0.9999999999986674, -1.5152563689093373e-06},
+       true,
+       0,
+       -1,
+       0.5},
   };
   const auto r = CheckEquilibrium(c, L, points, 0.8);
   EXPECT_FALSE(r.marginal);
@@ -183,8 +215,8 @@ TEST(StaticsTest, VerticalContactsAloneHoldNothing) {
   EXPECT_TRUE(IsFallCertificate(r.certificate, Eigen::Vector3d::Zero(), 0.3, points, 0.8));
   // The same with friction: the squeeze can hold it.
   for (auto& p : points) p.normal_only = false;
-  ExpectValidForces(CheckEquilibrium(Eigen::Vector3d::Zero(), 0.3, points, 0.8), Eigen::Vector3d::Zero(), 0.3,
-                    points, 0.8);
+  ExpectValidForces(CheckEquilibrium(Eigen::Vector3d::Zero(), 0.3, points, 0.8), Eigen::Vector3d::Zero(), 0.3, points,
+                    0.8);
 }
 
 TEST(StaticsTest, NoContactsFalls) {
@@ -244,7 +276,8 @@ TEST(StaticsTest, EveryRandomAnswerIsProven) {
 // pushing its body along u and its reaction back.
 // The normal forces of the points with bound g sum to at most bounds[g].
 void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>& bodies,
-                            const std::vector<ContactPoint>& points, double mu, const std::vector<double>& bounds = {}) {
+                            const std::vector<ContactPoint>& points, double mu,
+                            const std::vector<double>& bounds = {}) {
   ASSERT_TRUE(r.at_rest);
   ASSERT_EQ(r.forces_W.size(), points.size());
   double heaviest = 0.0;
@@ -256,7 +289,8 @@ void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>&
     const double along = f.dot(points[i].u_W);
     if (points[i].bound >= 0) bounded[points[i].bound] += along;
     EXPECT_GE(along, -1e-12);
-    EXPECT_LE((f - along * points[i].u_W).norm(), (points[i].normal_only ? 0.0 : mu * points[i].friction_scale) * along + 1e-12);
+    EXPECT_LE((f - along * points[i].u_W).norm(),
+              (points[i].normal_only ? 0.0 : mu * points[i].friction_scale) * along + 1e-12);
     for (const auto& [body, sign] : {std::pair{points[i].body, 1.0}, std::pair{points[i].reaction, -1.0}}) {
       if (body < 0) continue;
       force[body] += sign * f;
@@ -276,8 +310,8 @@ void ExpectValidJointForces(const EquilibriumResult& r, const std::vector<Body>&
 // far edge (0.75 of the board's weight) or slide (0.3 at μ = 0.5).
 std::vector<ContactPoint> BoardOnBox() {
   std::vector<ContactPoint> points;
-  points.push_back({Eigen::Vector3d(0, 0, 0), kUp, false, 0, -1});                               // board on the floor
-  points.push_back({Eigen::Vector3d(0.3, 0, 1.0), -Eigen::Vector3d::UnitX(), true, 0, 1});       // box pushes the board
+  points.push_back({Eigen::Vector3d(0, 0, 0), kUp, false, 0, -1});                          // board on the floor
+  points.push_back({Eigen::Vector3d(0.3, 0, 1.0), -Eigen::Vector3d::UnitX(), true, 0, 1});  // box pushes the board
   for (auto p : Square(0.5, 0, 0, 0.4)) {
     p.body = 1;
     points.push_back(p);  // box on the floor
@@ -396,7 +430,8 @@ TEST(StaticsTest, EveryRandomJointAnswerIsProven) {
       const Body& top = bodies.back();
       const Eigen::Vector3d n = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), -1.0).normalized();
       for (int j = 0; j < 2; ++j) {
-        points.push_back({top.centroid_W + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.2), n, false, count - 1, -1, 1.0, 0});
+        points.push_back(
+            {top.centroid_W + Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.2), n, false, count - 1, -1, 1.0, 0});
       }
       bounds.push_back(top.weight * (1 + u(rng)));
     }

@@ -29,7 +29,9 @@ SupportAnalyzer Analyse(const Scene& scene, SupportOptions options) {
 SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
 
 // The thesis' statics: each object alone, its neighbours held, no margin.
-SupportOptions Thesis(const Scene& scene) { return SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max); }
+SupportOptions Thesis(const Scene& scene) {
+  return SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max);
+}
 
 int Index(const Scene& scene, const std::string& id) { return *scene.FindObject(id); }
 
@@ -94,10 +96,10 @@ TEST(SupportAnalyzerTest, SteepContactsCannotHangAnObjectByFriction) {
 }
 
 TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
-  for (const char* file : {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json",
-                           "board_on_braced_light_box.json", "board_on_mat_with_stopper.json",
-                           "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
-                           "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
+  for (const char* file :
+       {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json", "board_on_braced_light_box.json",
+        "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
+        "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
     Scene scene = ReadSceneFile(kData / file);
     SupportOptions pressed = Defaults(scene);
     pressed.unpressed_rest = false;
