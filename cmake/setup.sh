@@ -6,13 +6,13 @@
 #   cmake/setup.sh deps    install missing Debian packages only
 #   cmake/setup.sh build   deps + configure + build
 #   cmake/setup.sh demo    build + the main job
-#   cmake/setup.sh test    build + the whole test suite (what CI runs)
+#   cmake/setup.sh test    build + the whole test suite, the format check included (what CI runs)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Only what the build uses, each with --no-install-recommends.
 PACKAGES=(
-  cmake ninja-build g++ ccache pkg-config
+  cmake ninja-build g++ ccache pkg-config git clang-format
   libeigen3-dev libfcl-dev libfmt-dev libnlopt-cxx-dev
   libprotobuf-dev protobuf-compiler
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
