@@ -180,6 +180,63 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
 }
 
+TEST(CliTest, GenerateWritesTheNoiseItAddedAsEachPoseCovariance) {
+  const std::string pile = (std::filesystem::temp_directory_path() / "pilesafe_cli_noisy_pile.json").string();
+  const RunResult run = Pilesafe("generate --kind box --objects 3 --seed 4 --noise-t 0.01 --noise-r-deg 2 -o " + pile);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto scene = nlohmann::json::parse(Slurp(pile));
+  int movable = 0;
+  for (const auto& object : scene["objects"]) {
+    if (object.value("static", false)) {
+      EXPECT_FALSE(object.contains("pose_covariance")) << object["id"];
+      continue;
+    }
+    ++movable;
+    const auto& c = object["pose_covariance"];
+    ASSERT_EQ(c.size(), 36u) << object["id"];
+    const double r = 2.0 * M_PI / 180.0;
+    for (int k = 0; k < 36; ++k) {
+      const double expected = k % 7 != 0 ? 0.0 : k < 18 ? 1e-4 : r * r;
+      EXPECT_NEAR(c[k].get<double>(), expected, 1e-15) << object["id"] << " entry " << k;
+    }
+  }
+  EXPECT_EQ(movable, 3);
+  for (const auto& object : scene["truth"]["objects"]) EXPECT_FALSE(object.contains("pose_covariance"));
+}
+
+TEST(CliTest, DecideTakesTheSafeThreshold) {
+  const std::string stack = (kData / "stack_of_three.json").string();
+  RunResult run = Pilesafe("decide --json --p-safe-min 1 " + stack);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["safe"], true);
+  EXPECT_EQ(json["p_safe_min"], 1.0);
+  EXPECT_EQ(json["ranking"][0]["samples"], 1);
+  EXPECT_EQ(json["unexplained"], nlohmann::json::array());
+  run = Pilesafe("decide --p-safe-min 1.5 " + stack);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--p-safe-min"), std::string::npos) << run.err;
+}
+
+TEST(CliTest, TheClosedLoopSaysWhereItsDetectionsComeFrom) {
+  const std::string plank = (kData / "plank_on_tall_box.json").string();
+  RunResult run = Pilesafe("unload --detections clouds " + plank);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--detections clouds: the detector"), std::string::npos) << run.err;
+  run = Pilesafe("unload --noise-t 0.01 " + plank);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("apply to --detections noisy, not truth"), std::string::npos) << run.err;
+  run = Pilesafe("unload --detections noisy " + plank);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--detections noisy needs --noise-t or --noise-r-deg"), std::string::npos) << run.err;
+  run = Pilesafe("cell --detections clouds --config " +
+                 (kData / ".." / ".." / "deploy" / "config" / "loopback.json").string() + " " + plank);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--detections clouds"), std::string::npos) << run.err;
+  run = Pilesafe("unload --json --detections noisy --noise-t 0.0005 --max-steps 1 " + plank);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+}
+
 TEST(CliTest, EvalSupportScoresEveryRemovalOfAPile) {
   const RunResult run = Pilesafe("eval support --kinds box --sizes 6 --piles 1 --seed 3 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -227,7 +284,9 @@ TEST(CliTest, RefineLeavesNoOverlap) {
 
 TEST(CliTest, HelpIsThereForEveryCommand) {
   for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help", "generate --help",
-                           "oracle --help", "eval support --help", "refine --help", "eval refine --help"}) {
+                           "oracle --help", "eval support --help", "refine --help", "eval refine --help",
+                           "eval decide --help", "unload --help", "cell --help", "scan --help", "dataset --help",
+                           "train --help", "record --help", "replay --help", "capture info --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;

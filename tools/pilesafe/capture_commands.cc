@@ -177,4 +177,71 @@ int RunCaptureInfo(const CaptureInfoOptions& options) {
   return 0;
 }
 
+Command RecordCommand() {
+  auto o = std::make_shared<RecordOptions>();
+  return {
+      "record", "Record DDS topics as received (raw serialized samples) into a capture file; Ctrl-C stops.",
+      [o](Arguments& args) {
+        args.Add({.names = "topics", .target = &o->topics, .help = "Topics to record (default: every pilesafe topic)"});
+        args.Add({.names = "--config",
+                  .target = &o->config_path,
+                  .help = "Service config naming the DDS domain and profile",
+                  .required = true,
+                  .check = {.existing_file = true}});
+        args.Add({.names = "--seconds",
+                  .target = &o->seconds,
+                  .help = "Stop after this many seconds (0: at Ctrl-C)",
+                  .check = {.min = 0.0}});
+        args.Add({.names = "-o,--output", .target = &o->output, .help = "Capture file to write", .required = true});
+        args.Flag("--json", &o->json, kJsonHelp);
+      },
+      [o] { return RunRecord(*o); }};
+}
+
+Command ReplayCommand() {
+  auto o = std::make_shared<ReplayCommandOptions>();
+  return {"replay", "Republish a capture with its recorded timing and QoS profiles; Ctrl-C stops.",
+          [o](Arguments& args) {
+            args.Add({.names = "capture",
+                      .target = &o->input,
+                      .help = "Capture file (pilesafe record)",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "--config",
+                      .target = &o->config_path,
+                      .help = "Service config naming the DDS domain and profile",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "--rate",
+                      .target = &o->replay.rate,
+                      .help = "Speed factor (2: twice as fast; 0: as fast as possible)",
+                      .check = {.min = 0.0}});
+            args.Flag("--loop", &o->replay.loop, "Start again at the end");
+            args.Flag("--paused", &o->replay.paused,
+                      "Start paused: space or SIGUSR1 pauses and resumes, n or SIGUSR2 publishes the next sample");
+            args.Add({.names = "--start-offset",
+                      .target = &o->replay.start_offset_s,
+                      .help = "Skip this many seconds of the beginning",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--topics", .target = &o->replay.topics, .help = "Only these topics"});
+            args.Flag("--salvage", &o->salvage, "Replay what precedes a corrupt or truncated record");
+          },
+          [o] { return RunReplay(*o); }};
+}
+
+Command CaptureInfoCommand() {
+  auto o = std::make_shared<CaptureInfoOptions>();
+  return {"capture info", "Topics, types, sample counts and duration of a capture.",
+          [o](Arguments& args) {
+            args.Add({.names = "capture",
+                      .target = &o->input,
+                      .help = "Capture file",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Flag("--salvage", &o->salvage, "Report what precedes a corrupt or truncated record");
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunCaptureInfo(*o); }};
+}
+
 }  // namespace pilesafe::cli

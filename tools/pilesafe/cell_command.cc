@@ -141,4 +141,26 @@ int RunCell(const CellCommandOptions& options) {
   return 0;
 }
 
+Command CellCommand() {
+  auto o = std::make_shared<CellCommandOptions>();
+  return {"cell", "The simulated cell over DDS: publishes detections, takes pilesafed's candidates, removes in Bullet.",
+          [o](Arguments& args) {
+            DeclareUnloadOptions(args, &o->unload);
+            args.Add({.names = "--config",
+                      .target = &o->config_path,
+                      .help = "Service config naming the DDS domain and profile",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Flag("!--no-cloud", &o->publish_cloud, "Do not publish a simulated Kinect cloud with each scan");
+            args.Add({.names = "--timeout-s",
+                      .target = &o->timeout_s,
+                      .help = "Seconds to wait for the services and for each decision",
+                      .check = {.positive = true}});
+          },
+          [o] {
+            ResolveDetections(o->unload);
+            return RunCell(*o);
+          }};
+}
+
 }  // namespace pilesafe::cli

@@ -1,16 +1,45 @@
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/pipeline/pipeline.h"
 #include "core/sim/simulated_cell.h"
 #include "core/support/support_analyzer.h"
 #include "services/capture/capture.h"
+#include "tools/pilesafe/command.h"
 #include "tools/pilesafe/unload_loop.h"
 
 // One function per `pilesafe` subcommand. Each returns the process exit code and throws
-// InputError for bad input (main maps it to exit code 2).
+// InputError for bad input (main maps it to exit code 2). Each subcommand's file also
+// returns its Command (its arguments and its run), which main.cc lists.
 namespace pilesafe::cli {
+
+/// The commands of main.cc's table, in the order `pilesafe --help` lists them.
+Command OverlapsCommand();
+Command SupportCommand();
+Command DecideCommand();
+Command OracleCommand();
+Command UnloadCommand();
+Command CellCommand();
+Command ScanCommand();
+Command RefineCommand();
+Command GenerateCommand();
+Command DatasetCommand();
+Command TrainCommand();
+Command RecordCommand();
+Command ReplayCommand();
+Command CaptureInfoCommand();
+Command EvalSupportCommand();
+Command EvalDecideCommand();
+Command EvalRefineCommand();
+
+inline const std::string kJsonHelp = "Print one JSON document on stdout";
+
+/// Threads for the parallel commands by default: every core.
+int DefaultJobs();
 
 /// The kinds of generated pile (PileOptions::kind), for defaults and option checks.
 inline const std::vector<std::string> kPileKinds = {"box", "cylinder", "barrel", "mix"};
@@ -28,8 +57,11 @@ struct SceneOptions {
 };
 /// Contacts, ACT and direct SUPP of a complete scene.
 int RunSupport(const SceneOptions& options);
+/// The positional scene file and --json.
+void DeclareSceneOptions(Arguments& args, SceneOptions* options, const std::string& scene_help);
 struct DecideOptions : SceneOptions {
   std::string model;  ///< support classifier; empty: the shipped default (ICSO scenes only)
+  double p_safe_min = DecisionSettings::kDefaultPSafeMin;  ///< safe: p_safe at least this
 };
 /// The ranking of safe-to-remove objects: CSO for a complete scene without --model, ICSO
 /// (classifier, possible worlds) otherwise.
@@ -46,11 +78,13 @@ struct RefineCommandOptions {
 };
 /// Resolves inter-penetrations by minimum translations (thesis chapter 4).
 int RunRefine(const RefineCommandOptions& options);
+/// The refinement search's --actions and --heuristic-weight (refine, eval refine).
+void DeclareSearchOptions(Arguments& args, std::string* actions, double* heuristic_weight);
 
 struct GenerateOptions {
   std::string kind = "mix";
   int objects = 10;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   double noise_t = 0.0;      // metres
   double noise_r_deg = 0.0;  // degrees
   int detect = 0;            // > 0: keep this many objects of the visible layer (incomplete)
@@ -69,7 +103,7 @@ struct EvalSupportOptions {
   /// within 45 min on the 2-core machine: it took 39.5 min, and 5 piles 47 (README).
   int piles = 4;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   bool analysis_only = false;                                     ///< thesis Table 5.4: counts and times, no physics
   int joint_hops = SupportOptions{}.joint_hops;                   ///< the cascade's joint equilibrium (SupportOptions)
   double friction_margin = SupportOptions{}.friction_margin;      ///< the cascade's friction margin
@@ -90,7 +124,7 @@ struct EvalRefineOptions {
   std::string kind = "mix";
   double noise_t = 0.05;     // metres
   double noise_r_deg = 5.0;  // degrees
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   std::string actions = "escape";  // escape, deepest, or every (the thesis); RefineOptions::Actions
   double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
   bool floor_only = false;         // drop the container's walls and ceiling before refining
@@ -103,10 +137,10 @@ int RunEvalRefine(const EvalRefineOptions& options);
 struct EvalDecideOptions {
   std::vector<std::string> models;  ///< classifiers to compare (pilesafe train)
   std::vector<std::string> kinds = kPileKinds;
-  int piles = 100;                    ///< test piles per kind
-  int objects = 20;                   ///< per pile
-  int detected = 5;                   ///< m
-  unsigned long long seed = 1000001;  ///< test piles' first seed, apart from the training seeds
+  int piles = 100;               ///< test piles per kind
+  int objects = 20;              ///< per pile
+  int detected = 5;              ///< m
+  std::uint64_t seed = 1000001;  ///< test piles' first seed, apart from the training seeds
   int jobs = 2;
   bool oracle = true;  ///< also ask Bullet whether each chosen object moves anything
   std::string plots;   ///< folder for gnuplot data and scripts; empty: none
@@ -117,6 +151,9 @@ int RunEvalDecide(const EvalDecideOptions& options);
 
 struct UnloadCommandOptions {
   std::string scene_path;
+  /// Where detections come from: "truth" (true poses), "noisy" (true poses with the cell's
+  /// noise, σ² in each pose_covariance) or "clouds" (the detector; refused until it exists).
+  std::string detections = "truth";
   CellOptions cell;
   std::string model;           ///< ICSO classifier for incomplete detections; empty: the shipped default
   bool wall_friction = false;  ///< the CSO analysis with friction on the walls (CsoSettings)
@@ -125,6 +162,11 @@ struct UnloadCommandOptions {
 };
 /// Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until empty.
 int RunUnload(const UnloadCommandOptions& options);
+/// The options unload and cell share.
+void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* options);
+/// Checks --detections against the noise options and completes the loop's options.
+/// @throws InputError for --detections clouds, noise with truth, or noisy without noise.
+void ResolveDetections(UnloadCommandOptions& options);
 
 struct CellCommandOptions {
   UnloadCommandOptions unload;
@@ -139,7 +181,7 @@ struct ScanOptions {
   std::string scene_path;
   std::string sensor = "kinect";
   std::vector<double> pose;  ///< x y z (m) roll pitch yaw (deg); empty: the default mounting
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   std::string output;
   bool json = false;
 };
@@ -154,11 +196,11 @@ int RunOracle(const OracleCommandOptions& options);
 
 struct DatasetOptions {
   std::vector<std::string> kinds = kPileKinds;
-  int piles = 200;              ///< per kind
-  int objects = 20;             ///< per pile
-  int detected = 5;             ///< m, objects per incomplete detection
-  int subsets = 10;             ///< detections drawn per pile
-  unsigned long long seed = 1;  ///< piles use seeds seed … seed + piles − 1
+  int piles = 200;         ///< per kind
+  int objects = 20;        ///< per pile
+  int detected = 5;        ///< m, objects per incomplete detection
+  int subsets = 10;        ///< detections drawn per pile
+  std::uint64_t seed = 1;  ///< piles use seeds seed … seed + piles − 1
   int jobs = 2;
   double sigma = 0.05, offset = 0.3, cutoff = 4.0;  ///< feature parameters (metres, σ units)
   std::string output;                               ///< folder: <kind>.csv per kind and dataset.json
@@ -175,7 +217,7 @@ struct TrainOptions {
   int folds = 5;       ///< cross-validation folds (grouped by pile); < 2: none
   int max_train = -1;  ///< pairs a model is trained on, subsampled; −1: all (8000 for the SVM)
   bool learning_curve = false;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   std::string output;  ///< model file
   bool json = false;
 };

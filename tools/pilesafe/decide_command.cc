@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -29,9 +30,15 @@ nlohmann::ordered_json RankingJson(const std::vector<RankedObject>& ranking, con
     out.push_back({{"id", ids[r.object]},
                    {"expected_cost", r.expected_cost},
                    {"p_safe", r.p_safe},
+                   {"samples", r.samples},
                    {"would_move", Names(r.would_move, ids)}});
   }
   return out;
+}
+
+// The one definition of safe (docs/design.md): p_safe at least the threshold.
+bool AnySafe(const std::vector<RankedObject>& ranking, double p_safe_min) {
+  return std::any_of(ranking.begin(), ranking.end(), [&](const RankedObject& r) { return r.p_safe >= p_safe_min; });
 }
 
 // ICSO (thesis §5.4): the classifier's probabilities between the detected objects, the
@@ -49,7 +56,10 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
                                   {"classifier", classifier.description()},
                                   {"worlds", decision.worlds.worlds},
                                   {"exact", decision.worlds.exact},
+                                  {"safe", AnySafe(decision.ranking, options.p_safe_min)},
+                                  {"p_safe_min", options.p_safe_min},
                                   {"ranking", RankingJson(decision.ranking, ids)},
+                                  {"unexplained", nlohmann::ordered_json::array()},
                                   {"probabilities", nlohmann::ordered_json::array()}};
     const int n = static_cast<int>(decision.objects.size());
     for (int i = 0; i < n; ++i)
@@ -67,6 +77,9 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
              decision.ranking.size(), decision.worlds.exact ? "exact over" : "estimated from", decision.worlds.worlds,
              time_ms);
   fmt::print("  classifier: {}\n", classifier.description());
+  if (!AnySafe(decision.ranking, options.p_safe_min)) {
+    fmt::print("  NO object is safe (p_safe at least {:.2f})\n", options.p_safe_min);
+  }
   for (size_t i = 0; i < decision.ranking.size(); ++i) {
     const auto& r = decision.ranking[i];
     fmt::print("  {:>3}. {}: expected cost {:.3f}, p_safe {:.3f}, likely supports [{}]\n", i + 1, ids[r.object],
@@ -83,13 +96,16 @@ int RunDecide(const DecideOptions& options) {
   if (!loaded.scene.complete || !options.model.empty()) return RunIcsoDecision(loaded, options, start);
   const SupportAnalyzer analyzer = AnalyseConsistentScene(loaded);
   const Decision decision = DecideCso(analyzer, loaded.ids);
+  const bool safe = AnySafe(decision.ranking, options.p_safe_min);
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& ids = loaded.ids;
   if (options.json) {
     nlohmann::ordered_json out = {{"scene", loaded.path},
                                   {"mode", "cso"},
-                                  {"safe", decision.any_safe},
+                                  {"safe", safe},
+                                  {"p_safe_min", options.p_safe_min},
                                   {"ranking", RankingJson(decision.ranking, ids)},
+                                  {"unexplained", nlohmann::ordered_json::array()},
                                   {"two_arm", nlohmann::ordered_json::array()}};
     for (const auto& pair : decision.two_arm) {
       out["two_arm"].push_back({{"remove", ids[pair.remove]}, {"hold", ids[pair.hold]}});
@@ -101,7 +117,7 @@ int RunDecide(const DecideOptions& options) {
   fmt::print("{}: {} movable objects, complete set (CSO), {:.1f} ms\n", loaded.path, decision.ranking.size(), time_ms);
   if (decision.ranking.empty()) {
     fmt::print("  no movable objects: nothing to take\n");
-  } else if (decision.any_safe) {
+  } else if (safe) {
     fmt::print("  safest: {} (removing it moves nothing)\n", ids[decision.ranking.front().object]);
   } else {
     fmt::print("  NO object can be removed without moving another\n");
@@ -115,6 +131,27 @@ int RunDecide(const DecideOptions& options) {
                fmt::join(Names(r.would_move, ids), ", "));
   }
   return 0;
+}
+
+Command DecideCommand() {
+  auto o = std::make_shared<DecideOptions>();
+  return {
+      "decide",
+      "Rank the movable objects by the cost of removing them, safest first: CSO for a complete scene, ICSO "
+      "(learned support probabilities over possible worlds) for an incomplete one or with --model.",
+      [o](Arguments& args) {
+        DeclareSceneOptions(args, o.get(), "Scene file (JSON)");
+        args.Add({.names = "--model",
+                  .target = &o->model,
+                  .help = "Support classifier (pilesafe train); default for incomplete scenes: "
+                          "deploy/models/support_random_forest.json",
+                  .check = {.existing_file = true}});
+        args.Add({.names = "--p-safe-min",
+                  .target = &o->p_safe_min,
+                  .help = "A candidate is safe when its p_safe is at least this (the services' decision.p_safe_min)",
+                  .check = {.min = 0.0, .max = 1.0}});
+      },
+      [o] { return RunDecide(*o); }};
 }
 
 }  // namespace pilesafe::cli

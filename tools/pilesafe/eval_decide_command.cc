@@ -244,4 +244,38 @@ int RunEvalDecide(const EvalDecideOptions& options) {
   return 0;
 }
 
+Command EvalDecideCommand() {
+  auto o = std::make_shared<EvalDecideOptions>();
+  o->jobs = DefaultJobs();
+  return {
+      "eval decide",
+      "Thesis 5.5.4: the ICSO decision of each classifier against random and highest-centroid choices on "
+      "held-apart test piles: MSE of the chosen cost, classifier success and BER, Bullet's verdict on each "
+      "choice.",
+      [o](Arguments& args) {
+        args.Add({.names = "--models",
+                  .target = &o->models,
+                  .help = "Model files to compare",
+                  .required = true,
+                  .check = {.existing_file = true}});
+        args.Add({.names = "--kinds", .target = &o->kinds, .help = "Kinds of pile", .check = {.choices = kPileKinds}});
+        args.Add({.names = "--piles", .target = &o->piles, .help = "Test piles per kind", .check = {.positive = true}});
+        args.Add(
+            {.names = "--objects", .target = &o->objects, .help = "Objects per pile", .check = {.min = 2, .max = 100}});
+        args.Add({.names = "--detect",
+                  .target = &o->detected,
+                  .help = "Objects detected per pile (m)",
+                  .check = {.min = 2, .max = 10}});
+        args.Add({.names = "--seed",
+                  .target = &o->seed,
+                  .help = "First test pile seed (keep apart from the training seeds)"});
+        args.Add({.names = "--jobs", .target = &o->jobs, .help = "Threads", .check = {.min = 1, .max = 64}});
+        args.Flag("!--no-oracle", &o->oracle, "Skip the Bullet check of each choice");
+        args.Add(
+            {.names = "--plots", .target = &o->plots, .help = "Folder for gnuplot data and script (Figs. 5.17-5.19)"});
+        args.Flag("--json", &o->json, kJsonHelp);
+      },
+      [o] { return RunEvalDecide(*o); }};
+}
+
 }  // namespace pilesafe::cli

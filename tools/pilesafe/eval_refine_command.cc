@@ -205,4 +205,32 @@ int RunEvalRefine(const EvalRefineOptions& options) {
   return 0;
 }
 
+Command EvalRefineCommand() {
+  auto o = std::make_shared<EvalRefineOptions>();
+  return {"eval refine", "Both refinement searches on generated noisy piles: success, time, nodes, PER (thesis 4.3).",
+          [o](Arguments& args) {
+            args.Add(
+                {.names = "--sizes", .target = &o->sizes, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
+            args.Add({.names = "--piles", .target = &o->piles, .help = "Piles per size", .check = {.positive = true}});
+            args.Add({.names = "--kind", .target = &o->kind, .help = "Kind of pile", .check = {.choices = kPileKinds}});
+            args.Add(
+                {.names = "--noise-t", .target = &o->noise_t, .help = "σ of positions, metres", .check = {.min = 0.0}});
+            args.Add({.names = "--noise-r-deg",
+                      .target = &o->noise_r_deg,
+                      .help = "σ of angles, degrees",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--seed", .target = &o->seed, .help = "First seed"});
+            DeclareSearchOptions(args, &o->actions, &o->heuristic_weight);
+            args.Flag("--floor-only", &o->floor_only,
+                      "Refine without the container's walls and ceiling (the floor stays): the same piles, nothing "
+                      "at their sides");
+            args.Add({.names = "--plots",
+                      .target = &o->plots,
+                      .help = "Folder for gnuplot data and script: PER and time against N and initial overlaps "
+                              "(Figs. 4.6-4.7)"});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunEvalRefine(*o); }};
+}
+
 }  // namespace pilesafe::cli

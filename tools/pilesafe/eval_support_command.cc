@@ -366,4 +366,58 @@ int RunEvalSupport(const EvalSupportOptions& options) {
   return 0;
 }
 
+Command EvalSupportCommand() {
+  auto o = std::make_shared<EvalSupportOptions>();
+  return {
+      "eval support",
+      "Support analysis against Bullet: precision and recall of would_move, dangerous errors, baselines.",
+      [o](Arguments& args) {
+        args.Add({.names = "--kinds", .target = &o->kinds, .help = "Kinds of pile", .check = {.choices = kPileKinds}});
+        args.Add(
+            {.names = "--sizes", .target = &o->sizes, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
+        args.Add({.names = "--piles",
+                  .target = &o->piles,
+                  .help = "Piles per kind and size, seeds SEED + 1000 p",
+                  .check = {.min = 1, .max = 1000}});
+        args.Add({.names = "--max-removals",
+                  .target = &o->max_removals,
+                  .help = "Removals tried per pile; a pile with more movable objects has this many sampled",
+                  .check = {.min = 1, .max = 100}});
+        args.Add({.names = "--seed", .target = &o->seed, .help = "First seed"});
+        args.Add({.names = "--joint-hops",
+                  .target = &o->joint_hops,
+                  .help = "Joint equilibrium of each object with its neighbours up to K contacts away (0: each "
+                          "alone)",
+                  .check = {.min = 0, .max = 10}});
+        args.Add({.names = "--friction-margin",
+                  .target = &o->friction_margin,
+                  .help = "After a removal, an object must rest with this fraction of friction_max if it could "
+                          "before (1: none)",
+                  .check = {.min = 0.0, .max = 1.0}});
+        args.Add({.names = "--steep-normal-only",
+                  .target = &o->steep_normal_only,
+                  .help = "After a removal, contacts with |n_z| below this carry normal force only for an object "
+                          "that could rest that way before (0: no such rule)",
+                  .check = {.min = 0.0, .max = 1.0}});
+        args.Flag("--bounded-outside-pushes", &o->bound_outside_pushes,
+                  "In a joint equilibrium, movable objects outside the neighbourhood push no harder than the "
+                  "weight they and the objects above them have (default: without bound, as if held)");
+        args.Flag("--unpressed-rest,!--no-unpressed-rest", &o->unpressed_rest,
+                  "After a removal, an object must rest without pushes from movable objects above it if it "
+                  "could before (default: on)");
+        args.Flag("--level-steep-pushes,!--no-level-steep-pushes", &o->level_steep_pushes,
+                  "Where the steep rule makes a contact normal-only, its push is horizontal: it carries no "
+                  "weight (default: on)");
+        args.Flag("--wall-friction", &o->wall_friction,
+                  "Contacts with static objects (the container's walls) carry friction on vertical planes too, "
+                  "where the design's statics gives normal force only (default: off)");
+        args.Flag("--analysis-only", &o->analysis_only,
+                  "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
+        args.Flag("--trace", &o->trace,
+                  "Describe every dangerous case on stderr: what moved, how far and when, and its contacts");
+        args.Flag("--json", &o->json, kJsonHelp);
+      },
+      [o] { return RunEvalSupport(*o); }};
+}
+
 }  // namespace pilesafe::cli

@@ -117,4 +117,50 @@ int RunGenerate(const GenerateOptions& options) {
   }
 }
 
+Command GenerateCommand() {
+  auto o = std::make_shared<GenerateOptions>();
+  o->jobs = DefaultJobs();
+  return {"generate", "Drop objects into a 20-foot container with Bullet until they rest; write the scene.",
+          [o](Arguments& args) {
+            args.Add({.names = "--kind",
+                      .target = &o->kind,
+                      .help = "box, cylinder, barrel or mix",
+                      .check = {.choices = kPileKinds}});
+            args.Add({.names = "--objects",
+                      .target = &o->objects,
+                      .help = "Number of objects, 1 to 100",
+                      .check = {.min = 1, .max = 100}});
+            args.Add({.names = "--seed", .target = &o->seed, .help = "Random seed"});
+            args.Add({.names = "--noise-t",
+                      .target = &o->noise_t,
+                      .help = "Gaussian σ of each position component, metres (thesis: 0.05); truth keeps the rest "
+                              "poses and each object's pose_covariance holds σ²",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--noise-r-deg",
+                      .target = &o->noise_r_deg,
+                      .help = "Gaussian σ of each roll-pitch-yaw angle, degrees (thesis: 5)",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--detect",
+                      .target = &o->detect,
+                      .help = "Keep only M objects drawn from what a Kinect at the open end sees (complete: "
+                              "false); the scan goes beside the scene as FILE.pcd",
+                      .check = {.positive = true}});
+            args.Add({.names = "--count",
+                      .target = &o->count,
+                      .help = "Generate this many piles (seeds SEED, SEED+1, ...) into the folder given by -o, "
+                              "named KIND_N_SEED.json, with progress on stderr",
+                      .check = {.min = 1, .max = 100000}});
+            args.Add({.names = "--jobs",
+                      .target = &o->jobs,
+                      .help = "Threads for --count (one Bullet world each)",
+                      .check = {.min = 1, .max = 64}});
+            args.Add({.names = "-o,--output",
+                      .target = &o->output,
+                      .help = "Scene file to write (a folder with --count)",
+                      .required = true});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunGenerate(*o); }};
+}
+
 }  // namespace pilesafe::cli

@@ -158,4 +158,72 @@ int RunTrain(const TrainOptions& options) {
   return 0;
 }
 
+Command DatasetCommand() {
+  auto o = std::make_shared<DatasetOptions>();
+  o->jobs = DefaultJobs();
+  return {
+      "dataset",
+      "Labelled pairs for the ICSO support classifier: generated piles, a simulated Kinect scan each, incomplete "
+      "detections from the visible layer, labels from the CSO cascade of the complete pile. Writes KIND.csv per "
+      "kind.",
+      [o](Arguments& args) {
+        args.Add({.names = "--kinds", .target = &o->kinds, .help = "Kinds of pile", .check = {.choices = kPileKinds}});
+        args.Add({.names = "--piles", .target = &o->piles, .help = "Piles per kind", .check = {.positive = true}});
+        args.Add(
+            {.names = "--objects", .target = &o->objects, .help = "Objects per pile", .check = {.min = 2, .max = 100}});
+        args.Add({.names = "--detect",
+                  .target = &o->detected,
+                  .help = "Objects per incomplete detection (m)",
+                  .check = {.min = 2, .max = 10}});
+        args.Add({.names = "--subsets",
+                  .target = &o->subsets,
+                  .help = "Detections drawn per pile",
+                  .check = {.positive = true}});
+        args.Add({.names = "--seed", .target = &o->seed, .help = "First pile seed"});
+        args.Add({.names = "--jobs", .target = &o->jobs, .help = "Threads", .check = {.min = 1, .max = 64}});
+        args.Add({.names = "--sigma", .target = &o->sigma, .help = "σ of the activation kernel, metres"});
+        args.Add({.names = "--offset", .target = &o->offset, .help = "d: probe distance from the centroid, metres"});
+        args.Add({.names = "--cutoff", .target = &o->cutoff, .help = "Kernel truncated beyond this many σ"});
+        args.Add({.names = "-o,--output", .target = &o->output, .help = "Folder to write", .required = true});
+        args.Flag("--json", &o->json, kJsonHelp);
+      },
+      [o] { return RunDataset(*o); }};
+}
+
+Command TrainCommand() {
+  auto o = std::make_shared<TrainOptions>();
+  return {"train", "Train a support classifier on pair files, cross-validate it by pile, and write the model file.",
+          [o](Arguments& args) {
+            args.Add({.names = "pairs",
+                      .target = &o->inputs,
+                      .help = "Pair files of `pilesafe dataset`",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "--classifier",
+                      .target = &o->classifier,
+                      .help = "random_forest (rf), boosted_trees (gbt) or svm",
+                      .check = {.choices = {"random_forest", "rf", "boosted_trees", "gbt", "svm"}}});
+            args.Add({.names = "--trees",
+                      .target = &o->trees,
+                      .help = "Trees of the forest, or boosting rounds",
+                      .check = {.min = 1, .max = 5000}});
+            args.Add({.names = "--max-depth",
+                      .target = &o->max_depth,
+                      .help = "Depth of the trees",
+                      .check = {.min = 1, .max = 30}});
+            args.Add({.names = "--folds",
+                      .target = &o->folds,
+                      .help = "Cross-validation folds; 0 or 1 for none",
+                      .check = {.min = 0, .max = 20}});
+            args.Add({.names = "--max-train",
+                      .target = &o->max_train,
+                      .help = "Pairs to train on, subsampled; default all (8000 for svm)"});
+            args.Flag("--learning-curve", &o->learning_curve, "Also measure success against training size");
+            args.Add({.names = "--seed", .target = &o->seed, .help = "Seed of subsampling and training"});
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "Model file to write", .required = true});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunTrain(*o); }};
+}
+
 }  // namespace pilesafe::cli

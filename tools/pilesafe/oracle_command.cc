@@ -51,4 +51,19 @@ int RunOracle(const OracleCommandOptions& options) {
   return 0;
 }
 
+Command OracleCommand() {
+  auto o = std::make_shared<OracleCommandOptions>();
+  return {"oracle",
+          "For each movable object: remove it in Bullet, simulate (2 s by default), list what moved (> 2 cm or > 5°); "
+          "first, what moves with nothing removed.",
+          [o](Arguments& args) {
+            DeclareSceneOptions(args, o.get(), "Scene file (JSON); its truth is used when present");
+            args.Add({.names = "--seconds",
+                      .target = &o->seconds,
+                      .help = "Simulated time after each removal, seconds",
+                      .check = {.positive = true}});
+          },
+          [o] { return RunOracle(*o); }};
+}
+
 }  // namespace pilesafe::cli

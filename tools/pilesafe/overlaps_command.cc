@@ -45,4 +45,18 @@ int RunOverlaps(const OverlapsOptions& options) {
   return 0;
 }
 
+Command OverlapsCommand() {
+  auto o = std::make_shared<OverlapsOptions>();
+  return {"overlaps", "List every pair of objects that inter-penetrate (exact separating-axis test).",
+          [o](Arguments& args) {
+            args.Add({.names = "scene", .target = &o->scene_path, .help = "Scene file (JSON)", .required = true});
+            args.Add({.names = "--tolerance",
+                      .target = &o->tolerance,
+                      .help = "Report pairs penetrating deeper than this, metres",
+                      .check = {.min = 0.0}});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunOverlaps(*o); }};
+}
+
 }  // namespace pilesafe::cli

@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "tools/pilesafe/commands.h"
+
 namespace pilesafe::cli {
 
 std::vector<std::string> RunParallel(int count, int jobs, const std::function<std::string(int)>& name,
@@ -49,5 +51,7 @@ std::vector<std::string> RunParallel(int count, int jobs, const std::function<st
   std::sort(failures.begin(), failures.end());
   return failures;
 }
+
+int DefaultJobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 }  // namespace pilesafe::cli

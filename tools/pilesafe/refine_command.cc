@@ -60,4 +60,40 @@ int RunRefine(const RefineCommandOptions& options) {
   return 0;
 }
 
+void DeclareSearchOptions(Arguments& args, std::string* actions, double* heuristic_weight) {
+  args.Add({.names = "--actions",
+            .target = actions,
+            .help = "escape: the deepest penetrating pair's moves, and a wedged object's move out of all its "
+                    "penetrations at once; deepest: the deepest pair's moves only; every: every pair's (the thesis)",
+            .check = {.choices = {"every", "deepest", "escape"}}});
+  args.Add({.names = "--heuristic-weight",
+            .target = heuristic_weight,
+            .help = "A*: f = g + w·h (the thesis: 1)",
+            .check = {.positive = true}});
+}
+
+Command RefineCommand() {
+  auto o = std::make_shared<RefineCommandOptions>();
+  return {"refine", "Resolve inter-penetrations by minimum translations of the movable objects (thesis ch. 4).",
+          [o](Arguments& args) {
+            args.Add({.names = "scene", .target = &o->scene_path, .help = "Scene file (JSON)", .required = true});
+            args.Add({.names = "--algo",
+                      .target = &o->algorithm,
+                      .help = "astar (default) or dls (depth-limited search)",
+                      .check = {.choices = {"dls", "astar"}}});
+            args.Add({.names = "--max-nodes",
+                      .target = &o->max_nodes,
+                      .help = "Expanded-node limit",
+                      .check = {.min = 1, .max = 10'000'000}});
+            args.Add({.names = "--max-depth",
+                      .target = &o->max_depth,
+                      .help = "Depth limit (dls)",
+                      .check = {.min = 1, .max = 1'000'000}});
+            DeclareSearchOptions(args, &o->actions, &o->heuristic_weight);
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "Write the refined scene here"});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunRefine(*o); }};
+}
+
 }  // namespace pilesafe::cli

@@ -63,4 +63,29 @@ int RunScan(const ScanOptions& options) {
   return 0;
 }
 
+Command ScanCommand() {
+  auto o = std::make_shared<ScanOptions>();
+  return {"scan", "A simulated range scan of a scene (kinect, sr4000, fotonic, sick_lms200), written as PCD.",
+          [o](Arguments& args) {
+            args.Add({.names = "scene", .target = &o->scene_path, .help = "Scene file (JSON)", .required = true});
+            args.Add({.names = "--sensor",
+                      .target = &o->sensor,
+                      .help = "kinect, sr4000, fotonic or sick_lms200",
+                      .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
+            args.Add({.names = "--pose",
+                      .target = &o->pose,
+                      .help = "Sensor pose X Y Z ROLL PITCH YAW (metres, degrees about fixed x, y, z; sensor x "
+                              "forward, z up); default 1.5 m in front of the open end, 1.6 m high, looking in, 20 "
+                              "degrees down",
+                      .expected = 6});
+            args.Add({.names = "--seed", .target = &o->seed, .help = "Seed of the range noise"});
+            args.Add({.names = "-o,--output",
+                      .target = &o->output,
+                      .help = "PCD file to write (x, y, z, intensity, label)",
+                      .required = true});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunScan(*o); }};
+}
+
 }  // namespace pilesafe::cli

@@ -56,4 +56,16 @@ int RunSupport(const SceneOptions& options) {
   return 0;
 }
 
+Command SupportCommand() {
+  auto o = std::make_shared<SceneOptions>();
+  return {"support", "Contacts, ACT and direct SUPPORT relations of a complete scene (thesis 5.2).",
+          [o](Arguments& args) { DeclareSceneOptions(args, o.get(), "Scene file (JSON)"); },
+          [o] { return RunSupport(*o); }};
+}
+
+void DeclareSceneOptions(Arguments& args, SceneOptions* options, const std::string& scene_help) {
+  args.Add({.names = "scene", .target = &options->scene_path, .help = scene_help, .required = true});
+  args.Flag("--json", &options->json, kJsonHelp);
+}
+
 }  // namespace pilesafe::cli

@@ -1,6 +1,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "core/common/input_error.h"
 #include "core/io/scene_io.h"
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
@@ -62,6 +63,82 @@ int RunUnload(const UnloadCommandOptions& options) {
   const auto result = RunUnloadLoop(cell, decide, loop);
   if (options.json) std::cout << result.dump(2) << "\n";
   return 0;
+}
+
+void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* o) {
+  args.Add({.names = "scene",
+            .target = &o->scene_path,
+            .help = "Scene file of a resting pile (pilesafe generate)",
+            .required = true});
+  args.Add({.names = "--policy",
+            .target = &o->loop.policy,
+            .help = "pilesafe (best ranked), topmost (highest centroid) or random",
+            .check = {.choices = {"pilesafe", "topmost", "random"}}});
+  args.Add({.names = "--detections",
+            .target = &o->detections,
+            .help = "Where each scan's objects come from: truth (the pile's true poses), noisy (true poses with "
+                    "Gaussian noise of --noise-t and --noise-r-deg, the σ² in each pose_covariance) or clouds (the "
+                    "detector on simulated sensor clouds; not available yet)",
+            .check = {.choices = {"truth", "noisy", "clouds"}}});
+  args.Add({.names = "--noise-t",
+            .target = &o->cell.noise_t,
+            .help = "--detections noisy: σ of each position component, metres",
+            .check = {.min = 0.0}});
+  args.Add({.names = "--noise-r-deg",
+            .target = &o->cell.noise_r_deg,
+            .help = "--detections noisy: σ of each roll-pitch-yaw angle, degrees",
+            .check = {.min = 0.0}});
+  args.Add({.names = "--miss-rate",
+            .target = &o->cell.miss_rate,
+            .help = "Probability that a detection misses an object (incomplete: decided by ICSO)",
+            .check = {.min = 0.0, .max = 0.99}});
+  args.Add({.names = "--detect",
+            .target = &o->cell.detect_visible,
+            .help = "Each detection keeps M objects of what the Kinect sees (the thesis' incomplete detection, "
+                    "decided by ICSO)",
+            .check = {.min = 1, .max = 100}});
+  args.Add({.names = "--seed", .target = &o->cell.seed, .help = "Seed of the detections' noise and the random policy"});
+  args.Add({.names = "--max-steps", .target = &o->loop.max_steps, .help = "Stop after this many removals"});
+  args.Add({.names = "--save-stop",
+            .target = &o->loop.stop_scene_path,
+            .help = "When the loop stops for want of a ranking, write the last detection to this scene file"});
+  args.Flag("--json", &o->json, kJsonHelp);
+}
+
+void ResolveDetections(UnloadCommandOptions& o) {
+  const bool noise = o.cell.noise_t > 0.0 || o.cell.noise_r_deg > 0.0;
+  if (o.detections == "clouds") {
+    throw InputError(
+        "--detections clouds: the detector that turns sensor clouds into objects is not part of this build; "
+        "use --detections truth or noisy");
+  }
+  if (o.detections == "truth" && noise) {
+    throw InputError("--noise-t and --noise-r-deg apply to --detections noisy, not truth");
+  }
+  if (o.detections == "noisy" && !noise) {
+    throw InputError("--detections noisy needs --noise-t or --noise-r-deg above 0");
+  }
+  o.loop.seed = o.cell.seed;
+}
+
+Command UnloadCommand() {
+  auto o = std::make_shared<UnloadCommandOptions>();
+  return {"unload",
+          "Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until the pile is empty.",
+          [o](Arguments& args) {
+            DeclareUnloadOptions(args, o.get());
+            args.Add({.names = "--model",
+                      .target = &o->model,
+                      .help = "Support classifier for incomplete detections (default: the shipped one)",
+                      .check = {.existing_file = true}});
+            args.Flag("--wall-friction", &o->wall_friction,
+                      "The complete-set analysis with friction on the container walls' vertical planes, where the "
+                      "design's statics gives normal force only (default: off)");
+          },
+          [o] {
+            ResolveDetections(*o);
+            return RunUnload(*o);
+          }};
 }
 
 }  // namespace pilesafe::cli
