@@ -17,6 +17,7 @@ set(PILESAFE_IDL_FILES
   geometry_msgs/msg/Quaternion.idl
   geometry_msgs/msg/Pose.idl
   geometry_msgs/msg/PoseStamped.idl
+  geometry_msgs/msg/PoseWithCovariance.idl
   sensor_msgs/msg/PointField.idl
   sensor_msgs/msg/PointCloud2.idl
   pilesafe_msgs/msg/Status.idl
@@ -27,6 +28,7 @@ set(PILESAFE_IDL_FILES
   pilesafe_msgs/msg/RefinedObjects.idl
   pilesafe_msgs/msg/Contact.idl
   pilesafe_msgs/msg/Relation.idl
+  pilesafe_msgs/msg/TwoArmPair.idl
   pilesafe_msgs/msg/GraphObject.idl
   pilesafe_msgs/msg/SupportGraph.idl
   pilesafe_msgs/msg/Candidate.idl

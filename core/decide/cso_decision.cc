@@ -33,13 +33,24 @@ Decision DecideCso(const SupportAnalyzer& analyzer, const std::vector<std::strin
   Decision decision;
   decision.ranking = RankByWouldMove(would_move, heights, analyzer.is_static(), ids);
   decision.any_safe = !decision.ranking.empty() && decision.ranking.front().expected_cost == 0.0;
-  if (decision.any_safe) return decision;
-  for (const auto& ranked : decision.ranking) {
-    for (int hold : ranked.would_move) {
-      if (analyzer.WouldMove(ranked.object, {hold}).empty()) decision.two_arm.push_back({ranked.object, hold});
+  decision.two_arm = FindTwoArmPairs(analyzer, would_move);
+  return decision;
+}
+
+std::vector<TwoArmPair> FindTwoArmPairs(const SupportAnalyzer& analyzer,
+                                        const std::vector<std::vector<int>>& would_move) {
+  const auto& is_static = analyzer.is_static();
+  for (size_t x = 0; x < would_move.size(); ++x) {
+    if (!is_static[x] && would_move[x].empty()) return {};
+  }
+  std::vector<TwoArmPair> pairs;
+  for (size_t x = 0; x < would_move.size(); ++x) {
+    if (is_static[x]) continue;
+    for (int hold : would_move[x]) {
+      if (analyzer.WouldMove(static_cast<int>(x), {hold}).empty()) pairs.push_back({static_cast<int>(x), hold});
     }
   }
-  return decision;
+  return pairs;
 }
 
 }  // namespace pilesafe

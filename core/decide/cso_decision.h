@@ -13,6 +13,7 @@ struct RankedObject {
   double expected_cost = 0.0;  ///< objects expected to move when it is removed
   double p_safe = 0.0;         ///< probability that removing it moves nothing
   std::vector<int> would_move;
+  int samples = 1;  ///< pose samples behind p_safe (1: the detected poses alone)
 };
 
 /// Remove `remove` while a second arm holds `hold`: nothing else moves.
@@ -35,6 +36,12 @@ struct Decision {
 std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
                                           const std::vector<double>& centroid_heights,
                                           const std::vector<bool>& is_static, const std::vector<std::string>& ids);
+
+/// Every pair (X, Y) with Y in would_move[X] such that removing the movable object X while Y
+/// is held moves nothing else, when no movable object's would_move is empty; otherwise none.
+/// `would_move` is analyzer.WouldMoveAll().
+std::vector<TwoArmPair> FindTwoArmPairs(const SupportAnalyzer& analyzer,
+                                        const std::vector<std::vector<int>>& would_move);
 
 /// The decision with the complete set of objects (thesis §5.4, CSO): the cost of removing X
 /// is |would_move(X)| (Eq. 5.23 in the one, transitively closed, world), p_safe is 1 or 0.

@@ -109,6 +109,11 @@ std::vector<SceneObject> ToObjects(const google::protobuf::RepeatedPtrField<prot
     if (object.has_mass()) o.mass = context.Finite(object.mass(), "mass");
     if (object.has_friction()) o.friction = context.Finite(object.friction(), "friction");
     o.surface = object.surface();
+    if (const int n = object.pose_covariance_size(); n != 0) {
+      if (n != 36) context.Fail("pose_covariance", fmt::format("has {} numbers, expected 36 (6 × 6, row-major)", n));
+      for (int k = 0; k < 36; ++k) o.pose_covariance[k] = context.Finite(object.pose_covariance(k), "pose_covariance");
+    }
+    o.object_class = object.object_class();
     out.push_back(std::move(o));
   }
   return out;
@@ -143,6 +148,10 @@ void FromObjects(const std::vector<SceneObject>& in, google::protobuf::RepeatedP
     if (o.mass) object.set_mass(*o.mass);
     if (o.friction) object.set_friction(*o.friction);
     object.set_surface(o.surface);
+    if (o.pose_covariance != PoseCovariance{}) {
+      for (double c : o.pose_covariance) object.add_pose_covariance(c);
+    }
+    object.set_object_class(o.object_class);
   }
 }
 

@@ -21,6 +21,7 @@ std::string_view StageStatusName(StageStatus status) {
     case StageStatus::kStale: return "STALE_INPUT";
     case StageStatus::kInconsistent: return "INCONSISTENT_INPUT";
     case StageStatus::kInvalid: return "INVALID_INPUT";
+    case StageStatus::kInternal: return "INTERNAL_ERROR";
   }
   return "UNKNOWN";
 }
@@ -62,6 +63,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
   SupportGraph graph;
   auto polyhedra = ValidPolyhedra(scene, source, &graph.status, &graph.reason);
   if (!polyhedra) return graph;
+  graph.objects = scene.objects;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     graph.ids.push_back(scene.objects[i].id);
     graph.is_static.push_back(scene.objects[i].is_static);
@@ -104,6 +106,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
   for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {
     for (int x : would_move[z]) graph.supp.push_back({z, x, 1.0, direct.contains({z, x})});
   }
+  graph.two_arm = FindTwoArmPairs(analyzer, would_move);
   graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return graph;
 }
@@ -111,53 +114,48 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
 namespace {
 
 // The ICSO ranking of a graph whose relations carry the classifier's probabilities.
-CandidateRanking RankIcso(const SupportGraph& graph, const std::vector<double>& heights) {
-  CandidateRanking out;
-  out.mode = graph.mode;
+std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<double>& heights) {
   std::vector<int> movable, index(graph.ids.size(), -1);
   for (size_t i = 0; i < graph.ids.size(); ++i) {
     if (graph.is_static[i]) continue;
     index[i] = static_cast<int>(movable.size());
     movable.push_back(static_cast<int>(i));
   }
-  if (movable.empty()) {
-    out.status = StageStatus::kNoSafeObject;
-    out.reason = "no movable object in the scene";
-    return out;
-  }
+  if (movable.empty()) return {};
   const int m = static_cast<int>(movable.size());
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(m, m);  // a pair without a relation: probability 0
   for (const auto& r : graph.supp) {
     if (index[r.a] >= 0 && index[r.b] >= 0) p(index[r.a], index[r.b]) = r.probability;
   }
-  out.ranking = RankByWorlds(SummariseWorlds(p), movable, heights, graph.ids);
-  const RankedObject& best = out.ranking.front();
-  if (best.p_safe < 0.5) {
-    out.status = StageStatus::kNoSafeObject;
-    out.reason = fmt::format("no detected object is more likely safe than not; the best: \"{}\" with p_safe {:.2f}",
-                             graph.ids[best.object], best.p_safe);
-  }
-  return out;
+  return RankByWorlds(SummariseWorlds(p), movable, heights, graph.ids);
 }
 
-}  // namespace
-
-CandidateRanking RunDecisionStage(const SupportGraph& graph) {
-  CandidateRanking out;
-  out.mode = graph.mode;
-  if (graph.status != StageStatus::kOk) {
-    out.status = graph.status;
-    out.reason = graph.reason;
-    return out;
+// The CSO ranking: would_move(a) = every b of a relation (a, b).
+std::vector<RankedObject> RankCso(const SupportGraph& graph, const std::vector<double>& heights) {
+  std::vector<std::vector<int>> would_move(graph.ids.size());
+  for (const auto& relation : graph.supp) would_move[relation.a].push_back(relation.b);
+  for (auto& w : would_move) {
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
   }
+  return RankByWouldMove(would_move, heights, graph.is_static, graph.ids);
+}
+
+// Throws InputError when the graph's parts do not agree with each other.
+void CheckGraph(const SupportGraph& graph) {
   const size_t n = graph.ids.size();
   if (graph.is_static.size() != n || graph.centroids_W.size() != n) {
     throw InputError(fmt::format("support graph: {} ids but {} static flags and {} centroids", n,
                                  graph.is_static.size(), graph.centroids_W.size()));
   }
+  if (!graph.objects.empty() && graph.objects.size() != n) {
+    throw InputError(fmt::format("support graph: {} ids but {} objects", n, graph.objects.size()));
+  }
+  const auto names = [n](int a, int b) {
+    return a >= 0 && b >= 0 && static_cast<size_t>(a) < n && static_cast<size_t>(b) < n && a != b;
+  };
   for (const auto& relation : graph.supp) {
-    if (relation.a < 0 || relation.b < 0 || static_cast<size_t>(relation.a) >= n ||
-        static_cast<size_t>(relation.b) >= n || relation.a == relation.b) {
+    if (!names(relation.a, relation.b)) {
       throw InputError(
           fmt::format("support graph: relation ({}, {}) does not name two objects of {}", relation.a, relation.b, n));
     }
@@ -166,23 +164,56 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph) {
                                    graph.ids[relation.a], graph.ids[relation.b], relation.probability));
     }
   }
-  std::vector<double> heights(n);
-  for (size_t i = 0; i < n; ++i) heights[i] = graph.centroids_W[i].z();
-  if (graph.mode == "icso") return RankIcso(graph, heights);
-  std::vector<std::vector<int>> would_move(n);
-  for (const auto& relation : graph.supp) would_move[relation.a].push_back(relation.b);
-  for (auto& w : would_move) {
-    std::sort(w.begin(), w.end());
-    w.erase(std::unique(w.begin(), w.end()), w.end());
+  for (const auto& pair : graph.two_arm) {
+    if (!names(pair.remove, pair.hold)) {
+      throw InputError(fmt::format("support graph: two-arm pair ({}, {}) does not name two objects of {}", pair.remove,
+                                   pair.hold, n));
+    }
   }
-  out.ranking = RankByWouldMove(would_move, heights, graph.is_static, graph.ids);
+  for (int u : graph.unexplained) {
+    if (u < 0 || static_cast<size_t>(u) >= n) {
+      throw InputError(fmt::format("support graph: unexplained object {} is not one of {}", u, n));
+    }
+  }
+}
+
+}  // namespace
+
+CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSettings& settings) {
+  if (!(settings.p_safe_min >= 0.0 && settings.p_safe_min <= 1.0)) {
+    throw InputError(fmt::format("decision: p_safe_min {} is not within [0, 1]", settings.p_safe_min));
+  }
+  CandidateRanking out;
+  out.mode = graph.mode;
+  if (graph.status != StageStatus::kOk) {
+    out.status = graph.status;
+    out.reason = graph.reason;
+    return out;
+  }
+  CheckGraph(graph);
+  std::vector<double> heights;
+  for (const auto& c : graph.centroids_W) heights.push_back(c.z());
+  out.ranking = graph.mode == "icso" ? RankIcso(graph, heights) : RankCso(graph, heights);
+  out.unexplained = graph.unexplained;
+  for (auto& ranked : out.ranking) {  // held by something unseen: never safe
+    if (std::find(out.unexplained.begin(), out.unexplained.end(), ranked.object) != out.unexplained.end()) {
+      ranked.p_safe = 0.0;
+    }
+  }
   if (out.ranking.empty()) {
     out.status = StageStatus::kNoSafeObject;
     out.reason = "no movable object in the scene";
-  } else if (out.ranking.front().expected_cost > 0.0) {
+    return out;
+  }
+  const auto safe = [&](const RankedObject& r) { return r.p_safe >= settings.p_safe_min; };
+  if (std::none_of(out.ranking.begin(), out.ranking.end(), safe)) {
+    const RankedObject& best = out.ranking.front();
     out.status = StageStatus::kNoSafeObject;
-    out.reason = fmt::format("removing any object moves another; the least: \"{}\" moves {}",
-                             graph.ids[out.ranking.front().object], out.ranking.front().would_move.size());
+    out.reason = fmt::format(
+        "no candidate is safe (p_safe at least {:.2f}); the best: \"{}\" with p_safe {:.2f}, expected to move {:.2f} "
+        "objects",
+        settings.p_safe_min, graph.ids[best.object], best.p_safe, best.expected_cost);
+    out.two_arm = graph.two_arm;
   }
   return out;
 }
@@ -192,6 +223,11 @@ ScanGate::Result ScanGate::Admit(std::uint64_t scan_id, Clock::time_point stamp,
   if (age > max_age_) {
     return {Verdict::kTooOld, fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id,
                                           age.count(), max_age_.count())};
+  }
+  if (-age > max_future_) {
+    return {Verdict::kFromTheFuture, fmt::format("scan {} is stamped {:.3f} s ahead of this clock, more than the "
+                                                 "allowed {:.3f} s",
+                                                 scan_id, -age.count(), max_future_.count())};
   }
   if (newest_ && std::pair(stamp, scan_id) <= *newest_) {
     return {Verdict::kSuperseded,

@@ -29,9 +29,10 @@ enum class StageStatus : std::uint8_t {
   kStale = 2,         ///< older than allowed, or superseded by a newer scan
   kInconsistent = 3,  ///< objects penetrate by more than ε, or one cannot rest at all
   kInvalid = 4,       ///< the input breaks the scene rules (NaN, zero size, duplicate ids, ...)
+  kInternal = 5,      ///< a failure of pilesafe itself, never the input's fault
 };
 
-/// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT".
+/// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT", "INTERNAL_ERROR".
 std::string_view StageStatusName(StageStatus status);
 
 struct RefineStageResult {
@@ -63,10 +64,20 @@ struct SupportGraph {
   std::vector<std::string> ids;
   std::vector<bool> is_static;
   std::vector<Eigen::Vector3d> centroids_W;  ///< metres
+  /// The analysed objects (refined poses when refinement ran), for what the arm needs of a
+  /// candidate: class, shape, pose and covariance. Same order as `ids`; may be empty when the
+  /// graph was read from a sender that did not fill them.
+  std::vector<SceneObject> objects;
   std::vector<Contact> contacts;
   std::vector<std::pair<int, int>> act;  ///< (acts, acted on)
   /// Transitively closed: (a, b) for every b in would_move(a); `direct` marks Algorithm 5.2's.
   std::vector<SupportRelation> supp;
+  /// Objects whose rest the analysis could not explain (held by something unseen): never
+  /// safe. Indices into `ids`.
+  std::vector<int> unexplained;
+  /// CSO, when no removal is safe: (remove, hold) pairs whose removal with the other held
+  /// moves nothing else.
+  std::vector<TwoArmPair> two_arm;
   double time_ms = 0.0;
 };
 
@@ -95,36 +106,49 @@ struct CandidateRanking {
   std::string reason;
   std::string mode = "cso";
   std::vector<RankedObject> ranking;  ///< best first; empty unless kOk or kNoSafeObject
+  std::vector<int> unexplained;       ///< the graph's unexplained objects
+  std::vector<TwoArmPair> two_arm;    ///< the graph's pairs, when no candidate is safe
 };
 
-/// Ranks the movable objects of a graph by expected cost. CSO: |would_move|, kNoSafeObject
-/// when every removal moves something. ICSO: over the consistent worlds of the relations'
-/// probabilities (exact up to kMaxExactObjects detected objects, estimated beyond),
-/// kNoSafeObject when no object is more likely safe than not (best p_safe < 0.5). A graph
-/// with a non-OK status is relayed with its reason and no ranking.
-/// @throws InputError when the graph's indices or sizes do not agree, or a probability is
-/// not within [0, 1].
-CandidateRanking RunDecisionStage(const SupportGraph& graph);
+/// How the decision stage judges a ranking.
+struct DecisionSettings {
+  static constexpr double kDefaultPSafeMin = 0.9;
+  /// A candidate is safe when its p_safe is at least this (docs/design.md, "Safe").
+  double p_safe_min = kDefaultPSafeMin;
+};
+
+/// Ranks the movable objects of a graph by expected cost. CSO: |would_move|, p_safe 1 or 0.
+/// ICSO: over the consistent worlds of the relations' probabilities (exact up to
+/// kMaxExactObjects detected objects, estimated beyond). An unexplained object gets p_safe 0.
+/// kNoSafeObject when no candidate has p_safe ≥ settings.p_safe_min (the ranking is kept, and
+/// the graph's two-arm pairs offered). A graph with a non-OK status is relayed with its
+/// reason and no ranking.
+/// @throws InputError when the graph's indices or sizes do not agree, a probability is not
+/// within [0, 1], or p_safe_min is not within [0, 1].
+CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSettings& settings = {});
 
 /// The staleness rules of the decision service. A scan is too old when its stamp is more than
-/// `max_age` before now. It is superseded when a scan with a later stamp (or the same stamp and
-/// a higher id) was accepted before: scans are ordered by stamp, so that a sensor process
-/// that restarts its ids from 1 is not mistaken for a stream of old scans.
+/// `max_age` before now, and from the future when it is more than `max_future` after now (a
+/// sender's clock that is wrong, or a forged stamp: never adopted as the newest). It is superseded when a scan with a
+/// later stamp (or the same stamp and a higher id) was accepted before: scans are ordered by stamp, so that a sensor
+/// process that restarts its ids from 1 is not mistaken for a stream of old scans.
 class ScanGate {
  public:
   using Clock = std::chrono::system_clock;
-  enum class Verdict { kAccepted, kTooOld, kSuperseded };
+  enum class Verdict { kAccepted, kTooOld, kFromTheFuture, kSuperseded };
   struct Result {
     Verdict verdict = Verdict::kAccepted;
     std::string reason;  ///< empty when accepted
   };
-  explicit ScanGate(std::chrono::duration<double> max_age) : max_age_(max_age) {}
+  ScanGate(std::chrono::duration<double> max_age, std::chrono::duration<double> max_future)
+      : max_age_(max_age), max_future_(max_future) {}
 
   /// Judges scan `scan_id` taken at `stamp` at time `now`; an accepted scan becomes the newest.
   Result Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now);
 
  private:
   std::chrono::duration<double> max_age_;
+  std::chrono::duration<double> max_future_;
   std::optional<std::pair<Clock::time_point, std::uint64_t>> newest_;
 };
 

@@ -4,12 +4,32 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
 #include "core/common/format.h"
 #include "core/common/input_error.h"
 
 namespace pilesafe {
 namespace {
+
+// Why a pose covariance is unusable, or empty when it is fine.
+std::string CovarianceProblem(const PoseCovariance& c) {
+  const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> m(c.data());
+  if (!m.allFinite()) return "is not finite";
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (scale == 0.0) return {};
+  constexpr double kRelativeTolerance = 1e-9;  // rounding of values written as decimal text
+  const double asymmetry = (m - m.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > kRelativeTolerance * scale) {
+    return fmt::format("is not symmetric (entries differ from their transposes by up to {})", asymmetry);
+  }
+  const double least =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(m, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (least < -kRelativeTolerance * scale) {
+    return fmt::format("is not positive semi-definite (eigenvalue {})", least);
+  }
+  return {};
+}
 
 void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source, std::string_view list) {
   std::set<std::string> ids;
@@ -40,6 +60,9 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
     if (object.friction && !(std::isfinite(*object.friction) && *object.friction >= 0.0)) {
       fail(fmt::format("friction {} must be non-negative", *object.friction));
     }
+    if (const std::string problem = CovarianceProblem(object.pose_covariance); !problem.empty()) {
+      fail("pose_covariance " + problem);
+    }
     if (!object.surface.empty() && object.surface != "carton" && object.surface != "metal" &&
         object.surface != "rubber") {
       fail(fmt::format("surface \"{}\" is not one of carton, metal, rubber", object.surface));
@@ -48,6 +71,17 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
 }
 
 }  // namespace
+
+PoseCovariance DiagonalPoseCovariance(double sigma_t, double sigma_r) {
+  PoseCovariance c{};
+  for (int i = 0; i < 6; ++i) c[i * 6 + i] = i < 3 ? sigma_t * sigma_t : sigma_r * sigma_r;
+  return c;
+}
+
+std::string ObjectClass(const SceneObject& object) {
+  if (!object.object_class.empty()) return object.object_class;
+  return object.is_static ? "container" : ShapeKindName(object.shape);
+}
 
 std::optional<int> Scene::FindObject(std::string_view id) const {
   for (size_t i = 0; i < objects.size(); ++i) {

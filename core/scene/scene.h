@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,15 +13,25 @@
 
 namespace pilesafe {
 
-/// One object of a pile, or a static part of the container (DESIGN.md, "Scene files").
+/// A pose's 6×6 covariance, row-major over x, y, z (m²) and rotations about the fixed world
+/// x, y, z axes (rad²), as ROS 2's PoseWithCovariance. All zeros: the pose is exact.
+using PoseCovariance = std::array<double, 36>;
+
+/// The covariance of independent Gaussian errors: σ_t (metres) on each position component
+/// and σ_r (radians) on each roll-pitch-yaw angle.
+PoseCovariance DiagonalPoseCovariance(double sigma_t, double sigma_r);
+
+/// One object of a pile, or a static part of the container (docs/design.md, "Scene files").
 struct SceneObject {
   std::string id;
   bool is_static = false;
   Shape shape;
-  Pose pose;                       ///< X_WB: object frame B, centred on the shape, to world
-  std::optional<double> mass;      ///< kg, for the simulator
-  std::optional<double> friction;  ///< Coulomb coefficient, for the simulator
-  std::string surface;             ///< "carton", "metal", "rubber" or empty
+  Pose pose;                         ///< X_WB: object frame B, centred on the shape, to world
+  std::optional<double> mass;        ///< kg, for the simulator
+  std::optional<double> friction;    ///< Coulomb coefficient, for the simulator
+  std::string surface;               ///< "carton", "metal", "rubber" or empty
+  PoseCovariance pose_covariance{};  ///< of `pose`; all zeros: exact
+  std::string object_class;          ///< "box", "tire", "floor", ...; empty: ObjectClass() derives it
   bool operator==(const SceneObject&) const = default;
 };
 
@@ -56,9 +67,14 @@ struct Scene {
   bool operator==(const Scene&) const = default;
 };
 
+/// `object_class` when set, else "container" for a static object and the shape's kind
+/// ("box", "cylinder", ...) for a movable one.
+std::string ObjectClass(const SceneObject& object);
+
 /// Checks what the file format alone cannot: ids present and unique, shapes valid,
-/// poses finite with unit quaternions, tolerances finite and positive, at most
-/// Scene::kMaxObjects objects. Messages start with `source` and name the object.
+/// poses finite with unit quaternions, pose covariances finite, symmetric and positive
+/// semi-definite, tolerances finite and positive, at most Scene::kMaxObjects objects. Messages start with `source` and
+/// name the object.
 /// @throws InputError on the first problem found.
 void ValidateScene(const Scene& scene, std::string_view source);
 

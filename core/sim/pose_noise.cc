@@ -18,8 +18,10 @@ void ApplyPoseNoise(Scene* scene, double sigma_t, double sigma_r_deg, std::uint6
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> translation(0.0, sigma_t);
   std::normal_distribution<double> angle(0.0, sigma_r_deg * std::numbers::pi / 180.0);
+  const PoseCovariance covariance = DiagonalPoseCovariance(sigma_t, sigma_r_deg * std::numbers::pi / 180.0);
   for (auto& object : scene->objects) {
     if (object.is_static) continue;
+    object.pose_covariance = covariance;
     object.pose.p_WB += Eigen::Vector3d(translation(rng), translation(rng), translation(rng));
     const double roll = angle(rng), pitch = angle(rng), yaw = angle(rng);
     const Eigen::Quaterniond error = RollPitchYaw(roll, pitch, yaw);

@@ -87,6 +87,35 @@ Shape FromShapeMsg(const msg::Shape& shape, const std::string& where) {
   throw InputError(fmt::format("{}: unknown shape kind {}", where, static_cast<int>(shape.kind())));
 }
 
+geometry_msgs::msg::Pose ToPoseMsg(const Pose& X_WB) {
+  geometry_msgs::msg::Pose out;
+  out.position(ToPoint(X_WB.p_WB));
+  out.orientation().x(X_WB.q_WB.x());
+  out.orientation().y(X_WB.q_WB.y());
+  out.orientation().z(X_WB.q_WB.z());
+  out.orientation().w(X_WB.q_WB.w());
+  return out;
+}
+
+// A pose as sent. Within ValidateScene's slack the quaternion is normalised, as the scene
+// files do; beyond it, it is left for ValidateScene to reject with its reason.
+Pose FromPoseMsg(const geometry_msgs::msg::Pose& pose) {
+  Pose X_WB;
+  X_WB.p_WB = FromXyz(pose.position());
+  const auto& q = pose.orientation();
+  X_WB.q_WB = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  const double norm = X_WB.q_WB.norm();
+  if (std::isfinite(norm) && std::abs(norm - 1.0) <= 1e-3) X_WB.q_WB.normalize();
+  return X_WB;
+}
+
+// The object as the arm needs it: the message's object fields from a scene object.
+template <class Message>
+void FillObjectFields(const SceneObject& object, Message* out) {
+  out->object_class(ObjectClass(object));
+  out->shape(ToShapeMsg(object.shape));
+}
+
 template <class Message>
 Scene SceneFromObjects(const Message& message) {
   const std::string scan = ScanName(message.scan_id());
@@ -102,14 +131,10 @@ Scene SceneFromObjects(const Message& message) {
     SceneObject o;
     o.id = object.id();
     o.is_static = object.is_static();
+    o.object_class = object.object_class();
     o.shape = FromShapeMsg(object.shape(), fmt::format("{}: object \"{}\": shape", scan, object.id()));
-    o.pose.p_WB = FromXyz(object.pose().position());
-    const auto& q = object.pose().orientation();
-    o.pose.q_WB = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
-    const double norm = o.pose.q_WB.norm();
-    // Within ValidateScene's slack, normalise as the scene files do; beyond it, leave the
-    // quaternion for ValidateScene to reject with its reason.
-    if (std::isfinite(norm) && std::abs(norm - 1.0) <= 1e-3) o.pose.q_WB.normalize();
+    o.pose = FromPoseMsg(object.pose());
+    o.pose_covariance = object.pose_covariance();  // checked by ValidateScene
     scene.objects.push_back(std::move(o));
   }
   return scene;
@@ -118,15 +143,22 @@ Scene SceneFromObjects(const Message& message) {
 msg::DetectedObject ToObjectMsg(const SceneObject& object) {
   msg::DetectedObject out;
   out.id(object.id);
-  out.object_class(object.is_static ? "container" : ShapeKindName(object.shape));
-  out.shape(ToShapeMsg(object.shape));
-  out.pose().position(ToPoint(object.pose.p_WB));
-  out.pose().orientation().x(object.pose.q_WB.x());
-  out.pose().orientation().y(object.pose.q_WB.y());
-  out.pose().orientation().z(object.pose.q_WB.z());
-  out.pose().orientation().w(object.pose.q_WB.w());
+  FillObjectFields(object, &out);
+  out.pose(ToPoseMsg(object.pose));
   out.confidence(1.0);
   out.is_static(object.is_static);
+  out.pose_covariance(object.pose_covariance);
+  return out;
+}
+
+std::vector<msg::TwoArmPair> ToTwoArmMsgs(const std::vector<TwoArmPair>& pairs, const std::vector<std::string>& ids) {
+  std::vector<msg::TwoArmPair> out;
+  for (const auto& pair : pairs) {
+    msg::TwoArmPair m;
+    m.remove(ids[pair.remove]);
+    m.hold(ids[pair.hold]);
+    out.push_back(std::move(m));
+  }
   return out;
 }
 
@@ -181,7 +213,7 @@ Pose FromPoseStamped(const geometry_msgs::msg::PoseStamped& message) {
 std::string ScanName(std::uint64_t scan_id) { return fmt::format("scan {}", scan_id); }
 
 StageStatus FromStatus(const msg::Status& status, const std::string& where) {
-  if (status.code() > static_cast<uint8_t>(StageStatus::kInvalid)) {
+  if (status.code() > static_cast<uint8_t>(StageStatus::kInternal)) {
     throw InputError(fmt::format("{}: unknown status code {}", where, static_cast<int>(status.code())));
   }
   return static_cast<StageStatus>(status.code());
@@ -240,6 +272,11 @@ msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std_msgs::msg::Hea
     o.id(graph.ids[i]);
     o.is_static(graph.is_static[i]);
     o.centroid(ToPoint(graph.centroids_W[i]));
+    if (i < graph.objects.size()) {
+      FillObjectFields(graph.objects[i], &o);
+      o.pose().pose(ToPoseMsg(graph.objects[i].pose));
+      o.pose().covariance(graph.objects[i].pose_covariance);
+    }
     out.objects().push_back(std::move(o));
   }
   for (const auto& c : graph.contacts) {
@@ -269,6 +306,8 @@ msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std_msgs::msg::Hea
     r.direct(s.direct);
     out.supp().push_back(std::move(r));
   }
+  for (int u : graph.unexplained) out.unexplained().push_back(graph.ids[u]);
+  out.two_arm(ToTwoArmMsgs(graph.two_arm, graph.ids));
   out.time_ms(graph.time_ms);
   return out;
 }
@@ -295,6 +334,14 @@ SupportGraph GraphFromMsg(const msg::SupportGraph& message) {
     graph.ids.push_back(o.id());
     graph.is_static.push_back(o.is_static());
     graph.centroids_W.push_back(c);
+    SceneObject object;
+    object.id = o.id();
+    object.is_static = o.is_static();
+    object.object_class = o.object_class();
+    object.shape = FromShapeMsg(o.shape(), fmt::format("{}: object \"{}\": shape", scan, o.id()));
+    object.pose = FromPoseMsg(o.pose().pose());
+    object.pose_covariance = o.pose().covariance();
+    graph.objects.push_back(std::move(object));
   }
   const auto find = [&](const std::string& id, const char* what) {
     const auto it = index.find(id);
@@ -310,12 +357,17 @@ SupportGraph GraphFromMsg(const msg::SupportGraph& message) {
   }
   for (const auto& r : message.act())
     graph.act.emplace_back(find(r.a(), "an ACT relation"), find(r.b(), "an ACT relation"));
+  for (const auto& id : message.unexplained()) graph.unexplained.push_back(find(id, "the unexplained list"));
+  for (const auto& pair : message.two_arm()) {
+    graph.two_arm.push_back({find(pair.remove(), "a two-arm pair"), find(pair.hold(), "a two-arm pair")});
+  }
   graph.time_ms = message.time_ms();
   return graph;
 }
 
-msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const std::vector<std::string>& ids,
+msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const SupportGraph& graph,
                                 const std_msgs::msg::Header& header, std::uint64_t scan_id) {
+  const auto& ids = graph.ids;
   msg::Candidates out;
   out.header(header);
   out.scan_id(scan_id);
@@ -327,8 +379,17 @@ msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const std::vect
     c.expected_cost(r.expected_cost);
     c.p_safe(r.p_safe);
     for (int w : r.would_move) c.would_move().push_back(ids[w]);
+    if (static_cast<size_t>(r.object) < graph.objects.size()) {
+      const SceneObject& object = graph.objects[r.object];
+      FillObjectFields(object, &c);
+      c.pose().pose(ToPoseMsg(object.pose));
+      c.pose().covariance(object.pose_covariance);
+    }
+    c.samples(static_cast<uint32_t>(r.samples));
     out.ranking().push_back(std::move(c));
   }
+  for (int u : ranking.unexplained) out.unexplained().push_back(ids[u]);
+  out.two_arm(ToTwoArmMsgs(ranking.two_arm, ids));
   out.decided_at(ToTime(Clock::now()));
   return out;
 }

@@ -51,7 +51,9 @@ pilesafe_msgs::msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std
 /// @throws InputError when a contact or relation names an object the graph does not list.
 SupportGraph GraphFromMsg(const pilesafe_msgs::msg::SupportGraph& message);
 
-pilesafe_msgs::msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const std::vector<std::string>& ids,
+/// The candidates of `ranking`, each with its object's class, shape and pose from `graph`
+/// (the graph the ranking was computed from; an empty graph for a status without ranking).
+pilesafe_msgs::msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const SupportGraph& graph,
                                                const std_msgs::msg::Header& header, std::uint64_t scan_id);
 
 }  // namespace pilesafe::services

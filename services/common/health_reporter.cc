@@ -11,6 +11,7 @@ HealthReporter::HealthReporter(DdsNode& node, std::string service, std::chrono::
   health_.service(std::move(service));
   health_.state(msg::Health_Constants::STARTING);
   health_.header().frame_id("world");
+  health_.interface_version(msg::Health_Constants::INTERFACE_VERSION);
   thread_ = std::jthread([this](std::stop_token stop) {
     std::mutex wait_mutex;
     std::unique_lock lock(wait_mutex);

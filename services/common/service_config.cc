@@ -104,6 +104,15 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
   if (c.refiner.options.max_depth < 1 || c.refiner.options.max_depth > 1'000'000) {
     fail("refiner.max_depth", "must be in [1, 1000000]");
   }
+  if (r.has_bound_sigma()) {
+    c.refiner.bound_sigma = r.bound_sigma();
+    if (!(c.refiner.bound_sigma >= 0.0 && c.refiner.bound_sigma <= 100.0)) {
+      fail("refiner.bound_sigma", fmt::format("{} is not within [0, 100] standard deviations", c.refiner.bound_sigma));
+    }
+    c.not_yet_effective.push_back(
+        "refiner.bound_sigma: refinement does not bound moves by the pose covariance yet (translations are "
+        "unbounded, as in the thesis)");
+  }
 
   const auto& s = p.support();
   if (s.has_enabled()) c.support.enabled = s.enabled();
@@ -136,11 +145,37 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
     fail("support.cloud_wait_s", "must be within [0, 60] seconds");
   }
 
+  if (s.has_wall_friction()) c.support.wall_friction = s.wall_friction();
+
   const auto& d = p.decision();
   if (d.has_enabled()) c.decision.enabled = d.enabled();
   if (d.has_max_age_s()) c.decision.max_age_s = d.max_age_s();
   if (!(c.decision.max_age_s > 0.0 && std::isfinite(c.decision.max_age_s))) {
     fail("decision.max_age_s", fmt::format("{} is not a positive number of seconds", c.decision.max_age_s));
+  }
+  if (d.has_max_future_s()) c.decision.max_future_s = d.max_future_s();
+  if (!(c.decision.max_future_s >= 0.0 && c.decision.max_future_s <= 3600.0)) {
+    fail("decision.max_future_s", fmt::format("{} is not within [0, 3600] seconds", c.decision.max_future_s));
+  }
+  if (d.has_p_safe_min()) c.decision.p_safe_min = d.p_safe_min();
+  if (!(c.decision.p_safe_min >= 0.0 && c.decision.p_safe_min <= 1.0)) {
+    fail("decision.p_safe_min", fmt::format("{} is not a probability within [0, 1]", c.decision.p_safe_min));
+  }
+  if (d.has_time_budget_s()) {
+    c.decision.time_budget_s = d.time_budget_s();
+    if (!(c.decision.time_budget_s > 0.0 && c.decision.time_budget_s <= 3600.0)) {
+      fail("decision.time_budget_s", fmt::format("{} is not within (0, 3600] seconds", c.decision.time_budget_s));
+    }
+    c.not_yet_effective.push_back("decision.time_budget_s: a decision is not yet bounded in time");
+  }
+  if (d.has_samples_min()) {
+    if (d.samples_min() < 1 || d.samples_min() > 100000) {
+      fail("decision.samples_min", fmt::format("{} is not within [1, 100000]", d.samples_min()));
+    }
+    c.decision.samples_min = static_cast<int>(d.samples_min());
+    c.not_yet_effective.push_back(
+        "decision.samples_min: poses are not sampled yet; every p_safe stands on the detected poses alone (1 "
+        "sample)");
   }
   return c;
 }

@@ -11,11 +11,15 @@ namespace pilesafe::services {
 
 namespace msg = pilesafe_msgs::msg;
 
-DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger)
+DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger,
+                                 Stage stage)
     : logger_(logger->clone(logger->name() + "/decision")),
       health_(node, "decision", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
-      gate_(std::chrono::duration<double>(config.decision.max_age_s)),
+      gate_(std::chrono::duration<double>(config.decision.max_age_s),
+            std::chrono::duration<double>(config.decision.max_future_s)),
+      settings_{.p_safe_min = config.decision.p_safe_min},
+      stage_(std::move(stage)),
       worker_([this](msg::SupportGraph&& graph) { Process(std::move(graph)); }),
       events_(node.Subscribe<msg::CellEventPubSubType>(topics::kCellEvents, profiles::kObjects,
                                                        [this](msg::CellEvent&& event) { OnCellEvent(event); })),
@@ -41,34 +45,38 @@ void DecisionService::Process(msg::SupportGraph&& message) {
   if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const bool superseded = admitted.verdict == ScanGate::Verdict::kSuperseded;
-    logger_->warn("{}: STALE_INPUT: {}{}", scan, admitted.reason, superseded ? " (not published)" : "");
+    const StageStatus status =
+        admitted.verdict == ScanGate::Verdict::kFromTheFuture ? StageStatus::kInvalid : StageStatus::kStale;
+    logger_->warn("{}: {}: {}{}", scan, StageStatusName(status), admitted.reason, superseded ? " (not published)" : "");
     if (!superseded) {
-      CandidateRanking ranking{StageStatus::kStale, admitted.reason, message.mode(), {}};
+      CandidateRanking ranking{.status = status, .reason = admitted.reason, .mode = message.mode()};
       Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
     }
-    health_.Answered(message.scan_id(), ms, false, fmt::format("STALE_INPUT: {}", admitted.reason));
+    health_.Answered(message.scan_id(), ms, false, fmt::format("{}: {}", StageStatusName(status), admitted.reason));
     return;
   }
   CandidateRanking ranking;
-  std::vector<std::string> ids;
+  SupportGraph graph;
   try {
-    const SupportGraph graph = GraphFromMsg(message);
-    ids = graph.ids;
-    ranking = RunDecisionStage(graph);
+    graph = GraphFromMsg(message);
+    ranking = stage_(graph, settings_);
   } catch (const InputError& e) {
-    ranking = CandidateRanking{StageStatus::kInvalid, e.what(), message.mode(), {}};
+    graph = {};
+    ranking = CandidateRanking{.status = StageStatus::kInvalid, .reason = e.what(), .mode = message.mode()};
   } catch (const std::exception& e) {
-    ranking = CandidateRanking{
-        StageStatus::kInvalid, scan + ": internal error in the decision: " + e.what(), message.mode(), {}};
+    graph = {};
+    ranking = CandidateRanking{.status = StageStatus::kInternal,
+                               .reason = scan + ": internal error in the decision: " + e.what(),
+                               .mode = message.mode()};
     logger_->error("{}", ranking.reason);
   }
-  Publish(ToCandidatesMsg(ranking, ids, message.header(), message.scan_id()));
+  Publish(ToCandidatesMsg(ranking, graph, message.header(), message.scan_id()));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const bool ok = ranking.status == StageStatus::kOk || ranking.status == StageStatus::kNoSafeObject;
   if (ok && !ranking.ranking.empty()) {
     const auto& best = ranking.ranking.front();
     logger_->info("{}: {} candidates, best \"{}\" (expected cost {}, p_safe {}){}", scan, ranking.ranking.size(),
-                  ids[best.object], best.expected_cost, best.p_safe,
+                  graph.ids[best.object], best.expected_cost, best.p_safe,
                   ranking.status == StageStatus::kNoSafeObject ? ": NO_SAFE_OBJECT" : "");
   } else {
     logger_->warn("{}: {}: {}", scan, StageStatusName(ranking.status), ranking.reason);
@@ -89,7 +97,7 @@ void DecisionService::OnCellEvent(const msg::CellEvent& event) {
   const std::string reason = fmt::format("{}: the arm {} \"{}\"; the pile has changed, waiting for a new scan",
                                          ScanName(last_->scan_id()), what, event.object_id());
   logger_->info("{}", reason);
-  CandidateRanking ranking{StageStatus::kStale, reason, last_->mode(), {}};
+  CandidateRanking ranking{.status = StageStatus::kStale, .reason = reason, .mode = last_->mode()};
   Publish(ToCandidatesMsg(ranking, {}, last_->header(), last_->scan_id()));
 }
 

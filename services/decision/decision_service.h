@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -22,7 +23,10 @@ namespace pilesafe::services {
 /// objects ranked by expected cost, best first, for the scan the graph was computed from.
 ///
 /// Safety rules (DESIGN.md, "DDS"):
-/// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT;
+/// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT, one stamped more
+///   than decision.max_future_s ahead of this clock INVALID_INPUT (and it is not adopted);
+/// - a candidate is safe when its p_safe ≥ decision.p_safe_min; NO_SAFE_OBJECT when none is;
+/// - a failure of the decision itself is INTERNAL_ERROR, never blamed on the input;
 /// - a graph for a scan older than one already decided (by stamp, see ScanGate) is superseded:
 ///   logged and counted in health as STALE_INPUT, never published, so that the topic keeps
 ///   the newest decision;
@@ -33,8 +37,16 @@ namespace pilesafe::services {
 /// Destroy it before `node`.
 class DecisionService {
  public:
-  DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger);
+  /// The decision stage it runs: RunDecisionStage, or a stand-in that fails on purpose (tests).
+  using Stage = std::function<CandidateRanking(const SupportGraph&, const DecisionSettings&)>;
+
+  DecisionService(DdsNode& node, const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger,
+                  Stage stage = DefaultStage());
   const HealthReporter& health() const { return health_; }
+  static Stage DefaultStage() {
+    return
+        [](const SupportGraph& graph, const DecisionSettings& settings) { return RunDecisionStage(graph, settings); };
+  }
 
  private:
   void Process(pilesafe_msgs::msg::SupportGraph&& graph);
@@ -46,6 +58,8 @@ class DecisionService {
   Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
   std::mutex mutex_;  // gate_, last_, decisions_: the worker and the event listener share them
   ScanGate gate_;
+  DecisionSettings settings_;
+  Stage stage_;
   std::optional<pilesafe_msgs::msg::Candidates> last_;
   std::uint64_t decisions_ = 0;
   LatestInputWorker<pilesafe_msgs::msg::SupportGraph> worker_;

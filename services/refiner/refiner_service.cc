@@ -34,7 +34,7 @@ void RefinerService::Process(msg::DetectedObjects&& input) {
     result.status = StageStatus::kInvalid;
     result.reason = e.what();
   } catch (const std::exception& e) {
-    result.status = StageStatus::kInvalid;
+    result.status = StageStatus::kInternal;
     result.reason = scan + ": internal error while refining: " + e.what();
     logger_->error("{}", result.reason);
   }

@@ -20,6 +20,7 @@ SupportService::SupportService(DdsNode& node, const ServiceConfig& config, std::
       writer_(node.CreateWriter<msg::SupportGraphPubSubType>(topics::kGraph, profiles::kObjects)),
       reference_sensor_(config.support.reference_sensor),
       cloud_wait_(config.support.cloud_wait_s),
+      cso_{.wall_friction = config.support.wall_friction},
       worker_([this](Input&& input) { Process(std::move(input)); }) {
   if (!config.support.model.empty()) {
     classifier_ = SupportClassifier::Load(config.support.model);
@@ -123,7 +124,7 @@ void SupportService::Process(Input&& input) {
           },
           input);
       if (scene.complete) {
-        graph = RunSupportStage(scene, scan);
+        graph = RunSupportStage(scene, scan, {}, cso_);
       } else if (!classifier_) {
         graph = RunSupportStage(scene, scan);  // says that no classifier is configured
       } else {
@@ -134,7 +135,7 @@ void SupportService::Process(Input&& input) {
           graph.reason = fmt::format("{}: incomplete detection: {}", scan, *missing);
         } else {
           const auto& points_W = std::get<std::vector<Eigen::Vector3f>>(cloud);
-          graph = RunSupportStage(scene, scan, {&*classifier_, &points_W});
+          graph = RunSupportStage(scene, scan, {&*classifier_, &points_W}, cso_);
         }
       }
     }
@@ -144,7 +145,7 @@ void SupportService::Process(Input&& input) {
     graph.reason = e.what();
   } catch (const std::exception& e) {
     graph = SupportGraph{};
-    graph.status = StageStatus::kInvalid;
+    graph.status = StageStatus::kInternal;
     graph.reason = scan + ": internal error in the support analysis: " + e.what();
     logger_->error("{}", graph.reason);
   }

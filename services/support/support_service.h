@@ -61,6 +61,7 @@ class SupportService {
   Writer<pilesafe_msgs::msg::SupportGraphPubSubType> writer_;
   std::string reference_sensor_;
   std::chrono::duration<double> cloud_wait_;
+  CsoSettings cso_;
   std::optional<SupportClassifier> classifier_;
   mutable std::mutex cloud_mutex_;
   std::condition_variable cloud_arrived_;

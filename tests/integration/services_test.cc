@@ -2,6 +2,7 @@
 // candidates come out, and every safety rule of DESIGN.md's "DDS" section holds.
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -23,6 +24,7 @@
 #include "services/refiner/refiner_service.h"
 #include "services/support/support_service.h"
 #include "tests/common/learn_helpers.h"
+#include "tests/common/test_helpers.h"
 #include "tests/integration/dds_test_helpers.h"
 
 namespace pilesafe::test {
@@ -35,7 +37,8 @@ using services::Clock;
 /// detection writer, a candidates inbox, a cell-event writer and a health inbox.
 class Pipeline {
  public:
-  explicit Pipeline(int domain, const std::string& sections = "")
+  explicit Pipeline(int domain, const std::string& sections = "",
+                    services::DecisionService::Stage decide = services::DecisionService::DefaultStage())
       : config_(LoopbackConfig(domain, sections)),
         logger_(services::MakeLogger("test", "warn")),
         services_node_(config_.dds, "test-services"),
@@ -49,7 +52,7 @@ class Pipeline {
     if (config_.refiner.enabled)
       refiner_ = std::make_unique<services::RefinerService>(services_node_, config_, logger_);
     support_ = std::make_unique<services::SupportService>(services_node_, config_, logger_);
-    decision_ = std::make_unique<services::DecisionService>(services_node_, config_, logger_);
+    decision_ = std::make_unique<services::DecisionService>(services_node_, config_, logger_, std::move(decide));
     EXPECT_TRUE(WaitMatched([&] { return detected_.matched(); }));
     EXPECT_TRUE(WaitMatched([&] { return candidates_.matched(); }));
   }
@@ -291,7 +294,10 @@ TEST(ServicesTest, AnIncompleteDetectionIsRefusedWithoutAModel) {
 TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   const std::string model = ::testing::TempDir() + "/services_test_model.json";
   test::LowerSupportsHigherClassifier().Save(model);
-  Pipeline pipeline(13, fmt::format(R"("support": {{"model": "{}", "cloud_wait_s": 0.5}})", model));
+  // Safe: more likely than not (the test classifier is not confident enough for the default 0.9).
+  Pipeline pipeline(
+      13,
+      fmt::format(R"("support": {{"model": "{}", "cloud_wait_s": 0.5}}, "decision": {{"p_safe_min": 0.5}})", model));
   services::DdsNode sensor_node(pipeline.config().dds, "test-kinect");
   auto mounting = sensor_node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(
       services::topics::Mounting("kinect"), services::profiles::kLatched);
@@ -319,13 +325,98 @@ TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   EXPECT_EQ(candidates->ranking()[2].id(), "bottom");
   EXPECT_GT(candidates->ranking()[0].p_safe(), 0.5);
 
-  // A detection whose scan's cloud never comes: refused, saying so, after the wait.
-  pipeline.Publish(scene, 2, stamp + std::chrono::seconds(5));
+  // A detection whose scan's cloud never comes: refused, saying so, after the wait. (Its stamp
+  // is no more than decision.max_future_s ahead of the clock.)
+  pipeline.Publish(scene, 2, stamp + std::chrono::milliseconds(800));
   candidates = pipeline.CandidatesFor(2);
   ASSERT_TRUE(candidates);
   EXPECT_EQ(candidates->status().code(), msg::Status_Constants::INVALID_INPUT);
   EXPECT_NE(candidates->status().reason().find("no kinect point cloud"), std::string::npos)
       << candidates->status().reason();
+}
+
+TEST(ServicesTest, ACandidateCarriesWhatTheArmNeeds) {
+  Pipeline pipeline(14);
+  Scene scene = ReadTestScene("stack_of_three.json");
+  const int top = *scene.FindObject("top");
+  scene.objects[top].pose_covariance = DiagonalPoseCovariance(0.01, 0.5 * M_PI / 180.0);
+  pipeline.Publish(scene, 1);
+  const auto candidates = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(candidates);
+  ASSERT_EQ(candidates->status().code(), msg::Status_Constants::OK) << candidates->status().reason();
+  EXPECT_EQ(candidates->header().frame_id(), "world");
+  EXPECT_TRUE(candidates->unexplained().empty());
+  EXPECT_TRUE(candidates->two_arm().empty());
+  const msg::Candidate& best = candidates->ranking().front();
+  ASSERT_EQ(best.id(), "top");
+  EXPECT_EQ(best.object_class(), "box");
+  EXPECT_EQ(best.shape().kind(), msg::Shape_Constants::BOX);
+  const Eigen::Vector3d size = std::get<Box>(scene.objects[top].shape).size;
+  EXPECT_EQ(best.shape().size().x(), size.x());
+  EXPECT_EQ(best.shape().size().z(), size.z());
+  // Nothing penetrates, so the refined pose is the detected one.
+  const auto& p = best.pose().pose().position();
+  EXPECT_TRUE(VectorsNear(Eigen::Vector3d(p.x(), p.y(), p.z()), scene.objects[top].pose.p_WB, 1e-12));
+  EXPECT_NEAR(best.pose().pose().orientation().w(), scene.objects[top].pose.q_WB.w(), 1e-12);
+  EXPECT_EQ(best.pose().covariance(), scene.objects[top].pose_covariance);
+  EXPECT_EQ(best.samples(), 1u);
+}
+
+TEST(ServicesTest, NothingSafeOffersTheTwoArmPairsOverDds) {
+  Pipeline pipeline(15);
+  const Scene scene = ReadTestScene("two_planks_leaning.json");
+  pipeline.Publish(scene, 1);
+  const auto candidates = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(candidates);
+  ASSERT_EQ(candidates->status().code(), msg::Status_Constants::NO_SAFE_OBJECT) << candidates->status().reason();
+  std::vector<bool> is_static;
+  std::vector<std::string> ids;
+  for (const auto& o : scene.objects) {
+    is_static.push_back(o.is_static);
+    ids.push_back(o.id);
+  }
+  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "test"), is_static,
+                                 {scene.contact_tolerance, scene.friction_max});
+  std::vector<std::string> expected, received;
+  for (const auto& pair : DecideCso(analyzer, ids).two_arm) expected.push_back(ids[pair.remove] + "/" + ids[pair.hold]);
+  for (const auto& pair : candidates->two_arm()) received.push_back(pair.remove() + "/" + pair.hold());
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(received, expected);
+}
+
+TEST(ServicesTest, AnInternalFailureIsInternalErrorAndTheServiceGoesOn) {
+  std::atomic<int> calls{0};
+  Pipeline pipeline(16, "", [&](const SupportGraph& graph, const DecisionSettings& settings) {
+    if (calls++ == 0) throw std::runtime_error("injected failure");
+    return RunDecisionStage(graph, settings);
+  });
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  pipeline.Publish(scene, 1);
+  const auto failed = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(failed);
+  EXPECT_EQ(failed->status().code(), msg::Status_Constants::INTERNAL_ERROR);
+  EXPECT_NE(failed->status().reason().find("scan 1: internal error in the decision: injected failure"),
+            std::string::npos)
+      << failed->status().reason();
+  EXPECT_TRUE(failed->ranking().empty());
+  pipeline.Publish(scene, 2);
+  const auto next = pipeline.CandidatesFor(2);
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->status().code(), msg::Status_Constants::OK) << next->status().reason();
+}
+
+TEST(ServicesTest, AScanStampedFarInTheFutureIsRefusedAndDoesNotSilenceTheCell) {
+  Pipeline pipeline(17);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  pipeline.Publish(scene, 1, Clock::now() + std::chrono::hours(24 * 365));
+  const auto future = pipeline.CandidatesFor(1);
+  ASSERT_TRUE(future);
+  EXPECT_EQ(future->status().code(), msg::Status_Constants::INVALID_INPUT);
+  EXPECT_NE(future->status().reason().find("ahead of this clock"), std::string::npos) << future->status().reason();
+  pipeline.Publish(scene, 2);
+  const auto next = pipeline.CandidatesFor(2);
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->status().code(), msg::Status_Constants::OK) << next->status().reason();
 }
 
 TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {

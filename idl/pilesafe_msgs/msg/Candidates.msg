@@ -6,3 +6,5 @@ string mode
 pilesafe_msgs/Candidate[] ranking
 builtin_interfaces/Time decided_at
 uint64 decision_id
+string[] unexplained
+pilesafe_msgs/TwoArmPair[] two_arm

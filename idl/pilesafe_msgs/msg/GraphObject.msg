@@ -2,3 +2,6 @@
 string id
 bool is_static
 geometry_msgs/Point centroid
+string object_class
+pilesafe_msgs/Shape shape
+geometry_msgs/PoseWithCovariance pose  # world frame; the refined pose when refinement ran

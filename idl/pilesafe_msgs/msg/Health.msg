@@ -3,6 +3,7 @@ uint8 STARTING=0
 uint8 OK=1
 uint8 DEGRADED=2
 uint8 STOPPING=3
+uint16 INTERFACE_VERSION=1
 std_msgs/Header header
 string service
 uint8 state
@@ -12,3 +13,4 @@ uint64 received
 uint64 published
 uint64 rejected
 string detail
+uint16 interface_version

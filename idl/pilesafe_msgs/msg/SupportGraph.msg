@@ -8,3 +8,5 @@ pilesafe_msgs/Contact[] contacts
 pilesafe_msgs/Relation[] act
 pilesafe_msgs/Relation[] supp
 float64 time_ms
+string[] unexplained
+pilesafe_msgs/TwoArmPair[] two_arm

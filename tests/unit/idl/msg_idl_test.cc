@@ -30,9 +30,14 @@ struct Definition {
 std::string IdlType(std::string type) {
   static const std::map<std::string, std::string> kPrimitives = {
       {"float64", "double"}, {"bool", "boolean"},  {"string", "string"}, {"uint8", "uint8"},
-      {"uint32", "uint32"},  {"uint64", "uint64"}, {"int32", "int32"}};
+      {"uint32", "uint32"},  {"uint64", "uint64"}, {"int32", "int32"},   {"uint16", "uint16"}};
   const bool sequence = type.ends_with("[]");
   if (sequence) type.resize(type.size() - 2);
+  std::string array;  // "[36]": a fixed-size array
+  if (const auto bracket = type.find('['); bracket != std::string::npos) {
+    array = type.substr(bracket);
+    type.resize(bracket);
+  }
   std::string idl;
   if (const auto it = kPrimitives.find(type); it != kPrimitives.end()) {
     idl = it->second;
@@ -40,7 +45,7 @@ std::string IdlType(std::string type) {
     const auto slash = type.find('/');
     idl = type.substr(0, slash) + "::msg::" + type.substr(slash + 1);
   }
-  return sequence ? "sequence<" + idl + ">" : idl;
+  return (sequence ? "sequence<" + idl + ">" : idl) + array;
 }
 
 Definition ParseMsg(const fs::path& path) {
@@ -74,9 +79,9 @@ Definition ParseIdl(const fs::path& path, const std::string& name) {
   }
   if (std::regex_search(text, m, std::regex("struct " + name + "\\s*\\{([^}]*)\\}"))) {
     const std::string body = m[1];
-    const std::regex field(R"(([\w:<>]+)\s+(\w+)\s*;)");
+    const std::regex field(R"(([\w:<>]+)\s+(\w+)\s*(\[\d+\])?\s*;)");
     for (auto it = std::sregex_iterator(body.begin(), body.end(), field); it != std::sregex_iterator(); ++it) {
-      d.fields.push_back((*it)[1].str() + " " + (*it)[2].str());
+      d.fields.push_back((*it)[1].str() + (*it)[3].str() + " " + (*it)[2].str());
     }
   }
   return d;
@@ -97,7 +102,7 @@ TEST(MsgIdlTest, EveryMsgMatchesItsIdl) {
     EXPECT_EQ(from_msg.constants, from_idl.constants);
     ++checked;
   }
-  EXPECT_EQ(checked, 14);
+  EXPECT_EQ(checked, 15);
 }
 
 }  // namespace

@@ -117,6 +117,53 @@ TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
       ThrowsInputError([] { ReadSceneFile("/nonexistent/scene.json"); }, {"/nonexistent/scene.json", "cannot open"}));
 }
 
+// A 6×6 covariance as the JSON list of its 36 row-major numbers, with `entries` changed.
+std::string CovarianceJson(const std::vector<std::pair<int, std::string>>& entries) {
+  std::vector<std::string> values(36, "0");
+  for (const auto& [k, v] : entries) values[k] = v;
+  std::string out = R"(, "pose_covariance": [)";
+  for (size_t k = 0; k < values.size(); ++k) out += (k ? ", " : "") + values[k];
+  return out + "]";
+}
+
+TEST(SceneIoTest, PoseCovarianceAndObjectClassRoundTrip) {
+  const Scene exact = ParseSceneJson(OneObject(""), "s.json");
+  EXPECT_EQ(exact.objects[0].pose_covariance, PoseCovariance{}) << "absent: exact";
+  EXPECT_EQ(SceneToJson(exact).find("pose_covariance"), std::string::npos) << "an exact pose writes none";
+
+  // σ = 1 cm on x, y, z and 1° on each angle, with a correlation between x and yaw.
+  const std::string r2 = "3.0461741978670857e-4";
+  const Scene noisy = ParseSceneJson(
+      OneObject(CovarianceJson(
+                    {{0, "1e-4"}, {7, "1e-4"}, {14, "1e-4"}, {21, r2}, {28, r2}, {35, r2}, {5, "1e-6"}, {30, "1e-6"}}) +
+                R"(, "object_class": "tire")"),
+      "s.json");
+  const PoseCovariance& c = noisy.objects[0].pose_covariance;
+  EXPECT_EQ(c[0], 1e-4);
+  EXPECT_EQ(c[35], 3.0461741978670857e-4);
+  EXPECT_EQ(c[5], 1e-6);
+  EXPECT_EQ(c[30], 1e-6);
+  EXPECT_EQ(noisy.objects[0].object_class, "tire");
+  EXPECT_EQ(ParseSceneJson(SceneToJson(noisy), "again"), noisy);
+}
+
+TEST(SceneIoTest, BadPoseCovariancesAreRejectedByName) {
+  const auto parse = [](const std::string& fields) {
+    return [fields] { ParseSceneJson(OneObject(fields), "s.json"); };
+  };
+  EXPECT_TRUE(ThrowsInputError(parse(R"(, "pose_covariance": [1, 0, 0])"),
+                               {"s.json", "\"B3\"", "pose_covariance", "has 3 numbers, expected 36"}));
+  EXPECT_TRUE(ThrowsInputError(parse(CovarianceJson({{0, "1e-4"}, {1, "1e-5"}})),
+                               {"s.json", "\"B3\"", "pose_covariance", "not symmetric"}));
+  EXPECT_TRUE(ThrowsInputError(parse(CovarianceJson({{0, "1e-4"}, {7, "-1e-4"}})),
+                               {"\"B3\"", "pose_covariance", "not positive semi-definite"}));
+  // Symmetric with a positive diagonal, yet indefinite: a correlation above 1.
+  EXPECT_TRUE(ThrowsInputError(parse(CovarianceJson({{0, "1e-4"}, {7, "1e-4"}, {1, "2e-4"}, {6, "2e-4"}})),
+                               {"\"B3\"", "not positive semi-definite"}));
+  EXPECT_TRUE(
+      ThrowsInputError(parse(CovarianceJson({{0, "\"NaN\""}})), {"\"B3\"", "pose_covariance", "not a finite number"}));
+}
+
 TEST(SceneIoTest, TooManyObjectsAreRejected) {
   std::string json = R"({"objects": [)";
   for (int i = 0; i <= Scene::kMaxObjects; ++i) {

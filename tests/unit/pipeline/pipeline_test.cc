@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/input_error.h"
+#include "core/decide/cso_decision.h"
 #include "core/io/scene_io.h"
 #include "tests/common/learn_helpers.h"
 
@@ -92,7 +93,7 @@ TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
     EXPECT_LE(r.probability, 1.0);
     EXPECT_FALSE(r.direct);
   }
-  const CandidateRanking ranking = RunDecisionStage(graph);
+  const CandidateRanking ranking = RunDecisionStage(graph, {.p_safe_min = 0.5});  // more likely safe than not
   EXPECT_EQ(ranking.mode, "icso");
   EXPECT_EQ(ranking.status, StageStatus::kOk) << ranking.reason;
   EXPECT_EQ(Ranked(ranking, graph.ids), (std::vector<std::string>{"top", "middle", "bottom"}));
@@ -120,6 +121,72 @@ TEST(PipelineTest, NothingSafeIsSaidSoWithTheRankingKept) {
   EXPECT_GT(ranking.ranking.front().expected_cost, 0.0);
 }
 
+TEST(PipelineTest, NothingSafeOffersTheTwoArmPairsOfTheGraph) {
+  const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
+  const SupportGraph graph = RunSupportStage(scene, "planks");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  // The CLI's decision computes its pairs from the same analysis.
+  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "planks"), graph.is_static,
+                                 {scene.contact_tolerance, scene.friction_max});
+  const Decision cli = DecideCso(analyzer, graph.ids);
+  ASSERT_FALSE(cli.two_arm.empty());
+  ASSERT_EQ(graph.two_arm.size(), cli.two_arm.size());
+  for (size_t i = 0; i < cli.two_arm.size(); ++i) {
+    EXPECT_EQ(graph.two_arm[i].remove, cli.two_arm[i].remove);
+    EXPECT_EQ(graph.two_arm[i].hold, cli.two_arm[i].hold);
+  }
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject);
+  EXPECT_EQ(ranking.two_arm.size(), graph.two_arm.size());
+  // A pile with a safe removal offers none.
+  EXPECT_TRUE(RunSupportStage(Stack(), "stack").two_arm.empty());
+}
+
+TEST(PipelineTest, TheGraphCarriesTheObjectsTheArmNeeds) {
+  Scene scene = Stack();
+  scene.objects[3].pose_covariance = DiagonalPoseCovariance(0.01, 0.02);
+  const SupportGraph graph = RunSupportStage(scene, "stack");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  ASSERT_EQ(graph.objects.size(), scene.objects.size());
+  EXPECT_EQ(graph.objects[3], scene.objects[3]);
+}
+
+TEST(PipelineTest, SafeMeansPSafeAtLeastTheThreshold) {
+  Scene incomplete = Stack();
+  incomplete.complete = false;
+  const SupportClassifier classifier = test::LowerSupportsHigherClassifier();
+  const std::vector<Eigen::Vector3f> cloud = {{0.0f, 0.0f, 0.0f}};
+  const SupportGraph graph = RunSupportStage(incomplete, "scan 5", {&classifier, &cloud});
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  const double best = RunDecisionStage(graph, {.p_safe_min = 0.0}).ranking.front().p_safe;
+  ASSERT_GT(best, 0.0);
+  ASSERT_LT(best, 1.0);
+  EXPECT_EQ(RunDecisionStage(graph, {.p_safe_min = best}).status, StageStatus::kOk);
+  const CandidateRanking strict = RunDecisionStage(graph, {.p_safe_min = std::nextafter(best, 2.0)});
+  EXPECT_EQ(strict.status, StageStatus::kNoSafeObject);
+  EXPECT_FALSE(strict.ranking.empty());  // kept, for an operator or a two-arm plan
+  try {
+    RunDecisionStage(graph, {.p_safe_min = 1.5});
+    FAIL() << "p_safe_min 1.5 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("p_safe_min 1.5 is not within [0, 1]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineTest, AnUnexplainedObjectIsNeverSafe) {
+  SupportGraph graph = RunSupportStage(Stack(), "stack");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  ASSERT_EQ(RunDecisionStage(graph).status, StageStatus::kOk);
+  const int top = 3;  // the only object whose removal moves nothing
+  graph.unexplained = {top};
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject) << ranking.reason;
+  EXPECT_EQ(ranking.unexplained, std::vector<int>{top});
+  for (const auto& r : ranking.ranking) EXPECT_EQ(r.p_safe, r.object == top ? 0.0 : r.p_safe);
+  graph.unexplained = {17};
+  EXPECT_THROW(RunDecisionStage(graph), InputError);
+}
+
 TEST(PipelineTest, AGraphWhoseRelationsNameNoObjectIsRefused) {
   SupportGraph graph = RunSupportStage(Stack(), "stack");
   graph.supp.push_back({1, 7, 1.0, true});
@@ -131,8 +198,21 @@ TEST(PipelineTest, AGraphWhoseRelationsNameNoObjectIsRefused) {
   EXPECT_THROW(RunDecisionStage(graph), InputError);
 }
 
+TEST(ScanGateTest, AScanFromTheFutureIsRefusedAndNotAdopted) {
+  ScanGate gate(10s, 1s);
+  const auto now = ScanGate::Clock::now();
+  EXPECT_EQ(gate.Admit(1, now + 500ms, now).verdict, ScanGate::Verdict::kAccepted);  // within the skew allowed
+  const auto future = gate.Admit(99, now + 24h * 365, now);
+  EXPECT_EQ(future.verdict, ScanGate::Verdict::kFromTheFuture);
+  EXPECT_NE(future.reason.find("scan 99 is stamped"), std::string::npos) << future.reason;
+  EXPECT_NE(future.reason.find("ahead of this clock, more than the allowed 1.000 s"), std::string::npos)
+      << future.reason;
+  // The genuine scans after it are still decided: the forged stamp was never the newest.
+  EXPECT_EQ(gate.Admit(2, now + 600ms, now + 100ms).verdict, ScanGate::Verdict::kAccepted);
+}
+
 TEST(ScanGateTest, OldScansAreTooOldAndEarlierScansAreSuperseded) {
-  ScanGate gate(2s);
+  ScanGate gate(2s, 1s);
   const auto now = ScanGate::Clock::now();
   EXPECT_EQ(gate.Admit(5, now - 3s, now).verdict, ScanGate::Verdict::kTooOld);
   EXPECT_EQ(gate.Admit(5, now - 1s, now).verdict, ScanGate::Verdict::kAccepted);

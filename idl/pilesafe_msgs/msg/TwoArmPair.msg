@@ -1,0 +1,3 @@
+# Remove `remove` while a second arm holds `hold`: nothing else is expected to move.
+string remove
+string hold
