@@ -24,8 +24,8 @@ struct Check {
 /// A positional argument ("scene") or an option ("--tolerance", "-o,--output") whose value is
 /// parsed into `target`. The target's value before parsing is the default shown by --help.
 struct Option {
-  using Target = std::variant<std::string*, double*, int*, std::uint64_t*, std::vector<std::string>*,
-                              std::vector<int>*, std::vector<double>*>;
+  using Target = std::variant<std::string*, double*, int*, std::uint64_t*, std::vector<std::string>*, std::vector<int>*,
+                              std::vector<double>*>;
   std::string names;
   Target target;
   std::string help;

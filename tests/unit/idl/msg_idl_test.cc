@@ -105,4 +105,27 @@ TEST(MsgIdlTest, EveryMsgMatchesItsIdl) {
   EXPECT_EQ(checked, 15);
 }
 
+// Changing the types (docs/interfaces.md): fields are appended, never removed, reordered or
+// retyped, so each type's fields at version 1 are the start of its fields now.
+TEST(MsgIdlTest, EveryTypeKeepsItsVersion1FieldsInOrder) {
+  std::istringstream baseline(Slurp(kMsgDir.parent_path() / "interface_v1.txt"));
+  std::string line;
+  int checked = 0;
+  while (std::getline(baseline, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto colon = line.find(':');
+    const std::string name = line.substr(0, colon);
+    SCOPED_TRACE(name);
+    std::vector<std::string> v1;
+    std::istringstream fields(line.substr(colon + 1));
+    std::string field;
+    while (std::getline(fields, field, ';')) v1.push_back(field.substr(field.find_first_not_of(' ')));
+    const Definition now = ParseIdl(kMsgDir / (name + ".idl"), name);
+    ASSERT_GE(now.fields.size(), v1.size());
+    EXPECT_EQ(std::vector<std::string>(now.fields.begin(), now.fields.begin() + v1.size()), v1);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 15);
+}
+
 }  // namespace
