@@ -184,8 +184,8 @@ WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t
       bool allowed[2];
       for (char x = 0; x < 2; ++x) {
         value[v] = x;
-        allowed[static_cast<int>(x)] = std::none_of(vars.checks[v].begin(), vars.checks[v].end(),
-                                                    [&](const auto& t) { return Violates(t, value); });
+        allowed[static_cast<unsigned char>(x)] = std::none_of(vars.checks[v].begin(), vars.checks[v].end(),
+                                                              [&](const auto& t) { return Violates(t, value); });
       }
       if (allowed[0] && allowed[1]) {
         value[v] = uniform(rng) < prob[v] ? 1 : 0;

@@ -157,7 +157,7 @@ class Search {
       }
     }
     if (!wedged) return std::nullopt;
-    const auto t = ShortestTranslation(constraints);
+    auto t = ShortestTranslation(constraints);
     if (!t || t->norm() > 0.5 * base_[object].bounding_box().diagonal().norm()) return std::nullopt;
     return t;
   }

@@ -149,7 +149,18 @@ class SimSource final : public FrameSource {
     }
     truth_ = node.Subscribe<pilesafe_msgs::msg::DetectedObjectsPubSubType>(
         services::topics::kCellTruth, services::profiles::kLatched, [this](pilesafe_msgs::msg::DetectedObjects&& m) {
-          auto scene = std::make_shared<const Scene>(services::SceneFromDetected(m));
+          // A scene that cannot be ray-cast (unknown shape kind, zero edge, NaN pose) is
+          // refused by name; the driver goes on with the last good one.
+          std::shared_ptr<const Scene> scene;
+          try {
+            Scene truth = services::SceneFromDetected(m);
+            ValidateScene(truth, "cell truth (" + services::ScanName(m.scan_id()) + ")");
+            BuildPolyhedra(truth.objects, "cell truth");
+            scene = std::make_shared<const Scene>(std::move(truth));
+          } catch (const InputError& e) {
+            spdlog::warn("{}: refused, keeping the last good scene", services::EscapeForLog(e.what()));
+            return;
+          }
           std::lock_guard lock(mutex_);
           scene_ = std::move(scene);
         });

@@ -212,6 +212,20 @@ Pose FromPoseStamped(const geometry_msgs::msg::PoseStamped& message) {
 
 std::string ScanName(std::uint64_t scan_id) { return fmt::format("scan {}", scan_id); }
 
+std::string EscapeForLog(std::string_view text, std::size_t max_length) {
+  std::string out;
+  for (const char c : text) {
+    if (out.size() >= max_length) return out + "…";
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f && byte != '\\') {
+      out += c;
+    } else {
+      out += fmt::format("\\x{:02x}", byte);
+    }
+  }
+  return out;
+}
+
 StageStatus FromStatus(const msg::Status& status, const std::string& where) {
   if (status.code() > static_cast<uint8_t>(StageStatus::kInternal)) {
     throw InputError(fmt::format("{}: unknown status code {}", where, static_cast<int>(status.code())));

@@ -30,6 +30,10 @@ Pose FromPoseStamped(const geometry_msgs::msg::PoseStamped& message);
 /// "scan 42": how messages about a scan name it.
 std::string ScanName(std::uint64_t scan_id);
 
+/// A string from the wire made safe to log: bytes outside printable ASCII (NUL, newlines,
+/// escape sequences, invalid UTF-8) as \xNN, cut to `max_length` characters with "…".
+std::string EscapeForLog(std::string_view text, std::size_t max_length = 300);
+
 /// The stage status a message carries. @throws InputError for an unknown code.
 StageStatus FromStatus(const pilesafe_msgs::msg::Status& status, const std::string& where);
 

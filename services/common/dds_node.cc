@@ -1,5 +1,6 @@
 #include "services/common/dds_node.h"
 
+#include <atomic>
 #include <mutex>
 #include <set>
 
@@ -14,6 +15,16 @@ namespace pilesafe::services {
 using eprosima::fastdds::dds::DomainParticipantFactory;
 
 std::string DefaultQosFile() { return std::string(PILESAFE_DEPLOY_DIR) + "/dds/pilesafe_qos.xml"; }
+
+namespace {
+std::atomic<std::uint64_t> malformed_samples{0};
+std::atomic<std::uint64_t> listener_failures{0};
+}  // namespace
+
+std::uint64_t MalformedSamples() { return malformed_samples.load(); }
+std::uint64_t ListenerFailures() { return listener_failures.load(); }
+void internal::CountMalformedSample() { malformed_samples.fetch_add(1); }
+void internal::CountListenerFailure() { listener_failures.fetch_add(1); }
 
 std::string topics::Points(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/points"; }
 std::string topics::Mounting(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/mounting"; }

@@ -36,6 +36,34 @@ struct DdsSettings {
 /// The default XML profiles shipped in deploy/dds/.
 std::string DefaultQosFile();
 
+/// Samples this process dropped because they could not be deserialized (a malformed or
+/// hostile sample), and exceptions caught in a DDS listener, since the process started.
+/// Health reports them; thread-safe.
+std::uint64_t MalformedSamples();
+std::uint64_t ListenerFailures();
+
+namespace internal {
+void CountMalformedSample();
+void CountListenerFailure();
+
+/// A generated PubSubType whose deserialize never throws: Fast CDR throws for a sample that
+/// breaks the encoding (a boolean byte of 2, a sequence longer than the payload), and the
+/// generated code lets most of those escape into Fast DDS's thread, which aborts the
+/// process. Here the sample is counted and dropped (deserialize returns false).
+template <class Base>
+class GuardedPubSubType : public Base {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Base::deserialize(payload, data);
+    } catch (...) {
+      CountMalformedSample();
+      return false;
+    }
+  }
+};
+}  // namespace internal
+
 /// Topic names of DESIGN.md, "DDS".
 namespace topics {
 inline constexpr const char* kDetected = "rt/pilesafe/objects/detected";
@@ -138,7 +166,13 @@ class DdsNode {
       Message message;
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) on_sample_(std::move(message));
+        if (info.valid_data) {
+          try {  // nothing may escape into Fast DDS's thread
+            on_sample_(std::move(message));
+          } catch (...) {
+            internal::CountListenerFailure();
+          }
+        }
         message = Message();
       }
     }
@@ -150,7 +184,7 @@ class DdsNode {
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* Topic(const std::string& name) {
     if (auto it = topics_.find(name); it != topics_.end()) return it->second;
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new internal::GuardedPubSubType<PubSubType>());
     if (participant_->find_type(type.get_type_name()) == nullptr) type.register_type(participant_);
     auto* topic = participant_->create_topic(name, type.get_type_name(), eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) throw DdsError("cannot create topic " + name + " of type " + type.get_type_name());

@@ -40,6 +40,11 @@ class LatestInputWorker {
     std::lock_guard lock(mutex_);
     return superseded_;
   }
+  /// Inputs whose processing threw (the worker went on with the next).
+  std::uint64_t failed() const {
+    std::lock_guard lock(mutex_);
+    return failed_;
+  }
 
  private:
   void Run(std::stop_token stop) {
@@ -52,7 +57,12 @@ class LatestInputWorker {
         input = std::move(*pending_);
         pending_.reset();
       }
-      process_(std::move(input));
+      try {  // an exception must not end the thread (std::terminate): count it and go on
+        process_(std::move(input));
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        ++failed_;
+      }
     }
   }
 
@@ -61,6 +71,7 @@ class LatestInputWorker {
   std::condition_variable wake_;
   std::optional<Input> pending_;
   std::uint64_t superseded_ = 0;
+  std::uint64_t failed_ = 0;
   std::jthread thread_;  // last: starts after, and stops before, everything it uses
 };
 

@@ -49,21 +49,32 @@ sensor_msgs::msg::PointCloud2 ToPointCloud2(std::span<const Eigen::Vector3f> poi
 std::vector<Eigen::Vector4f> FromPointCloud2(const sensor_msgs::msg::PointCloud2& cloud) {
   const auto& fields = cloud.fields();
   if (fields.size() < 4 || cloud.point_step() < kPointStep || cloud.is_bigendian()) {
-    throw InputError(
-        fmt::format("point cloud \"{}\": expected little-endian x, y, z, intensity", cloud.header().frame_id()));
+    throw InputError(fmt::format("point cloud \"{}\": expected little-endian x, y, z, intensity",
+                                 EscapeForLog(cloud.header().frame_id())));
   }
   for (std::uint32_t i = 0; i < 4; ++i) {
     if (fields[i].name() != kFields[i] || fields[i].offset() != 4 * i ||
         fields[i].datatype() != sensor_msgs::msg::PointField_Constants::FLOAT32) {
       throw InputError(fmt::format("point cloud \"{}\": field {} is \"{}\", expected FLOAT32 \"{}\" at offset {}",
-                                   cloud.header().frame_id(), i, fields[i].name(), kFields[i], 4 * i));
+                                   EscapeForLog(cloud.header().frame_id()), i, EscapeForLog(fields[i].name()),
+                                   kFields[i], 4 * i));
     }
   }
-  const std::uint64_t n = static_cast<std::uint64_t>(cloud.width()) * cloud.height();
+  // Each factor is bounded before any product, so that none can wrap in 64 bits.
+  if (cloud.point_step() > kMaxPointStep) {
+    throw InputError(fmt::format("point cloud \"{}\": point_step {} is more than {} bytes",
+                                 EscapeForLog(cloud.header().frame_id()), cloud.point_step(), kMaxPointStep));
+  }
+  const std::uint64_t n = static_cast<std::uint64_t>(cloud.width()) * cloud.height();  // < 2^64: two 32-bit factors
+  if (n > kMaxCloudPoints) {
+    throw InputError(fmt::format("point cloud \"{}\": {} × {} points, more than {}",
+                                 EscapeForLog(cloud.header().frame_id()), cloud.width(), cloud.height(),
+                                 kMaxCloudPoints));
+  }
   if (cloud.data().size() != n * cloud.point_step()) {
     throw InputError(fmt::format("point cloud \"{}\": {} bytes of data for {} × {} points of {} bytes",
-                                 cloud.header().frame_id(), cloud.data().size(), cloud.width(), cloud.height(),
-                                 cloud.point_step()));
+                                 EscapeForLog(cloud.header().frame_id()), cloud.data().size(), cloud.width(),
+                                 cloud.height(), cloud.point_step()));
   }
   std::vector<Eigen::Vector4f> points(n);
   for (std::uint64_t i = 0; i < n; ++i) {

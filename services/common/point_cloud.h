@@ -20,8 +20,14 @@ sensor_msgs::msg::PointCloud2 ToPointCloud2(std::span<const Eigen::Vector3f> poi
                                             std::uint32_t width, std::uint32_t height, const std::string& frame_id,
                                             Clock::time_point stamp);
 
+/// Limits on a cloud from the wire: 16 million points (a Kinect frame has 0.3 million, an
+/// LMS-200 sweep of 850 lines 0.31 million) and 4 KiB per point.
+inline constexpr std::uint64_t kMaxCloudPoints = 16'000'000;
+inline constexpr std::uint32_t kMaxPointStep = 4096;
+
 /// The x, y, z, intensity of each point of a cloud made as above.
-/// @throws InputError when the cloud lacks those fields as FLOAT32 or its sizes disagree.
+/// @throws InputError when the cloud lacks those fields as FLOAT32, is beyond the limits
+/// above (checked before any size is multiplied), or its sizes disagree.
 std::vector<Eigen::Vector4f> FromPointCloud2(const sensor_msgs::msg::PointCloud2& cloud);
 
 }  // namespace pilesafe::services

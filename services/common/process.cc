@@ -14,6 +14,7 @@ std::shared_ptr<spdlog::logger> MakeLogger(const std::string& name, const std::s
   logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ [%n] %v");
   logger->set_level(spdlog::level::from_str(level));
   logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);  // what code without a logger of its own writes to
   return logger;
 }
 

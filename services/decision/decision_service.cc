@@ -1,5 +1,6 @@
 #include "services/decision/decision_service.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -32,6 +33,7 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
 }
 
 void DecisionService::Publish(msg::Candidates&& candidates) {
+  std::lock_guard lock(mutex_);
   candidates.decision_id(++decisions_);
   writer_.Publish(candidates);
   last_ = std::move(candidates);
@@ -40,14 +42,19 @@ void DecisionService::Publish(msg::Candidates&& candidates) {
 void DecisionService::Process(msg::SupportGraph&& message) {
   const auto start = std::chrono::steady_clock::now();
   const std::string scan = ScanName(message.scan_id());
-  std::lock_guard lock(mutex_);
-  const auto admitted = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now());
+  health_.Working(message.scan_id());
+  ScanGate::Result admitted;
+  {
+    std::lock_guard lock(mutex_);
+    admitted = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now());
+  }
   if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const bool superseded = admitted.verdict == ScanGate::Verdict::kSuperseded;
     const StageStatus status =
         admitted.verdict == ScanGate::Verdict::kFromTheFuture ? StageStatus::kInvalid : StageStatus::kStale;
-    logger_->warn("{}: {}: {}{}", scan, StageStatusName(status), admitted.reason, superseded ? " (not published)" : "");
+    logger_->warn("{}: {}: {}{}", scan, StageStatusName(status), EscapeForLog(admitted.reason),
+                  superseded ? " (not published)" : "");
     if (!superseded) {
       CandidateRanking ranking{.status = status, .reason = admitted.reason, .mode = message.mode()};
       Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
@@ -68,7 +75,7 @@ void DecisionService::Process(msg::SupportGraph&& message) {
     ranking = CandidateRanking{.status = StageStatus::kInternal,
                                .reason = scan + ": internal error in the decision: " + e.what(),
                                .mode = message.mode()};
-    logger_->error("{}", ranking.reason);
+    logger_->error("{}", EscapeForLog(ranking.reason));
   }
   Publish(ToCandidatesMsg(ranking, graph, message.header(), message.scan_id()));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -76,10 +83,10 @@ void DecisionService::Process(msg::SupportGraph&& message) {
   if (ok && !ranking.ranking.empty()) {
     const auto& best = ranking.ranking.front();
     logger_->info("{}: {} candidates, best \"{}\" (expected cost {}, p_safe {}){}", scan, ranking.ranking.size(),
-                  graph.ids[best.object], best.expected_cost, best.p_safe,
+                  EscapeForLog(graph.ids[best.object]), best.expected_cost, best.p_safe,
                   ranking.status == StageStatus::kNoSafeObject ? ": NO_SAFE_OBJECT" : "");
   } else {
-    logger_->warn("{}: {}: {}", scan, StageStatusName(ranking.status), ranking.reason);
+    logger_->warn("{}: {}: {}", scan, StageStatusName(ranking.status), EscapeForLog(ranking.reason));
   }
   health_.Answered(message.scan_id(), ms, ok, ok ? std::string() : ranking.reason);
 }
@@ -90,15 +97,29 @@ void DecisionService::OnCellEvent(const msg::CellEvent& event) {
     return;
   }
   std::lock_guard lock(mutex_);
-  if (!last_ || last_->status().code() == msg::Status_Constants::STALE_INPUT || event.scan_id() < last_->scan_id()) {
+  // Only an event about the ranking in force withdraws it: its scan, and one of its candidates.
+  const auto refers_to_latest = [&] {
+    if (!last_ || event.scan_id() != last_->scan_id() || last_->ranking().empty()) return false;
+    const auto& ranking = last_->ranking();
+    return std::any_of(ranking.begin(), ranking.end(),
+                       [&](const msg::Candidate& c) { return c.id() == event.object_id(); });
+  };
+  if (!refers_to_latest()) {
+    ++unmatched_events_;
+    logger_->warn("cell event for {} and object \"{}\" does not match the latest ranking ({}): ignored ({} so far)",
+                  ScanName(event.scan_id()), EscapeForLog(event.object_id()),
+                  last_ ? ScanName(last_->scan_id()) : std::string("none"), unmatched_events_);
     return;
   }
   const std::string what = event.kind() == msg::CellEvent_Constants::OBJECT_REMOVED ? "removed" : "failed to grasp";
   const std::string reason = fmt::format("{}: the arm {} \"{}\"; the pile has changed, waiting for a new scan",
                                          ScanName(last_->scan_id()), what, event.object_id());
-  logger_->info("{}", reason);
-  CandidateRanking ranking{.status = StageStatus::kStale, .reason = reason, .mode = last_->mode()};
-  Publish(ToCandidatesMsg(ranking, {}, last_->header(), last_->scan_id()));
+  logger_->info("{}", EscapeForLog(reason));
+  msg::Candidates withdrawn = ToCandidatesMsg({.status = StageStatus::kStale, .reason = reason, .mode = last_->mode()},
+                                              {}, last_->header(), last_->scan_id());
+  withdrawn.decision_id(++decisions_);
+  writer_.Publish(withdrawn);
+  last_ = std::move(withdrawn);
 }
 
 }  // namespace pilesafe::services

@@ -32,8 +32,10 @@ namespace pilesafe::services {
 ///   the newest decision;
 /// - a non-OK graph status (INCONSISTENT_INPUT, INVALID_INPUT, ...) is relayed without a ranking;
 /// - an unreadable graph gives INVALID_INPUT with the reason;
-/// - a cell event saying an object was removed (or a grasp failed) after the latest decision
-///   replaces it with STALE_INPUT: the pile has changed, the ranking no longer describes it.
+/// - a cell event saying a candidate of the latest ranking was removed (or its grasp failed),
+///   naming that ranking's scan, replaces it with STALE_INPUT: the pile has changed. An event
+///   that names another scan or an object the ranking does not list is logged, counted and
+///   withdraws nothing.
 /// Destroy it before `node`.
 class DecisionService {
  public:
@@ -56,12 +58,13 @@ class DecisionService {
   std::shared_ptr<spdlog::logger> logger_;
   HealthReporter health_;
   Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
-  std::mutex mutex_;  // gate_, last_, decisions_: the worker and the event listener share them
+  std::mutex mutex_;  // gate_, last_, decisions_, unmatched_events_: held briefly, never during a decision
   ScanGate gate_;
   DecisionSettings settings_;
   Stage stage_;
   std::optional<pilesafe_msgs::msg::Candidates> last_;
   std::uint64_t decisions_ = 0;
+  std::uint64_t unmatched_events_ = 0;
   LatestInputWorker<pilesafe_msgs::msg::SupportGraph> worker_;
   std::unique_ptr<Subscription> events_;  // last: stop delivering first
   std::unique_ptr<Subscription> graphs_;

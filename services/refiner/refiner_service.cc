@@ -27,6 +27,7 @@ RefinerService::RefinerService(DdsNode& node, const ServiceConfig& config, std::
 void RefinerService::Process(msg::DetectedObjects&& input) {
   const auto start = std::chrono::steady_clock::now();
   const std::string scan = ScanName(input.scan_id());
+  health_.Working(input.scan_id());
   RefineStageResult result;
   try {
     result = RunRefineStage(SceneFromDetected(input), config_.options, scan);
@@ -36,7 +37,7 @@ void RefinerService::Process(msg::DetectedObjects&& input) {
   } catch (const std::exception& e) {
     result.status = StageStatus::kInternal;
     result.reason = scan + ": internal error while refining: " + e.what();
-    logger_->error("{}", result.reason);
+    logger_->error("{}", EscapeForLog(result.reason));
   }
   writer_.Publish(ToRefinedMsg(input, result, config_.algorithm));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -46,7 +47,7 @@ void RefinerService::Process(msg::DetectedObjects&& input) {
                   input.objects().size(), config_.algorithm, result.result.success ? "resolved" : result.result.why,
                   result.result.nodes, result.result.initial_total_dop, result.result.final_total_dop, ms);
   } else {
-    logger_->warn("{}: {}: {}", scan, StageStatusName(result.status), result.reason);
+    logger_->warn("{}: {}: {}", scan, StageStatusName(result.status), EscapeForLog(result.reason));
   }
   health_.Answered(input.scan_id(), ms, ok, ok ? std::string() : result.reason);
 }

@@ -108,6 +108,7 @@ void SupportService::Process(Input&& input) {
   const auto start = std::chrono::steady_clock::now();
   const auto [scan_id, header] = std::visit([](const auto& m) { return std::pair(m.scan_id(), m.header()); }, input);
   const std::string scan = ScanName(scan_id);
+  health_.Working(scan_id);
   SupportGraph graph;
   try {
     if (const auto* refined = std::get_if<msg::RefinedObjects>(&input);
@@ -147,7 +148,7 @@ void SupportService::Process(Input&& input) {
     graph = SupportGraph{};
     graph.status = StageStatus::kInternal;
     graph.reason = scan + ": internal error in the support analysis: " + e.what();
-    logger_->error("{}", graph.reason);
+    logger_->error("{}", EscapeForLog(graph.reason));
   }
   writer_.Publish(ToGraphMsg(graph, header, scan_id));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -161,7 +162,7 @@ void SupportService::Process(Input&& input) {
                   std::count_if(graph.supp.begin(), graph.supp.end(), [](const auto& s) { return s.direct; }), ms,
                   latest_cloud_points());
   } else {
-    logger_->warn("{}: {}: {}", scan, StageStatusName(graph.status), graph.reason);
+    logger_->warn("{}: {}: {}", scan, StageStatusName(graph.status), EscapeForLog(graph.reason));
   }
   health_.Answered(scan_id, ms, ok, ok ? std::string() : graph.reason);
 }

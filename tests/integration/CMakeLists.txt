@@ -19,3 +19,4 @@ pilesafe_integration_test(lms200_link_test lms200_link_test.cc LINKS pilesafe::l
 pilesafe_integration_test(lms200_driver_test lms200_driver_test.cc LINKS pilesafe::driver pilesafe::lms200)
 target_sources(lms200_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sick_lms200/lms200_source.cc)
 pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::driver)
+pilesafe_integration_test(hostile_input_test hostile_input_test.cc LINKS pilesafe::services)

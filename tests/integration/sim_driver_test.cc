@@ -59,6 +59,21 @@ TEST(SimDriverTest, FollowsTheLiveCellsTrueScene) {
   truth.Publish(services::ToDetectedMsg(scene, 2, services::Clock::now()));
   const auto without = clouds.WaitFor([&](const auto& c) { return above_floor(c) == 0 && c.width() == 176u; }, 10s);
   EXPECT_TRUE(without) << "the driver follows the cell";
+
+  // A hostile truth (an unknown shape kind, a zero edge) is refused; the driver goes on with
+  // the last good scene and follows the next good one.
+  auto bad_kind = services::ToDetectedMsg(test::ReadTestScene("stack_of_three.json"), 3, services::Clock::now());
+  bad_kind.objects()[1].shape().kind(42);
+  truth.Publish(bad_kind);
+  auto zero_edge = services::ToDetectedMsg(test::ReadTestScene("stack_of_three.json"), 4, services::Clock::now());
+  zero_edge.objects()[2].shape().size().y(0.0);
+  truth.Publish(zero_edge);
+  std::this_thread::sleep_for(300ms);
+  clouds.Clear();
+  const auto still_floor = clouds.WaitFor([&](const auto& c) { return above_floor(c) == 0; }, 10s);
+  EXPECT_TRUE(still_floor) << "the driver still ray-casts the last good scene";
+  truth.Publish(services::ToDetectedMsg(test::ReadTestScene("stack_of_three.json"), 5, services::Clock::now()));
+  EXPECT_TRUE(clouds.WaitFor([&](const auto& c) { return above_floor(c) > 500; }, 10s)) << "and the next good one";
 }
 
 }  // namespace

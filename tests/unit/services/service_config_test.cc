@@ -8,9 +8,7 @@
 namespace pilesafe::services {
 namespace {
 
-ServiceConfig Parse(const std::string& sections) {
-  return ParseServiceConfig("{" + sections + "}", "cell.json", ".");
-}
+ServiceConfig Parse(const std::string& sections) { return ParseServiceConfig("{" + sections + "}", "cell.json", "."); }
 
 TEST(ServiceConfigTest, TheDefaultsAreTheDocumentedOnes) {
   const ServiceConfig c = Parse("");
