@@ -9,7 +9,7 @@ pilesafe_target_defaults(pilesafe_service_common)
 target_compile_definitions(pilesafe_service_common PRIVATE PILESAFE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(pilesafe_service_common
   PUBLIC pilesafe::dds_types pilesafe::pipeline spdlog::spdlog
-  PRIVATE pilesafe::proto fmt::fmt)
+  PRIVATE pilesafe::proto pilesafe::io fmt::fmt)
 
 # The services as classes, so that pilesafed, the tests and the benchmarks run them in-process.
 add_library(pilesafe_services STATIC

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstring>
+#include <fstream>
 #include <initializer_list>
+#include <map>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <pcl/PCLPointCloud2.h>
@@ -19,7 +23,125 @@ namespace pilesafe {
 namespace {
 
 constexpr std::uint32_t kPointBytes = 20;  // x, y, z, intensity, label
-constexpr size_t kMaxPoints = 100'000'000;
+
+// The header as the file states it, checked before PCL reads anything: PCL trusts it (a
+// COUNT that wraps point_step in 32 bits, sizes that make it allocate gigabytes, a
+// compressed body whose size words are 0 and make it read out of bounds).
+struct PcdLayout {
+  std::uint64_t points = 0;
+  std::uint64_t point_step = 0;  // bytes
+  std::uint64_t values = 0;      // numbers per point (the sum of COUNT)
+  std::string data;              // ascii, binary or binary_compressed
+  std::uint64_t data_offset = 0;
+};
+
+// The header's layout, or InputError naming what is wrong. Sizes are bounded one by one
+// before they are multiplied (in 64 bits).
+PcdLayout CheckPcdHeader(std::istream& in, std::uint64_t file_size, const std::string& file) {
+  const auto fail = [&](const std::string& what) -> PcdLayout { throw InputError(fmt::format("{}: {}", file, what)); };
+  constexpr std::uint64_t kMaxHeaderBytes = 64 << 10;
+  constexpr std::size_t kMaxFields = 64;
+  constexpr std::uint64_t kMaxCount = 64;  // values per field
+  std::map<std::string, std::vector<std::string>> keys;
+  std::string line;
+  PcdLayout layout;
+  while (std::getline(in, line)) {
+    if (static_cast<std::uint64_t>(in.tellg()) > kMaxHeaderBytes) return fail("no DATA line in the first 64 KiB");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key, word;
+    words >> key;
+    std::vector<std::string> values;
+    while (words >> word) values.push_back(word);
+    if (keys.contains(key)) return fail(fmt::format("header line {} appears twice", key));
+    keys[key] = values;
+    if (key == "DATA") {
+      layout.data = values.empty() ? "" : values[0];
+      layout.data_offset = static_cast<std::uint64_t>(in.tellg());
+      break;
+    }
+  }
+  if (!keys.contains("DATA")) return fail("not a PCD file (no DATA line)");
+  if (layout.data != "ascii" && layout.data != "binary" && layout.data != "binary_compressed") {
+    return fail(fmt::format("DATA \"{}\" is not ascii, binary or binary_compressed", layout.data));
+  }
+  const auto number = [&](const std::string& key, const std::string& text, std::uint64_t max) {
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size() || value > max) {
+      fail(fmt::format("{} {} is not a whole number within [0, {}]", key, text, max));
+    }
+    return value;
+  };
+  const auto& fields = keys["FIELDS"];
+  if (fields.empty() || fields.size() > kMaxFields) {
+    return fail(fmt::format("FIELDS names {} fields, not 1 to {}", fields.size(), kMaxFields));
+  }
+  const auto per_field = [&](const std::string& key, bool required) -> std::vector<std::string> {
+    const auto it = keys.find(key);
+    if (it == keys.end()) {
+      if (required) fail(fmt::format("no {} line", key));
+      return std::vector<std::string>(fields.size(), "1");
+    }
+    if (it->second.size() != fields.size()) {
+      fail(fmt::format("{} has {} values for {} fields", key, it->second.size(), fields.size()));
+    }
+    return it->second;
+  };
+  const auto sizes = per_field("SIZE", true), types = per_field("TYPE", true), counts = per_field("COUNT", false);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::uint64_t size = number("SIZE", sizes[i], 8);
+    if (size != 1 && size != 2 && size != 4 && size != 8) return fail(fmt::format("SIZE {} is not 1, 2, 4 or 8", size));
+    if (types[i] != "I" && types[i] != "U" && types[i] != "F") {
+      return fail(fmt::format("TYPE {} of field {} is not I, U or F", types[i], fields[i]));
+    }
+    const std::uint64_t count = number("COUNT", counts[i], kMaxCount);
+    if (count == 0) return fail(fmt::format("COUNT of field {} is 0", fields[i]));
+    layout.point_step += size * count;  // ≤ 64 fields × 8 bytes × 64
+    layout.values += count;
+  }
+  const auto single = [&](const std::string& key) {
+    const auto it = keys.find(key);
+    if (it == keys.end() || it->second.size() != 1) fail(fmt::format("no {} line with one number", key));
+    return number(key, it->second[0], 1u << 31);
+  };
+  layout.points = single("WIDTH") * single("HEIGHT");  // two factors below 2^31
+  if (layout.points == 0) return fail("no points (WIDTH × HEIGHT is 0)");
+  if (layout.points > kMaxPcdPoints) {
+    return fail(fmt::format("{} points, more than {}", layout.points, kMaxPcdPoints));
+  }
+  if (keys.contains("POINTS") && single("POINTS") != layout.points) {
+    return fail(fmt::format("POINTS {} is not WIDTH × HEIGHT = {}", keys["POINTS"][0], layout.points));
+  }
+  const std::uint64_t bytes = layout.points * layout.point_step;
+  if (bytes > kMaxPcdBytes) {
+    return fail(fmt::format("{} points of {} bytes need {} bytes, more than {}", layout.points, layout.point_step,
+                            bytes, kMaxPcdBytes));
+  }
+  const std::uint64_t body = file_size - std::min(file_size, layout.data_offset);
+  if (layout.data == "binary" && body < bytes) {
+    return fail(fmt::format("truncated: {} of {} data bytes", body, bytes));
+  }
+  if (layout.data == "ascii" && body < layout.points * layout.values) {  // a value and a separator: ≥ 2 bytes
+    return fail(fmt::format("truncated: {} bytes of text cannot hold {} points of {} values", body, layout.points,
+                            layout.values));
+  }
+  if (layout.data == "binary_compressed") {
+    std::uint32_t sizes_words[2] = {0, 0};
+    in.seekg(static_cast<std::streamoff>(layout.data_offset));
+    if (body < 8 || !in.read(reinterpret_cast<char*>(sizes_words), 8)) return fail("truncated: no compressed sizes");
+    const auto [compressed, uncompressed] = sizes_words;
+    if (compressed == 0 || compressed > body - 8) {
+      return fail(fmt::format("compressed body of {} bytes where the file has {}", compressed, body - 8));
+    }
+    if (uncompressed != bytes) {
+      return fail(fmt::format("uncompressed size {} is not {} points × {} bytes", uncompressed, layout.points,
+                              layout.point_step));
+    }
+  }
+  return layout;
+}
 
 pcl::PCLPointField Field(const char* name, std::uint32_t offset, std::uint8_t datatype) {
   pcl::PCLPointField field;
@@ -85,6 +207,11 @@ PcdCloud ReadPcdFile(const std::filesystem::path& path) {
   std::error_code error;
   const auto file_size = std::filesystem::file_size(path, error);
   if (error) return fail("cannot open");
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail("cannot open");
+    CheckPcdHeader(in, file_size, file);
+  }
 
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 blob;
@@ -98,9 +225,7 @@ PcdCloud ReadPcdFile(const std::filesystem::path& path) {
     if (reader.readHeader(file, blob, origin, orientation, version, data_type, data_index) < 0) {
       return fail("not a PCD file (PCL's reader refused its header)");
     }
-    points = static_cast<size_t>(blob.width) * blob.height;
-    if (points == 0) return fail("no points (WIDTH × HEIGHT is 0)");
-    if (points > kMaxPoints) return fail(fmt::format("{} points is absurd", points));
+    points = static_cast<size_t>(blob.width) * blob.height;  // checked by CheckPcdHeader
     for (size_t axis = 0; axis < 3; ++axis) {
       const char* name = std::array{"x", "y", "z"}[axis];
       const auto field = FindField(blob, name, {pcl::PCLPointField::FLOAT32});

@@ -26,7 +26,14 @@ struct PcdCloud {
 /// @throws InputError when the sizes disagree or the file cannot be written.
 void WritePcdFile(const PcdCloud& cloud, const std::filesystem::path& path);
 
-/// Reads a PCD file with PCL's reader: ascii, binary or binary_compressed, fields in any
+/// Largest cloud a PCD file may hold: 16 million points and 1 GiB of point data.
+inline constexpr std::uint64_t kMaxPcdPoints = 16'000'000;
+inline constexpr std::uint64_t kMaxPcdBytes = 1ull << 30;
+
+/// Reads a PCD file with PCL's reader, after checking its header without PCL: fields,
+/// sizes, types and counts (at most 64 values a field), the number of points and bytes
+/// against the limits above, and that the body can hold them (a compressed body's size words
+/// included). A file that fails is refused before PCL reads it. Then: ascii, binary or binary_compressed, fields in any
 /// order; x, y, z (float) required, intensity (float) and label (int or unsigned) read when
 /// present (else 0 and −1). PCL prints its own reasons on stderr.
 /// @throws InputError naming the file and what is wrong with it.

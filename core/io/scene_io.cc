@@ -8,6 +8,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/common/input_error.h"
+#include "core/io/json_structure.h"
 #include "proto/scene.pb.h"
 
 namespace pilesafe {
@@ -158,6 +159,7 @@ void FromObjects(const std::vector<SceneObject>& in, google::protobuf::RepeatedP
 }  // namespace
 
 Scene ParseSceneJson(std::string_view json, std::string_view source) {
+  CheckJsonStructure(json, source);
   proto::Scene message;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
@@ -191,6 +193,11 @@ Scene ParseSceneJson(std::string_view json, std::string_view source) {
 Scene ReadSceneFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path.string()));
+  std::error_code error;
+  if (const auto size = std::filesystem::file_size(path, error); !error && size > kMaxSceneFileBytes) {
+    throw InputError(
+        fmt::format("{}: {} bytes, more than the {} a scene file may have", path.string(), size, kMaxSceneFileBytes));
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return ParseSceneJson(text.str(), path.string());

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -8,15 +9,21 @@
 
 namespace pilesafe {
 
-/// Parses a scene in the JSON form of DESIGN.md (Protobuf JSON mapping of
-/// idl/proto/scene.proto) and validates it (ValidateScene). A nearly-unit quaternion
+/// Largest scene file read: 64 MiB (Scene::kMaxObjects objects take about 10 MB).
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 64ull << 20;
+
+/// Parses a scene in the JSON form of docs/design.md (Protobuf JSON mapping of
+/// idl/proto/scene.proto) and validates it (ValidateScene). Text that is not JSON, nested
+/// deeper than kMaxJsonDepth or with a key twice in one object is refused first
+/// (CheckJsonStructure). A nearly-unit quaternion
 /// (|‖q‖ − 1| ≤ 1e-3) is normalised; others are rejected.
 /// @param source names the input in error messages (usually the file path).
 /// @throws InputError naming `source`, the object and the field: unknown field, missing
 ///         shape or pose, wrong vector length, NaN or Inf, bad shape, duplicate id, ...
 Scene ParseSceneJson(std::string_view json, std::string_view source);
 
-/// Reads and parses a scene file. @throws InputError when it cannot be read or parsed.
+/// Reads and parses a scene file. @throws InputError when it cannot be read, is larger than
+/// kMaxSceneFileBytes, or cannot be parsed.
 Scene ReadSceneFile(const std::filesystem::path& path);
 
 /// The scene as pretty-printed JSON that ParseSceneJson reads back to an equal Scene.

@@ -10,6 +10,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/common/input_error.h"
+#include "core/io/json_structure.h"
 #include "core/learn/icso_decider.h"
 #include "proto/config.pb.h"
 
@@ -26,6 +27,7 @@ std::string ReadFile(const std::string& path) {
 }
 
 void ParseJson(std::string_view json, std::string_view source, google::protobuf::Message* message) {
+  CheckJsonStructure(json, source);
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(std::string(json), message, options);

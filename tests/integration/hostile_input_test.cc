@@ -124,9 +124,11 @@ TEST(HostileInputTest, ACellEventThatDoesNotMatchTheRankingWithdrawsNothing) {
   const auto decided = cell.candidates().WaitFor([](const msg::Candidates& c) { return c.scan_id() == 1; });
   ASSERT_TRUE(decided);
   ASSERT_EQ(decided->status().code(), msg::Status_Constants::OK);
-  const auto withdrawn = [](const msg::Candidates& c) { return c.status().code() == msg::Status_Constants::STALE_INPUT; };
-  cell.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "ghost", 1);   // no such candidate
-  cell.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "top", 7);     // another scan
+  const auto withdrawn = [](const msg::Candidates& c) {
+    return c.status().code() == msg::Status_Constants::STALE_INPUT;
+  };
+  cell.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "ghost", 1);       // no such candidate
+  cell.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "top", 7);         // another scan
   cell.PublishEvent(msg::CellEvent_Constants::GRASP_FAILED, "top\n\x1b[2J", 1);  // control bytes in the id
   EXPECT_FALSE(cell.candidates().WaitFor(withdrawn, 500ms)) << "a mismatched event withdrew the ranking";
   cell.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "top", 1);

@@ -107,4 +107,62 @@ TEST(PcdIoTest, TruncatedOrForeignFilesAreRefusedByName) {
 }
 
 }  // namespace
+// A file's text, the header lines given, the body appended as raw bytes.
+void WriteFile(const std::filesystem::path& path, const std::string& header, const std::string& body = "") {
+  std::ofstream out(path, std::ios::binary);
+  out << header;
+  out.write(body.data(), static_cast<std::streamsize>(body.size()));
+}
+
+// Refused with a message naming the file and containing `part`, before PCL reads it.
+void ExpectRefused(const std::filesystem::path& path, const std::string& part) {
+  try {
+    ReadPcdFile(path);
+    ADD_FAILURE() << "accepted; expected \"" << part << "\"";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(PcdIoTest, HostileHeadersAreRefusedBeforePclReadsThem) {
+  const auto path = Temp("hostile");
+  const std::string fields = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  // One point, binary_compressed, both size words 0: PCL reads out of bounds (SIGSEGV).
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary_compressed\n", std::string(8, '\0'));
+  ExpectRefused(path, "compressed body of 0 bytes");
+  // The compressed size is right but the uncompressed one is not the points' bytes.
+  std::string sizes(8, '\0');
+  sizes[0] = 4;
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary_compressed\n", sizes + "abcd");
+  ExpectRefused(path, "uncompressed size 0 is not 1 points × 12 bytes");
+  // A 4th field with COUNT 2^30: point_step wraps in 32 bits, PCL spins for days.
+  WriteFile(path,
+            "VERSION 0.7\nFIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1073741824\nWIDTH 2\nHEIGHT 1\n"
+            "DATA binary\n",
+            std::string(64, '\0'));
+  ExpectRefused(path, "COUNT 1073741824 is not a whole number within [0, 64]");
+  // 170 bytes of ASCII that announce 2112 points of a million values: 8 GB resident.
+  WriteFile(path, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2112\nHEIGHT 1\nDATA ascii\n",
+            "1 2 3\n");
+  ExpectRefused(path, "truncated: 6 bytes of text cannot hold 2112 points of 3 values");
+  WriteFile(path,
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1000000 1\nWIDTH 2112\nHEIGHT 1\n"
+            "DATA ascii\n1 2 3\n");
+  ExpectRefused(path, "COUNT 1000000");
+  // Beyond the limits, and inconsistent.
+  WriteFile(path, fields + "WIDTH 65536\nHEIGHT 65536\nDATA binary\n");
+  ExpectRefused(path, "4294967296 points, more than 16000000");
+  WriteFile(path, fields + "WIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n4 5 6\n");
+  ExpectRefused(path, "POINTS 3 is not WIDTH × HEIGHT = 2");
+  WriteFile(path, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n");
+  ExpectRefused(path, "SIZE 3 is not 1, 2, 4 or 8");
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nDATA lzma\n");
+  ExpectRefused(path, "DATA \"lzma\"");
+  // A sound ASCII file still reads.
+  WriteFile(path, fields + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_EQ(ReadPcdFile(path).points.size(), 2u);
+  std::filesystem::remove(path);
+}
+
 }  // namespace pilesafe

@@ -108,7 +108,7 @@ TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
                                {"\"B3\"", "shape.box.size", "not a finite number"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "surface": "velvet")")), {"\"B3\"", "velvet"}));
   EXPECT_TRUE(ThrowsInputError(parse(R"({"contact_tolerance": -1})"), {"scene.json", "contact_tolerance"}));
-  EXPECT_TRUE(ThrowsInputError(parse("{not json"), {"scene.json", "not a valid scene"}));
+  EXPECT_TRUE(ThrowsInputError(parse("{not json"), {"scene.json", "not valid JSON at byte 3"}));
   const std::string two = R"({"objects": [
       {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}},
       {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]})";
@@ -162,6 +162,25 @@ TEST(SceneIoTest, BadPoseCovariancesAreRejectedByName) {
                                {"\"B3\"", "not positive semi-definite"}));
   EXPECT_TRUE(
       ThrowsInputError(parse(CovarianceJson({{0, "\"NaN\""}})), {"\"B3\"", "pose_covariance", "not a finite number"}));
+}
+
+TEST(SceneIoTest, DuplicateKeysAndDeepNestingAreRefusedByName) {
+  const auto parse = [](const std::string& json) { return [json] { ParseSceneJson(json, "scene.json"); }; };
+  const std::string object =
+      R"({"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}})";
+  // Protobuf's parser would concatenate the two lists, and keep the last name.
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [)" + object + R"(], "objects": [)" + object + "]}"),
+                               {"scene.json", "key \"objects\" appears twice in the top-level object"}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"name": "a", "name": "b"})"), {"scene.json", "\"name\" appears twice"}));
+  EXPECT_TRUE(
+      ThrowsInputError(parse(R"({"objects": [{"id": "B3", "id": "B4", "shape": {"box": {"size": [1, 1, 1]}}}]})"),
+                       {"\"id\" appears twice in \"objects\""}));
+  // A convex vertex list nested 50 deep: Protobuf's own message names nothing.
+  std::string deep = "0";
+  for (int i = 0; i < 50; ++i) deep = "[" + deep + "]";
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [{"id": "B3", "shape": {"convex": {"vertices": )" + deep + "}}}]}"),
+                               {"scene.json", "nested deeper than 16", "\"objects.shape.convex.vertices\""}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"objects": [)"), {"scene.json", "not valid JSON at byte"}));
 }
 
 TEST(SceneIoTest, TooManyObjectsAreRejected) {
