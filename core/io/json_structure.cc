@@ -60,8 +60,8 @@ class StructureCheck final : public nlohmann::json_sax<nlohmann::json> {
  private:
   void Open() {
     if (++depth_ > max_depth_) {
-      throw InputError(
-          fmt::format("{}: arrays and objects nested deeper than {} in {}", source_, max_depth_, Where(current_.size())));
+      throw InputError(fmt::format("{}: arrays and objects nested deeper than {} in {}", source_, max_depth_,
+                                   Where(current_.size())));
     }
   }
   // The keys that lead to the object `levels` deep ("objects.shape"), array indices left out.

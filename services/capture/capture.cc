@@ -241,6 +241,7 @@ struct CaptureReader::Impl {
   bool salvage = false;
   std::unique_ptr<google::protobuf::io::FileInputStream> input;
   std::int64_t start_time_ns = 0;
+  std::int64_t last_time_ns = 0;
   std::vector<CaptureTopic> topics;
   std::int64_t good = 0;
   std::string damage;
@@ -298,6 +299,19 @@ bool CaptureReader::Next(CapturedSample* sample) {
     return impl_->Bad(fmt::format("{}: record at byte {} names topic {} of {} or has no payload", impl_->source, offset,
                                   record.topic(), impl_->topics.size()));
   }
+  // Receive times lie within the recording: from its start (a listener may stamp a sample a
+  // little before the writer thread writes the header) to kMaxCaptureSpan after it, and no
+  // record more than kMaxReorder before the one it follows.
+  const std::int64_t t = record.receive_time_ns(), start = impl_->start_time_ns;
+  const std::int64_t slack = std::chrono::nanoseconds(kMaxReorder).count();
+  const std::int64_t span = std::chrono::nanoseconds(kMaxCaptureSpan).count();
+  if (t < start - slack || t - start > span || (impl_->good > 0 && t < impl_->last_time_ns - slack)) {
+    return impl_->Bad(
+        fmt::format("{}: record at byte {} has receive time {} ns, outside the recording (start {} ns, "
+                    "previous record {} ns)",
+                    impl_->source, offset, t, start, impl_->last_time_ns));
+  }
+  impl_->last_time_ns = std::max(impl_->last_time_ns, t);
   sample->topic = static_cast<int>(record.topic());
   sample->receive_time_ns = record.receive_time_ns();
   sample->sample.bytes.assign(record.payload().begin(), record.payload().end());

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +14,11 @@
 #include "services/common/raw_sample.h"
 
 namespace pilesafe::services {
+
+/// The longest recording a capture may span, and how far a record's receive time may lie
+/// before the previous record's (listeners on several threads stamp samples).
+inline constexpr std::chrono::hours kMaxCaptureSpan{24 * 30};
+inline constexpr std::chrono::seconds kMaxReorder{1};
 
 /// A topic that captures can hold: its name, DDS type name, IDL text and QoS profile.
 struct CaptureTopic {
@@ -58,6 +64,9 @@ class CaptureReader {
   std::int64_t start_time_ns() const;
   const std::vector<CaptureTopic>& topics() const;
   /// The next sample; false at the end of the file (or, salvaging, at the first bad record).
+  /// A record is bad when it cannot be parsed, names no topic, or its receive time lies
+  /// outside the recording (before its start, more than kMaxCaptureSpan after it, or more than
+  /// kMaxReorder before the previous record).
   /// @throws InputError naming the file, the byte offset of the bad record and how many good
   /// ones precede it, unless salvaging.
   bool Next(CapturedSample* sample);

@@ -4,13 +4,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/util/delimited_message_util.h>
 #include <gtest/gtest.h>
 
 #include "core/io/scene_io.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
+#include "proto/capture.pb.h"
 #include "services/common/convert.h"
 #include "tests/integration/dds_test_helpers.h"
 
@@ -128,6 +132,31 @@ TEST(CaptureTest, TruncatedAndCorruptCapturesSayWhereAndSalvageWhatPrecedes) {
   EXPECT_THROW(services::ReadCapture(file, true), InputError);
   std::filesystem::remove(file);
   EXPECT_THROW(services::ReadCapture(file), InputError);
+}
+
+TEST(CaptureTest, ARecordFromOutsideTheRecordingIsCorrupt) {
+  const auto file = Temp("forged_time");
+  RecordSome(20, file);
+  {  // append a record stamped at INT64_MAX: replay would wait 292 years
+    std::ofstream out(file, std::ios::binary | std::ios::app);
+    google::protobuf::io::OstreamOutputStream stream(&out);
+    proto::CaptureRecord record;
+    record.set_topic(0);
+    record.set_receive_time_ns(std::numeric_limits<std::int64_t>::max());
+    record.set_payload(std::string(8, '\0'));
+    ASSERT_TRUE(google::protobuf::util::SerializeDelimitedToZeroCopyStream(record, &stream));
+  }
+  try {
+    services::ReadCapture(file);
+    ADD_FAILURE() << "a record from outside the recording was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the recording"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("9223372036854775807"), std::string::npos) << e.what();
+  }
+  const services::Capture salvaged = services::ReadCapture(file, /*salvage=*/true);
+  EXPECT_EQ(salvaged.samples.size(), 4u) << "every genuine record is kept";
+  for (const auto& s : salvaged.samples) EXPECT_GE(s.receive_time_ns, salvaged.start_time_ns - 1'000'000'000);
+  std::filesystem::remove(file);
 }
 
 TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
