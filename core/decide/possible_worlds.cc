@@ -168,7 +168,7 @@ std::int64_t CountConsistentWorlds(int n) {
   return count;
 }
 
-WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed) {
+WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed, const Deadline& deadline) {
   CheckProbabilities(p);
   if (samples < 1) throw std::invalid_argument("possible worlds: at least one sample is needed");
   const Variables vars(static_cast<int>(p.rows()));
@@ -178,6 +178,9 @@ WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::vector<char> value(vars.order.size(), 0);
   for (int s = 0; s < samples; ++s) {
+    if (deadline && s >= kMinSamplesBeforeDeadline && s % 16 == 0 && std::chrono::steady_clock::now() > *deadline) {
+      break;
+    }
     double weight = 1.0;
     for (int v = 0; v < vars.size() && weight > 0.0; ++v) {
       // Which values no triple closed by v forbids.
@@ -228,8 +231,8 @@ WorldSummary SummariseHighestWorlds(const Eigen::MatrixXd& p, const std::vector<
   return out;
 }
 
-WorldSummary SummariseWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed) {
-  return p.rows() <= kMaxExactObjects ? EnumerateWorlds(p) : EstimateWorlds(p, samples, seed);
+WorldSummary SummariseWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed, const Deadline& deadline) {
+  return p.rows() <= kMaxExactObjects ? EnumerateWorlds(p) : EstimateWorlds(p, samples, seed, deadline);
 }
 
 }  // namespace pilesafe

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,8 +52,12 @@ std::int64_t CountConsistentWorlds(int n);
 /// from p. A sample that reaches a contradiction gets weight 0. The self-normalised weighted
 /// averages estimate the marginals and p_safe (consistent as samples → ∞; the error against
 /// EnumerateWorlds is measured in the tests and the README).
+/// With a `deadline`, sampling stops early once it has passed and at least
+/// kMinSamplesBeforeDeadline samples are drawn (`worlds` says how many were).
 /// @throws std::invalid_argument when p is not square, samples < 1, or an entry is not finite.
-WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed);
+using Deadline = std::optional<std::chrono::steady_clock::time_point>;
+inline constexpr int kMinSamplesBeforeDeadline = 256;
+WorldSummary EstimateWorlds(const Eigen::MatrixXd& p, int samples, std::uint64_t seed, const Deadline& deadline = {});
 
 /// The thesis' heuristic for many objects: exact enumeration over the `k` objects with the
 /// highest centroids (`heights`, metres) only. Their costs count only each other; the others
@@ -61,6 +67,7 @@ WorldSummary SummariseHighestWorlds(const Eigen::MatrixXd& p, const std::vector<
 
 /// Exact up to kMaxExactObjects, estimated with `samples` beyond.
 inline constexpr int kMaxExactObjects = 6;
-WorldSummary SummariseWorlds(const Eigen::MatrixXd& p, int samples = 100000, std::uint64_t seed = 1);
+WorldSummary SummariseWorlds(const Eigen::MatrixXd& p, int samples = 100000, std::uint64_t seed = 1,
+                             const Deadline& deadline = {});
 
 }  // namespace pilesafe

@@ -114,7 +114,8 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
 namespace {
 
 // The ICSO ranking of a graph whose relations carry the classifier's probabilities.
-std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<double>& heights) {
+std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<double>& heights,
+                                   const Deadline& deadline) {
   std::vector<int> movable, index(graph.ids.size(), -1);
   for (size_t i = 0; i < graph.ids.size(); ++i) {
     if (graph.is_static[i]) continue;
@@ -127,7 +128,7 @@ std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<
   for (const auto& r : graph.supp) {
     if (index[r.a] >= 0 && index[r.b] >= 0) p(index[r.a], index[r.b]) = r.probability;
   }
-  return RankByWorlds(SummariseWorlds(p), movable, heights, graph.ids);
+  return RankByWorlds(SummariseWorlds(p, 100000, 1, deadline), movable, heights, graph.ids);
 }
 
 // The CSO ranking: would_move(a) = every b of a relation (a, b).
@@ -183,6 +184,11 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
   if (!(settings.p_safe_min >= 0.0 && settings.p_safe_min <= 1.0)) {
     throw InputError(fmt::format("decision: p_safe_min {} is not within [0, 1]", settings.p_safe_min));
   }
+  Deadline deadline;
+  if (settings.time_budget.count() > 0.0) {
+    deadline = std::chrono::steady_clock::now() +
+               std::chrono::duration_cast<std::chrono::steady_clock::duration>(settings.time_budget);
+  }
   CandidateRanking out;
   out.mode = graph.mode;
   if (graph.status != StageStatus::kOk) {
@@ -193,7 +199,7 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
   CheckGraph(graph);
   std::vector<double> heights;
   for (const auto& c : graph.centroids_W) heights.push_back(c.z());
-  out.ranking = graph.mode == "icso" ? RankIcso(graph, heights) : RankCso(graph, heights);
+  out.ranking = graph.mode == "icso" ? RankIcso(graph, heights, deadline) : RankCso(graph, heights);
   out.unexplained = graph.unexplained;
   for (auto& ranked : out.ranking) {  // held by something unseen: never safe
     if (std::find(out.unexplained.begin(), out.unexplained.end(), ranked.object) != out.unexplained.end()) {

@@ -115,6 +115,9 @@ struct DecisionSettings {
   static constexpr double kDefaultPSafeMin = 0.9;
   /// A candidate is safe when its p_safe is at least this (docs/design.md, "Safe").
   double p_safe_min = kDefaultPSafeMin;
+  /// Time the decision may take (incomplete detections: the possible-worlds estimate stops
+  /// when it runs out, after a minimum of samples); 0: unbounded.
+  std::chrono::duration<double> time_budget{0.0};
 };
 
 /// Ranks the movable objects of a graph by expected cost. CSO: |would_move|, p_safe 1 or 0.

@@ -168,7 +168,6 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
     if (!(c.decision.time_budget_s > 0.0 && c.decision.time_budget_s <= 3600.0)) {
       fail("decision.time_budget_s", fmt::format("{} is not within (0, 3600] seconds", c.decision.time_budget_s));
     }
-    c.not_yet_effective.push_back("decision.time_budget_s: a decision is not yet bounded in time");
   }
   if (d.has_samples_min()) {
     if (d.samples_min() < 1 || d.samples_min() > 100000) {

@@ -57,7 +57,7 @@ struct ServiceConfig {
     double max_age_s = 10.0;
     double max_future_s = 1.0;
     double p_safe_min = DecisionSettings::kDefaultPSafeMin;
-    double time_budget_s = 2.0;  ///< not yet effective
+    double time_budget_s = 2.0;  ///< DecisionSettings::time_budget
     int samples_min = 16;        ///< not yet effective
   } decision;
   /// Keys that were set but do not change behaviour yet, with why ("decision.samples_min: ...");

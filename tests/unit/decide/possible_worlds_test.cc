@@ -239,4 +239,15 @@ TEST(PossibleWorldsTest, SummariseIsExactUpToSixObjects) {
 }
 
 }  // namespace
+TEST(PossibleWorldsTest, APassedDeadlineStopsTheEstimateAtItsMinimumOfSamples) {
+  const Eigen::MatrixXd p = Eigen::MatrixXd::Constant(12, 12, 0.5);
+  const auto passed = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  const WorldSummary early = EstimateWorlds(p, 100000, 3, passed);
+  EXPECT_EQ(early.worlds, kMinSamplesBeforeDeadline);
+  EXPECT_FALSE(early.exact);
+  const WorldSummary unbounded = EstimateWorlds(p, 1000, 3);
+  EXPECT_EQ(unbounded.worlds, 1000);
+  EXPECT_EQ(EstimateWorlds(p, 100, 3, passed).worlds, 100) << "never more samples than asked for";
+}
+
 }  // namespace pilesafe

@@ -173,6 +173,27 @@ TEST(PipelineTest, SafeMeansPSafeAtLeastTheThreshold) {
   }
 }
 
+// 40 detected objects, every support probability 0.5: the worlds are estimated, and the time
+// budget ends the estimate instead of blocking the decision service for tens of seconds.
+TEST(PipelineTest, TheTimeBudgetBoundsALargeIncompleteDecision) {
+  SupportGraph graph;
+  graph.mode = "icso";
+  constexpr int kObjects = 40;
+  for (int i = 0; i < kObjects; ++i) {
+    graph.ids.push_back("o" + std::to_string(i));
+    graph.is_static.push_back(false);
+    graph.centroids_W.emplace_back(0.0, 0.0, 0.1 * i);
+  }
+  for (int a = 0; a < kObjects; ++a)
+    for (int b = 0; b < kObjects; ++b)
+      if (a != b) graph.supp.push_back({a, b, 0.5, false});
+  // A budget spent at once: the estimate stops at its minimum of samples (possible_worlds_test
+  // counts them) and the ranking still covers every object.
+  const CandidateRanking ranking = RunDecisionStage(graph, {.time_budget = std::chrono::nanoseconds(1)});
+  EXPECT_EQ(ranking.ranking.size(), static_cast<size_t>(kObjects));
+  EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject) << "with every p = 0.5 nothing is 90 % safe";
+}
+
 TEST(PipelineTest, AnUnexplainedObjectIsNeverSafe) {
   SupportGraph graph = RunSupportStage(Stack(), "stack");
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;

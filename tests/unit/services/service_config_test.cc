@@ -36,10 +36,9 @@ TEST(ServiceConfigTest, KeysThatAreNotYetEffectiveAreReportedNotIgnored) {
   EXPECT_EQ(c.refiner.bound_sigma, 2.0);
   EXPECT_EQ(c.decision.time_budget_s, 4.0);
   EXPECT_EQ(c.decision.samples_min, 32);
-  ASSERT_EQ(c.not_yet_effective.size(), 3u);
+  ASSERT_EQ(c.not_yet_effective.size(), 2u);
   EXPECT_EQ(c.not_yet_effective[0].rfind("refiner.bound_sigma:", 0), 0u) << c.not_yet_effective[0];
-  EXPECT_EQ(c.not_yet_effective[1].rfind("decision.time_budget_s:", 0), 0u) << c.not_yet_effective[1];
-  EXPECT_EQ(c.not_yet_effective[2].rfind("decision.samples_min:", 0), 0u) << c.not_yet_effective[2];
+  EXPECT_EQ(c.not_yet_effective[1].rfind("decision.samples_min:", 0), 0u) << c.not_yet_effective[1];
 }
 
 TEST(ServiceConfigTest, BadValuesAreRejectedByName) {
