@@ -231,6 +231,31 @@ struct Outcome {
   int nodes = 0;
 };
 
+// The budget of time and memory (RefineOptions::max_seconds, max_state_bytes).
+class Budget {
+ public:
+  explicit Budget(const RefineOptions& options)
+      : options_(options),
+        deadline_(std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                         std::chrono::duration<double>(options.max_seconds))) {}
+  // Counts a new state; the bytes its vectors and map hold.
+  void Hold(const State& s) {
+    bytes_ += sizeof(State) + s.t_W.size() * sizeof(Eigen::Vector3d) + s.moves.size() * sizeof(int) +
+              s.pairs.size() * (sizeof(PairKey) + sizeof(Penetration) + 4 * sizeof(void*));
+  }
+  // Why the search must stop now, or nullptr.
+  const char* Exhausted() const {
+    if (options_.max_state_bytes > 0 && bytes_ > options_.max_state_bytes) return "memory limit reached";
+    if (options_.max_seconds > 0.0 && std::chrono::steady_clock::now() > deadline_) return "time limit reached";
+    return nullptr;
+  }
+
+ private:
+  const RefineOptions& options_;
+  std::chrono::steady_clock::time_point deadline_;
+  std::size_t bytes_ = 0;
+};
+
 Outcome RunAStar(const Search& search, const State& initial, const RefineOptions& options) {
   struct Node {
     double f, h;
@@ -245,6 +270,8 @@ Outcome RunAStar(const Search& search, const State& initial, const RefineOptions
   const double w = options.heuristic_weight;
   open.push({initial.g + w * initial.total_dop, initial.total_dop, start});
   Outcome out{false, "", initial, 0};
+  Budget budget(options);
+  budget.Hold(initial);
   while (!open.empty()) {
     const Node node = open.top();
     open.pop();
@@ -256,10 +283,15 @@ Outcome RunAStar(const Search& search, const State& initial, const RefineOptions
       out.why = "expanded-node limit reached";
       return out;
     }
+    if (const char* why = budget.Exhausted()) {
+      out.why = why;
+      return out;
+    }
     ++out.nodes;
     for (const auto& action : search.Actions(s)) {
       auto child = std::make_shared<const State>(search.Apply(s, action));
       if (closed.count(search.Key(*child))) continue;
+      budget.Hold(*child);
       open.push({child->g + w * child->total_dop, child->total_dop, child});
     }
   }
@@ -271,6 +303,8 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
   Outcome out{false, "", initial, 0};
   std::set<std::vector<long long>> on_path;
   bool cut_off = false;
+  Budget budget(options);
+  const char* exhausted = nullptr;
   // Depth first; returns true when a goal is found (left in out.result).
   const std::function<bool(const State&)> visit = [&](const State& s) -> bool {
     if (s.pairs.empty()) {
@@ -282,7 +316,7 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
       cut_off = true;
       return false;
     }
-    if (out.nodes >= options.max_nodes) return false;
+    if (out.nodes >= options.max_nodes || (exhausted = budget.Exhausted()) != nullptr) return false;
     ++out.nodes;
     on_path.insert(search.Key(s));
     std::vector<State> children;
@@ -295,7 +329,7 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
     });
     for (const auto& child : children) {
       if (visit(child)) return true;
-      if (out.nodes >= options.max_nodes) break;
+      if (out.nodes >= options.max_nodes || exhausted != nullptr) break;
     }
     on_path.erase(search.Key(s));
     return false;
@@ -305,9 +339,10 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
     out.success = true;
     return out;
   }
-  out.why = out.nodes >= options.max_nodes ? "expanded-node limit reached"
-            : cut_off                      ? "depth limit reached"
-                                           : "every path leads back to a visited state";
+  out.why = exhausted != nullptr             ? exhausted
+            : out.nodes >= options.max_nodes ? "expanded-node limit reached"
+            : cut_off                        ? "depth limit reached"
+                                             : "every path leads back to a visited state";
   return out;
 }
 

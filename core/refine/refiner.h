@@ -24,6 +24,13 @@ struct RefineOptions {
   Algorithm algorithm = Algorithm::kAStar;
   int max_nodes = 5000;  ///< expanded nodes (thesis: 5,000)
   int max_depth = 1000;  ///< depth-limited search only (thesis: 1,000)
+  /// Wall time the search may take, seconds; 0: unbounded. The best state found by then is
+  /// the result (why: "time limit reached").
+  double max_seconds = 0.0;
+  /// A* only (the depth-limited search holds one path): memory its states may hold, bytes
+  /// (estimated from their translations, pairs and moves); 0: unbounded. Why: "memory limit
+  /// reached".
+  std::size_t max_state_bytes = 0;
   /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
   /// Default 10: along a productive path g grows about as h falls, so with w = 1 every
   /// order of the same moves ties and A* spreads over them (eval refine, README).

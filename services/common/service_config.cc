@@ -106,6 +106,14 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
   if (c.refiner.options.max_depth < 1 || c.refiner.options.max_depth > 1'000'000) {
     fail("refiner.max_depth", "must be in [1, 1000000]");
   }
+  c.refiner.options.max_seconds = r.has_max_seconds() ? r.max_seconds() : 5.0;
+  if (!(c.refiner.options.max_seconds > 0.0 && c.refiner.options.max_seconds <= 3600.0)) {
+    fail("refiner.max_seconds", fmt::format("{} is not within (0, 3600] seconds", c.refiner.options.max_seconds));
+  }
+  const std::uint32_t memory_mb = r.has_max_memory_mb() ? r.max_memory_mb() : 512;
+  if (memory_mb < 1 || memory_mb > 65536)
+    fail("refiner.max_memory_mb", fmt::format("{} is not within [1, 65536]", memory_mb));
+  c.refiner.options.max_state_bytes = static_cast<std::size_t>(memory_mb) << 20;
   if (r.has_bound_sigma()) {
     c.refiner.bound_sigma = r.bound_sigma();
     if (!(c.refiner.bound_sigma >= 0.0 && c.refiner.bound_sigma <= 100.0)) {

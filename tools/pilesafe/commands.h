@@ -71,6 +71,8 @@ struct RefineCommandOptions {
   std::string algorithm = "astar";  // astar or dls
   int max_nodes = 5000;
   int max_depth = 1000;
+  double max_seconds = 0.0;        // 0: unbounded
+  int max_memory_mb = 0;           // 0: unbounded
   std::string actions = "escape";  // escape, deepest, or every (the thesis)
   double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
   std::string output;

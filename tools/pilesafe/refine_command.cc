@@ -22,6 +22,8 @@ int RunRefine(const RefineCommandOptions& options) {
       options.algorithm == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
   refine.max_nodes = options.max_nodes;
   refine.max_depth = options.max_depth;
+  refine.max_seconds = options.max_seconds;
+  refine.max_state_bytes = static_cast<std::size_t>(options.max_memory_mb) << 20;
   refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
   refine.heuristic_weight = options.heuristic_weight;
   const RefineResult result = Refine(loaded.polyhedra, loaded.is_static, refine);
@@ -89,6 +91,14 @@ Command RefineCommand() {
                       .target = &o->max_depth,
                       .help = "Depth limit (dls)",
                       .check = {.min = 1, .max = 1'000'000}});
+            args.Add({.names = "--max-seconds",
+                      .target = &o->max_seconds,
+                      .help = "Wall-time limit of the search, seconds (0: none; the services' default is 5)",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--max-memory-mb",
+                      .target = &o->max_memory_mb,
+                      .help = "A*: memory limit of the search's states, MiB (0: none; the services' default is 512)",
+                      .check = {.min = 0, .max = 65536}});
             DeclareSearchOptions(args, &o->actions, &o->heuristic_weight);
             args.Add({.names = "-o,--output", .target = &o->output, .help = "Write the refined scene here"});
             args.Flag("--json", &o->json, kJsonHelp);

@@ -150,6 +150,37 @@ struct Groove {
   }
 };
 
+// A block of 4 × 4 × 4 cubes, each overlapping its neighbours by 5 cm: far too much work for
+// a small budget.
+Case CrowdedBlock() {
+  std::vector<Body> bodies = {kFloor};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) bodies.push_back({Box{{0.5, 0.5, 0.5}}, {0.45 * i, 0.45 * j, 0.25 + 0.45 * k}});
+  return Case(bodies);
+}
+
+TEST_P(RefinerTest, ASpentTimeBudgetEndsTheSearchWithTheBestStateSoFar) {
+  RefineOptions options = GetParam();
+  options.max_seconds = 1e-9;
+  const RefineResult r = CrowdedBlock().Run(options);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.why, "time limit reached");
+  EXPECT_LE(r.nodes, 1);
+  EXPECT_EQ(r.translations_W.size(), 65u);
+}
+
+TEST(RefinerBudgetTest, TheMemoryBudgetEndsTheAStarSearch) {
+  RefineOptions options;
+  options.max_state_bytes = 1 << 20;
+  const RefineResult r = CrowdedBlock().Run(options);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.why, "memory limit reached");
+  EXPECT_LT(r.final_total_dop, r.initial_total_dop) << "the best state found is the result";
+  options.max_state_bytes = 0;  // unbounded: the node limit is what stops it
+  EXPECT_EQ(CrowdedBlock().Run(options, 50).why, "expanded-node limit reached");
+}
+
 TEST(RefinerEscapeTest, TheEscapeLiftsACubeWedgedInAGrooveToWhereItRests) {
   const Groove groove;
   const auto zigzag = groove.scene.Run(Search(Algorithm::kAStar, Actions::kDeepestPair));
