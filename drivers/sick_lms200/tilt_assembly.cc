@@ -25,13 +25,19 @@ int RemoveMixedMeasurements(std::vector<float>* ranges_m, double jump) {
 
 std::vector<Eigen::Vector3f> AssembleSweep(const std::vector<ScanLine>& lines, const TiltGeometry& geometry) {
   std::vector<Eigen::Vector3f> points;
+  if (lines.empty()) return points;
+  const size_t n = lines.front().ranges_m.size();
+  const Eigen::Vector3f no_return = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   for (const auto& line : lines) {
+    if (line.ranges_m.size() != n) {  // not a line of this sweep's variant: a row of no returns
+      points.insert(points.end(), n, no_return);
+      continue;
+    }
     const Eigen::Matrix3d R = Eigen::AngleAxisd(line.tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const size_t n = line.ranges_m.size();
     for (size_t i = 0; i < n; ++i) {
       const float r = line.ranges_m[i];
       if (!std::isfinite(r)) {
-        points.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+        points.push_back(no_return);
         continue;
       }
       // Beam i of n spans the field from the right (−range/2) to the left (+range/2).

@@ -30,7 +30,8 @@ struct ScanLine {
 int RemoveMixedMeasurements(std::vector<float>* ranges_m, double jump = 0.05);
 
 /// The 3-D cloud of a sweep, in S, one row per line (organised: lines × beams; NaN where
-/// there was no return).
+/// there was no return). Every row has the first line's number of beams: a line with another
+/// count (a telegram of another variant, a corrupted count) becomes a row of no returns.
 std::vector<Eigen::Vector3f> AssembleSweep(const std::vector<ScanLine>& lines, const TiltGeometry& geometry);
 
 }  // namespace pilesafe::drivers

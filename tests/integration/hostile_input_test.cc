@@ -9,6 +9,7 @@
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/SupportGraphPubSubTypes.h"
+#include "services/common/health_reporter.h"
 #include "services/common/point_cloud.h"
 #include "services/common/raw_sample.h"
 #include "services/decision/decision_service.h"
@@ -147,6 +148,22 @@ TEST(HostileInputTest, ACloudWhoseSizesWrapIn64BitsIsRefusedBeforeAnyAllocation)
   EXPECT_TRUE(ThrowsInputError([&] { services::FromPointCloud2(cloud); }, {"\"kinect\"", "point_step 4294901761"}));
   cloud.point_step(16);
   EXPECT_TRUE(ThrowsInputError([&] { services::FromPointCloud2(cloud); }, {"65537 × 65536 points, more than"}));
+}
+
+TEST(HostileInputTest, HealthReportsAWorkerStuckOnOneInput) {
+  const auto config = LoopbackConfig(24);
+  services::DdsNode node(config.dds, "test-health");
+  services::HealthReporter health(node, "decision", std::chrono::seconds(10), std::chrono::milliseconds(50));
+  health.Ready();
+  health.Working(9);
+  EXPECT_EQ(health.Snapshot().state(), msg::Health_Constants::OK) << "busy, not yet stuck";
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  const msg::Health stuck = health.Snapshot();
+  EXPECT_EQ(stuck.state(), msg::Health_Constants::DEGRADED);
+  EXPECT_NE(stuck.detail().find("stuck: working on scan 9 for"), std::string::npos) << stuck.detail();
+  health.Answered(9, 120.0, true, "");
+  EXPECT_EQ(health.Snapshot().state(), msg::Health_Constants::OK);
+  EXPECT_EQ(health.Snapshot().interface_version(), msg::Health_Constants::INTERFACE_VERSION);
 }
 
 TEST(HostileInputTest, StringsFromTheWireAreEscapedBeforeTheyAreLogged) {

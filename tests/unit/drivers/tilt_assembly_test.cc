@@ -43,6 +43,17 @@ TEST(TiltAssemblyTest, ASweepOfAWallLiesOnTheWall) {
   EXPECT_LT(ahead_down.z(), ahead_up.z());
 }
 
+TEST(TiltAssemblyTest, ALineWithAnotherBeamCountBecomesARowOfNoReturns) {
+  const TiltGeometry geometry;
+  const std::vector<float> full(361, 2.0f);
+  const std::vector<ScanLine> lines = {{0.0, full}, {0.01, std::vector<float>(5, 2.0f)}, {0.02, {}}, {0.03, full}};
+  const auto points = AssembleSweep(lines, geometry);
+  ASSERT_EQ(points.size(), 4u * 361u) << "every row is as wide as the first";
+  for (size_t i = 361; i < 3 * 361; ++i) EXPECT_TRUE(points[i].array().isNaN().all()) << i;
+  EXPECT_TRUE(points[3 * 361].allFinite());
+  EXPECT_TRUE(AssembleSweep({}, geometry).empty());
+}
+
 TEST(TiltAssemblyTest, MixedMeasurementsBetweenTwoSurfacesAreRemoved) {
   // A box edge at 1 m in front of a wall at 3 m; one beam straddles the edge (2.1 m).
   std::vector<float> ranges = {1.0f, 1.0f, 1.0f, 2.1f, 3.0f, 3.0f, 3.0f, 3.02f, 3.04f};
