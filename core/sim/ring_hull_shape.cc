@@ -86,7 +86,8 @@ btVector3 RingHullShape::localGetSupportingVertexWithoutMargin(const btVector3& 
   int best_k = k;
   double best_m = -std::numeric_limits<double>::infinity();
   for (int step = -1; step <= 1; ++step) {  // tables hold vertex k at index k + 1
-    const double m = d.x() * cos_[static_cast<size_t>(k + step + 1)] + d.y() * sin_[static_cast<size_t>(k + step + 1)];
+    const int index = k + step + 1;
+    const double m = d.x() * cos_[index] + d.y() * sin_[index];
     if (m > best_m) {
       best_m = m;
       best_k = k + step;

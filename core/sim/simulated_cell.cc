@@ -13,7 +13,7 @@
 namespace pilesafe {
 
 SimulatedCell::SimulatedCell(Scene pile, CellOptions options)
-    : scene_(std::move(pile)), options_(std::move(options)), rng_(options_.seed) {
+    : scene_(std::move(pile)), options_(options), rng_(options_.seed) {
   scene_.truth.clear();
   scene_.complete = true;
   if (!(options_.miss_rate >= 0.0 && options_.miss_rate < 1.0)) {
