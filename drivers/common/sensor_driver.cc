@@ -303,6 +303,11 @@ void SensorDriver::Run(std::stop_token stop) {
     } catch (const DeviceError& e) {
       health_.Answered(frames_, 0.0, false, Detail(fmt::format("lost ({})", e.what())));
       Reconnect(stop, e.what());
+    } catch (const std::exception& e) {  // a frame that cannot be made or sent: dropped, never fatal
+      const std::string why = fmt::format("frame dropped: {}", services::EscapeForLog(e.what()));
+      logger_->error("{}: {}", sensor_.name, why);
+      health_.Answered(frames_, 0.0, false, Detail(why));
+      SleepFor(stop, 0.1);
     }
   }
 }
