@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/io/scene_io.h"
+#include "pilesafe_msgs/msg/CellEvent.h"
 #include "services/common/convert.h"
 #include "services/common/dds_node.h"
 #include "services/common/process.h"
@@ -93,6 +94,16 @@ bool WaitMatched(F matched, int count = 1, std::chrono::milliseconds timeout = 1
     std::this_thread::sleep_for(5ms);
   }
   return true;
+}
+
+/// A cell event of `kind` about `object` of scan `scan_id`, stamped now.
+inline pilesafe_msgs::msg::CellEvent CellEventMsg(std::uint8_t kind, const std::string& object, std::uint64_t scan_id) {
+  pilesafe_msgs::msg::CellEvent event;
+  event.header().stamp(services::ToTime(services::Clock::now()));
+  event.kind(kind);
+  event.object_id(object);
+  event.scan_id(scan_id);
+  return event;
 }
 
 inline Scene ReadTestScene(const std::string& name) {

@@ -61,12 +61,7 @@ class Cell {
     ASSERT_TRUE(graphs_.Publish(sample));
   }
   void PublishEvent(std::uint8_t kind, const std::string& object, std::uint64_t scan_id) {
-    msg::CellEvent event;
-    event.header().stamp(services::ToTime(Clock::now()));
-    event.kind(kind);
-    event.object_id(object);
-    event.scan_id(scan_id);
-    ASSERT_TRUE(events_.Publish(event));
+    ASSERT_TRUE(events_.Publish(CellEventMsg(kind, object, scan_id)));
   }
   Inbox<msg::CandidatesPubSubType>& candidates() { return candidates_; }
 

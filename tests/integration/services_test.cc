@@ -68,12 +68,7 @@ class Pipeline {
   }
   void Publish(const msg::DetectedObjects& message) { ASSERT_TRUE(detected_.Publish(message)); }
   void PublishEvent(std::uint8_t kind, const std::string& object, std::uint64_t scan_id) {
-    msg::CellEvent event;
-    event.header().stamp(services::ToTime(Clock::now()));
-    event.kind(kind);
-    event.object_id(object);
-    event.scan_id(scan_id);
-    ASSERT_TRUE(events_.Publish(event));
+    ASSERT_TRUE(events_.Publish(CellEventMsg(kind, object, scan_id)));
   }
   /// The candidates for `scan_id` (the first that arrives), or nullopt after 10 s.
   std::optional<msg::Candidates> CandidatesFor(std::uint64_t scan_id) {

@@ -79,12 +79,21 @@ TEST(PipelineTest, InvalidAndIncompleteScenesGetTheirStatusAndReason) {
   EXPECT_TRUE(ranking.ranking.empty());
 }
 
-TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
+// The stack as an incomplete detection, analysed by a classifier that says lower objects
+// support higher ones.
+SupportGraph IncompleteStackGraph() {
   Scene incomplete = Stack();
   incomplete.complete = false;
   const SupportClassifier classifier = test::LowerSupportsHigherClassifier();
   const std::vector<Eigen::Vector3f> cloud = {{0.0f, 0.0f, 0.0f}};
-  const SupportGraph graph = RunSupportStage(incomplete, "scan 5", {&classifier, &cloud});
+  return RunSupportStage(incomplete, "scan 5", {&classifier, &cloud});
+}
+
+TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
+  Scene incomplete = Stack();
+  incomplete.complete = false;
+  const SupportClassifier classifier = test::LowerSupportsHigherClassifier();
+  const SupportGraph graph = IncompleteStackGraph();
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
   EXPECT_EQ(graph.mode, "icso");
   EXPECT_EQ(graph.supp.size(), 6u);  // 3 movable objects, every ordered pair
@@ -152,11 +161,7 @@ TEST(PipelineTest, TheGraphCarriesTheObjectsTheArmNeeds) {
 }
 
 TEST(PipelineTest, SafeMeansPSafeAtLeastTheThreshold) {
-  Scene incomplete = Stack();
-  incomplete.complete = false;
-  const SupportClassifier classifier = test::LowerSupportsHigherClassifier();
-  const std::vector<Eigen::Vector3f> cloud = {{0.0f, 0.0f, 0.0f}};
-  const SupportGraph graph = RunSupportStage(incomplete, "scan 5", {&classifier, &cloud});
+  const SupportGraph graph = IncompleteStackGraph();
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
   const double best = RunDecisionStage(graph, {.p_safe_min = 0.0}).ranking.front().p_safe;
   ASSERT_GT(best, 0.0);
