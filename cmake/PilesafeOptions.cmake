@@ -5,10 +5,28 @@ if(PILESAFE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${PILESAFE_CCACHE})
 endif()
 
-# pilesafe_target_defaults(<target>): warnings and the include root for our own sources.
+# The version every program reports (--version, the start-up log line, Health): the
+# project's version, with `git describe` of the tree when it is a git checkout. Taken at
+# configure time: reconfigure to refresh it.
+set(PILESAFE_VERSION_STRING ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE pilesafe_describe OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                  RESULT_VARIABLE pilesafe_describe_result)
+  if(pilesafe_describe_result EQUAL 0 AND pilesafe_describe)
+    set(PILESAFE_VERSION_STRING "${PROJECT_VERSION} (${pilesafe_describe})")
+  endif()
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/pilesafe_version.h.in ${PROJECT_BINARY_DIR}/generated/pilesafe_version.h)
+
+# pilesafe_target_defaults(<target>): warnings and the include roots for our own sources and
+# the generated version header.
 function(pilesafe_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
-  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 endfunction()
 
 # pilesafe_module(<name> SOURCES ... [PUBLIC_LINKS ...] [PRIVATE_LINKS ...])

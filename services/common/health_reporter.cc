@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "services/common/convert.h"
+#include "services/common/process.h"
 
 namespace pilesafe::services {
 
@@ -17,6 +18,7 @@ HealthReporter::HealthReporter(DdsNode& node, std::string service, std::chrono::
   health_.state(msg::Health_Constants::STARTING);
   health_.header().frame_id("world");
   health_.interface_version(msg::Health_Constants::INTERFACE_VERSION);
+  health_.software_version(Version());
   thread_ = std::jthread([this](std::stop_token stop) {
     std::mutex wait_mutex;
     std::unique_lock lock(wait_mutex);

@@ -1,5 +1,7 @@
 #include "services/common/process.h"
 
+#include "pilesafe_version.h"
+
 #include <csignal>
 #include <cstdio>
 #include <string_view>
@@ -7,6 +9,8 @@
 #include <spdlog/sinks/stdout_sinks.h>
 
 namespace pilesafe::services {
+
+const char* Version() { return kVersion; }
 
 std::shared_ptr<spdlog::logger> MakeLogger(const std::string& name, const std::string& level) {
   auto logger = spdlog::get(name);
@@ -55,7 +59,8 @@ std::string ParseCommandLine(int argc, char** argv, const std::string& name, con
                  "%s\n\nUsage: %s --config FILE\n\n"
                  "  --config FILE  JSON service config (keys: idl/proto/config.proto; example:\n"
                  "                 deploy/config/pilesafed.json); unknown keys are an error\n"
-                 "  --help         this text\n\n"
+                 "  --help         this text\n"
+                 "  --version      the version\n\n"
                  "Logs go to stderr. Stops cleanly on SIGINT or SIGTERM.\n"
                  "Exit codes: 0 stopped by a signal, 1 runtime failure (DDS), 2 bad command line or config.\n",
                  description.c_str(), name.c_str());
@@ -65,6 +70,11 @@ std::string ParseCommandLine(int argc, char** argv, const std::string& name, con
     const std::string_view arg = argv[i];
     if (arg == "--help" || arg == "-h") {
       usage(stdout);
+      *exit_code = kExitOk;
+      return {};
+    }
+    if (arg == "--version") {
+      std::printf("%s %s\n", name.c_str(), kVersion);
       *exit_code = kExitOk;
       return {};
     }

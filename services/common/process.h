@@ -17,6 +17,9 @@ inline constexpr int kExitOk = 0;         ///< stopped by SIGINT or SIGTERM
 inline constexpr int kExitFailure = 1;    ///< DDS or another runtime failure: restarting may help
 inline constexpr int kExitBadConfig = 2;  ///< bad command line or config: restarting will not help
 
+/// The version of this build ("0.1.0 (g1234abc)"): what --version prints and Health carries.
+const char* Version();
+
 /// A logger writing one line per event to stderr: time, level, service, message.
 std::shared_ptr<spdlog::logger> MakeLogger(const std::string& name, const std::string& level);
 
@@ -28,7 +31,8 @@ int WaitForShutdownSignal();
 /// The same, giving up after `timeout_s` seconds: returns 0 then.
 int WaitForShutdownSignal(double timeout_s);
 
-/// Parses the command line; on --help prints usage and returns kExitOk through `exit_code`.
+/// Parses the command line; on --help prints usage, on --version the version, and returns
+/// kExitOk through `exit_code`.
 /// Returns the config path, or empty with `exit_code` set.
 std::string ParseCommandLine(int argc, char** argv, const std::string& name, const std::string& description,
                              int* exit_code);
@@ -56,8 +60,8 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
   logger->set_level(spdlog::level::from_str(config.log_level));
   try {
     auto running = run(config, logger);
-    logger->info("running on DDS domain {} with profile {} ({})", config.dds.domain_id, config.dds.participant_profile,
-                 config.dds.qos_file);
+    logger->info("{} {} running on DDS domain {} with profile {} ({})", name, Version(), config.dds.domain_id,
+                 config.dds.participant_profile, config.dds.qos_file);
     const int signal = WaitForShutdownSignal();
     logger->info("signal {} received, stopping", signal);
   } catch (const InputError& e) {

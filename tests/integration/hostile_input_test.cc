@@ -159,6 +159,7 @@ TEST(HostileInputTest, HealthReportsAWorkerStuckOnOneInput) {
   health.Answered(9, 120.0, true, "");
   EXPECT_EQ(health.Snapshot().state(), msg::Health_Constants::OK);
   EXPECT_EQ(health.Snapshot().interface_version(), msg::Health_Constants::INTERFACE_VERSION);
+  EXPECT_EQ(health.Snapshot().software_version(), services::Version());
 }
 
 TEST(HostileInputTest, StringsFromTheWireAreEscapedBeforeTheyAreLogged) {

@@ -159,6 +159,22 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
   EXPECT_EQ(help.Wait(5s), std::optional<int>(services::kExitOk));
 }
 
+TEST_F(ProcessTest, EveryProgramSaysItsVersion) {
+  for (const char* program :
+       {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-driver-kinect",
+        "pilesafe-driver-sr4000", "pilesafe-driver-fotonic", "pilesafe-driver-sick-lms200"}) {
+    SCOPED_TRACE(program);
+    const std::string name = program;
+    const std::string binary = name.starts_with("pilesafe-driver")
+                                   ? std::string(PILESAFE_BINARY_DIR) + "/drivers/" + name
+                                   : ServiceBinary(name);
+    Child child({binary, "--version"}, dir_ / "log.txt", dir_ / "version.txt");
+    EXPECT_EQ(child.Wait(5s), std::optional<int>(services::kExitOk));
+    EXPECT_EQ(Slurp(dir_ / "version.txt"), name + " " + services::Version() + "\n");
+  }
+  EXPECT_EQ(std::string(services::Version()).rfind("0.1.0", 0), 0u) << services::Version();
+}
+
 // Over UDP (loopback): with shared memory, Fast DDS 2.9 may never deliver to a restarted
 // process (see deploy/dds/pilesafe_qos.xml).
 TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidates) {

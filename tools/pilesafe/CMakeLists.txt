@@ -20,7 +20,6 @@ add_executable(pilesafe
   eval_decide_command.cc
   capture_commands.cc)
 pilesafe_target_defaults(pilesafe)
-target_compile_definitions(pilesafe PRIVATE PILESAFE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::pcd pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
   pilesafe::pipeline pilesafe::services pilesafe::learn pilesafe::capture

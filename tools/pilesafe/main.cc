@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/common/input_error.h"
+#include "pilesafe_version.h"
 #include "tools/pilesafe/commands.h"
 
 namespace {
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
       "pilesafe: which object can a robot take out of a pile without bringing the rest down.\n"
       "World frame: right-handed, z up; SI units (metres, kilograms, seconds, radians)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pilesafe " PILESAFE_VERSION);
+  app.set_version_flag("--version", std::string("pilesafe ") + pilesafe::kVersion);
 
   const std::vector<Command> commands = Commands();
   std::map<std::string, CLI::App*> groups;

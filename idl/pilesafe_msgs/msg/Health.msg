@@ -14,3 +14,4 @@ uint64 published
 uint64 rejected
 string detail
 uint16 interface_version
+string software_version
