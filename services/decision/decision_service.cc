@@ -19,6 +19,8 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
       writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
       gate_(std::chrono::duration<double>(config.decision.max_age_s),
             std::chrono::duration<double>(config.decision.max_future_s)),
+      max_future_(
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.decision.max_future_s))),
       settings_{.p_safe_min = config.decision.p_safe_min,
                 .time_budget = std::chrono::duration<double>(config.decision.time_budget_s)},
       stage_(std::move(stage)),
@@ -47,7 +49,13 @@ void DecisionService::Process(msg::SupportGraph&& message) {
   ScanGate::Result admitted;
   {
     std::lock_guard lock(mutex_);
-    admitted = gate_.Admit(message.scan_id(), FromTime(message.header().stamp()), Clock::now());
+    const Clock::time_point stamp = FromTime(message.header().stamp());
+    if (rescan_after_ && stamp <= *rescan_after_) {
+      admitted = {ScanGate::Verdict::kTooOld,
+                  fmt::format("{} was taken before the rescan the arm requested; waiting for a newer scan", scan)};
+    } else {
+      admitted = gate_.Admit(message.scan_id(), stamp, Clock::now());
+    }
   }
   if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -93,11 +101,24 @@ void DecisionService::Process(msg::SupportGraph&& message) {
 }
 
 void DecisionService::OnCellEvent(const msg::CellEvent& event) {
+  std::lock_guard lock(mutex_);
+  if (event.kind() == msg::CellEvent_Constants::RESCAN_REQUESTED) {
+    const Clock::time_point requested = FromTime(event.header().stamp());
+    if (requested > Clock::now() + max_future_) {
+      logger_->warn("rescan request stamped in the future ignored");
+      return;
+    }
+    rescan_after_ = std::max(rescan_after_.value_or(requested), requested);
+    logger_->info("rescan requested: the ranking is withdrawn until a scan stamped after the request");
+    if (last_ && !last_->ranking().empty()) {
+      Withdraw(fmt::format("{}: rescan requested", ScanName(last_->scan_id())));
+    }
+    return;
+  }
   if (event.kind() != msg::CellEvent_Constants::OBJECT_REMOVED &&
       event.kind() != msg::CellEvent_Constants::GRASP_FAILED) {
     return;
   }
-  std::lock_guard lock(mutex_);
   // Only an event about the ranking in force withdraws it: its scan, and one of its candidates.
   const auto refers_to_latest = [&] {
     if (!last_ || event.scan_id() != last_->scan_id() || last_->ranking().empty()) return false;
@@ -116,6 +137,10 @@ void DecisionService::OnCellEvent(const msg::CellEvent& event) {
   const std::string reason = fmt::format("{}: the arm {} \"{}\"; the pile has changed, waiting for a new scan",
                                          ScanName(last_->scan_id()), what, event.object_id());
   logger_->info("{}", EscapeForLog(reason));
+  Withdraw(reason);
+}
+
+void DecisionService::Withdraw(const std::string& reason) {
   msg::Candidates withdrawn = ToCandidatesMsg({.status = StageStatus::kStale, .reason = reason, .mode = last_->mode()},
                                               {}, last_->header(), last_->scan_id());
   withdrawn.decision_id(++decisions_);

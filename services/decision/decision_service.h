@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -36,6 +37,9 @@ namespace pilesafe::services {
 ///   naming that ranking's scan, replaces it with STALE_INPUT: the pile has changed. An event
 ///   that names another scan or an object the ranking does not list is logged, counted and
 ///   withdraws nothing.
+/// - RESCAN_REQUESTED withdraws the latest ranking ("rescan requested"); scans stamped up to
+///   the request's stamp are answered STALE_INPUT, and the next ranking is of a scan taken
+///   after it.
 /// Destroy it before `node`.
 class DecisionService {
  public:
@@ -54,12 +58,16 @@ class DecisionService {
   void Process(pilesafe_msgs::msg::SupportGraph&& graph);
   void OnCellEvent(const pilesafe_msgs::msg::CellEvent& event);
   void Publish(pilesafe_msgs::msg::Candidates&& candidates);
+  /// Replaces the latest ranking with STALE_INPUT and `reason`. @pre mutex_ held, last_ set.
+  void Withdraw(const std::string& reason);
 
   std::shared_ptr<spdlog::logger> logger_;
   HealthReporter health_;
   Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
   std::mutex mutex_;  // gate_, last_, decisions_, unmatched_events_: held briefly, never during a decision
   ScanGate gate_;
+  std::chrono::system_clock::duration max_future_;
+  std::optional<std::chrono::system_clock::time_point> rescan_after_;  ///< scans stamped up to here are stale
   DecisionSettings settings_;
   Stage stage_;
   std::optional<pilesafe_msgs::msg::Candidates> last_;

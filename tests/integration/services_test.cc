@@ -414,6 +414,30 @@ TEST(ServicesTest, AScanStampedFarInTheFutureIsRefusedAndDoesNotSilenceTheCell) 
   EXPECT_EQ(next->status().code(), msg::Status_Constants::OK) << next->status().reason();
 }
 
+TEST(ServicesTest, ARescanRequestWithdrawsTheRankingUntilANewerScan) {
+  Pipeline pipeline(25);
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  const auto t0 = Clock::now();
+  pipeline.Publish(scene, 1, t0 - std::chrono::seconds(3));
+  ASSERT_TRUE(pipeline.CandidatesFor(1));
+  pipeline.PublishEvent(msg::CellEvent_Constants::RESCAN_REQUESTED, "", 1);
+  const auto withdrawn = pipeline.candidates().WaitFor([](const msg::Candidates& c) {
+    return c.scan_id() == 1 && c.status().code() == msg::Status_Constants::STALE_INPUT;
+  });
+  ASSERT_TRUE(withdrawn);
+  EXPECT_NE(withdrawn->status().reason().find("rescan requested"), std::string::npos) << withdrawn->status().reason();
+  // A scan taken before the request is stale; the first one taken after it is ranked.
+  pipeline.Publish(scene, 2, t0 - std::chrono::seconds(2));
+  const auto before = pipeline.CandidatesFor(2);
+  ASSERT_TRUE(before);
+  EXPECT_EQ(before->status().code(), msg::Status_Constants::STALE_INPUT);
+  EXPECT_NE(before->status().reason().find("before the rescan"), std::string::npos) << before->status().reason();
+  pipeline.Publish(scene, 3);
+  const auto after = pipeline.CandidatesFor(3);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->status().code(), msg::Status_Constants::OK) << after->status().reason();
+}
+
 TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
   Pipeline pipeline(10);
   pipeline.Publish(ReadTestScene("stack_of_three.json"), 4);
