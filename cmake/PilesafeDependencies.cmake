@@ -1,5 +1,5 @@
 # Every dependency comes from a Debian 12 package; cmake/setup.sh installs them.
-# ../shared/NOTES-deps.md explains the odd ones (Bullet via pkg-config).
+# Bullet is found through pkg-config: its CMake config in Debian 12 is broken (a relative include dir, a library it does not ship).
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)

@@ -29,7 +29,7 @@ struct Contact {
 
 /// The contact between two convex polyhedra in the world frame (thesis Algorithm 5.1), or
 /// std::nullopt when they are not in contact: their gap or their penetration exceeds
-/// `tolerance` (metres, the contact tolerance ε of DESIGN.md), or they meet only
+/// `tolerance` (metres, the contact tolerance ε of docs/design.md), or they meet only
 /// vertex-on-vertex or vertex-on-edge, which the thesis drops as unstable.
 ///
 /// The separating plane is the one of the SAT axis of least overlap (CalcSeparation),

@@ -21,7 +21,7 @@ struct Pose {
 };
 
 /// The rotation of roll, then pitch, then yaw (radians) about the fixed x, y, z axes
-/// (DESIGN.md's Euler convention): Rz(yaw)·Ry(pitch)·Rx(roll).
+/// (docs/design.md's Euler convention): Rz(yaw)·Ry(pitch)·Rx(roll).
 inline Eigen::Quaterniond RollPitchYaw(double roll, double pitch, double yaw) {
   return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());

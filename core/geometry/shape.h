@@ -8,7 +8,7 @@
 
 namespace pilesafe {
 
-/// Shapes are defined in their own frame B, centred on their centroid (DESIGN.md). Metres.
+/// Shapes are defined in their own frame B, centred on their centroid (docs/design.md). Metres.
 
 /// A box with full edge lengths `size` along B's x, y and z axes.
 struct Box {
@@ -59,7 +59,7 @@ std::string ShapeKindName(const Shape& shape);
 void ValidateShape(const Shape& shape);
 
 /// The points whose convex hull is the shape, in B. For the parametric shapes these
-/// are exactly the vertices of DESIGN.md, ring by ring from the top (z = +height/2) down,
+/// are exactly the vertices of docs/design.md, ring by ring from the top (z = +height/2) down,
 /// each ring counter-clockwise about +z; a box is two rings of four corners.
 /// @pre ValidateShape(shape) passes.
 std::vector<Eigen::Vector3d> ShapePoints(const Shape& shape);

@@ -36,7 +36,7 @@ struct PileSample {
 /// Training pairs from one complete, resting pile as the thesis built them (§5.5): `subsets`
 /// incomplete detections of `detected` objects drawn from the visible layer of `scan` (a
 /// scan of `pile` taken from X_WS), both ordered pairs of each, labelled with the cascade of
-/// the complete pile (Y ∈ would_move(X), DESIGN.md), features from the whole scan.
+/// the complete pile (Y ∈ would_move(X), docs/design.md), features from the whole scan.
 /// @throws InputError when the pile is inconsistent (names the object), or has fewer visible
 /// objects than `detected`.
 std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, const Pose& X_WS,

@@ -16,7 +16,7 @@
 #include "core/refine/refiner.h"
 #include "core/scene/scene.h"
 
-/// The stages of the services (DESIGN.md, "The pipeline") as plain functions on core types:
+/// The stages of the services (docs/design.md, "The pipeline") as plain functions on core types:
 /// the services convert messages and call these, `pilesafe unload` and the benchmarks call
 /// them directly. Each stage either produces its output or a status that says why not; the
 /// status travels down the pipeline with the scan id.
@@ -87,7 +87,7 @@ struct IcsoInputs {
   const std::vector<Eigen::Vector3f>* cloud_W = nullptr;  ///< the detection's scan, world frame
 };
 
-/// How the complete-set (CSO) analysis departs from DESIGN.md's statics: experiments, none
+/// How the complete-set (CSO) analysis departs from docs/design.md's statics: experiments, none
 /// by default.
 struct CsoSettings {
   bool wall_friction = false;  ///< SupportOptions::wall_friction

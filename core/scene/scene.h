@@ -55,7 +55,7 @@ struct Scene {
 
   std::string name;
   double friction_max = kDefaultFrictionMax;
-  double contact_tolerance = kDefaultContactTolerance;  ///< ε of DESIGN.md, metres
+  double contact_tolerance = kDefaultContactTolerance;  ///< ε of docs/design.md, metres
   bool complete = true;                                 ///< the objects are the whole pile (CSO) or a detection (ICSO)
   std::vector<SceneObject> objects;
   std::string points;              ///< path of a point cloud, or empty

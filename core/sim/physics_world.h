@@ -16,7 +16,7 @@ struct PhysicsOptions {
   /// Bullet's collision margin, metres (Bullet's default is 4 cm). Hulls are shrunk by it
   /// and boxes carry it inside, so faces are exact and only edges and corners end rounded
   /// by it: a box corner then stands out of Bullet's shape by (√3 − 1)·margin, 0.7 mm here,
-  /// within DESIGN.md's ε/2 for settled piles.
+  /// within docs/design.md's ε/2 for settled piles.
   double margin = 0.001;
   /// Coulomb coefficient of every body when the scene gives none. Bullet multiplies the two
   /// bodies' values, so each gets √μ to make every pair's combined coefficient μ. Bullet's

@@ -16,7 +16,7 @@
 namespace pilesafe {
 
 struct SupportOptions {
-  double contact_tolerance = 0.002;  ///< ε of DESIGN.md, metres
+  double contact_tolerance = 0.002;  ///< ε of docs/design.md, metres
   double friction_max = 0.8;         ///< μ of every contact's Coulomb cone
   /// How far the cascade looks for joint equilibrium. 0: each object alone, every other
   /// object held where it is with unbounded forces (thesis Algorithm 5.2). k ≥ 1: an object
@@ -28,7 +28,7 @@ struct SupportOptions {
   /// the cascade asks an object that could rest before the removal with friction up to
   /// friction_margin·μ on its contacts with movable objects (μ on static ones) to rest with
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
-  /// Chosen on generated piles against the removal oracle (README).
+  /// Chosen on generated piles against the removal oracle (docs/evaluation/results.md).
   double friction_margin = 0.5;
   /// Friction on a steep contact needs a squeeze, and a squeeze needs a load that presses
   /// the two objects together; when a removal takes away what an object rested on, nothing
@@ -36,9 +36,9 @@ struct SupportOptions {
   /// cascade also asks an object that could rest before the removal with contacts whose
   /// |n_z| is below this (planes within asin(steep_normal_only) of vertical) carrying normal
   /// force only to rest that way after it. At most kVerticalPlaneBound: no such rule.
-  /// Chosen on generated piles against the removal oracle (README).
+  /// Chosen on generated piles against the removal oracle (docs/evaluation/results.md).
   double steep_normal_only = 0.2;
-  /// The thesis' model instead of DESIGN.md's: each contact pushes at one point, the centroid
+  /// The thesis' model instead of docs/design.md's: each contact pushes at one point, the centroid
   /// of its point-set, so no contact resists twisting (for comparison; off by default).
   bool single_point_of_action = false;
   /// In a joint equilibrium, a movable object outside the neighbourhood (not held by an
@@ -46,7 +46,7 @@ struct SupportOptions {
   /// every object above it (ACT, transitively, with nothing removed: an over-estimate once
   /// objects above it are gone). False: such objects push without bound, as
   /// if held. Off by default: on generated piles it lowered no dangerous rate and cost
-  /// precision and time (README, *The clamps*); a lever can press harder than the weight
+  /// precision and time (docs/evaluation/results.md, *The clamps*); a lever can press harder than the weight
   /// it carries.
   bool bound_outside_pushes = false;
   /// A clamp: an object left on an edge or a point by a removal, which the statics lets the
@@ -55,7 +55,7 @@ struct SupportOptions {
   /// could rest alone before the removal without pushes from movable objects above it (ACT)
   /// to rest that way after it. The price is a lever: a load on an object's far side can
   /// truly hold it (tests/data/plank_levered_by_heavy_stack.json). Chosen on generated
-  /// piles against the removal oracle (README).
+  /// piles against the removal oracle (docs/evaluation/results.md).
   bool unpressed_rest = true;
   /// A wedge: an object left between the near-vertical sides of its neighbours, held by
   /// normal forces whose small upward part the held neighbours make as large as its weight
@@ -63,13 +63,13 @@ struct SupportOptions {
   /// neighbours give way and it slides down. So where the steep rule makes a contact carry
   /// normal force only, its push is also taken as horizontal: it carries no weight. Only
   /// with steep_normal_only > kVerticalPlaneBound. Checked on generated piles against the
-  /// removal oracle (README).
+  /// removal oracle (docs/evaluation/results.md).
   bool level_steep_pushes = true;
   /// Friction on the (near-)vertical planes of contacts with static objects, such as the
-  /// container's walls, where DESIGN.md's model gives normal force only. Proposition 5.1
+  /// container's walls, where docs/design.md's model gives normal force only. Proposition 5.1
   /// leaves ACT unidentified on such a plane, but a static object's side is known: it
-  /// acts, it is never supported. Off by default (DESIGN.md's model); an experiment on the
-  /// piles that model refuses (README).
+  /// acts, it is never supported. Off by default (docs/design.md's model); an experiment on the
+  /// piles that model refuses (docs/evaluation/results.md).
   bool wall_friction = false;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
@@ -87,7 +87,7 @@ struct Inconsistency {
   std::string reason;
 };
 
-/// Support analysis of a complete set of objects (thesis §5.2) under DESIGN.md's statics
+/// Support analysis of a complete set of objects (thesis §5.2) under docs/design.md's statics
 /// model: uniform density, forces at the vertices of each contact polygon or segment (or at
 /// its point) inside Coulomb cones of μ = friction_max, pushing only, normal-only on
 /// (near-)vertical planes (|n_z| < kVerticalPlaneBound). Static objects never move. The

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   pilesafe's DDS transports and QoS (Fast DDS 2.9 XML profiles), read by every service, driver
-  and tool through the `dds.qos_file` key of its config (DESIGN.md, "DDS").
+  and tool through the `dds.qos_file` key of its config (docs/design.md, "DDS").
 
   Participants:
     pilesafe_cell      shared memory + UDPv4 on every interface (the deployed cell: the arm

@@ -64,7 +64,7 @@ class GuardedPubSubType : public Base {
 };
 }  // namespace internal
 
-/// Topic names of DESIGN.md, "DDS".
+/// Topic names of docs/design.md, "DDS".
 namespace topics {
 inline constexpr const char* kDetected = "rt/pilesafe/objects/detected";
 inline constexpr const char* kRefined = "rt/pilesafe/objects/refined";

@@ -23,7 +23,7 @@ namespace pilesafe::services {
 /// support/graph → decision/candidates (reliable, transient-local, keep-last 1): the movable
 /// objects ranked by expected cost, best first, for the scan the graph was computed from.
 ///
-/// Safety rules (DESIGN.md, "DDS"):
+/// Safety rules (docs/design.md, "DDS"):
 /// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT, one stamped more
 ///   than decision.max_future_s ahead of this clock INVALID_INPUT (and it is not adopted);
 /// - a candidate is safe when its p_safe ≥ decision.p_safe_min; NO_SAFE_OBJECT when none is;

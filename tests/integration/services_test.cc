@@ -1,5 +1,5 @@
 // The services over real Fast DDS (loopback profile, a domain per test): a detection goes in,
-// candidates come out, and every safety rule of DESIGN.md's "DDS" section holds.
+// candidates come out, and every safety rule of docs/design.md's "DDS" section holds.
 #include <unistd.h>
 
 #include <atomic>

@@ -310,7 +310,7 @@ TEST(CliTest, UnloadEmptiesThePileAndPhysicsConfirmsNothingMoved) {
 }
 
 TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
-  // Under DESIGN.md's statics the gripped box cannot rest: every scan is refused, the loop
+  // Under docs/design.md's statics the gripped box cannot rest: every scan is refused, the loop
   // stops, and the detection it stopped on is left for pilesafe support to examine.
   const std::string stop = (std::filesystem::temp_directory_path() / "pilesafe_cli_stop.json").string();
   std::filesystem::remove(stop);

@@ -13,7 +13,7 @@ namespace {
 
 using test::VectorsNear;
 
-constexpr double kEpsilon = 0.002;  // DESIGN.md's default contact tolerance
+constexpr double kEpsilon = 0.002;  // docs/design.md's default contact tolerance
 constexpr double kTol = 1e-9;       // exact geometry, metre scale
 
 ConvexPolyhedron Make(const Shape& shape, const Eigen::Vector3d& p,

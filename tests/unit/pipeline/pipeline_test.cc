@@ -50,7 +50,7 @@ TEST(PipelineTest, RefinementMovesASunkObjectOutAndKeepsItsOrientation) {
 }
 
 TEST(PipelineTest, WallFrictionIsTheCallersChoice) {
-  // A box gripped between two walls is inconsistent under DESIGN.md's statics, and rests
+  // A box gripped between two walls is inconsistent under docs/design.md's statics, and rests
   // with friction on the walls (SupportAnalyzerTest has the mechanism).
   const Scene scene = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "box_gripped_between_walls.json");
   const SupportGraph strict = RunSupportStage(scene, "gripped");

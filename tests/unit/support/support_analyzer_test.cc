@@ -176,7 +176,7 @@ TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
 }
 
 TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
-  // A box touching two fixed vertical walls, nothing under it. DESIGN.md's statics gives
+  // A box touching two fixed vertical walls, nothing under it. docs/design.md's statics gives
   // vertical planes normal force only, so it cannot rest there: inconsistent input. With
   // friction on the walls' planes (wall_friction), their squeeze holds it.
   const Scene scene = ReadSceneFile(kData / "box_gripped_between_walls.json");
