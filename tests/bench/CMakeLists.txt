@@ -1,4 +1,4 @@
-# Benchmarks: run by hand (not by ctest); figures go to the README.
+# Benchmarks: run by hand (not by ctest); figures go to docs/evaluation/.
 add_executable(sat_bench sat_bench.cc)
 pilesafe_target_defaults(sat_bench)
 target_link_libraries(sat_bench PRIVATE pilesafe::collision fcl fmt::fmt benchmark::benchmark)
