@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <random>
 #include <set>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/common/parallel_for.h"
 #include "core/decide/icso_decision.h"
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
@@ -43,19 +47,130 @@ std::optional<std::vector<ConvexPolyhedron>> ValidPolyhedra(const Scene& scene, 
 
 }  // namespace
 
-RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options, std::string_view source) {
+RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions& options, std::string_view source) {
   RefineStageResult out;
   out.scene = detected;
   const auto polyhedra = ValidPolyhedra(detected, source, &out.status, &out.reason);
   if (!polyhedra) return out;
-  std::vector<bool> is_static;
-  for (const auto& object : detected.objects) is_static.push_back(object.is_static);
-  out.result = Refine(*polyhedra, is_static, options);
+  std::vector<Pose> anchors;
+  for (const auto& object : detected.objects) anchors.push_back(object.pose);
+  // A detection without any covariance is exact: the settle would hold every object, so the
+  // thesis' search resolves its penetrations.
+  const bool uncertain = std::any_of(detected.objects.begin(), detected.objects.end(), [](const SceneObject& o) {
+    return !o.is_static && !BoundOf(o.pose_covariance, 1.0).exact();
+  });
+  if (options.settle && uncertain) {
+    const auto start = std::chrono::steady_clock::now();
+    const SettleResult settle = SettleWithinBounds(detected.objects, anchors, *options.settle);
+    out.result.success = true;
+    out.result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    for (size_t i = 0; i < out.scene.objects.size(); ++i) {
+      out.scene.objects[i].pose = settle.poses[i];
+      out.result.translations_W.push_back(settle.poses[i].p_WB - anchors[i].p_WB);
+    }
+    out.settled = settle.settled;
+    for (int i : settle.held_at_bound) out.left_bound.push_back(detected.objects[i].id);
+  } else {
+    std::vector<bool> is_static;
+    for (const auto& object : detected.objects) is_static.push_back(object.is_static);
+    out.result = Refine(*polyhedra, is_static, options.search);
+    for (size_t i = 0; i < out.scene.objects.size(); ++i)
+      out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
+  }
+  const double bound_sigma = options.settle ? options.settle->bound_sigma : SettleOptions{}.bound_sigma;
   for (size_t i = 0; i < out.scene.objects.size(); ++i) {
-    out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
+    const SceneObject& object = out.scene.objects[i];
+    const PoseOffset offset = OffsetOf(object.pose, anchors[i]);
+    const PoseBound bound = BoundOf(object.pose_covariance, bound_sigma);
+    const bool held = std::find(out.left_bound.begin(), out.left_bound.end(), object.id) != out.left_bound.end();
+    const ObjectMove move{offset.translation.norm(), offset.rotation.norm() * 180.0 / M_PI,
+                          !held && WithinBound(offset, bound, bound.exact() ? detected.contact_tolerance : 1e-6)};
+    if (!move.within_bound && !held) out.left_bound.push_back(object.id);
+    out.moves.push_back(move);
   }
   return out;
 }
+
+namespace {
+
+SupportOptions CsoOptions(const Scene& scene, const CsoSettings& cso) {
+  SupportOptions options{scene.contact_tolerance, scene.friction_max};
+  options.wall_friction = cso.wall_friction;
+  return options;
+}
+
+// What one pose sample of a scene says: the objects that cannot rest, and would_move of each.
+struct SampleOutcome {
+  std::vector<int> unexplained;
+  std::vector<std::vector<int>> would_move;
+};
+
+// Draws the movable objects' poses from their covariances (draw k of `seed`), refines the
+// draw and analyses it; none when the draw is inconsistent (no rest explains it).
+std::optional<SampleOutcome> AnalyseSample(const Scene& scene, std::string_view source, const CsoSettings& cso,
+                                           const SupportOptions& options, int k) {
+  std::seed_seq seq{static_cast<std::uint32_t>(cso.seed), static_cast<std::uint32_t>(cso.seed >> 32),
+                    static_cast<std::uint32_t>(k)};
+  std::mt19937_64 rng(seq);
+  Scene draw = scene;
+  const double bound_sigma = cso.refine.settle ? cso.refine.settle->bound_sigma : SettleOptions{}.bound_sigma;
+  for (auto& object : draw.objects) {
+    if (object.is_static) continue;
+    object.pose = SamplePose(object.pose, object.pose_covariance, BoundOf(object.pose_covariance, bound_sigma), rng);
+  }
+  const RefineStageResult refined = RunRefineStage(draw, cso.refine, source);
+  if (refined.status != StageStatus::kOk) return std::nullopt;
+  std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(refined.scene.objects, source);
+  std::vector<double> masses = ObjectMasses(refined.scene.objects, polyhedra);
+  std::vector<bool> is_static;
+  for (const auto& object : refined.scene.objects) is_static.push_back(object.is_static);
+  const SupportAnalyzer analyzer(std::move(polyhedra), std::move(is_static), options, std::move(masses));
+  if (analyzer.FindInconsistency()) return std::nullopt;
+  return SampleOutcome{analyzer.Unexplained(), analyzer.WouldMoveAll()};
+}
+
+// Replaces the graph's relations by their frequencies over pose samples (CsoSettings).
+void SampleSupport(const Scene& scene, std::string_view source, const CsoSettings& cso, const SupportOptions& options,
+                   const std::set<std::pair<int, int>>& direct, SupportGraph* graph) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(scene.objects.size());
+  Eigen::MatrixXi moved = Eigen::MatrixXi::Zero(n, n);  // (z, x): samples in which removing z moves x
+  std::vector<int> safe(n, 0);
+  int samples = 0;
+  for (int attempts = 0; attempts < cso.samples_max;) {
+    const int batch = std::min(std::max(cso.samples_min - samples, 4), cso.samples_max - attempts);
+    std::vector<std::optional<SampleOutcome>> outcomes(batch);
+    ParallelFor(batch,
+                [&](unsigned, int k) { outcomes[k] = AnalyseSample(scene, source, cso, options, attempts + k); });
+    attempts += batch;
+    for (const auto& outcome : outcomes) {
+      if (!outcome) continue;
+      ++samples;
+      for (int z = 0; z < n; ++z) {
+        for (int x : outcome->would_move[z]) ++moved(z, x);
+        const bool unexplained =
+            std::find(outcome->unexplained.begin(), outcome->unexplained.end(), z) != outcome->unexplained.end();
+        if (!scene.objects[z].is_static && outcome->would_move[z].empty() && !unexplained) ++safe[z];
+      }
+    }
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    const double per_attempt = elapsed.count() / attempts;
+    if (samples >= cso.samples_min && elapsed.count() + 2 * per_attempt > cso.time_budget.count()) break;
+  }
+  graph->samples = std::max(samples, 1);
+  graph->p_safe.assign(n, 0.0);
+  if (samples == 0) return;  // every draw inconsistent: no relation is known
+  for (int z = 0; z < n; ++z) {
+    graph->p_safe[z] = static_cast<double>(safe[z]) / samples;
+    for (int x = 0; x < n; ++x) {
+      if (moved(z, x) > 0) {
+        graph->supp.push_back({z, x, static_cast<double>(moved(z, x)) / samples, direct.contains({z, x})});
+      }
+    }
+  }
+}
+
+}  // namespace
 
 SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const IcsoInputs& icso,
                              const CsoSettings& cso) {
@@ -88,9 +203,8 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return graph;
   }
+  const SupportOptions options = CsoOptions(scene, cso);
   std::vector<double> masses = ObjectMasses(scene.objects, *polyhedra);
-  SupportOptions options{scene.contact_tolerance, scene.friction_max};
-  options.wall_friction = cso.wall_friction;
   SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static, options, std::move(masses));
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {
@@ -100,13 +214,22 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     return graph;
   }
   graph.act = analyzer.Act();
+  graph.unexplained = analyzer.Unexplained();
   const auto direct_pairs = analyzer.DirectSupport();
   const std::set<std::pair<int, int>> direct(direct_pairs.begin(), direct_pairs.end());
   const auto would_move = analyzer.WouldMoveAll();
-  for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {
-    for (int x : would_move[z]) graph.supp.push_back({z, x, 1.0, direct.contains({z, x})});
-  }
   graph.two_arm = FindTwoArmPairs(analyzer, would_move);
+  const bool uncertain = std::any_of(scene.objects.begin(), scene.objects.end(), [](const SceneObject& o) {
+    return !o.is_static &&
+           std::any_of(o.pose_covariance.begin(), o.pose_covariance.end(), [](double v) { return v != 0.0; });
+  });
+  if (cso.samples_min > 0 && uncertain) {
+    SampleSupport(scene, source, cso, options, direct, &graph);
+  } else {
+    for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {
+      for (int x : would_move[z]) graph.supp.push_back({z, x, 1.0, direct.contains({z, x})});
+    }
+  }
   graph.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return graph;
 }
@@ -131,8 +254,34 @@ std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<
   return RankByWorlds(SummariseWorlds(p, 100000, 1, deadline), movable, heights, graph.ids);
 }
 
+// The ranking over pose samples: expected cost Σ_b P(b moves when a is removed), p_safe the
+// graph's, would_move every b that moved in some sample, most often first.
+std::vector<RankedObject> RankSampled(const SupportGraph& graph, const std::vector<double>& heights) {
+  const size_t n = graph.ids.size();
+  std::vector<std::vector<std::pair<double, int>>> moves(n);
+  for (const auto& relation : graph.supp) moves[relation.a].push_back({relation.probability, relation.b});
+  std::vector<RankedObject> ranking;
+  for (size_t a = 0; a < n; ++a) {
+    if (graph.is_static[a]) continue;
+    RankedObject ranked{static_cast<int>(a), 0.0, graph.p_safe[a], {}, graph.samples};
+    std::sort(moves[a].begin(), moves[a].end(), [](const auto& l, const auto& r) { return l.first > r.first; });
+    for (const auto& [p, b] : moves[a]) {
+      ranked.expected_cost += p;
+      ranked.would_move.push_back(b);
+    }
+    ranking.push_back(std::move(ranked));
+  }
+  std::sort(ranking.begin(), ranking.end(), [&](const RankedObject& l, const RankedObject& r) {
+    const double zl = heights[l.object], zr = heights[r.object];
+    return std::tie(l.expected_cost, r.p_safe, zr, graph.ids[l.object]) <
+           std::tie(r.expected_cost, l.p_safe, zl, graph.ids[r.object]);
+  });
+  return ranking;
+}
+
 // The CSO ranking: would_move(a) = every b of a relation (a, b).
 std::vector<RankedObject> RankCso(const SupportGraph& graph, const std::vector<double>& heights) {
+  if (graph.samples > 1) return RankSampled(graph, heights);
   std::vector<std::vector<int>> would_move(graph.ids.size());
   for (const auto& relation : graph.supp) would_move[relation.a].push_back(relation.b);
   for (auto& w : would_move) {
@@ -148,6 +297,13 @@ void CheckGraph(const SupportGraph& graph) {
   if (graph.is_static.size() != n || graph.centroids_W.size() != n) {
     throw InputError(fmt::format("support graph: {} ids but {} static flags and {} centroids", n,
                                  graph.is_static.size(), graph.centroids_W.size()));
+  }
+  if (graph.samples < 1 || (graph.samples > 1 && graph.p_safe.size() != n)) {
+    throw InputError(fmt::format("support graph: {} samples but {} p_safe values for {} objects", graph.samples,
+                                 graph.p_safe.size(), n));
+  }
+  for (double p : graph.p_safe) {
+    if (!(p >= 0.0 && p <= 1.0)) throw InputError(fmt::format("support graph: p_safe {} is not within [0, 1]", p));
   }
   if (!graph.objects.empty() && graph.objects.size() != n) {
     throw InputError(fmt::format("support graph: {} ids but {} objects", n, graph.objects.size()));
@@ -211,7 +367,9 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
     out.reason = "no movable object in the scene";
     return out;
   }
+  // The safe candidates first, each group in the order of expected cost.
   const auto safe = [&](const RankedObject& r) { return r.p_safe >= settings.p_safe_min; };
+  std::stable_partition(out.ranking.begin(), out.ranking.end(), safe);
   if (std::none_of(out.ranking.begin(), out.ranking.end(), safe)) {
     const RankedObject& best = out.ranking.front();
     out.status = StageStatus::kNoSafeObject;

@@ -13,6 +13,7 @@
 #include "core/contact/contact.h"
 #include "core/decide/cso_decision.h"
 #include "core/learn/support_classifier.h"
+#include "core/physics/settle.h"
 #include "core/refine/refiner.h"
 #include "core/scene/scene.h"
 
@@ -35,17 +36,43 @@ enum class StageStatus : std::uint8_t {
 /// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT", "INTERNAL_ERROR".
 std::string_view StageStatusName(StageStatus status);
 
+struct RefineStageOptions {
+  RefineOptions search;  ///< the penetration search (thesis chapter 4)
+  /// The settle that restores the resting contacts noise broke, each object within
+  /// settle->bound_sigma σ of its detected pose; none: the thesis' translation search.
+  std::optional<SettleOptions> settle = SettleOptions{};
+};
+
+/// How far refinement moved one object from its detected pose.
+struct ObjectMove {
+  double translation_m = 0.0;
+  double rotation_deg = 0.0;
+  /// Within bound_sigma σ of its covariance on every axis (an exact pose: not moved more
+  /// than the contact tolerance); false for an object the settle held at its bound (its rest
+  /// needs more) and one the translation search pushed further.
+  bool within_bound = true;
+};
+
 struct RefineStageResult {
   StageStatus status = StageStatus::kOk;
   std::string reason;
-  Scene scene;          ///< refined poses (the best state found when the search failed)
-  RefineResult result;  ///< empty when the input was invalid
+  Scene scene;                    ///< refined poses (the best state found when the search failed)
+  RefineResult result;            ///< empty when the input was invalid
+  std::vector<ObjectMove> moves;  ///< one per object of `scene`
+  /// Ids of the objects that are not within_bound.
+  std::vector<std::string> left_bound;
+  bool settled = true;  ///< the settle (if it ran) came to rest
 };
 
-/// Validates `detected` (ValidateScene) and resolves its inter-penetrations by moving the
-/// movable objects (chapter 4). A search that fails keeps status kOk: the support stage
-/// decides whether what is left is consistent. `source` names the input in messages.
-RefineStageResult RunRefineStage(const Scene& detected, const RefineOptions& options, std::string_view source);
+/// Validates `detected` (ValidateScene) and refines its poses (docs/design.md, "Refinement"):
+/// with options.settle and an object with a covariance, a settle under gravity that resolves
+/// penetrations, closes the gaps under resting objects and turns tilted ones back, each
+/// object within its bound (SettleWithinBounds); otherwise the thesis' minimum translations
+/// (chapter 4). A search that
+/// fails keeps status kOk: the support stage decides whether what is left is consistent
+/// (penetration beyond ε that the bounds kept is kInconsistent there). `source` names the
+/// input in messages.
+RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions& options, std::string_view source);
 
 /// A support relation a → b (SUPP(a, b): b would move if a were removed).
 struct SupportRelation {
@@ -78,6 +105,11 @@ struct SupportGraph {
   /// CSO, when no removal is safe: (remove, hold) pairs whose removal with the other held
   /// moves nothing else.
   std::vector<TwoArmPair> two_arm;
+  /// Pose samples behind supp's probabilities and p_safe; 1: the poses as given alone.
+  int samples = 1;
+  /// With samples > 1: per object, the fraction of the samples in which removing it moves
+  /// nothing (and it was explained). Empty otherwise.
+  std::vector<double> p_safe;
   double time_ms = 0.0;
 };
 
@@ -87,14 +119,26 @@ struct IcsoInputs {
   const std::vector<Eigen::Vector3f>* cloud_W = nullptr;  ///< the detection's scan, world frame
 };
 
-/// How the complete-set (CSO) analysis departs from docs/design.md's statics: experiments, none
-/// by default.
+/// How the complete-set (CSO) analysis runs.
 struct CsoSettings {
-  bool wall_friction = false;  ///< SupportOptions::wall_friction
+  bool wall_friction = true;  ///< SupportOptions::wall_friction
+  /// Support under pose uncertainty (docs/design.md, "Support under pose uncertainty"): the
+  /// scene's objects with a covariance are drawn K times from it, each draw refined (search
+  /// and settle, `refine`) and analysed, and every relation's probability and each object's
+  /// p_safe is its frequency over the K. K is at least samples_min, grows while time_budget
+  /// lasts (in batches of samples_min), and stops at samples_max. samples_min 0, or no
+  /// covariance in the scene: the poses as given alone.
+  static constexpr int kMaxSamples = 100000;
+  int samples_min = 0;
+  int samples_max = 256;  ///< at most kMaxSamples
+  std::chrono::duration<double> time_budget{0.0};
+  std::uint64_t seed = 1;  ///< of the draws (the scan id is a good one: reproducible per scan)
+  RefineStageOptions refine{.settle = SampleSettleOptions()};  ///< of each draw
 };
 
 /// Validates the scene and analyses its support. A complete scene gets the CSO analysis:
-/// status kInconsistent when objects penetrate by more than ε or one cannot rest at all. An
+/// status kInconsistent when objects penetrate by more than ε or one touches nothing; an
+/// object that cannot rest is unexplained (held by something unseen, never safe). An
 /// incomplete one (ICSO, thesis §5.3) gets the classifier's P(SUPP(a, b)) for every ordered
 /// pair of detected movable objects, as relations with that probability; kInvalid when no
 /// classifier or no point cloud is given. kInvalid for a scene that breaks the rules.

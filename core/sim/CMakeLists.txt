@@ -1,4 +1,4 @@
 pilesafe_module(sim
-  SOURCES physics_world.cc ring_hull_shape.cc container.cc removal_oracle.cc pile_generator.cc pose_noise.cc simulated_cell.cc range_sensor.cc detection.cc
-  PUBLIC_LINKS pilesafe::scene
+  SOURCES container.cc removal_oracle.cc pile_generator.cc pose_noise.cc simulated_cell.cc range_sensor.cc detection.cc
+  PUBLIC_LINKS pilesafe::scene pilesafe::physics
   PRIVATE_LINKS pilesafe::collision PkgConfig::BULLET fmt::fmt)

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/physics/physics_world.h"
 #include "core/scene/scene.h"
-#include "core/sim/physics_world.h"
 
 namespace pilesafe {
 

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/physics/physics_world.h"
 #include "core/scene/scene.h"
-#include "core/sim/physics_world.h"
 
 namespace pilesafe {
 

@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/physics/physics_world.h"
 #include "core/sim/detection.h"
-#include "core/sim/physics_world.h"
 #include "core/sim/pose_noise.h"
 
 namespace pilesafe {

@@ -88,11 +88,19 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
     const std::vector<bool> none(polyhedra_.size(), false);
     for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
       if (is_static_[x]) continue;
+      bool rests = false, marginal = false;
       for (const Strictness& model : alone_models) {
-        if (Alone(x, none, model).at_rest) {
+        const EquilibriumResult rest = Alone(x, none, model);
+        marginal = rest.marginal;
+        if (rest.at_rest) {
           strictness.alone[x] = model;
+          rests = true;
           break;
         }
+      }
+      if (!rests && !marginal) {
+        strictness.unexplained.push_back(x);
+        continue;  // held until a neighbour moves: never judged
       }
       if (options_.joint_hops == 0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
@@ -132,18 +140,17 @@ std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
                                      "tolerance of {} m (refine the poses first)",
                                      pair.penetration.depth, options_.contact_tolerance)};
   }
-  const std::vector<bool> none(polyhedra_.size(), false);
   for (size_t x = 0; x < polyhedra_.size(); ++x) {
-    if (is_static_[x]) continue;
-    const EquilibriumResult rest = CheckObject(static_cast<int>(x), none);
-    if (!rest.at_rest && !rest.marginal) {
+    if (!is_static_[x] && contacts_of_[x].empty()) {
       return Inconsistency{static_cast<int>(x), -1,
-                           fmt::format("cannot rest on its {} contacts with friction up to {}", contacts_of_[x].size(),
-                                       options_.friction_max)};
+                           fmt::format("touches nothing: no object within the contact tolerance of {} m holds it",
+                                       options_.contact_tolerance)};
     }
   }
   return std::nullopt;
 }
+
+const std::vector<int>& SupportAnalyzer::Unexplained() const { return FindCascadeStrictness().unexplained; }
 
 EquilibriumResult SupportAnalyzer::CheckObject(int x, const std::vector<bool>& gone) const {
   return Alone(x, gone, Strictness{});
@@ -272,8 +279,11 @@ std::vector<std::vector<int>> SupportAnalyzer::WouldMoveAll() const {
 std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held) const {
   const CascadeStrictness& strictness = FindCascadeStrictness();
   const int n = static_cast<int>(polyhedra_.size());
-  std::vector<bool> gone(n, false), fixed(is_static_);
+  std::vector<bool> gone(n, false), fixed(is_static_), unexplained(n, false);
   for (int h : held) fixed[h] = true;
+  for (int u : strictness.unexplained) {
+    if (!fixed[u]) unexplained[u] = fixed[u] = true;  // held by the unseen until a neighbour moves
+  }
   // An object's check depends only on which objects near it are gone: alone, its
   // neighbours; jointly, those up to joint_hops + 1 contacts away. So an object is checked
   // again only when something that near has gone since (gone only grows).
@@ -294,11 +304,27 @@ std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held)
       ring = std::move(next);
     }
   };
+  // What the unseen holds lets go when anything it touches moves, and so on.
+  const auto release = [&](int x) {
+    std::vector<int> let_go = {x};
+    while (!let_go.empty()) {
+      const int y = let_go.back();
+      let_go.pop_back();
+      for (int w : Neighbours(y)) {
+        if (!unexplained[w] || gone[w]) continue;
+        take_out(w);
+        moved.push_back(w);
+        let_go.push_back(w);
+      }
+    }
+  };
   const auto move = [&](int x) {
     take_out(x);
     moved.push_back(x);
+    release(x);
   };
   take_out(z);
+  release(z);
   for (bool changed = true; changed;) {
     changed = false;
     for (int x = 0; x < n; ++x) {

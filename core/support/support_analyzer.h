@@ -114,9 +114,16 @@ class SupportAnalyzer {
   /// ACT(upper, lower) pairs (Proposition 5.1), sorted.
   std::vector<std::pair<int, int>> Act() const;
 
-  /// The first reason the scene cannot be analysed, or std::nullopt. An object whose rest
-  /// is only marginal (see EquilibriumResult) is given the benefit of the doubt here.
+  /// The first reason the scene cannot be analysed, or std::nullopt: two objects penetrating
+  /// by more than ε, or a movable object that touches nothing (it floats).
   std::optional<Inconsistency> FindInconsistency() const;
+
+  /// The movable objects that cannot rest on their contacts even with nothing removed (by
+  /// the most lenient model, CheckObject): held by something the scene does not show. An
+  /// object whose rest is only marginal (see EquilibriumResult) is given the benefit of the
+  /// doubt. The cascade treats them as held until anything they touch moves; then they move
+  /// too. Sorted.
+  const std::vector<int>& Unexplained() const;
 
   /// Whether movable object x can rest when the objects flagged in `gone` are removed and
   /// every other object is held where it is.
@@ -135,7 +142,8 @@ class SupportAnalyzer {
   /// movable neighbours up to joint_hops contacts away, none gone or held, those further
   /// out held) although that neighbourhood could with nothing removed (where our
   /// contact model cannot hold a neighbourhood even then, the object is judged alone).
-  /// Both checks judge each object by the strictest model that holds it with nothing
+  /// An unexplained object (Unexplained) is held until one of its neighbours moves; then it
+  /// moves. Both checks judge each object by the strictest model that holds it with nothing
   /// removed, of: friction margin and steep contacts normal only (and level), friction
   /// margin, full friction (SupportOptions); alone, first of all, those rules and no
   /// pushes from movable objects above it (unpressed_rest). Objects alone are settled
@@ -199,6 +207,7 @@ class SupportAnalyzer {
     std::vector<Strictness> alone;
     std::vector<std::optional<Strictness>> jointly;
     std::vector<std::vector<int>> joint_loaded;  // the contacts loaded in that joint rest
+    std::vector<int> unexplained;                // Unexplained()
   };
   const CascadeStrictness& FindCascadeStrictness() const;
   std::unique_ptr<CascadeStrictness> cascade_strictness_ = std::make_unique<CascadeStrictness>();

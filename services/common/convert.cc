@@ -272,6 +272,12 @@ msg::RefinedObjects ToRefinedMsg(const msg::DetectedObjects& input, const Refine
   r.initial_total_dop(result.result.initial_total_dop);
   r.final_total_dop(result.result.final_total_dop);
   for (const auto& t : result.result.translations_W) r.translations().push_back(ToVector3(t));
+  for (const auto& move : result.moves) {
+    r.moved_m().push_back(move.translation_m);
+    r.rotated_deg().push_back(move.rotation_deg);
+  }
+  r.left_bound(result.left_bound);
+  r.settled(result.settled);
   return out;
 }
 
@@ -291,6 +297,7 @@ msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std_msgs::msg::Hea
       o.pose().pose(ToPoseMsg(graph.objects[i].pose));
       o.pose().covariance(graph.objects[i].pose_covariance);
     }
+    o.p_safe(i < graph.p_safe.size() ? graph.p_safe[i] : 0.0);
     out.objects().push_back(std::move(o));
   }
   for (const auto& c : graph.contacts) {
@@ -322,6 +329,7 @@ msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std_msgs::msg::Hea
   }
   for (int u : graph.unexplained) out.unexplained().push_back(graph.ids[u]);
   out.two_arm(ToTwoArmMsgs(graph.two_arm, graph.ids));
+  out.samples(static_cast<uint32_t>(graph.samples));
   out.time_ms(graph.time_ms);
   return out;
 }
@@ -374,6 +382,14 @@ SupportGraph GraphFromMsg(const msg::SupportGraph& message) {
   for (const auto& id : message.unexplained()) graph.unexplained.push_back(find(id, "the unexplained list"));
   for (const auto& pair : message.two_arm()) {
     graph.two_arm.push_back({find(pair.remove(), "a two-arm pair"), find(pair.hold(), "a two-arm pair")});
+  }
+  if (message.samples() > 1) {
+    if (message.samples() > static_cast<uint32_t>(CsoSettings::kMaxSamples)) {
+      throw InputError(
+          fmt::format("{}: {} pose samples, more than {}", scan, message.samples(), CsoSettings::kMaxSamples));
+    }
+    graph.samples = static_cast<int>(message.samples());
+    for (const auto& o : message.objects()) graph.p_safe.push_back(o.p_safe());
   }
   graph.time_ms = message.time_ms();
   return graph;

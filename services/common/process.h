@@ -76,16 +76,9 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
 }
 
 /// ProcessMain for the services' config (idl/proto/config.proto ServiceConfig).
-/// Keys that are set but not yet effective are logged as warnings at start.
 template <class Run>
 int ServiceMain(int argc, char** argv, const std::string& name, const std::string& description, Run run) {
-  return ProcessMain(argc, argv, name, description, LoadServiceConfig,
-                     [&run](const ServiceConfig& config, std::shared_ptr<spdlog::logger> logger) {
-                       for (const auto& key : config.not_yet_effective) {
-                         logger->warn("config key set but not yet effective: {}", key);
-                       }
-                       return run(config, logger);
-                     });
+  return ProcessMain(argc, argv, name, description, LoadServiceConfig, run);
 }
 
 /// The `main` of a process that runs one service class (constructed from the node, the

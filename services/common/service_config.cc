@@ -81,47 +81,51 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
   if (r.has_enabled()) c.refiner.enabled = r.enabled();
   if (r.has_algorithm()) c.refiner.algorithm = r.algorithm();
   if (c.refiner.algorithm == "dls") {
-    c.refiner.options.algorithm = RefineOptions::Algorithm::kDepthLimited;
+    c.refiner.options.search.algorithm = RefineOptions::Algorithm::kDepthLimited;
   } else if (c.refiner.algorithm == "astar") {
-    c.refiner.options.algorithm = RefineOptions::Algorithm::kAStar;
+    c.refiner.options.search.algorithm = RefineOptions::Algorithm::kAStar;
   } else {
     fail("refiner.algorithm", fmt::format("\"{}\" is not \"dls\" or \"astar\"", c.refiner.algorithm));
   }
   if (r.has_actions()) {
     if (const auto actions = ParseRefineActions(r.actions())) {
-      c.refiner.options.actions = *actions;
+      c.refiner.options.search.actions = *actions;
     } else {
       fail("refiner.actions", fmt::format("\"{}\" is not \"escape\", \"deepest\" or \"every\"", r.actions()));
     }
   }
-  if (r.has_heuristic_weight()) c.refiner.options.heuristic_weight = r.heuristic_weight();
-  if (!(c.refiner.options.heuristic_weight > 0.0 && c.refiner.options.heuristic_weight <= 1e6)) {
+  if (r.has_heuristic_weight()) c.refiner.options.search.heuristic_weight = r.heuristic_weight();
+  if (!(c.refiner.options.search.heuristic_weight > 0.0 && c.refiner.options.search.heuristic_weight <= 1e6)) {
     fail("refiner.heuristic_weight", "must be in (0, 1000000]");
   }
-  if (r.has_max_nodes()) c.refiner.options.max_nodes = static_cast<int>(r.max_nodes());
-  if (r.has_max_depth()) c.refiner.options.max_depth = static_cast<int>(r.max_depth());
-  if (c.refiner.options.max_nodes < 1 || c.refiner.options.max_nodes > 10'000'000) {
+  if (r.has_max_nodes()) c.refiner.options.search.max_nodes = static_cast<int>(r.max_nodes());
+  if (r.has_max_depth()) c.refiner.options.search.max_depth = static_cast<int>(r.max_depth());
+  if (c.refiner.options.search.max_nodes < 1 || c.refiner.options.search.max_nodes > 10'000'000) {
     fail("refiner.max_nodes", "must be in [1, 10000000]");
   }
-  if (c.refiner.options.max_depth < 1 || c.refiner.options.max_depth > 1'000'000) {
+  if (c.refiner.options.search.max_depth < 1 || c.refiner.options.search.max_depth > 1'000'000) {
     fail("refiner.max_depth", "must be in [1, 1000000]");
   }
-  c.refiner.options.max_seconds = r.has_max_seconds() ? r.max_seconds() : 5.0;
-  if (!(c.refiner.options.max_seconds > 0.0 && c.refiner.options.max_seconds <= 3600.0)) {
-    fail("refiner.max_seconds", fmt::format("{} is not within (0, 3600] seconds", c.refiner.options.max_seconds));
+  c.refiner.options.search.max_seconds = r.has_max_seconds() ? r.max_seconds() : 5.0;
+  if (!(c.refiner.options.search.max_seconds > 0.0 && c.refiner.options.search.max_seconds <= 3600.0)) {
+    fail("refiner.max_seconds",
+         fmt::format("{} is not within (0, 3600] seconds", c.refiner.options.search.max_seconds));
   }
   const std::uint32_t memory_mb = r.has_max_memory_mb() ? r.max_memory_mb() : 512;
   if (memory_mb < 1 || memory_mb > 65536)
     fail("refiner.max_memory_mb", fmt::format("{} is not within [1, 65536]", memory_mb));
-  c.refiner.options.max_state_bytes = static_cast<std::size_t>(memory_mb) << 20;
+  c.refiner.options.search.max_state_bytes = static_cast<std::size_t>(memory_mb) << 20;
+  double bound_sigma = SettleOptions{}.bound_sigma;
   if (r.has_bound_sigma()) {
-    c.refiner.bound_sigma = r.bound_sigma();
-    if (!(c.refiner.bound_sigma >= 0.0 && c.refiner.bound_sigma <= 100.0)) {
-      fail("refiner.bound_sigma", fmt::format("{} is not within [0, 100] standard deviations", c.refiner.bound_sigma));
+    bound_sigma = r.bound_sigma();
+    if (!(bound_sigma >= 0.0 && bound_sigma <= 100.0)) {
+      fail("refiner.bound_sigma", fmt::format("{} is not within [0, 100] standard deviations", bound_sigma));
     }
-    c.not_yet_effective.push_back(
-        "refiner.bound_sigma: refinement does not bound moves by the pose covariance yet (translations are "
-        "unbounded, as in the thesis)");
+  }
+  if (r.has_settle() && !r.settle()) {
+    c.refiner.options.settle.reset();
+  } else {
+    c.refiner.options.settle->bound_sigma = bound_sigma;
   }
 
   const auto& s = p.support();
@@ -182,9 +186,6 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
       fail("decision.samples_min", fmt::format("{} is not within [1, 100000]", d.samples_min()));
     }
     c.decision.samples_min = static_cast<int>(d.samples_min());
-    c.not_yet_effective.push_back(
-        "decision.samples_min: poses are not sampled yet; every p_safe stands on the detected poses alone (1 "
-        "sample)");
   }
   return c;
 }

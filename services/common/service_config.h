@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "core/pipeline/pipeline.h"
-#include "core/refine/refiner.h"
 #include "services/common/dds_node.h"
 
 namespace google::protobuf {
@@ -41,16 +40,15 @@ struct ServiceConfig {
   struct Refiner {
     bool enabled = true;
     std::string algorithm = "astar";  ///< "astar" or "dls"
-    RefineOptions options;
-    double bound_sigma = 3.0;  ///< not yet effective
+    RefineStageOptions options;       ///< the search, and the settle (none: refiner.settle false)
   } refiner;
   struct Support {
     bool enabled = true;
     bool input_refined = true;  ///< false: read objects/detected (refinement switched off)
     std::string reference_sensor = "kinect";
-    std::string model;           ///< ICSO classifier file; empty: none (incomplete detections refused)
-    double cloud_wait_s = 1.0;   ///< an incomplete detection waits this long for its scan's cloud
-    bool wall_friction = false;  ///< CsoSettings::wall_friction
+    std::string model;          ///< ICSO classifier file; empty: none (incomplete detections refused)
+    double cloud_wait_s = 1.0;  ///< an incomplete detection waits this long for its scan's cloud
+    bool wall_friction = true;  ///< CsoSettings::wall_friction
   } support;
   struct Decision {
     bool enabled = true;
@@ -58,11 +56,8 @@ struct ServiceConfig {
     double max_future_s = 1.0;
     double p_safe_min = DecisionSettings::kDefaultPSafeMin;
     double time_budget_s = 2.0;  ///< DecisionSettings::time_budget
-    int samples_min = 16;        ///< not yet effective
+    int samples_min = 16;        ///< CsoSettings::samples_min (the support analysis samples)
   } decision;
-  /// Keys that were set but do not change behaviour yet, with why ("decision.samples_min: ...");
-  /// each process logs them at start.
-  std::vector<std::string> not_yet_effective;
 };
 
 /// Reads a JSON config. A relative qos_file is relative to the config file's folder.

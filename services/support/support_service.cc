@@ -20,8 +20,12 @@ SupportService::SupportService(DdsNode& node, const ServiceConfig& config, std::
       writer_(node.CreateWriter<msg::SupportGraphPubSubType>(topics::kGraph, profiles::kObjects)),
       reference_sensor_(config.support.reference_sensor),
       cloud_wait_(config.support.cloud_wait_s),
-      cso_{.wall_friction = config.support.wall_friction},
+      cso_{.wall_friction = config.support.wall_friction,
+           .samples_min = config.decision.samples_min,
+           .time_budget = std::chrono::duration<double>(config.decision.time_budget_s) / 2,
+           .refine = {.settle = config.refiner.options.settle ? std::optional(SampleSettleOptions()) : std::nullopt}},
       worker_([this](Input&& input) { Process(std::move(input)); }) {
+  if (cso_.refine.settle) cso_.refine.settle->bound_sigma = config.refiner.options.settle->bound_sigma;
   if (!config.support.model.empty()) {
     classifier_ = SupportClassifier::Load(config.support.model);
     logger_->info("ICSO classifier {}: {}", config.support.model, classifier_->description());
@@ -124,8 +128,10 @@ void SupportService::Process(Input&& input) {
               return SceneFromDetected(m);
           },
           input);
+      CsoSettings cso = cso_;
+      cso.seed = scan_id;  // the same scan draws the same poses
       if (scene.complete) {
-        graph = RunSupportStage(scene, scan, {}, cso_);
+        graph = RunSupportStage(scene, scan, {}, cso);
       } else if (!classifier_) {
         graph = RunSupportStage(scene, scan);  // says that no classifier is configured
       } else {
@@ -136,7 +142,7 @@ void SupportService::Process(Input&& input) {
           graph.reason = fmt::format("{}: incomplete detection: {}", scan, *missing);
         } else {
           const auto& points_W = std::get<std::vector<Eigen::Vector3f>>(cloud);
-          graph = RunSupportStage(scene, scan, {&*classifier_, &points_W}, cso_);
+          graph = RunSupportStage(scene, scan, {&*classifier_, &points_W}, cso);
         }
       }
     }

@@ -349,12 +349,13 @@ TEST(ServicesTest, ACandidateCarriesWhatTheArmNeeds) {
   const Eigen::Vector3d size = std::get<Box>(scene.objects[top].shape).size;
   EXPECT_EQ(best.shape().size().x(), size.x());
   EXPECT_EQ(best.shape().size().z(), size.z());
-  // Nothing penetrates, so the refined pose is the detected one.
+  // The settle leaves an object resting where it was detected within Bullet's margin.
   const auto& p = best.pose().pose().position();
-  EXPECT_TRUE(VectorsNear(Eigen::Vector3d(p.x(), p.y(), p.z()), scene.objects[top].pose.p_WB, 1e-12));
-  EXPECT_NEAR(best.pose().pose().orientation().w(), scene.objects[top].pose.q_WB.w(), 1e-12);
+  EXPECT_TRUE(VectorsNear(Eigen::Vector3d(p.x(), p.y(), p.z()), scene.objects[top].pose.p_WB, 2e-3));
+  EXPECT_NEAR(best.pose().pose().orientation().w(), scene.objects[top].pose.q_WB.w(), 1e-3);
   EXPECT_EQ(best.pose().covariance(), scene.objects[top].pose_covariance);
-  EXPECT_EQ(best.samples(), 1u);
+  EXPECT_GE(best.samples(), 16u) << "decision.samples_min";
+  EXPECT_EQ(best.p_safe(), 1.0);
 }
 
 TEST(ServicesTest, NothingSafeOffersTheTwoArmPairsOverDds) {

@@ -1,6 +1,6 @@
 add_executable(cli_test cli_test.cc)
 pilesafe_target_defaults(cli_test)
-target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_link_libraries(cli_test PRIVATE pilesafe::io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(cli_test PRIVATE
   PILESAFE_CLI="$<TARGET_FILE:pilesafe>"
   PILESAFE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

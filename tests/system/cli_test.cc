@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/io/scene_io.h"
+
 namespace {
 
 const std::filesystem::path kBinary = PILESAFE_CLI;
@@ -141,9 +143,11 @@ TEST(CliTest, DecideRanksSafestFirst) {
 }
 
 TEST(CliTest, InconsistentAndIncompleteScenesAreRefusedByName) {
+  // An object that cannot rest is not a refusal: it is unexplained, and never safe.
   RunResult run = Pilesafe("decide " + (kData / "cannot_rest.json").string());
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("\"box\" cannot rest"), std::string::npos) << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("unexplained (held by something unseen, never safe): box"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("NO object is safe"), std::string::npos) << run.out;
   run = Pilesafe("support " + (kData / "overlapping_boxes.json").string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("penetrates"), std::string::npos) << run.err;
@@ -309,32 +313,18 @@ TEST(CliTest, UnloadEmptiesThePileAndPhysicsConfirmsNothingMoved) {
   EXPECT_TRUE(json["totals"]["stopped"].is_null());
 }
 
-TEST(CliTest, UnloadSavesTheSceneItStoppedOn) {
-  // Under docs/design.md's statics the gripped box cannot rest: every scan is refused, the loop
-  // stops, and the detection it stopped on is left for pilesafe support to examine.
-  const std::string stop = (std::filesystem::temp_directory_path() / "pilesafe_cli_stop.json").string();
-  std::filesystem::remove(stop);
+TEST(CliTest, UnloadNeverCallsAnUnexplainedObjectSafe) {
+  // Without friction on the walls the gripped box cannot rest: it is unexplained, the scan is
+  // ranked (not refused), and the box is taken only as an unsafe choice.
   const RunResult run =
-      Pilesafe("unload --json --save-stop " + stop + " " + (kData / "box_gripped_between_walls.json").string());
+      Pilesafe("unload --json --no-wall-friction " + (kData / "box_gripped_between_walls.json").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto json = nlohmann::json::parse(run.out);
-  EXPECT_EQ(json["totals"]["removed"], 0);
-  EXPECT_NE(json["totals"]["stopped"].get<std::string>().find(stop), std::string::npos) << run.out;
-  const RunResult support = Pilesafe("support " + stop);
-  EXPECT_NE(support.exit_code, 0);
-  EXPECT_NE(support.err.find("\"box\" cannot rest"), std::string::npos) << support.err;
-  // A file that cannot be written is reported, and the loop's report is still printed.
-  const RunResult unwritable = Pilesafe("unload --json --save-stop /nonexistent/stop.json " +
-                                        (kData / "box_gripped_between_walls.json").string());
-  ASSERT_EQ(unwritable.exit_code, 0) << unwritable.err;
-  EXPECT_NE(nlohmann::json::parse(unwritable.out)["totals"]["stopped"].get<std::string>().find("not saved"),
-            std::string::npos)
-      << unwritable.out;
-  // With friction on the walls the box is explained, and taken out.
-  const RunResult walls =
-      Pilesafe("unload --json --wall-friction " + (kData / "box_gripped_between_walls.json").string());
-  ASSERT_EQ(walls.exit_code, 0) << walls.err;
-  EXPECT_EQ(nlohmann::json::parse(walls.out)["totals"]["removed"], 1) << walls.out;
+  EXPECT_EQ(json["totals"]["removed"], 1);
+  EXPECT_EQ(json["totals"]["rescans"], 0);
+  ASSERT_EQ(json["steps"].size(), 1u);
+  EXPECT_EQ(json["steps"][0]["p_safe"], 0.0);
+  EXPECT_TRUE(json["totals"]["stopped"].is_null());
 }
 
 TEST(CliTest, UnloadTopmostKnocksThePlankOverWherePilesafeDoesNot) {

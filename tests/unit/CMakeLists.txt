@@ -29,6 +29,7 @@ pilesafe_unit_test(refiner_test refine/refiner_test.cc LINKS pilesafe::refine pi
 pilesafe_unit_test(pose_noise_test sim/pose_noise_test.cc LINKS pilesafe::sim)
 pilesafe_unit_test(ring_hull_shape_test sim/ring_hull_shape_test.cc LINKS pilesafe::sim PkgConfig::BULLET)
 pilesafe_unit_test(pipeline_test pipeline/pipeline_test.cc LINKS pilesafe::pipeline pilesafe::io)
+pilesafe_unit_test(noisy_detection_test pipeline/noisy_detection_test.cc LINKS pilesafe::pipeline pilesafe::physics pilesafe::sim pilesafe::io)
 pilesafe_unit_test(simulated_cell_test sim/simulated_cell_test.cc LINKS pilesafe::sim pilesafe::io)
 pilesafe_unit_test(msg_idl_test idl/msg_idl_test.cc)
 target_compile_definitions(msg_idl_test PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")

@@ -121,7 +121,9 @@ int RunCell(const CellCommandOptions& options) {
     decision.status = StatusName(candidates->status().code());
     decision.reason = candidates->status().reason();
     decision.mode = candidates->mode();
-    for (const auto& c : candidates->ranking()) decision.ranking.push_back({c.id(), c.expected_cost(), c.would_move()});
+    for (const auto& c : candidates->ranking())
+      decision.ranking.push_back(
+          {c.id(), c.expected_cost(), c.would_move(), c.p_safe(), static_cast<int>(c.samples())});
     decision.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return decision;
   };

@@ -62,6 +62,8 @@ void DeclareSceneOptions(Arguments& args, SceneOptions* options, const std::stri
 struct DecideOptions : SceneOptions {
   std::string model;  ///< support classifier; empty: the shipped default (ICSO scenes only)
   double p_safe_min = DecisionSettings::kDefaultPSafeMin;  ///< safe: p_safe at least this
+  int samples_min = 16;                                    ///< CsoSettings::samples_min
+  bool no_wall_friction = false;
 };
 /// The ranking of safe-to-remove objects: CSO for a complete scene without --model, ICSO
 /// (classifier, possible worlds) otherwise.
@@ -157,8 +159,11 @@ struct UnloadCommandOptions {
   /// noise, σ² in each pose_covariance) or "clouds" (the detector; refused until it exists).
   std::string detections = "truth";
   CellOptions cell;
-  std::string model;           ///< ICSO classifier for incomplete detections; empty: the shipped default
-  bool wall_friction = false;  ///< the CSO analysis with friction on the walls (CsoSettings)
+  std::string model;              ///< ICSO classifier for incomplete detections; empty: the shipped default
+  std::string refine = "settle";  ///< "settle" (search, then settle within bounds) or "translations" (thesis)
+  CsoSettings cso{.samples_min = 16};
+  double sample_budget_s = 0.0;
+  bool no_wall_friction = false;
   UnloadOptions loop;
   bool json = false;
 };

@@ -11,6 +11,7 @@
 #include "core/decide/cso_decision.h"
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
+#include "core/pipeline/pipeline.h"
 #include "tools/pilesafe/commands.h"
 #include "tools/pilesafe/loaded_scene.h"
 
@@ -94,18 +95,25 @@ int RunDecide(const DecideOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const LoadedScene loaded = LoadScene(options.scene_path);
   if (!loaded.scene.complete || !options.model.empty()) return RunIcsoDecision(loaded, options, start);
-  const SupportAnalyzer analyzer = AnalyseConsistentScene(loaded);
-  const Decision decision = DecideCso(analyzer, loaded.ids);
+  // The services' support and decision stages: wall friction, unexplained objects, and pose
+  // samples when the scene carries covariances (pilesafe refine first for a noisy detection).
+  CsoSettings cso{.wall_friction = !options.no_wall_friction, .samples_min = options.samples_min};
+  const SupportGraph graph = RunSupportStage(loaded.scene, loaded.path, {}, cso);
+  if (graph.status == StageStatus::kInconsistent || graph.status == StageStatus::kInvalid) {
+    throw InputError(fmt::format("inconsistent scene: {}", graph.reason));
+  }
+  const CandidateRanking decision = RunDecisionStage(graph, {.p_safe_min = options.p_safe_min});
   const bool safe = AnySafe(decision.ranking, options.p_safe_min);
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const auto& ids = loaded.ids;
+  const auto& ids = graph.ids;
   if (options.json) {
     nlohmann::ordered_json out = {{"scene", loaded.path},
                                   {"mode", "cso"},
                                   {"safe", safe},
                                   {"p_safe_min", options.p_safe_min},
+                                  {"samples", graph.samples},
                                   {"ranking", RankingJson(decision.ranking, ids)},
-                                  {"unexplained", nlohmann::ordered_json::array()},
+                                  {"unexplained", Names(decision.unexplained, ids)},
                                   {"two_arm", nlohmann::ordered_json::array()}};
     for (const auto& pair : decision.two_arm) {
       out["two_arm"].push_back({{"remove", ids[pair.remove]}, {"hold", ids[pair.hold]}});
@@ -114,21 +122,26 @@ int RunDecide(const DecideOptions& options) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  fmt::print("{}: {} movable objects, complete set (CSO), {:.1f} ms\n", loaded.path, decision.ranking.size(), time_ms);
+  fmt::print("{}: {} movable objects, complete set (CSO), {} pose sample{}, {:.1f} ms\n", loaded.path,
+             decision.ranking.size(), graph.samples, graph.samples == 1 ? "" : "s", time_ms);
+  if (!decision.unexplained.empty()) {
+    fmt::print("  unexplained (held by something unseen, never safe): {}\n",
+               fmt::join(Names(decision.unexplained, ids), ", "));
+  }
   if (decision.ranking.empty()) {
     fmt::print("  no movable objects: nothing to take\n");
   } else if (safe) {
-    fmt::print("  safest: {} (removing it moves nothing)\n", ids[decision.ranking.front().object]);
+    fmt::print("  safest: {} (p_safe {:.2f})\n", ids[decision.ranking.front().object], decision.ranking.front().p_safe);
   } else {
-    fmt::print("  NO object can be removed without moving another\n");
+    fmt::print("  NO object is safe to remove (p_safe at least {})\n", options.p_safe_min);
     for (const auto& pair : decision.two_arm) {
       fmt::print("  two arms: remove {} while holding {}\n", ids[pair.remove], ids[pair.hold]);
     }
   }
   for (size_t i = 0; i < decision.ranking.size(); ++i) {
     const auto& r = decision.ranking[i];
-    fmt::print("  {:>3}. {}: cost {}, would move [{}]\n", i + 1, ids[r.object], r.expected_cost,
-               fmt::join(Names(r.would_move, ids), ", "));
+    fmt::print("  {:>3}. {}: cost {:g}, p_safe {:.2f}, would move [{}]\n", i + 1, ids[r.object], r.expected_cost,
+               r.p_safe, fmt::join(Names(r.would_move, ids), ", "));
   }
   return 0;
 }
@@ -150,6 +163,13 @@ Command DecideCommand() {
                   .target = &o->p_safe_min,
                   .help = "A candidate is safe when its p_safe is at least this (the services' decision.p_safe_min)",
                   .check = {.min = 0.0, .max = 1.0}});
+        args.Add({.names = "--samples-min",
+                  .target = &o->samples_min,
+                  .help = "Pose samples behind each p_safe when the scene's objects carry a covariance; 0: the "
+                          "poses as given alone",
+                  .check = {.min = 0, .max = 100000}});
+        args.Flag("--no-wall-friction", &o->no_wall_friction,
+                  "Without friction on the container walls' vertical planes (the design's strict statics)");
       },
       [o] { return RunDecide(*o); }};
 }

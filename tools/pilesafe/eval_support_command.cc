@@ -17,7 +17,7 @@
 #include "core/common/parallel_for.h"
 #include "core/decide/cso_decision.h"
 #include "core/geometry/shape.h"
-#include "core/sim/physics_world.h"
+#include "core/physics/physics_world.h"
 #include "core/sim/pile_generator.h"
 #include "core/sim/removal_oracle.h"
 #include "core/support/act.h"

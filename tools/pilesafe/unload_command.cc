@@ -18,17 +18,18 @@ ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<s
   out.reason = ranking.reason;
   out.mode = ranking.mode;
   for (const auto& r : ranking.ranking) {
-    ScanDecision::Candidate c{ids[r.object], r.expected_cost, {}};
+    ScanDecision::Candidate c{ids[r.object], r.expected_cost, {}, r.p_safe, r.samples};
     for (int w : r.would_move) c.would_move.push_back(ids[w]);
     out.ranking.push_back(std::move(c));
   }
   return out;
 }
 
-std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t scan_id, const RefineOptions& refine,
-                                           const IcsoInputs& icso, const CsoSettings& cso) {
+std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t scan_id,
+                                           const RefineStageOptions& refine, const IcsoInputs& icso, CsoSettings cso) {
   const auto start = std::chrono::steady_clock::now();
   const std::string scan = "scan " + std::to_string(scan_id);
+  cso.seed = scan_id;
   const RefineStageResult refined = RunRefineStage(detection, refine, scan);
   SupportGraph graph;
   if (refined.status == StageStatus::kOk) {
@@ -48,7 +49,10 @@ int RunUnload(const UnloadCommandOptions& options) {
   SimulatedCell cell(ReadSceneFile(options.scene_path), options.cell);
   UnloadOptions loop = options.loop;
   loop.print = !options.json;
-  const RefineOptions refine;
+  CsoSettings cso = options.cso;
+  const RefineStageOptions refine =
+      options.refine == "translations" ? RefineStageOptions{.settle = std::nullopt} : RefineStageOptions{};
+  if (options.refine == "translations") cso.refine.settle.reset();
   // Incomplete detections (--detect, --miss-rate) are decided by ICSO from the cell's scan.
   std::optional<SupportClassifier> classifier;
   if (options.cell.detect_visible > 0 || options.cell.miss_rate > 0.0 || !options.model.empty()) {
@@ -57,8 +61,7 @@ int RunUnload(const UnloadCommandOptions& options) {
   const auto decide = [&](const Scene& detection, std::uint64_t scan) {
     std::vector<Eigen::Vector3f> cloud_W;
     if (cell.last_scan() != nullptr) cloud_W = ScanPointsInWorld(cell.last_scan()->points_S, DefaultSensorPose());
-    return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W},
-                          {options.wall_friction});
+    return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W}, cso);
   };
   const auto result = RunUnloadLoop(cell, decide, loop);
   if (options.json) std::cout << result.dump(2) << "\n";
@@ -131,12 +134,28 @@ Command UnloadCommand() {
                       .target = &o->model,
                       .help = "Support classifier for incomplete detections (default: the shipped one)",
                       .check = {.existing_file = true}});
-            args.Flag("--wall-friction", &o->wall_friction,
-                      "The complete-set analysis with friction on the container walls' vertical planes, where the "
-                      "design's statics gives normal force only (default: off)");
+            args.Add({.names = "--refine",
+                      .target = &o->refine,
+                      .help = "settle (the penetration search, then a settle under gravity with each object within "
+                              "3 σ of its detected pose) or translations (the thesis' search alone)",
+                      .check = {.choices = {"settle", "translations"}}});
+            args.Add({.names = "--samples-min",
+                      .target = &o->cso.samples_min,
+                      .help = "Fewest pose samples behind each p_safe when the detections carry a covariance; 0: "
+                              "the detected poses alone",
+                      .check = {.min = 0, .max = 100000}});
+            args.Add({.names = "--sample-budget",
+                      .target = &o->sample_budget_s,
+                      .help = "Seconds the sampling may take per scan beyond --samples-min",
+                      .check = {.min = 0.0, .max = 3600.0}});
+            args.Flag("--no-wall-friction", &o->no_wall_friction,
+                      "The complete-set analysis without friction on the container walls' vertical planes (the "
+                      "design's statics: normal force only there)");
           },
           [o] {
             ResolveDetections(*o);
+            o->cso.wall_friction = !o->no_wall_friction;
+            o->cso.time_budget = std::chrono::duration<double>(o->sample_budget_s);
             return RunUnload(*o);
           }};
 }

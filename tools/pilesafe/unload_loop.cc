@@ -90,6 +90,9 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     line["expected_cost"] = ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->expected_cost)
                                                               : nlohmann::ordered_json(nullptr);
     line["expected_to_move"] = ranked != decision->ranking.end() ? ranked->would_move : std::vector<std::string>{};
+    line["p_safe"] =
+        ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->p_safe) : nlohmann::ordered_json(nullptr);
+    line["samples"] = ranked != decision->ranking.end() ? ranked->samples : 0;
     line["moved"] = removal.moved;
     line["settled"] = removal.settled;
     line["latency_ms"] = decision->latency_ms;

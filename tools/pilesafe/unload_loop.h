@@ -22,6 +22,8 @@ struct ScanDecision {
     std::string id;
     double expected_cost = 0.0;
     std::vector<std::string> would_move;
+    double p_safe = 0.0;
+    int samples = 1;  ///< pose samples behind p_safe
   };
   std::vector<Candidate> ranking;  ///< best first
   double latency_ms = 0.0;         ///< from the detection to the decision

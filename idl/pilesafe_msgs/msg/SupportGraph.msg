@@ -10,3 +10,4 @@ pilesafe_msgs/Relation[] supp
 float64 time_ms
 string[] unexplained
 pilesafe_msgs/TwoArmPair[] two_arm
+uint32 samples

@@ -120,12 +120,37 @@ TEST(CsoDecisionTest, StopperSupportsTheBoxOnlyWhenTheSlopeIsSteeperThanFriction
   EXPECT_EQ(Analysed("slope_stopper_mu08.json", 0.60).Supp(), Names{});
 }
 
-TEST(CsoDecisionTest, ASceneThatCannotRestIsReportedByObject) {
+TEST(CsoDecisionTest, AnObjectThatCannotRestIsUnexplainedNotInconsistent) {
   const Analysed s("cannot_rest.json");
-  const auto problem = s.analyzer.FindInconsistency();
+  EXPECT_FALSE(s.analyzer.FindInconsistency().has_value()) << "it touches the slope: something unseen may hold it";
+  EXPECT_EQ(s.analyzer.Unexplained(), std::vector<int>{s.Index("box")});
+}
+
+TEST(CsoDecisionTest, AnObjectTouchingNothingIsInconsistentByName) {
+  Analysed s("stack_of_three.json");
+  s.scene.objects[s.Index("top")].pose.p_WB.z() += 0.30;
+  const SupportAnalyzer lifted(BuildPolyhedra(s.scene.objects, "lifted"), Analysed::StaticFlags(s.scene),
+                               {s.scene.contact_tolerance, s.scene.friction_max});
+  const auto problem = lifted.FindInconsistency();
   ASSERT_TRUE(problem.has_value());
-  EXPECT_EQ(s.ids[problem->object], "box");
-  EXPECT_NE(problem->reason.find("cannot rest"), std::string::npos) << problem->reason;
+  EXPECT_EQ(s.ids[problem->object], "top");
+  EXPECT_NE(problem->reason.find("touches nothing"), std::string::npos) << problem->reason;
+}
+
+TEST(CsoDecisionTest, AnUnexplainedObjectMovesWhenAnythingItTouchesIsRemoved) {
+  // The top box of the stack, pushed half off the middle one so that it cannot rest: it is
+  // held by something unseen, so removing the middle (or the bottom, which takes the middle)
+  // moves it, and nothing counts it as support for the others.
+  Analysed s("stack_of_three.json");
+  const auto& top = std::get<Box>(s.scene.objects[s.Index("top")].shape);
+  s.scene.objects[s.Index("top")].pose.p_WB.x() += 0.75 * top.size.x();
+  const SupportAnalyzer overhang(BuildPolyhedra(s.scene.objects, "overhang"), Analysed::StaticFlags(s.scene),
+                                 {s.scene.contact_tolerance, s.scene.friction_max});
+  ASSERT_FALSE(overhang.FindInconsistency().has_value());
+  ASSERT_EQ(overhang.Unexplained(), std::vector<int>{s.Index("top")});
+  EXPECT_EQ(overhang.WouldMove(s.Index("middle")), std::vector<int>{s.Index("top")});
+  EXPECT_EQ(overhang.WouldMove(s.Index("bottom")), (std::vector<int>{s.Index("middle"), s.Index("top")}));
+  EXPECT_TRUE(overhang.WouldMove(s.Index("top")).empty());
 }
 
 TEST(CsoDecisionTest, PenetrationBeyondTheToleranceIsInconsistent) {

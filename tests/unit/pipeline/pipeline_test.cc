@@ -38,10 +38,10 @@ TEST(PipelineTest, TheThreeStagesRankAStackTopFirst) {
   EXPECT_EQ(Ranked(ranking, graph.ids), (std::vector<std::string>{"top", "middle", "bottom"}));
 }
 
-TEST(PipelineTest, RefinementMovesASunkObjectOutAndKeepsItsOrientation) {
+TEST(PipelineTest, TheTranslationSearchMovesASunkObjectOutAndKeepsItsOrientation) {
   Scene scene = Stack();
   scene.objects[3].pose.p_WB.z() -= 0.03;  // top sinks 3 cm into middle
-  const RefineStageResult refined = RunRefineStage(scene, {}, "stack");
+  const RefineStageResult refined = RunRefineStage(scene, {.settle = std::nullopt}, "stack");
   ASSERT_TRUE(refined.result.success);
   EXPECT_NEAR(refined.scene.objects[3].pose.p_WB.z(), 0.8, 1e-6);
   EXPECT_EQ(refined.scene.objects[3].pose.q_WB.coeffs(), scene.objects[3].pose.q_WB.coeffs());
@@ -49,14 +49,19 @@ TEST(PipelineTest, RefinementMovesASunkObjectOutAndKeepsItsOrientation) {
   EXPECT_EQ(RunSupportStage(scene, "stack").status, StageStatus::kInconsistent);
 }
 
-TEST(PipelineTest, WallFrictionIsTheCallersChoice) {
-  // A box gripped between two walls is inconsistent under docs/design.md's statics, and rests
-  // with friction on the walls (SupportAnalyzerTest has the mechanism).
+TEST(PipelineTest, WallFrictionIsOnByDefaultAndWithoutItTheGrippedBoxIsUnexplained) {
+  // A box gripped between two walls rests with friction on the walls (SupportAnalyzerTest has
+  // the mechanism); under docs/design.md's strict statics it is held by nothing seen.
   const Scene scene = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "box_gripped_between_walls.json");
-  const SupportGraph strict = RunSupportStage(scene, "gripped");
-  EXPECT_EQ(strict.status, StageStatus::kInconsistent);
-  EXPECT_NE(strict.reason.find("\"box\""), std::string::npos) << strict.reason;
-  EXPECT_EQ(RunSupportStage(scene, "gripped", {}, {.wall_friction = true}).status, StageStatus::kOk);
+  const SupportGraph walls = RunSupportStage(scene, "gripped");
+  ASSERT_EQ(walls.status, StageStatus::kOk) << walls.reason;
+  EXPECT_TRUE(walls.unexplained.empty());
+  const SupportGraph strict = RunSupportStage(scene, "gripped", {}, {.wall_friction = false});
+  ASSERT_EQ(strict.status, StageStatus::kOk) << strict.reason;
+  ASSERT_EQ(strict.unexplained.size(), 1u);
+  EXPECT_EQ(strict.ids[strict.unexplained[0]], "box");
+  const CandidateRanking ranking = RunDecisionStage(strict);
+  EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject) << "an unexplained object is never safe";
 }
 
 TEST(PipelineTest, InvalidAndIncompleteScenesGetTheirStatusAndReason) {

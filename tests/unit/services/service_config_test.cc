@@ -16,29 +16,22 @@ TEST(ServiceConfigTest, TheDefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.decision.max_future_s, 1.0);
   EXPECT_EQ(c.decision.time_budget_s, 2.0);
   EXPECT_EQ(c.decision.samples_min, 16);
-  EXPECT_EQ(c.refiner.bound_sigma, 3.0);
-  EXPECT_FALSE(c.support.wall_friction);
-  EXPECT_TRUE(c.not_yet_effective.empty());
+  ASSERT_TRUE(c.refiner.options.settle.has_value());
+  EXPECT_EQ(c.refiner.options.settle->bound_sigma, 3.0);
+  EXPECT_TRUE(c.support.wall_friction);
 }
 
 TEST(ServiceConfigTest, EveryKeyIsRead) {
-  const ServiceConfig c = Parse(R"("support": {"wall_friction": true},
-      "decision": {"p_safe_min": 0.75, "max_future_s": 0.25})");
-  EXPECT_TRUE(c.support.wall_friction);
+  const ServiceConfig c = Parse(R"("support": {"wall_friction": false},
+      "refiner": {"bound_sigma": 2},
+      "decision": {"p_safe_min": 0.75, "max_future_s": 0.25, "time_budget_s": 4, "samples_min": 32})");
+  EXPECT_FALSE(c.support.wall_friction);
+  EXPECT_EQ(c.refiner.options.settle->bound_sigma, 2.0);
   EXPECT_EQ(c.decision.p_safe_min, 0.75);
   EXPECT_EQ(c.decision.max_future_s, 0.25);
-  EXPECT_TRUE(c.not_yet_effective.empty()) << "these keys take effect";
-}
-
-TEST(ServiceConfigTest, KeysThatAreNotYetEffectiveAreReportedNotIgnored) {
-  const ServiceConfig c = Parse(R"("refiner": {"bound_sigma": 2},
-      "decision": {"time_budget_s": 4, "samples_min": 32})");
-  EXPECT_EQ(c.refiner.bound_sigma, 2.0);
   EXPECT_EQ(c.decision.time_budget_s, 4.0);
   EXPECT_EQ(c.decision.samples_min, 32);
-  ASSERT_EQ(c.not_yet_effective.size(), 2u);
-  EXPECT_EQ(c.not_yet_effective[0].rfind("refiner.bound_sigma:", 0), 0u) << c.not_yet_effective[0];
-  EXPECT_EQ(c.not_yet_effective[1].rfind("decision.samples_min:", 0), 0u) << c.not_yet_effective[1];
+  EXPECT_FALSE(Parse(R"("refiner": {"settle": false})").refiner.options.settle.has_value());
 }
 
 TEST(ServiceConfigTest, BadValuesAreRejectedByName) {

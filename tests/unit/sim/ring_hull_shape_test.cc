@@ -1,6 +1,6 @@
 // The Bullet shape of cylinders and barrels: its vertices are the true hull shrunk by the
 // margin, exactly; its support point is the farthest vertex; inertia from the solid.
-#include "core/sim/ring_hull_shape.h"
+#include "core/physics/ring_hull_shape.h"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry/convex_polyhedron.h"
-#include "core/sim/physics_world.h"
+#include "core/physics/physics_world.h"
 
 namespace pilesafe {
 namespace {

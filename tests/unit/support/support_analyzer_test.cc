@@ -177,15 +177,15 @@ TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
 
 TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   // A box touching two fixed vertical walls, nothing under it. docs/design.md's statics gives
-  // vertical planes normal force only, so it cannot rest there: inconsistent input. With
-  // friction on the walls' planes (wall_friction), their squeeze holds it.
+  // vertical planes normal force only, so without wall friction it cannot rest there: it is
+  // unexplained. With friction on the walls' planes (wall_friction), their squeeze holds it.
   const Scene scene = ReadSceneFile(kData / "box_gripped_between_walls.json");
-  const auto inconsistency = Analyse(scene, Defaults(scene)).FindInconsistency();
-  ASSERT_TRUE(inconsistency.has_value());
-  EXPECT_EQ(inconsistency->object, Index(scene, "box"));
+  SupportOptions strict = Defaults(scene);
+  strict.wall_friction = false;
+  EXPECT_EQ(Analyse(scene, strict).Unexplained(), std::vector<int>{Index(scene, "box")});
   SupportOptions walls = Defaults(scene);
   walls.wall_friction = true;
-  EXPECT_FALSE(Analyse(scene, walls).FindInconsistency().has_value());
+  EXPECT_TRUE(Analyse(scene, walls).Unexplained().empty());
   // Only a static object's side: between two movable boards (held) the box still falls.
   Scene boards = scene;
   for (auto& o : boards.objects) o.is_static = false;

@@ -1,4 +1,4 @@
-#include "core/sim/physics_world.h"
+#include "core/physics/physics_world.h"
 
 #include <cmath>
 
@@ -6,7 +6,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "core/geometry/convex_polyhedron.h"
-#include "core/sim/ring_hull_shape.h"
+#include "core/physics/ring_hull_shape.h"
 
 namespace pilesafe {
 
@@ -146,6 +146,19 @@ Pose PhysicsWorld::pose(int i) const {
   pose.q_WB = Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()).normalized();
   pose.p_WB = FromBt(X_WCm.getOrigin()) - pose.q_WB * impl_->p_BoCm_B[i];
   return pose;
+}
+
+void PhysicsWorld::Freeze(int i, const Pose& pose) {
+  btRigidBody& body = *impl_->bodies[i];
+  btTransform X_WCm;
+  X_WCm.setOrigin(ToBt(pose.ToIsometry() * impl_->p_BoCm_B[i]));
+  X_WCm.setRotation(btQuaternion(pose.q_WB.x(), pose.q_WB.y(), pose.q_WB.z(), pose.q_WB.w()));
+  body.setWorldTransform(X_WCm);
+  body.getMotionState()->setWorldTransform(X_WCm);
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.setLinearFactor(btVector3(0, 0, 0));
+  body.setAngularFactor(btVector3(0, 0, 0));
 }
 
 double PhysicsWorld::linear_speed(int i) const { return impl_->bodies[i]->getLinearVelocity().length(); }

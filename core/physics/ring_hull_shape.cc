@@ -1,4 +1,4 @@
-#include "core/sim/ring_hull_shape.h"
+#include "core/physics/ring_hull_shape.h"
 
 #include <algorithm>
 #include <cmath>
