@@ -53,15 +53,33 @@ case "${1:-}" in
     build
     pilesafe=build/release/tools/pilesafe/pilesafe
     config=deploy/config/loopback.json  # DDS domain 42, shared memory + UDP on 127.0.0.1 only
-    log "main job: a 20-object pile settled with Bullet, unloaded through pilesafed over DDS"
-    "$pilesafe" generate --kind mix --objects 20 --seed 7 -o build/demo_pile.json
+    # Three piles, seeds fixed here and not chosen for their outcome; the detections are the true
+    # poses with 1 cm / 1° of Gaussian noise, their covariance carried to pilesafe.
+    seeds=(7 8 9)
+    noise=(--detections noisy --noise-t 0.01 --noise-r-deg 1)
+    log "main job: ${#seeds[@]} mixed 15-object piles settled with Bullet, noisy detections (1 cm / 1°), unloaded through pilesafed over DDS"
     build/release/services/pilesafed --config "$config" 2>build/demo_pilesafed.log &
     daemon=$!
     trap 'kill "$daemon" 2>/dev/null || true' EXIT
-    log "pilesafed running (pid $daemon, log build/demo_pilesafed.log); the simulated cell takes pilesafe's best candidate"
-    "$pilesafe" cell build/demo_pile.json --config "$config"
-    log "the same pile, the arm taking the topmost object instead"
-    "$pilesafe" cell build/demo_pile.json --config "$config" --policy topmost
+    log "pilesafed running (pid $daemon, log build/demo_pilesafed.log)"
+    declare -A removed=() moved=() disturbed=()
+    for seed in "${seeds[@]}"; do
+      "$pilesafe" generate --kind mix --objects 15 --seed "$seed" -o "build/demo_pile_$seed.json" >/dev/null
+      for policy in pilesafe topmost; do
+        log "pile $seed, the arm taking $([[ $policy == pilesafe ]] && echo "pilesafe's best candidate" || echo "the topmost object")"
+        "$pilesafe" cell "build/demo_pile_$seed.json" --config "$config" --policy "$policy" "${noise[@]}" --seed "$seed" |
+          tee build/demo_last.txt | tail -n 1
+        # The last line: "<policy>: removed R of N objects; M removals moved something, D objects disturbed ..."
+        read -r r m d < <(tail -n 1 build/demo_last.txt |
+          sed -E 's/.*removed ([0-9]+) of [0-9]+ objects; ([0-9]+) removals moved something, ([0-9]+) objects disturbed.*/\1 \2 \3/')
+        removed[$policy]=$((${removed[$policy]:-0} + r))
+        moved[$policy]=$((${moved[$policy]:-0} + m))
+        disturbed[$policy]=$((${disturbed[$policy]:-0} + d))
+      done
+    done
+    for policy in pilesafe topmost; do
+      log "total, $policy: removed ${removed[$policy]} of $((15 * ${#seeds[@]})) objects; ${moved[$policy]} removals moved something, ${disturbed[$policy]} objects disturbed"
+    done
     kill -TERM "$daemon"
     wait "$daemon"
     trap - EXIT

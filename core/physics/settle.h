@@ -46,7 +46,7 @@ Pose SamplePose(const Pose& pose, const PoseCovariance& covariance, const PoseBo
 struct SettleOptions {
   /// Standard deviations an object may move from its detected pose, per axis.
   double bound_sigma = 3.0;
-  double max_seconds = 1.5;  ///< simulated time before giving up on rest
+  double max_seconds = 1.5;        ///< simulated time before giving up on rest
   double time_step = 1.0 / 240.0;  ///< seconds
   /// At rest: every free body slower than these for quiet_seconds.
   double max_linear = 0.01;   ///< m/s

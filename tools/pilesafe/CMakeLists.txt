@@ -10,6 +10,7 @@ add_executable(pilesafe
   eval_support_command.cc
   refine_command.cc
   eval_refine_command.cc
+  eval_noise_command.cc
   unload_loop.cc
   unload_command.cc
   cell_command.cc

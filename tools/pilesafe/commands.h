@@ -35,6 +35,7 @@ Command CaptureInfoCommand();
 Command EvalSupportCommand();
 Command EvalDecideCommand();
 Command EvalRefineCommand();
+Command EvalNoiseCommand();
 
 inline const std::string kJsonHelp = "Print one JSON document on stdout";
 
@@ -169,6 +170,9 @@ struct UnloadCommandOptions {
 };
 /// Offline closed loop without DDS: decide, remove in Bullet, settle, rescan, until empty.
 int RunUnload(const UnloadCommandOptions& options);
+/// One scan decided by the pipeline's stages in this process (no DDS), timed.
+std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t scan_id,
+                                           const RefineStageOptions& refine, const IcsoInputs& icso, CsoSettings cso);
 /// The options unload and cell share.
 void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* options);
 /// Checks --detections against the noise options and completes the loop's options.

@@ -25,6 +25,8 @@ ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<s
   return out;
 }
 
+}  // namespace
+
 std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t scan_id,
                                            const RefineStageOptions& refine, const IcsoInputs& icso, CsoSettings cso) {
   const auto start = std::chrono::steady_clock::now();
@@ -42,8 +44,6 @@ std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t
   decision.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return decision;
 }
-
-}  // namespace
 
 int RunUnload(const UnloadCommandOptions& options) {
   SimulatedCell cell(ReadSceneFile(options.scene_path), options.cell);

@@ -117,7 +117,8 @@ TEST(NoisyDetectionTest, RefinementStaysWithinEachBoundOrNamesTheObject) {
       ASSERT_EQ(refined.moves.size(), scene.objects.size());
       for (size_t i = 0; i < scene.objects.size(); ++i) {
         const auto& id = scene.objects[i].id;
-        const bool named = std::find(refined.left_bound.begin(), refined.left_bound.end(), id) != refined.left_bound.end();
+        const bool named =
+            std::find(refined.left_bound.begin(), refined.left_bound.end(), id) != refined.left_bound.end();
         const bool within = WithinBound(OffsetOf(refined.scene.objects[i].pose, scene.objects[i].pose),
                                         BoundOf(scene.objects[i].pose_covariance, 3.0), 1e-6);
         EXPECT_TRUE(within || named) << file << " seed " << seed << ": " << id << " left its bound unnamed";
@@ -149,8 +150,7 @@ TEST(NoisyDetectionTest, AnObjectFloatingFarBeyondItsBoundIsInconsistentByName) 
   const RefineStageResult refined = RunRefineStage(scene, {}, "scan 9");
   ASSERT_EQ(refined.status, StageStatus::kOk);
   EXPECT_EQ(refined.left_bound, std::vector<std::string>{"top"}) << "held at its bound, and named";
-  const CandidateRanking ranking =
-      RunDecisionStage(RunSupportStage(refined.scene, "scan 9", {}, {.samples_min = 16}));
+  const CandidateRanking ranking = RunDecisionStage(RunSupportStage(refined.scene, "scan 9", {}, {.samples_min = 16}));
   EXPECT_EQ(ranking.status, StageStatus::kInconsistent);
   EXPECT_NE(ranking.reason.find("\"top\""), std::string::npos) << ranking.reason;
   EXPECT_NE(ranking.reason.find("touches nothing"), std::string::npos) << ranking.reason;

@@ -1,0 +1,203 @@
+// pilesafe eval noise: the closed loop to the end on generated piles under detection noise,
+// pilesafe against the topmost and random policies (docs/evaluation/noise.md).
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+#include "core/sim/pile_generator.h"
+#include "tools/pilesafe/commands.h"
+
+namespace pilesafe::cli {
+namespace {
+
+struct EvalNoiseOptions {
+  std::vector<int> sizes = {20};
+  std::vector<std::string> kinds = kPileKinds;
+  std::vector<double> noise_t = {0.0, 0.005, 0.01, 0.02};  ///< metres; paired with noise_r_deg
+  std::vector<double> noise_r_deg = {0.0, 0.5, 1.0, 2.0};
+  int piles = 10;
+  std::uint64_t seed = 1;
+  std::vector<std::string> policies = {"pilesafe", "topmost", "random"};
+  int samples_min = 16;
+  std::string shard = "0/1";
+  std::vector<std::string> merge;  ///< shard reports to merge instead of running
+  std::string output;
+};
+
+// One pile unloaded by one policy: the loop's totals and what the steps say.
+nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, double noise_t, double noise_r_deg,
+                              std::uint64_t seed, int samples_min) {
+  CellOptions cell;
+  cell.noise_t = noise_t;
+  cell.noise_r_deg = noise_r_deg;
+  cell.seed = seed;
+  SimulatedCell simulated(pile, cell);
+  UnloadOptions loop;
+  loop.policy = policy;
+  loop.seed = seed;
+  loop.print = false;
+  const CsoSettings cso{.samples_min = samples_min};
+  const Decider decide = [&](const Scene& detection, std::uint64_t scan) -> std::optional<ScanDecision> {
+    if (policy != "pilesafe") return std::nullopt;  // the baselines choose without pilesafe
+    return DecideDirectly(detection, scan, {}, {}, cso);
+  };
+  const auto result = RunUnloadLoop(simulated, decide, loop);
+  nlohmann::ordered_json out = result["totals"];
+  int safe_but_moved = 0, called_safe = 0;
+  std::vector<int> samples;
+  for (const auto& step : result["steps"]) {
+    const bool safe = step["p_safe"].is_number() && step["p_safe"].get<double>() >= DecisionSettings::kDefaultPSafeMin;
+    called_safe += safe ? 1 : 0;
+    if (safe && !step["moved"].empty()) ++safe_but_moved;
+    if (step["samples"].get<int>() > 0) samples.push_back(step["samples"].get<int>());
+  }
+  out["removals_called_safe"] = called_safe;
+  out["called_safe_that_moved"] = safe_but_moved;
+  out["latencies_ms"] = nlohmann::ordered_json::array();
+  for (const auto& step : result["steps"]) out["latencies_ms"].push_back(step["latency_ms"]);
+  std::sort(samples.begin(), samples.end());
+  out["samples_min_reached"] = samples.empty() ? 0 : samples.front();
+  return out;
+}
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[std::min(values.size() - 1, static_cast<size_t>(p * values.size()))];
+}
+
+// Per (objects, kind, σ, policy): the counts over its piles.
+nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
+  std::map<std::string, std::vector<nlohmann::ordered_json>> cells;
+  for (const auto& run : runs) {
+    cells[fmt::format("{}|{}|{}|{}|{}", run["objects"].get<int>(), run["kind"].get<std::string>(),
+                      run["noise_t"].get<double>(), run["noise_r_deg"].get<double>(), run["policy"].get<std::string>())]
+        .push_back(run);
+  }
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const auto& [key, members] : cells) {
+    const auto& first = members.front();
+    int complete = 0, disturbing = 0, disturbed = 0, safe_moved = 0, called_safe = 0, rescans = 0, k_min = 0;
+    std::vector<double> latencies;
+    for (const auto& run : members) {
+      const auto& t = run["totals"];
+      complete += t["stopped"].is_null() && t["removed"] == t["objects"] ? 1 : 0;
+      disturbing += t["steps_that_moved_something"].get<int>();
+      disturbed += t["objects_disturbed"].get<int>();
+      safe_moved += t["called_safe_that_moved"].get<int>();
+      called_safe += t["removals_called_safe"].get<int>();
+      rescans += t["rescans"].get<int>();
+      const int k = t["samples_min_reached"].get<int>();
+      if (k > 0) k_min = k_min == 0 ? k : std::min(k_min, k);
+      for (const auto& l : t["latencies_ms"]) latencies.push_back(l.get<double>());
+    }
+    rows.push_back({{"objects", first["objects"]},
+                    {"kind", first["kind"]},
+                    {"noise_t", first["noise_t"]},
+                    {"noise_r_deg", first["noise_r_deg"]},
+                    {"policy", first["policy"]},
+                    {"piles", members.size()},
+                    {"unloaded_to_the_end", complete},
+                    {"removals_that_moved_something", disturbing},
+                    {"objects_disturbed", disturbed},
+                    {"removals_called_safe", called_safe},
+                    {"called_safe_that_moved", safe_moved},
+                    {"refused_scans", rescans},
+                    {"decision_ms_p50", Percentile(latencies, 0.5)},
+                    {"decision_ms_p99", Percentile(latencies, 0.99)},
+                    {"fewest_samples", k_min}});
+  }
+  return rows;
+}
+
+int RunEvalNoise(const EvalNoiseOptions& o) {
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  if (!o.merge.empty()) {
+    for (const auto& file : o.merge) {
+      std::ifstream in(file);
+      if (!in) throw InputError(fmt::format("eval noise --merge: cannot read {}", file));
+      for (const auto& run : nlohmann::ordered_json::parse(in)["runs"]) runs.push_back(run);
+    }
+  } else {
+    if (o.noise_t.size() != o.noise_r_deg.size()) {
+      throw InputError(fmt::format("eval noise: {} --noise-t values but {} --noise-r-deg values: they are pairs",
+                                   o.noise_t.size(), o.noise_r_deg.size()));
+    }
+    int shard = 0, shards = 1;
+    if (std::sscanf(o.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards) {
+      throw InputError(fmt::format("eval noise --shard \"{}\": expected I/N with 0 ≤ I < N", o.shard));
+    }
+    int unit = 0;
+    for (int n : o.sizes) {
+      for (const auto& kind : o.kinds) {
+        for (int p = 0; p < o.piles; ++p) {
+          const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(p);
+          std::optional<Scene> pile;
+          for (size_t s = 0; s < o.noise_t.size(); ++s) {
+            if (unit++ % shards != shard) continue;
+            if (!pile) pile = GeneratePile({.kind = kind, .objects = n, .seed = seed});
+            for (const auto& policy : o.policies) {
+              fmt::print(stderr, "eval noise: {} {} seed {} σ {} m / {}°: {}\n", n, kind, seed, o.noise_t[s],
+                         o.noise_r_deg[s], policy);
+              runs.push_back({{"objects", n},
+                              {"kind", kind},
+                              {"seed", seed},
+                              {"noise_t", o.noise_t[s]},
+                              {"noise_r_deg", o.noise_r_deg[s]},
+                              {"policy", policy},
+                              {"totals", RunOne(*pile, policy, o.noise_t[s], o.noise_r_deg[s], seed, o.samples_min)}});
+            }
+          }
+        }
+      }
+    }
+  }
+  const nlohmann::ordered_json report = {{"rows", Summarise(runs)}, {"runs", runs}};
+  if (o.output.empty()) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::ofstream(o.output) << report.dump(2) << "\n";
+  }
+  for (const auto& row : report["rows"]) {
+    fmt::print(stderr, "{:>3} {:<8} σ {:>5} m/{:>3}° {:<8} unloaded {}/{}  moved-something {:>3}  disturbed {:>3}  "
+               "safe-but-moved {:>2}/{:<3} refused {:>2}  p50 {:.0f} ms  p99 {:.0f} ms  K≥{}\n",
+               row["objects"].get<int>(), row["kind"].get<std::string>(), row["noise_t"].get<double>(),
+               row["noise_r_deg"].get<double>(), row["policy"].get<std::string>(), row["unloaded_to_the_end"].get<int>(),
+               row["piles"].get<int>(), row["removals_that_moved_something"].get<int>(),
+               row["objects_disturbed"].get<int>(), row["called_safe_that_moved"].get<int>(),
+               row["removals_called_safe"].get<int>(), row["refused_scans"].get<int>(),
+               row["decision_ms_p50"].get<double>(), row["decision_ms_p99"].get<double>(),
+               row["fewest_samples"].get<int>());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command EvalNoiseCommand() {
+  auto o = std::make_shared<EvalNoiseOptions>();
+  return {"eval noise",
+          "The closed loop to the end on generated piles under detection noise: pilesafe against topmost and random, "
+          "judged by Bullet.",
+          [o](Arguments& args) {
+            args.Add({.names = "--sizes", .target = &o->sizes, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
+            args.Add({.names = "--kinds", .target = &o->kinds, .help = "Pile kinds", .check = {.choices = kPileKinds}});
+            args.Add({.names = "--noise-t", .target = &o->noise_t, .help = "σ of each position component, metres (paired with --noise-r-deg)"});
+            args.Add({.names = "--noise-r-deg", .target = &o->noise_r_deg, .help = "σ of each roll-pitch-yaw angle, degrees"});
+            args.Add({.names = "--piles", .target = &o->piles, .help = "Piles per kind and size (seeds SEED, SEED+1, ...)", .check = {.min = 1, .max = 10000}});
+            args.Add({.names = "--seed", .target = &o->seed, .help = "First pile seed; also the detections' noise seed"});
+            args.Add({.names = "--policies", .target = &o->policies, .help = "Policies to run", .check = {.choices = {"pilesafe", "topmost", "random"}}});
+            args.Add({.names = "--samples-min", .target = &o->samples_min, .help = "Pose samples per scan (CsoSettings)", .check = {.min = 0, .max = 100000}});
+            args.Add({.names = "--shard", .target = &o->shard, .help = "Run only the work units I, I+N, ... of I/N (merge the reports with --merge)"});
+            args.Add({.names = "--merge", .target = &o->merge, .help = "Merge these shard reports instead of running"});
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "Write the JSON report here (default: stdout)"});
+          },
+          [o] { return RunEvalNoise(*o); }};
+}
+
+}  // namespace pilesafe::cli
