@@ -55,25 +55,32 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions
   std::vector<Pose> anchors;
   for (const auto& object : detected.objects) anchors.push_back(object.pose);
   // A detection without any covariance is exact: the settle would hold every object, so the
-  // thesis' search resolves its penetrations.
+  // thesis' search alone resolves its penetrations.
   const bool uncertain = std::any_of(detected.objects.begin(), detected.objects.end(), [](const SceneObject& o) {
     return !o.is_static && !BoundOf(o.pose_covariance, 1.0).exact();
   });
   if (options.settle && uncertain) {
     const auto start = std::chrono::steady_clock::now();
     const SettleResult settle = SettleWithinBounds(detected.objects, anchors, *options.settle);
-    out.result.success = true;
+    for (size_t i = 0; i < out.scene.objects.size(); ++i) out.scene.objects[i].pose = settle.poses[i];
+    // Bullet leaves its contacts a little inside each other, more under load; where that is
+    // beyond ε, the exact search finishes the job from the settled poses (millimetres).
+    std::vector<bool> is_static;
+    for (const auto& object : detected.objects) is_static.push_back(object.is_static);
+    out.result = Refine(BuildPolyhedra(out.scene.objects, source), is_static, options.search);
     out.result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     for (size_t i = 0; i < out.scene.objects.size(); ++i) {
-      out.scene.objects[i].pose = settle.poses[i];
-      out.result.translations_W.push_back(settle.poses[i].p_WB - anchors[i].p_WB);
+      out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
+      out.result.translations_W[i] = out.scene.objects[i].pose.p_WB - anchors[i].p_WB;
     }
     out.settled = settle.settled;
+    out.method = "settle";
     for (int i : settle.held_at_bound) out.left_bound.push_back(detected.objects[i].id);
   } else {
     std::vector<bool> is_static;
     for (const auto& object : detected.objects) is_static.push_back(object.is_static);
     out.result = Refine(*polyhedra, is_static, options.search);
+    out.method = "translations";
     for (size_t i = 0; i < out.scene.objects.size(); ++i)
       out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
   }

@@ -62,6 +62,7 @@ struct RefineStageResult {
   /// Ids of the objects that are not within_bound.
   std::vector<std::string> left_bound;
   bool settled = true;  ///< the settle (if it ran) came to rest
+  std::string method;   ///< "settle" or "translations": what refined the poses
 };
 
 /// Validates `detected` (ValidateScene) and refines its poses (docs/design.md, "Refinement"):

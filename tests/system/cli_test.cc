@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -178,9 +179,20 @@ TEST(CliTest, GenerateThenOracleAndDecide) {
   const RunResult noisy =
       Pilesafe("generate --kind box --objects 4 --seed 3 --noise-t 0.05 --noise-r-deg 5 -o " + pile);
   ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
-  const RunResult refined = Pilesafe("refine --json " + pile);
-  ASSERT_EQ(refined.exit_code, 0) << refined.err;
-  EXPECT_GT(nlohmann::json::parse(refined.out)["initial_total_dop"].get<double>(), 0.0) << "noise makes overlaps";
+  const RunResult translated = Pilesafe("refine --translations --json " + pile);
+  ASSERT_EQ(translated.exit_code, 0) << translated.err;
+  EXPECT_GT(nlohmann::json::parse(translated.out)["initial_total_dop"].get<double>(), 0.0) << "noise makes overlaps";
+  // By default the covariances the noise wrote make it a settle, every object within its bound or named.
+  const RunResult settled = Pilesafe("refine --json " + pile);
+  ASSERT_EQ(settled.exit_code, 0) << settled.err;
+  const auto report = nlohmann::json::parse(settled.out);
+  EXPECT_EQ(report["algorithm"], "settle");
+  EXPECT_LT(report["final_total_dop"].get<double>(), 1e-5);
+  for (const auto& object : report["objects"]) {
+    const bool named =
+        std::find(report["left_bound"].begin(), report["left_bound"].end(), object["id"]) != report["left_bound"].end();
+    EXPECT_EQ(object["within_bound"].get<bool>(), !named) << object["id"];
+  }
   EXPECT_EQ(Pilesafe("generate --objects 0 -o " + pile).exit_code, 2);
 }
 

@@ -78,6 +78,7 @@ struct RefineCommandOptions {
   int max_memory_mb = 0;           // 0: unbounded
   std::string actions = "escape";  // escape, deepest, or every (the thesis)
   double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
+  bool translations = false;       // the search even with covariances (RefineStageOptions)
   std::string output;
   bool json = false;
 };

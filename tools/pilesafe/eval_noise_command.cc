@@ -164,15 +164,16 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
     std::ofstream(o.output) << report.dump(2) << "\n";
   }
   for (const auto& row : report["rows"]) {
-    fmt::print(stderr, "{:>3} {:<8} σ {:>5} m/{:>3}° {:<8} unloaded {}/{}  moved-something {:>3}  disturbed {:>3}  "
+    fmt::print(stderr,
+               "{:>3} {:<8} σ {:>5} m/{:>3}° {:<8} unloaded {}/{}  moved-something {:>3}  disturbed {:>3}  "
                "safe-but-moved {:>2}/{:<3} refused {:>2}  p50 {:.0f} ms  p99 {:.0f} ms  K≥{}\n",
                row["objects"].get<int>(), row["kind"].get<std::string>(), row["noise_t"].get<double>(),
-               row["noise_r_deg"].get<double>(), row["policy"].get<std::string>(), row["unloaded_to_the_end"].get<int>(),
-               row["piles"].get<int>(), row["removals_that_moved_something"].get<int>(),
-               row["objects_disturbed"].get<int>(), row["called_safe_that_moved"].get<int>(),
-               row["removals_called_safe"].get<int>(), row["refused_scans"].get<int>(),
-               row["decision_ms_p50"].get<double>(), row["decision_ms_p99"].get<double>(),
-               row["fewest_samples"].get<int>());
+               row["noise_r_deg"].get<double>(), row["policy"].get<std::string>(),
+               row["unloaded_to_the_end"].get<int>(), row["piles"].get<int>(),
+               row["removals_that_moved_something"].get<int>(), row["objects_disturbed"].get<int>(),
+               row["called_safe_that_moved"].get<int>(), row["removals_called_safe"].get<int>(),
+               row["refused_scans"].get<int>(), row["decision_ms_p50"].get<double>(),
+               row["decision_ms_p99"].get<double>(), row["fewest_samples"].get<int>());
   }
   return 0;
 }
@@ -181,23 +182,40 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
 
 Command EvalNoiseCommand() {
   auto o = std::make_shared<EvalNoiseOptions>();
-  return {"eval noise",
-          "The closed loop to the end on generated piles under detection noise: pilesafe against topmost and random, "
-          "judged by Bullet.",
-          [o](Arguments& args) {
-            args.Add({.names = "--sizes", .target = &o->sizes, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
-            args.Add({.names = "--kinds", .target = &o->kinds, .help = "Pile kinds", .check = {.choices = kPileKinds}});
-            args.Add({.names = "--noise-t", .target = &o->noise_t, .help = "σ of each position component, metres (paired with --noise-r-deg)"});
-            args.Add({.names = "--noise-r-deg", .target = &o->noise_r_deg, .help = "σ of each roll-pitch-yaw angle, degrees"});
-            args.Add({.names = "--piles", .target = &o->piles, .help = "Piles per kind and size (seeds SEED, SEED+1, ...)", .check = {.min = 1, .max = 10000}});
-            args.Add({.names = "--seed", .target = &o->seed, .help = "First pile seed; also the detections' noise seed"});
-            args.Add({.names = "--policies", .target = &o->policies, .help = "Policies to run", .check = {.choices = {"pilesafe", "topmost", "random"}}});
-            args.Add({.names = "--samples-min", .target = &o->samples_min, .help = "Pose samples per scan (CsoSettings)", .check = {.min = 0, .max = 100000}});
-            args.Add({.names = "--shard", .target = &o->shard, .help = "Run only the work units I, I+N, ... of I/N (merge the reports with --merge)"});
-            args.Add({.names = "--merge", .target = &o->merge, .help = "Merge these shard reports instead of running"});
-            args.Add({.names = "-o,--output", .target = &o->output, .help = "Write the JSON report here (default: stdout)"});
-          },
-          [o] { return RunEvalNoise(*o); }};
+  return {
+      "eval noise",
+      "The closed loop to the end on generated piles under detection noise: pilesafe against topmost and random, "
+      "judged by Bullet.",
+      [o](Arguments& args) {
+        args.Add(
+            {.names = "--sizes", .target = &o->sizes, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
+        args.Add({.names = "--kinds", .target = &o->kinds, .help = "Pile kinds", .check = {.choices = kPileKinds}});
+        args.Add({.names = "--noise-t",
+                  .target = &o->noise_t,
+                  .help = "σ of each position component, metres (paired with --noise-r-deg)"});
+        args.Add(
+            {.names = "--noise-r-deg", .target = &o->noise_r_deg, .help = "σ of each roll-pitch-yaw angle, degrees"});
+        args.Add({.names = "--piles",
+                  .target = &o->piles,
+                  .help = "Piles per kind and size (seeds SEED, SEED+1, ...)",
+                  .check = {.min = 1, .max = 10000}});
+        args.Add({.names = "--seed", .target = &o->seed, .help = "First pile seed; also the detections' noise seed"});
+        args.Add({.names = "--policies",
+                  .target = &o->policies,
+                  .help = "Policies to run",
+                  .check = {.choices = {"pilesafe", "topmost", "random"}}});
+        args.Add({.names = "--samples-min",
+                  .target = &o->samples_min,
+                  .help = "Pose samples per scan (CsoSettings)",
+                  .check = {.min = 0, .max = 100000}});
+        args.Add({.names = "--shard",
+                  .target = &o->shard,
+                  .help = "Run only the work units I, I+N, ... of I/N (merge the reports with --merge)"});
+        args.Add({.names = "--merge", .target = &o->merge, .help = "Merge these shard reports instead of running"});
+        args.Add(
+            {.names = "-o,--output", .target = &o->output, .help = "Write the JSON report here (default: stdout)"});
+      },
+      [o] { return RunEvalNoise(*o); }};
 }
 
 }  // namespace pilesafe::cli

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -5,6 +6,7 @@
 
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
+#include "core/pipeline/pipeline.h"
 #include "core/refine/refiner.h"
 #include "tools/pilesafe/commands.h"
 #include "tools/pilesafe/loaded_scene.h"
@@ -26,16 +28,16 @@ int RunRefine(const RefineCommandOptions& options) {
   refine.max_state_bytes = static_cast<std::size_t>(options.max_memory_mb) << 20;
   refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
   refine.heuristic_weight = options.heuristic_weight;
-  const RefineResult result = Refine(loaded.polyhedra, loaded.is_static, refine);
-
-  if (!options.output.empty()) {
-    Scene refined = loaded.scene;
-    for (size_t i = 0; i < refined.objects.size(); ++i) refined.objects[i].pose.p_WB += result.translations_W[i];
-    WriteSceneFile(refined, options.output);
-  }
+  RefineStageOptions stage{.search = refine};
+  if (options.translations) stage.settle.reset();
+  const RefineStageResult refined = RunRefineStage(loaded.scene, stage, loaded.path);
+  if (refined.status != StageStatus::kOk) throw InputError(refined.reason);
+  const RefineResult& result = refined.result;
+  const std::string method = refined.method == "settle" ? std::string("settle") : options.algorithm;
+  if (!options.output.empty()) WriteSceneFile(refined.scene, options.output);
   if (options.json) {
     nlohmann::ordered_json out = {{"success", result.success},
-                                  {"algorithm", options.algorithm},
+                                  {"algorithm", method},
                                   {"nodes", result.nodes},
                                   {"depth", result.depth},
                                   {"time_ms", result.time_ms},
@@ -45,16 +47,25 @@ int RunRefine(const RefineCommandOptions& options) {
     if (!result.success) out["why"] = result.why;
     for (size_t i = 0; i < loaded.ids.size(); ++i) {
       const Eigen::Vector3d& t = result.translations_W[i];
-      out["objects"].push_back({{"id", loaded.ids[i]}, {"translation", {t.x() + 0.0, t.y() + 0.0, t.z() + 0.0}}});
+      out["objects"].push_back({{"id", loaded.ids[i]},
+                                {"translation", {t.x() + 0.0, t.y() + 0.0, t.z() + 0.0}},
+                                {"moved_m", refined.moves[i].translation_m},
+                                {"rotated_deg", refined.moves[i].rotation_deg},
+                                {"within_bound", refined.moves[i].within_bound}});
     }
+    out["left_bound"] = refined.left_bound;
     std::cout << out.dump(2) << "\n";
   } else {
     fmt::print("{}: {} with {} ({} nodes, depth {}, {:.1f} ms); total depth of penetration {:.6f} -> {:.6f} m\n",
-               loaded.path, result.success ? "resolved" : "NOT resolved: " + result.why, options.algorithm,
-               result.nodes, result.depth, result.time_ms, result.initial_total_dop, result.final_total_dop);
+               loaded.path, result.success ? "resolved" : "NOT resolved: " + result.why, method, result.nodes,
+               result.depth, result.time_ms, result.initial_total_dop, result.final_total_dop);
     for (size_t i = 0; i < loaded.ids.size(); ++i) {
       const Eigen::Vector3d& t = result.translations_W[i];
-      if (t.norm() > 0) fmt::print("  {} moved by [{:.6f}, {:.6f}, {:.6f}] m\n", loaded.ids[i], t.x(), t.y(), t.z());
+      const ObjectMove& move = refined.moves[i];
+      if (t.norm() > 0 || move.rotation_deg > 0) {
+        fmt::print("  {} moved by [{:.6f}, {:.6f}, {:.6f}] m, turned {:.2f}°{}\n", loaded.ids[i], t.x(), t.y(), t.z(),
+                   move.rotation_deg, move.within_bound ? "" : " — BEYOND its bound");
+      }
     }
     if (!options.output.empty()) fmt::print("  written to {}\n", options.output);
   }
@@ -76,9 +87,14 @@ void DeclareSearchOptions(Arguments& args, std::string* actions, double* heurist
 
 Command RefineCommand() {
   auto o = std::make_shared<RefineCommandOptions>();
-  return {"refine", "Resolve inter-penetrations by minimum translations of the movable objects (thesis ch. 4).",
+  return {"refine",
+          "Refine detected poses: a settle under gravity within each object's covariance bound, or minimum "
+          "translations that resolve inter-penetrations (thesis ch. 4) for exact poses.",
           [o](Arguments& args) {
             args.Add({.names = "scene", .target = &o->scene_path, .help = "Scene file (JSON)", .required = true});
+            args.Flag("--translations", &o->translations,
+                      "The thesis' translation search even when the objects carry a covariance (default: a settle "
+                      "under gravity within 3 σ of each detected pose)");
             args.Add({.names = "--algo",
                       .target = &o->algorithm,
                       .help = "astar (default) or dls (depth-limited search)",
