@@ -121,7 +121,8 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
     for (const auto& file : o.merge) {
       std::ifstream in(file);
       if (!in) throw InputError(fmt::format("eval noise --merge: cannot read {}", file));
-      for (const auto& run : nlohmann::ordered_json::parse(in)["runs"]) runs.push_back(run);
+      const auto report = nlohmann::ordered_json::parse(in);  // kept: the loop reads into it
+      for (const auto& run : report.at("runs")) runs.push_back(run);
     }
   } else {
     if (o.noise_t.size() != o.noise_r_deg.size()) {
