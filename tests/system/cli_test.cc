@@ -535,3 +535,30 @@ TEST(CliTest, GenerateCountMakesTheSamePilesOnTwoThreadsAsOneByOne) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, EvalNoiseRunsEveryPolicyAndMergesItsShards) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string part0 = (dir / "pilesafe_noise_0.json").string(), part1 = (dir / "pilesafe_noise_1.json").string();
+  const std::string base =
+      "eval noise --sizes 3 --kinds box --piles 1 --noise-t 0 0.01 --noise-r-deg 0 1 --policies pilesafe topmost ";
+  ASSERT_EQ(Pilesafe(base + "--shard 0/2 -o " + part0).exit_code, 0);
+  ASSERT_EQ(Pilesafe(base + "--shard 1/2 -o " + part1).exit_code, 0);
+  const auto shard0 = nlohmann::json::parse(Slurp(part0));
+  ASSERT_EQ(shard0["runs"].size(), 2u) << "σ = 0 only: one pile, two policies";
+  EXPECT_EQ(shard0["runs"][0]["noise_t"], 0.0);
+  const std::string merged = (dir / "pilesafe_noise_merged.json").string();
+  ASSERT_EQ(Pilesafe("eval noise --merge " + part0 + " " + part1 + " -o " + merged).exit_code, 0);
+  const auto report = nlohmann::json::parse(Slurp(merged));
+  ASSERT_EQ(report["runs"].size(), 4u);
+  ASSERT_EQ(report["rows"].size(), 4u) << "two σ by two policies";
+  for (const auto& row : report["rows"]) {
+    EXPECT_EQ(row["piles"], 1);
+    EXPECT_EQ(row["unloaded_to_the_end"], 1) << row.dump();
+    if (row["policy"] == "pilesafe" && row["noise_t"] == 0.01) EXPECT_GE(row["fewest_samples"], 16);
+  }
+  EXPECT_EQ(Pilesafe(base + "--shard 2/2").exit_code, 2) << "a shard index out of range";
+}
+
+}  // namespace
