@@ -136,8 +136,9 @@ std::optional<SampleOutcome> AnalyseSample(const Scene& scene, std::string_view 
   return SampleOutcome{analyzer.Unexplained(), analyzer.WouldMoveAll()};
 }
 
-// Replaces the graph's relations by their frequencies over pose samples (CsoSettings).
-void SampleSupport(const Scene& scene, std::string_view source, const CsoSettings& cso, const SupportOptions& options,
+// Sets the graph's relations to their frequencies over pose samples (CsoSettings); false,
+// and the graph untouched, when no draw was consistent.
+bool SampleSupport(const Scene& scene, std::string_view source, const CsoSettings& cso, const SupportOptions& options,
                    const std::set<std::pair<int, int>>& direct, SupportGraph* graph) {
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(scene.objects.size());
@@ -164,9 +165,9 @@ void SampleSupport(const Scene& scene, std::string_view source, const CsoSetting
     const double per_attempt = elapsed.count() / attempts;
     if (samples >= cso.samples_min && elapsed.count() + 2 * per_attempt > cso.time_budget.count()) break;
   }
-  graph->samples = std::max(samples, 1);
+  if (samples == 0) return false;
+  graph->samples = samples;
   graph->p_safe.assign(n, 0.0);
-  if (samples == 0) return;  // every draw inconsistent: no relation is known
   for (int z = 0; z < n; ++z) {
     graph->p_safe[z] = static_cast<double>(safe[z]) / samples;
     for (int x = 0; x < n; ++x) {
@@ -175,6 +176,7 @@ void SampleSupport(const Scene& scene, std::string_view source, const CsoSetting
       }
     }
   }
+  return true;
 }
 
 }  // namespace
@@ -230,9 +232,8 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     return !o.is_static &&
            std::any_of(o.pose_covariance.begin(), o.pose_covariance.end(), [](double v) { return v != 0.0; });
   });
-  if (cso.samples_min > 0 && uncertain) {
-    SampleSupport(scene, source, cso, options, direct, &graph);
-  } else {
+  // The poses as given when no draw was consistent.
+  if (!(cso.samples_min > 0 && uncertain && SampleSupport(scene, source, cso, options, direct, &graph))) {
     for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {
       for (int x : would_move[z]) graph.supp.push_back({z, x, 1.0, direct.contains({z, x})});
     }
@@ -288,7 +289,7 @@ std::vector<RankedObject> RankSampled(const SupportGraph& graph, const std::vect
 
 // The CSO ranking: would_move(a) = every b of a relation (a, b).
 std::vector<RankedObject> RankCso(const SupportGraph& graph, const std::vector<double>& heights) {
-  if (graph.samples > 1) return RankSampled(graph, heights);
+  if (!graph.p_safe.empty()) return RankSampled(graph, heights);
   std::vector<std::vector<int>> would_move(graph.ids.size());
   for (const auto& relation : graph.supp) would_move[relation.a].push_back(relation.b);
   for (auto& w : would_move) {
@@ -305,7 +306,7 @@ void CheckGraph(const SupportGraph& graph) {
     throw InputError(fmt::format("support graph: {} ids but {} static flags and {} centroids", n,
                                  graph.is_static.size(), graph.centroids_W.size()));
   }
-  if (graph.samples < 1 || (graph.samples > 1 && graph.p_safe.size() != n)) {
+  if (graph.samples < 1 || (!graph.p_safe.empty() && graph.p_safe.size() != n)) {
     throw InputError(fmt::format("support graph: {} samples but {} p_safe values for {} objects", graph.samples,
                                  graph.p_safe.size(), n));
   }

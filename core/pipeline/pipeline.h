@@ -108,8 +108,8 @@ struct SupportGraph {
   std::vector<TwoArmPair> two_arm;
   /// Pose samples behind supp's probabilities and p_safe; 1: the poses as given alone.
   int samples = 1;
-  /// With samples > 1: per object, the fraction of the samples in which removing it moves
-  /// nothing (and it was explained). Empty otherwise.
+  /// When sampled: per object, the fraction of the samples in which removing it moves
+  /// nothing (and it was explained). Empty otherwise (the poses as given alone).
   std::vector<double> p_safe;
   double time_ms = 0.0;
 };
