@@ -45,6 +45,13 @@ std::optional<std::vector<ConvexPolyhedron>> ValidPolyhedra(const Scene& scene, 
   }
 }
 
+// Whether a movable object of the scene has a covariance (a valid, PSD one is zero off its
+// diagonal where its diagonal is zero).
+bool AnyUncertainPose(const Scene& scene) {
+  return std::any_of(scene.objects.begin(), scene.objects.end(),
+                     [](const SceneObject& o) { return !o.is_static && !BoundOf(o.pose_covariance, 1.0).exact(); });
+}
+
 }  // namespace
 
 RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions& options, std::string_view source) {
@@ -56,9 +63,7 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions
   for (const auto& object : detected.objects) anchors.push_back(object.pose);
   // A detection without any covariance is exact: the settle would hold every object, so the
   // thesis' search alone resolves its penetrations.
-  const bool uncertain = std::any_of(detected.objects.begin(), detected.objects.end(), [](const SceneObject& o) {
-    return !o.is_static && !BoundOf(o.pose_covariance, 1.0).exact();
-  });
+  const bool uncertain = AnyUncertainPose(detected);
   if (options.settle && uncertain) {
     const auto start = std::chrono::steady_clock::now();
     const SettleResult settle = SettleWithinBounds(detected.objects, anchors, *options.settle);
@@ -228,10 +233,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
   const std::set<std::pair<int, int>> direct(direct_pairs.begin(), direct_pairs.end());
   const auto would_move = analyzer.WouldMoveAll();
   graph.two_arm = FindTwoArmPairs(analyzer, would_move);
-  const bool uncertain = std::any_of(scene.objects.begin(), scene.objects.end(), [](const SceneObject& o) {
-    return !o.is_static &&
-           std::any_of(o.pose_covariance.begin(), o.pose_covariance.end(), [](double v) { return v != 0.0; });
-  });
+  const bool uncertain = AnyUncertainPose(scene);
   // The poses as given when no draw was consistent.
   if (!(cso.samples_min > 0 && uncertain && SampleSupport(scene, source, cso, options, direct, &graph))) {
     for (int z = 0; z < static_cast<int>(would_move.size()); ++z) {

@@ -60,8 +60,7 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
   out["called_safe_that_moved"] = safe_but_moved;
   out["latencies_ms"] = nlohmann::ordered_json::array();
   for (const auto& step : result["steps"]) out["latencies_ms"].push_back(step["latency_ms"]);
-  std::sort(samples.begin(), samples.end());
-  out["samples_min_reached"] = samples.empty() ? 0 : samples.front();
+  out["samples_min_reached"] = samples.empty() ? 0 : *std::min_element(samples.begin(), samples.end());
   return out;
 }
 
