@@ -1,15 +1,20 @@
 // pilesafe eval noise: the closed loop to the end on generated piles under detection noise,
 // pilesafe against the topmost and random policies (docs/evaluation/noise.md).
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "core/common/input_error.h"
 #include "core/sim/pile_generator.h"
+#include "core/sim/removal_oracle.h"
 #include "tools/pilesafe/commands.h"
 
 namespace pilesafe::cli {
@@ -24,14 +29,17 @@ struct EvalNoiseOptions {
   std::uint64_t seed = 1;
   std::vector<std::string> policies = {"pilesafe", "topmost", "random"};
   int samples_min = 16;
+  bool steps = false;   ///< keep every removal of every run in the report
+  bool oracle = false;  ///< Bullet tries every candidate at every scan
   std::string shard = "0/1";
   std::vector<std::string> merge;  ///< shard reports to merge instead of running
   std::string output;
+  std::string plots;  ///< folder for the gnuplot data and script
 };
 
 // One pile unloaded by one policy: the loop's totals and what the steps say.
 nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, double noise_t, double noise_r_deg,
-                              std::uint64_t seed, int samples_min) {
+                              std::uint64_t seed, int samples_min, bool keep_steps, bool oracle) {
   CellOptions cell;
   cell.noise_t = noise_t;
   cell.noise_r_deg = noise_r_deg;
@@ -46,6 +54,25 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
     if (policy != "pilesafe") return std::nullopt;  // the baselines choose without pilesafe
     return DecideDirectly(detection, scan, {}, {}, cso);
   };
+  if (oracle) {
+    // What each candidate's removal would really move, on the very pile the loop then takes
+    // its choice from: the ranking's regret against physics.
+    loop.annotate = [](const Scene& pile, const ScanDecision& decision) {
+      nlohmann::ordered_json tried = nlohmann::ordered_json::array();
+      std::vector<int> removals;
+      for (const auto& candidate : decision.ranking) removals.push_back(*pile.FindObject(candidate.id));
+      const auto outcomes = RunRemovalOracle(pile.objects, removals, OracleOptions{});
+      for (size_t k = 0; k < outcomes.size(); ++k) {
+        const auto& candidate = decision.ranking[k];
+        tried.push_back({{"id", candidate.id},
+                         {"p_safe", candidate.p_safe},
+                         {"expected_cost", candidate.expected_cost},
+                         {"z", pile.objects[removals[k]].pose.p_WB.z()},
+                         {"moved", outcomes[k].moved.size()}});
+      }
+      return tried;
+    };
+  }
   const auto result = RunUnloadLoop(simulated, decide, loop);
   nlohmann::ordered_json out = result["totals"];
   int safe_but_moved = 0, called_safe = 0;
@@ -61,6 +88,7 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
   out["latencies_ms"] = nlohmann::ordered_json::array();
   for (const auto& step : result["steps"]) out["latencies_ms"].push_back(step["latency_ms"]);
   out["samples_min_reached"] = samples.empty() ? 0 : *std::min_element(samples.begin(), samples.end());
+  if (keep_steps) out["steps"] = result["steps"];
   return out;
 }
 
@@ -114,6 +142,51 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
   return rows;
 }
 
+// Disturbing removals against σ_t, one line per policy, one panel per pile size: the kinds'
+// rows summed (gnuplot's `index` k: policy k of `policies`).
+void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows,
+                const std::vector<std::string>& policies) {
+  std::filesystem::create_directories(dir);
+  std::map<std::tuple<int, std::string, double>, std::pair<int, int>> sums;  // (N, policy, σ_t): (moved, piles)
+  std::set<int> sizes;
+  for (const auto& row : rows) {
+    auto& sum = sums[{row["objects"].get<int>(), row["policy"].get<std::string>(), row["noise_t"].get<double>()}];
+    sum.first += row["removals_that_moved_something"].get<int>();
+    sum.second += row["piles"].get<int>();
+    sizes.insert(row["objects"].get<int>());
+  }
+  {
+    std::ofstream data(dir / "eval_noise.dat");
+    data << "# objects sigma_t_cm removals_that_moved_something piles; one block per policy: "
+         << fmt::format("{}\n", fmt::join(policies, ", "));
+    for (const auto& policy : policies) {
+      for (const auto& [key, sum] : sums) {
+        const auto& [n, p, sigma] = key;
+        if (p == policy) data << fmt::format("{} {} {} {}\n", n, 100.0 * sigma, sum.first, sum.second);
+      }
+      data << "\n\n";
+    }
+  }
+  std::string panels = fmt::format("set multiplot layout 1,{}\nset grid\nset key top left\n", sizes.size());
+  for (int n : sizes) {
+    panels += fmt::format(
+        "set title 'N = {0}, all kinds'\nset xlabel 'detection noise σ (cm; σ_r in degrees the same)'\n"
+        "set ylabel 'removals that moved something'\nplot ",
+        n);
+    for (size_t k = 0; k < policies.size(); ++k) {
+      panels += fmt::format("{}'eval_noise.dat' index {} using ($1 == {} ? $2 : NaN):3 with linespoints title '{}'",
+                            k == 0 ? "" : ", ", k, n, policies[k]);
+    }
+    panels += "\n";
+  }
+  panels += "unset multiplot\n";
+  std::ofstream script(dir / "eval_noise.gp");
+  script << "# gnuplot eval_noise.gp → eval_noise.png and eval_noise.svg\n"
+         << fmt::format("set terminal pngcairo size {},450\nset output 'eval_noise.png'\n", 600 * sizes.size())
+         << panels << fmt::format("set terminal svg size {},450\nset output 'eval_noise.svg'\n", 600 * sizes.size())
+         << panels;
+}
+
 int RunEvalNoise(const EvalNoiseOptions& o) {
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   if (!o.merge.empty()) {
@@ -150,7 +223,8 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
                               {"noise_t", o.noise_t[s]},
                               {"noise_r_deg", o.noise_r_deg[s]},
                               {"policy", policy},
-                              {"totals", RunOne(*pile, policy, o.noise_t[s], o.noise_r_deg[s], seed, o.samples_min)}});
+                              {"totals", RunOne(*pile, policy, o.noise_t[s], o.noise_r_deg[s], seed, o.samples_min,
+                                                o.steps || o.oracle, o.oracle)}});
             }
           }
         }
@@ -162,6 +236,14 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
     std::cout << report.dump(2) << "\n";
   } else {
     std::ofstream(o.output) << report.dump(2) << "\n";
+  }
+  if (!o.plots.empty()) {
+    std::vector<std::string> policies;
+    for (const auto& row : report["rows"]) {
+      const auto policy = row["policy"].get<std::string>();
+      if (std::find(policies.begin(), policies.end(), policy) == policies.end()) policies.push_back(policy);
+    }
+    WritePlots(o.plots, report["rows"], policies);
   }
   for (const auto& row : report["rows"]) {
     fmt::print(stderr,
@@ -208,10 +290,18 @@ Command EvalNoiseCommand() {
                   .target = &o->samples_min,
                   .help = "Pose samples per scan (CsoSettings)",
                   .check = {.min = 0, .max = 100000}});
+        args.Flag("--steps", &o->steps, "Keep every removal of every run in the report");
+        args.Flag("--oracle", &o->oracle,
+                  "At every scan, let Bullet remove each candidate in turn from the true pile and keep what each "
+                  "moved in the step's annotation (slow; implies --steps)");
         args.Add({.names = "--shard",
                   .target = &o->shard,
                   .help = "Run only the work units I, I+N, ... of I/N (merge the reports with --merge)"});
         args.Add({.names = "--merge", .target = &o->merge, .help = "Merge these shard reports instead of running"});
+        args.Add({.names = "--plots",
+                  .target = &o->plots,
+                  .help = "Folder for gnuplot data and script: removals that moved something against σ, per policy "
+                          "(gnuplot eval_noise.gp there)"});
         args.Add(
             {.names = "-o,--output", .target = &o->output, .help = "Write the JSON report here (default: stdout)"});
       },

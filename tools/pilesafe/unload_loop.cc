@@ -79,14 +79,16 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     }
     const auto ranked =
         std::find_if(decision->ranking.begin(), decision->ranking.end(), [&](const auto& c) { return c.id == choice; });
+    nlohmann::ordered_json annotation;
+    if (options.annotate) annotation = options.annotate(cell.scene(), *decision);
     const CellRemoval removal = cell.Remove(choice);
     if (on_removed) on_removed(choice, scan);
     disturbing_steps += removal.moved.empty() ? 0 : 1;
     disturbed += static_cast<int>(removal.moved.size());
     unsettled += removal.settled ? 0 : 1;
 
-    nlohmann::ordered_json line = {
-        {"step", step}, {"scan", scan}, {"mode", decision->mode}, {"detected", detected}, {"removed", choice}};
+    nlohmann::ordered_json line = {{"step", step},           {"scan", scan},         {"status", decision->status},
+                                   {"mode", decision->mode}, {"detected", detected}, {"removed", choice}};
     line["expected_cost"] = ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->expected_cost)
                                                               : nlohmann::ordered_json(nullptr);
     line["expected_to_move"] = ranked != decision->ranking.end() ? ranked->would_move : std::vector<std::string>{};
@@ -96,6 +98,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     line["moved"] = removal.moved;
     line["settled"] = removal.settled;
     line["latency_ms"] = decision->latency_ms;
+    if (!annotation.is_null()) line["annotation"] = std::move(annotation);
     steps.push_back(line);
     if (options.print) {
       fmt::print("  step {:3}  scan {:3}  remove {:<6} expected cost {:<4} physics: {}  latency {:.1f} ms\n", step,

@@ -41,6 +41,9 @@ struct UnloadOptions {
   /// When the loop stops for want of a ranking, the last detection is written here (a scene
   /// file, to examine with pilesafe support); empty: not written.
   std::string stop_scene_path;
+  /// When set, called with the pile as it stands (true poses) and each decision before the
+  /// removal; what it returns is the step's "annotation" (an evaluation's extra judgement).
+  std::function<nlohmann::ordered_json(const Scene& pile, const ScanDecision& decision)> annotate;
 };
 
 /// Unloads the cell's pile until it is empty: scan, decide, remove the policy's choice in
