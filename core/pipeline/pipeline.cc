@@ -265,7 +265,8 @@ std::vector<RankedObject> RankIcso(const SupportGraph& graph, const std::vector<
 }
 
 // The ranking over pose samples: expected cost Σ_b P(b moves when a is removed), p_safe the
-// graph's, would_move every b that moved in some sample, most often first.
+// graph's (0 for an unexplained object), would_move every b that moved in some sample, most
+// often first. Ordered by expected cost, then p_safe, then highest first (docs/decisions/0003).
 std::vector<RankedObject> RankSampled(const SupportGraph& graph, const std::vector<double>& heights) {
   const size_t n = graph.ids.size();
   std::vector<std::vector<std::pair<double, int>>> moves(n);
@@ -273,7 +274,9 @@ std::vector<RankedObject> RankSampled(const SupportGraph& graph, const std::vect
   std::vector<RankedObject> ranking;
   for (size_t a = 0; a < n; ++a) {
     if (graph.is_static[a]) continue;
-    RankedObject ranked{static_cast<int>(a), 0.0, graph.p_safe[a], {}, graph.samples};
+    const bool unexplained =
+        std::find(graph.unexplained.begin(), graph.unexplained.end(), a) != graph.unexplained.end();
+    RankedObject ranked{static_cast<int>(a), 0.0, unexplained ? 0.0 : graph.p_safe[a], {}, graph.samples};
     std::sort(moves[a].begin(), moves[a].end(), [](const auto& l, const auto& r) { return l.first > r.first; });
     for (const auto& [p, b] : moves[a]) {
       ranked.expected_cost += p;

@@ -124,6 +124,7 @@ int RunCell(const CellCommandOptions& options) {
     for (const auto& c : candidates->ranking())
       decision.ranking.push_back(
           {c.id(), c.expected_cost(), c.would_move(), c.p_safe(), static_cast<int>(c.samples())});
+    decision.unexplained = candidates->unexplained();
     decision.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return decision;
   };

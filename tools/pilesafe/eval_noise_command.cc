@@ -54,30 +54,50 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
     if (policy != "pilesafe") return std::nullopt;  // the baselines choose without pilesafe
     return DecideDirectly(detection, scan, {}, {}, cso);
   };
-  if (oracle) {
-    // What each candidate's removal would really move, on the very pile the loop then takes
-    // its choice from: the ranking's regret against physics.
-    loop.annotate = [](const Scene& pile, const ScanDecision& decision) {
-      nlohmann::ordered_json tried = nlohmann::ordered_json::array();
-      std::vector<int> removals;
-      for (const auto& candidate : decision.ranking) removals.push_back(*pile.FindObject(candidate.id));
-      const auto outcomes = RunRemovalOracle(pile.objects, removals, OracleOptions{});
-      for (size_t k = 0; k < outcomes.size(); ++k) {
-        const auto& candidate = decision.ranking[k];
-        tried.push_back({{"id", candidate.id},
-                         {"p_safe", candidate.p_safe},
-                         {"expected_cost", candidate.expected_cost},
-                         {"z", pile.objects[removals[k]].pose.p_WB.z()},
-                         {"moved", outcomes[k].moved.size()}});
+  if (policy == "pilesafe") {
+    loop.annotate = [oracle, first = true](const Scene& pile, const ScanDecision& decision) mutable {
+      nlohmann::ordered_json annotation = nlohmann::ordered_json::object();
+      if (first) {
+        // The pile as generated, at rest by construction: the objects Bullet still moves with
+        // nothing removed (marginal rest), and which of them pilesafe calls resting.
+        first = false;
+        std::vector<std::string> moves, called_resting;
+        for (int i : RunRemovalOracle(pile.objects, {-1}, OracleOptions{}).front().moved) {
+          moves.push_back(pile.objects[i].id);
+          const auto& u = decision.unexplained;
+          if (std::find(u.begin(), u.end(), moves.back()) == u.end()) called_resting.push_back(moves.back());
+        }
+        annotation["at_rest"] = {{"bullet_moves", moves}, {"called_resting", called_resting}};
       }
-      return tried;
+      if (oracle) {
+        // What each candidate's removal would really move, on the very pile the loop then
+        // takes its choice from: the ranking's regret against physics.
+        std::vector<int> removals;
+        for (const auto& candidate : decision.ranking) removals.push_back(*pile.FindObject(candidate.id));
+        const auto outcomes = RunRemovalOracle(pile.objects, removals, OracleOptions{});
+        annotation["candidates"] = nlohmann::ordered_json::array();
+        for (size_t k = 0; k < outcomes.size(); ++k) {
+          const auto& candidate = decision.ranking[k];
+          annotation["candidates"].push_back({{"id", candidate.id},
+                                              {"p_safe", candidate.p_safe},
+                                              {"expected_cost", candidate.expected_cost},
+                                              {"z", pile.objects[removals[k]].pose.p_WB.z()},
+                                              {"moved", outcomes[k].moved.size()}});
+        }
+      }
+      return annotation;
     };
   }
   const auto result = RunUnloadLoop(simulated, decide, loop);
   nlohmann::ordered_json out = result["totals"];
-  int safe_but_moved = 0, called_safe = 0;
+  int safe_but_moved = 0, called_safe = 0, unexplained = 0, bullet_moves = 0, called_resting = 0;
   std::vector<int> samples;
   for (const auto& step : result["steps"]) {
+    unexplained += static_cast<int>(step["unexplained"].size());
+    if (step.contains("annotation") && step["annotation"].contains("at_rest")) {
+      bullet_moves += static_cast<int>(step["annotation"]["at_rest"]["bullet_moves"].size());
+      called_resting += static_cast<int>(step["annotation"]["at_rest"]["called_resting"].size());
+    }
     const bool safe = step["p_safe"].is_number() && step["p_safe"].get<double>() >= DecisionSettings::kDefaultPSafeMin;
     called_safe += safe ? 1 : 0;
     if (safe && !step["moved"].empty()) ++safe_but_moved;
@@ -85,6 +105,9 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
   }
   out["removals_called_safe"] = called_safe;
   out["called_safe_that_moved"] = safe_but_moved;
+  out["unexplained_objects"] = unexplained;  // summed over the scans
+  out["first_scan_bullet_moves"] = bullet_moves;
+  out["first_scan_moved_called_resting"] = called_resting;
   out["latencies_ms"] = nlohmann::ordered_json::array();
   for (const auto& step : result["steps"]) out["latencies_ms"].push_back(step["latency_ms"]);
   out["samples_min_reached"] = samples.empty() ? 0 : *std::min_element(samples.begin(), samples.end());
@@ -110,6 +133,7 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
   for (const auto& [key, members] : cells) {
     const auto& first = members.front();
     int complete = 0, disturbing = 0, disturbed = 0, safe_moved = 0, called_safe = 0, rescans = 0, k_min = 0;
+    int unexplained = 0, bullet_moves = 0, called_resting = 0;
     std::vector<double> latencies;
     for (const auto& run : members) {
       const auto& t = run["totals"];
@@ -119,6 +143,9 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
       safe_moved += t["called_safe_that_moved"].get<int>();
       called_safe += t["removals_called_safe"].get<int>();
       rescans += t["rescans"].get<int>();
+      unexplained += t["unexplained_objects"].get<int>();
+      bullet_moves += t["first_scan_bullet_moves"].get<int>();
+      called_resting += t["first_scan_moved_called_resting"].get<int>();
       const int k = t["samples_min_reached"].get<int>();
       if (k > 0) k_min = k_min == 0 ? k : std::min(k_min, k);
       for (const auto& l : t["latencies_ms"]) latencies.push_back(l.get<double>());
@@ -135,6 +162,9 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
                     {"removals_called_safe", called_safe},
                     {"called_safe_that_moved", safe_moved},
                     {"refused_scans", rescans},
+                    {"unexplained_objects", unexplained},
+                    {"first_scan_bullet_moves", bullet_moves},
+                    {"first_scan_moved_called_resting", called_resting},
                     {"decision_ms_p50", Percentile(latencies, 0.5)},
                     {"decision_ms_p99", Percentile(latencies, 0.99)},
                     {"fewest_samples", k_min}});
@@ -246,16 +276,18 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
     WritePlots(o.plots, report["rows"], policies);
   }
   for (const auto& row : report["rows"]) {
-    fmt::print(stderr,
-               "{:>3} {:<8} σ {:>5} m/{:>3}° {:<8} unloaded {}/{}  moved-something {:>3}  disturbed {:>3}  "
-               "safe-but-moved {:>2}/{:<3} refused {:>2}  p50 {:.0f} ms  p99 {:.0f} ms  K≥{}\n",
-               row["objects"].get<int>(), row["kind"].get<std::string>(), row["noise_t"].get<double>(),
-               row["noise_r_deg"].get<double>(), row["policy"].get<std::string>(),
-               row["unloaded_to_the_end"].get<int>(), row["piles"].get<int>(),
-               row["removals_that_moved_something"].get<int>(), row["objects_disturbed"].get<int>(),
-               row["called_safe_that_moved"].get<int>(), row["removals_called_safe"].get<int>(),
-               row["refused_scans"].get<int>(), row["decision_ms_p50"].get<double>(),
-               row["decision_ms_p99"].get<double>(), row["fewest_samples"].get<int>());
+    fmt::print(
+        stderr,
+        "{:>3} {:<8} σ {:>5} m/{:>3}° {:<8} unloaded {}/{}  moved-something {:>3}  disturbed {:>3}  "
+        "safe-but-moved {:>2}/{:<3} refused {:>2}  unexplained {:>2}  at-rest-missed {}/{}  p50 {:.0f} ms  "
+        "p99 {:.0f} ms  K≥{}\n",
+        row["objects"].get<int>(), row["kind"].get<std::string>(), row["noise_t"].get<double>(),
+        row["noise_r_deg"].get<double>(), row["policy"].get<std::string>(), row["unloaded_to_the_end"].get<int>(),
+        row["piles"].get<int>(), row["removals_that_moved_something"].get<int>(), row["objects_disturbed"].get<int>(),
+        row["called_safe_that_moved"].get<int>(), row["removals_called_safe"].get<int>(),
+        row["refused_scans"].get<int>(), row["unexplained_objects"].get<int>(),
+        row["first_scan_moved_called_resting"].get<int>(), row["first_scan_bullet_moves"].get<int>(),
+        row["decision_ms_p50"].get<double>(), row["decision_ms_p99"].get<double>(), row["fewest_samples"].get<int>());
   }
   return 0;
 }

@@ -22,6 +22,7 @@ ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<s
     for (int w : r.would_move) c.would_move.push_back(ids[w]);
     out.ranking.push_back(std::move(c));
   }
+  for (int u : ranking.unexplained) out.unexplained.push_back(ids[u]);
   return out;
 }
 

@@ -39,7 +39,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
                                                 [](const SceneObject& o) { return !o.is_static; }));
       decision = decide(detection, ++scan);
       if (!needs_ranking) {
-        if (!decision) decision = ScanDecision{"NO ANSWER", "", "cso", {}, 0.0};
+        if (!decision) decision = ScanDecision{"NO ANSWER", "", "cso", {}, {}, 0.0};
         break;
       }
       if (decision && (decision->status == "OK" || decision->status == "NO_SAFE_OBJECT")) break;
@@ -95,6 +95,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     line["p_safe"] =
         ranked != decision->ranking.end() ? nlohmann::ordered_json(ranked->p_safe) : nlohmann::ordered_json(nullptr);
     line["samples"] = ranked != decision->ranking.end() ? ranked->samples : 0;
+    line["unexplained"] = decision->unexplained;
     line["moved"] = removal.moved;
     line["settled"] = removal.settled;
     line["latency_ms"] = decision->latency_ms;

@@ -25,8 +25,9 @@ struct ScanDecision {
     double p_safe = 0.0;
     int samples = 1;  ///< pose samples behind p_safe
   };
-  std::vector<Candidate> ranking;  ///< best first
-  double latency_ms = 0.0;         ///< from the detection to the decision
+  std::vector<Candidate> ranking;        ///< best first
+  std::vector<std::string> unexplained;  ///< objects pilesafe could not show at rest
+  double latency_ms = 0.0;               ///< from the detection to the decision
 };
 
 /// Decides one detection; std::nullopt when no answer came (the message says why).

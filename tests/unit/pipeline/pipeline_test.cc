@@ -218,6 +218,35 @@ TEST(PipelineTest, AnUnexplainedObjectIsNeverSafe) {
   EXPECT_THROW(RunDecisionStage(graph), InputError);
 }
 
+// Over pose samples: the lower expected cost first; at equal cost the higher p_safe; then
+// the higher object. An unexplained object's p_safe is 0 whatever its samples said.
+TEST(PipelineTest, SampledCandidatesAreRankedByCostThenPSafeThenHeight) {
+  SupportGraph graph = RunSupportStage(Stack(), "stack");
+  ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
+  ASSERT_TRUE(graph.is_static[0]);
+  const int bottom = 1, middle = 2, top = 3;
+  graph.samples = 10;
+  // bottom moves both others in 2 of 10 samples (cost 0.4, p_safe 0.8); middle moves top in
+  // 3 (cost 0.3, p_safe 0.7).
+  graph.supp = {{bottom, middle, 0.2, true}, {bottom, top, 0.2, false}, {middle, top, 0.3, true}};
+  graph.p_safe = {0.0, 0.8, 0.7, 1.0};
+  EXPECT_EQ(Ranked(RunDecisionStage(graph, {.p_safe_min = 0.0}), graph.ids),
+            (std::vector<std::string>{"top", "middle", "bottom"}));
+  // Equal cost (0.4): the higher p_safe first (bottom's two objects move together).
+  graph.supp = {{bottom, middle, 0.2, true}, {bottom, top, 0.2, false}, {middle, top, 0.4, true}};
+  graph.p_safe = {0.0, 0.8, 0.6, 1.0};
+  EXPECT_EQ(Ranked(RunDecisionStage(graph, {.p_safe_min = 0.0}), graph.ids),
+            (std::vector<std::string>{"top", "bottom", "middle"}));
+  // Equal cost and p_safe: the higher object first.
+  graph.supp = {};
+  graph.p_safe = {0.0, 1.0, 1.0, 1.0};
+  EXPECT_EQ(Ranked(RunDecisionStage(graph), graph.ids), (std::vector<std::string>{"top", "middle", "bottom"}));
+  // An unexplained object is ranked as never safe.
+  graph.unexplained = {top};
+  EXPECT_EQ(Ranked(RunDecisionStage(graph, {.p_safe_min = 0.0}), graph.ids),
+            (std::vector<std::string>{"middle", "bottom", "top"}));
+}
+
 TEST(PipelineTest, AGraphWhoseRelationsNameNoObjectIsRefused) {
   SupportGraph graph = RunSupportStage(Stack(), "stack");
   graph.supp.push_back({1, 7, 1.0, true});
