@@ -99,8 +99,13 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
         }
       }
       if (!rests && !marginal) {
-        strictness.unexplained.push_back(x);
-        continue;  // held until a neighbour moves: never judged
+        // One leaning on a movable neighbour's side may rest by friction there.
+        const Strictness leaning{.vertical_friction = true};
+        if (!Alone(x, none, leaning).at_rest) {
+          strictness.unexplained.push_back(x);
+          continue;  // held until a neighbour moves: never judged
+        }
+        strictness.alone[x] = leaning;
       }
       if (options_.joint_hops == 0) continue;
       const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
@@ -119,6 +124,7 @@ bool SupportAnalyzer::NormalOnly(const Contact& contact, const Strictness& stric
   if (!strictness.NormalOnly(contact.n_W)) return false;
   // A wall's friction, but not where the steep rule makes the contact normal-only.
   const bool wall = is_static_[contact.a] || is_static_[contact.b];
+  if (strictness.vertical_friction && !wall) return false;
   return !(options_.wall_friction && wall && strictness.vertical_bound <= kVerticalPlaneBound);
 }
 

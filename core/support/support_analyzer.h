@@ -118,11 +118,13 @@ class SupportAnalyzer {
   /// by more than ε, or a movable object that touches nothing (it floats).
   std::optional<Inconsistency> FindInconsistency() const;
 
-  /// The movable objects that cannot rest on their contacts even with nothing removed (by
-  /// the most lenient model, CheckObject): held by something the scene does not show. An
-  /// object whose rest is only marginal (see EquilibriumResult) is given the benefit of the
-  /// doubt. The cascade treats them as held until anything they touch moves; then they move
-  /// too. Sorted.
+  /// The movable objects that cannot rest on their contacts even with nothing removed, by
+  /// the most lenient model: CheckObject's, and then friction up to friction_max on the
+  /// (near-)vertical planes of contacts with movable objects too (an object leaning on a
+  /// neighbour's side, judged by that model from then on: removing the neighbour moves it).
+  /// Those left are held by something the scene does not show. An object whose rest is only
+  /// marginal (see EquilibriumResult) is given the benefit of the doubt. The cascade treats
+  /// them as held until anything they touch moves; then they move too. Sorted.
   const std::vector<int>& Unexplained() const;
 
   /// Whether movable object x can rest when the objects flagged in `gone` are removed and
@@ -164,6 +166,10 @@ class SupportAnalyzer {
     double vertical_bound = kVerticalPlaneBound;
     bool pressed_from_above = true;
     bool level_normal_only = false;  // normal-only pushes taken as horizontal
+    // Friction on the (near-)vertical planes of contacts between movable objects too (a
+    // static object's, with wall_friction): the last resort for an object that leans on a
+    // neighbour's side (see Unexplained).
+    bool vertical_friction = false;
 
     // Whether a contact with normal n carries normal force only.
     bool NormalOnly(const Eigen::Vector3d& n) const { return std::abs(n.z()) < vertical_bound; }

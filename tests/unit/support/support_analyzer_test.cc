@@ -193,5 +193,22 @@ TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   EXPECT_FALSE(Analyse(boards, walls).CheckObject(Index(boards, "box"), none).at_rest);
 }
 
+TEST(SupportAnalyzerTest, ABoxLeaningOnTheSidesOfMovableBoardsRestsByFrictionThereAndFallsWithEither) {
+  // A box gripped between two boards that stand on the floor, nothing under it. The design's
+  // statics gives the boards' vertical sides normal force only, so alone it cannot rest
+  // (CheckObject). As the last explanation of a rest that was observed, friction on those
+  // sides holds it: it is not unexplained, it is safe to take, and taking either board
+  // takes its grip.
+  const Scene scene = ReadSceneFile(kData / "box_gripped_between_boards.json");
+  const SupportAnalyzer analyzer = Analyse(scene, Defaults(scene));
+  const int box = Index(scene, "box"), left = Index(scene, "left"), right = Index(scene, "right");
+  const std::vector<bool> none(scene.objects.size(), false);
+  EXPECT_FALSE(analyzer.CheckObject(box, none).at_rest);
+  EXPECT_TRUE(analyzer.Unexplained().empty());
+  EXPECT_EQ(analyzer.WouldMove(left), std::vector<int>{box});
+  EXPECT_EQ(analyzer.WouldMove(right), std::vector<int>{box});
+  EXPECT_TRUE(analyzer.WouldMove(box).empty());
+}
+
 }  // namespace
 }  // namespace pilesafe
