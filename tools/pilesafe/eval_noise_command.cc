@@ -197,7 +197,9 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
       data << "\n\n";
     }
   }
-  std::string panels = fmt::format("set multiplot layout 1,{}\nset grid\nset key top left\n", sizes.size());
+  std::string panels = fmt::format(
+      "set multiplot layout 1,{}\nset grid\nset key top left\nset yrange [0:*]\nset offsets 0.1, 0.1, 1, 0\n",
+      sizes.size());
   for (int n : sizes) {
     panels += fmt::format(
         "set title 'N = {0}, all kinds'\nset xlabel 'detection noise σ (cm; σ_r in degrees the same)'\n"
