@@ -549,14 +549,24 @@ TEST(CliTest, EvalNoiseRunsEveryPolicyAndMergesItsShards) {
   ASSERT_EQ(shard0["runs"].size(), 2u) << "σ = 0 only: one pile, two policies";
   EXPECT_EQ(shard0["runs"][0]["noise_t"], 0.0);
   const std::string merged = (dir / "pilesafe_noise_merged.json").string();
-  ASSERT_EQ(Pilesafe("eval noise --merge " + part0 + " " + part1 + " -o " + merged).exit_code, 0);
+  const auto plots = dir / "pilesafe_noise_plots";
+  std::filesystem::remove_all(plots);
+  ASSERT_EQ(
+      Pilesafe("eval noise --merge " + part0 + " " + part1 + " -o " + merged + " --plots " + plots.string()).exit_code,
+      0);
   const auto report = nlohmann::json::parse(Slurp(merged));
+  // One block per policy, one line per σ: "objects σ_t(cm) removals_that_moved piles".
+  const std::string data = Slurp((plots / "eval_noise.dat").string());
+  EXPECT_NE(data.find("\n3 0 "), std::string::npos) << data;
+  EXPECT_NE(data.find("\n3 1 "), std::string::npos) << data;
+  EXPECT_NE(Slurp((plots / "eval_noise.gp").string()).find("title 'topmost'"), std::string::npos);
   ASSERT_EQ(report["runs"].size(), 4u);
   ASSERT_EQ(report["rows"].size(), 4u) << "two σ by two policies";
   for (const auto& row : report["rows"]) {
     EXPECT_EQ(row["piles"], 1);
     EXPECT_EQ(row["unloaded_to_the_end"], 1) << row.dump();
     if (row["policy"] == "pilesafe" && row["noise_t"] == 0.01) EXPECT_GE(row["fewest_samples"], 16);
+    if (row["policy"] == "pilesafe") EXPECT_TRUE(row.contains("first_scan_bullet_moves")) << row.dump();
   }
   EXPECT_EQ(Pilesafe(base + "--shard 2/2").exit_code, 2) << "a shard index out of range";
 }
