@@ -219,6 +219,17 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
          << panels;
 }
 
+// The report of `runs` to `path`, written whole to a temporary file and renamed over it.
+void WriteReport(const std::string& path, const nlohmann::ordered_json& runs) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    out << nlohmann::ordered_json{{"rows", Summarise(runs)}, {"runs", runs}}.dump(2) << "\n";
+    if (!out) throw InputError(fmt::format("eval noise: cannot write {}", partial));
+  }
+  std::filesystem::rename(partial, path);
+}
+
 int RunEvalNoise(const EvalNoiseOptions& o) {
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   if (!o.merge.empty()) {
@@ -257,6 +268,9 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
                               {"policy", policy},
                               {"totals", RunOne(*pile, policy, o.noise_t[s], o.noise_r_deg[s], seed, o.samples_min,
                                                 o.steps || o.oracle, o.oracle)}});
+              // Every finished run is kept on disk: a long protocol stopped half-way leaves a
+              // report of what it did, to merge with the runs still to do.
+              if (!o.output.empty()) WriteReport(o.output, runs);
             }
           }
         }
@@ -267,7 +281,7 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
   if (o.output.empty()) {
     std::cout << report.dump(2) << "\n";
   } else {
-    std::ofstream(o.output) << report.dump(2) << "\n";
+    WriteReport(o.output, runs);
   }
   if (!o.plots.empty()) {
     std::vector<std::string> policies;
