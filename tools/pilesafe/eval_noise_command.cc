@@ -219,12 +219,16 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
          << panels;
 }
 
-// The report of `runs` to `path`, written whole to a temporary file and renamed over it.
-void WriteReport(const std::string& path, const nlohmann::ordered_json& runs) {
+nlohmann::ordered_json Report(const nlohmann::ordered_json& runs) {
+  return {{"rows", Summarise(runs)}, {"runs", runs}};
+}
+
+// `report` to `path`, written whole to a temporary file and renamed over it.
+void WriteReport(const std::string& path, const nlohmann::ordered_json& report) {
   const std::string partial = path + ".partial";
   {
     std::ofstream out(partial);
-    out << nlohmann::ordered_json{{"rows", Summarise(runs)}, {"runs", runs}}.dump(2) << "\n";
+    out << report.dump(2) << "\n";
     if (!out) throw InputError(fmt::format("eval noise: cannot write {}", partial));
   }
   std::filesystem::rename(partial, path);
@@ -270,18 +274,18 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
                                                 o.steps || o.oracle, o.oracle)}});
               // Every finished run is kept on disk: a long protocol stopped half-way leaves a
               // report of what it did, to merge with the runs still to do.
-              if (!o.output.empty()) WriteReport(o.output, runs);
+              if (!o.output.empty()) WriteReport(o.output, Report(runs));
             }
           }
         }
       }
     }
   }
-  const nlohmann::ordered_json report = {{"rows", Summarise(runs)}, {"runs", runs}};
+  const nlohmann::ordered_json report = Report(runs);
   if (o.output.empty()) {
     std::cout << report.dump(2) << "\n";
   } else {
-    WriteReport(o.output, runs);
+    WriteReport(o.output, report);
   }
   if (!o.plots.empty()) {
     std::vector<std::string> policies;
