@@ -1,0 +1,4 @@
+pilesafe_module(detect
+  SOURCES detector.cc
+  PUBLIC_LINKS pilesafe::scene
+  PRIVATE_LINKS pilesafe::geometry fmt::fmt)

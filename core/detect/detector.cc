@@ -1,0 +1,836 @@
+// pilesafe's detector: smooth surfaces by region growing on the organised grid, planes grouped
+// into boxes at convex creases, curved surfaces fitted as cylinders with their caps
+// (docs/design.md, "Detector").
+#include "core/detect/detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "core/common/input_error.h"
+#include "core/geometry/convex_polyhedron.h"
+
+namespace pilesafe {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The subsampled organised grid the detector works on.
+struct Grid {
+  int width = 0;
+  int height = 0;
+  std::vector<Eigen::Vector3d> p;  // world points
+  std::vector<char> valid;         // finite and inside the container
+  std::vector<int> full_index;     // index into the input cloud
+  std::vector<Eigen::Vector3d> n;  // unit normals, towards the sensor
+  std::vector<double> curvature;   // λ0 / (λ0 + λ1 + λ2) of the neighbourhood
+  int at(int r, int c) const { return r * width + c; }
+};
+
+// A smooth surface of the grid and its fits.
+struct Surface {
+  std::vector<int> cells;  // grid indices
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // plane normal towards the sensor
+  double plane_rms = 0.0;
+  bool curved = false;
+  bool used = false;
+};
+
+Eigen::Matrix3d Scatter(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& mean) {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  for (const auto& q : points) s += (q - mean) * (q - mean).transpose();
+  return s / static_cast<double>(std::max<size_t>(points.size(), 1));
+}
+
+// The q-quantile (0..1) of `values`, which it reorders.
+double Quantile(std::vector<double>& values, double q) {
+  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+// The span [lo, hi] of points along `axis`, robust to a few stray points.
+std::pair<double, double> Span(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& axis) {
+  std::vector<double> t;
+  t.reserve(points.size());
+  for (const auto& q : points) t.push_back(axis.dot(q));
+  const double lo = Quantile(t, 0.005);
+  const double hi = Quantile(t, 0.995);
+  return {lo, hi};
+}
+
+Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls, const DetectorSettings& s,
+               DetectionResult& result) {
+  const int step = std::max(1, (cloud.width + s.max_columns - 1) / std::max(1, s.max_columns));
+  Grid g;
+  g.width = (cloud.width + step - 1) / step;
+  g.height = (cloud.height + step - 1) / step;
+  const size_t cells = static_cast<size_t>(g.width) * static_cast<size_t>(g.height);
+  g.p.assign(cells, Eigen::Vector3d::Zero());
+  g.valid.assign(cells, 0);
+  g.full_index.assign(cells, -1);
+  for (const auto& q : cloud.points_W) result.returns += q.allFinite() ? 1 : 0;
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      const int full = r * step * cloud.width + c * step;
+      const Eigen::Vector3f& q = cloud.points_W[static_cast<size_t>(full)];
+      const int i = g.at(r, c);
+      g.full_index[static_cast<size_t>(i)] = full;
+      if (!q.allFinite()) continue;
+      const Eigen::Vector3d p = q.cast<double>();
+      bool keep = true;
+      for (const auto& wall : walls) {
+        double inside = -std::numeric_limits<double>::infinity();
+        for (const auto& face : wall.faces()) inside = std::max(inside, face.n_W.dot(p) - face.offset);
+        if (inside < s.crop_margin) {
+          keep = false;
+          break;
+        }
+      }
+      if (!keep) continue;
+      g.p[static_cast<size_t>(i)] = p;
+      g.valid[static_cast<size_t>(i)] = 1;
+      ++result.kept;
+    }
+  }
+  return g;
+}
+
+void EstimateNormals(Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s) {
+  const size_t cells = g.p.size();
+  g.n.assign(cells, Eigen::Vector3d::Zero());
+  g.curvature.assign(cells, 1.0);
+  const int k = std::max(1, s.normal_window);
+  const double r2 = s.normal_radius * s.normal_radius;
+  std::vector<Eigen::Vector3d> near;
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      const int i = g.at(r, c);
+      if (!g.valid[static_cast<size_t>(i)]) continue;
+      const Eigen::Vector3d& p = g.p[static_cast<size_t>(i)];
+      near.clear();
+      for (int dr = -k; dr <= k; ++dr) {
+        for (int dc = -k; dc <= k; ++dc) {
+          const int rr = r + dr;
+          const int cc = c + dc;
+          if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
+          const int j = g.at(rr, cc);
+          if (g.valid[static_cast<size_t>(j)] && (g.p[static_cast<size_t>(j)] - p).squaredNorm() < r2) {
+            near.push_back(g.p[static_cast<size_t>(j)]);
+          }
+        }
+      }
+      if (near.size() < 6) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& q : near) mean += q;
+      mean /= static_cast<double>(near.size());
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(Scatter(near, mean));
+      Eigen::Vector3d normal = eig.eigenvectors().col(0);
+      if (normal.dot(eye_W - p) < 0.0) normal = -normal;
+      const double sum = eig.eigenvalues().sum();
+      g.n[static_cast<size_t>(i)] = normal;
+      g.curvature[static_cast<size_t>(i)] = sum > 0.0 ? eig.eigenvalues()(0) / sum : 0.0;
+    }
+  }
+}
+
+std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vector<Surface>& surfaces) {
+  std::vector<int> label(g.p.size(), -1);
+  std::vector<int> order;
+  for (int i = 0; i < static_cast<int>(g.p.size()); ++i) {
+    if (g.valid[static_cast<size_t>(i)] && g.curvature[static_cast<size_t>(i)] <= s.max_curvature) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return g.curvature[static_cast<size_t>(a)] < g.curvature[static_cast<size_t>(b)]; });
+  const double cos_smooth = std::cos(s.smooth_angle_deg * kDeg);
+  std::deque<int> queue;
+  for (const int seed : order) {
+    if (label[static_cast<size_t>(seed)] >= 0) continue;
+    Surface surface;
+    const int id = static_cast<int>(surfaces.size());
+    label[static_cast<size_t>(seed)] = id;
+    queue.push_back(seed);
+    while (!queue.empty()) {
+      const int i = queue.front();
+      queue.pop_front();
+      surface.cells.push_back(i);
+      const int r = i / g.width;
+      const int c = i % g.width;
+      const std::array<std::pair<int, int>, 4> next{{{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}}};
+      for (const auto& [rr, cc] : next) {
+        if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
+        const int j = g.at(rr, cc);
+        const auto uj = static_cast<size_t>(j);
+        if (label[uj] >= 0 || !g.valid[uj] || g.curvature[uj] > s.max_curvature) continue;
+        const Eigen::Vector3d d = g.p[uj] - g.p[static_cast<size_t>(i)];
+        if (d.norm() > s.gap || g.n[uj].dot(g.n[static_cast<size_t>(i)]) < cos_smooth ||
+            std::abs(g.n[static_cast<size_t>(i)].dot(d)) > s.step_distance) {
+          continue;
+        }
+        label[uj] = id;
+        queue.push_back(j);
+      }
+    }
+    if (static_cast<int>(surface.cells.size()) < s.min_points) {
+      for (const int i : surface.cells) label[static_cast<size_t>(i)] = -2;  // too small: no surface
+      continue;
+    }
+    surfaces.push_back(std::move(surface));
+  }
+  return label;
+}
+
+std::vector<Eigen::Vector3d> Points(const Grid& g, const std::vector<int>& cells) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(cells.size());
+  for (const int i : cells) points.push_back(g.p[static_cast<size_t>(i)]);
+  return points;
+}
+
+void FitPlane(const Grid& g, const Eigen::Vector3d& eye_W, Surface& surface) {
+  const auto points = Points(g, surface.cells);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : points) mean += q;
+  mean /= static_cast<double>(points.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Scatter(points, mean));
+  surface.centroid = mean;
+  surface.normal = eig.eigenvectors().col(0);
+  if (surface.normal.dot(eye_W - mean) < 0.0) surface.normal = -surface.normal;
+  surface.plane_rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  // Normals of a plane agree up to noise; those of a curved surface spread across its arc.
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (const int i : surface.cells) m += g.n[static_cast<size_t>(i)] * g.n[static_cast<size_t>(i)].transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(m / static_cast<double>(surface.cells.size()));
+  surface.curved = spread.eigenvalues()(1) > 0.02;
+}
+
+// A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
+struct CylinderFit {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double rms = std::numeric_limits<double>::infinity();
+};
+
+Eigen::Matrix<double, 3, 2> Perpendiculars(const Eigen::Vector3d& a) {
+  const Eigen::Vector3d u = a.unitOrthogonal();
+  Eigen::Matrix<double, 3, 2> b;
+  b.col(0) = u;
+  b.col(1) = a.cross(u);
+  return b;
+}
+
+double CylinderRms(const std::vector<Eigen::Vector3d>& points, const CylinderFit& f) {
+  double sum = 0.0;
+  for (const auto& q : points) {
+    const Eigen::Vector3d d = q - f.point;
+    const double e = (d - f.axis.dot(d) * f.axis).norm() - f.radius;
+    sum += e * e;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(points.size(), 1)));
+}
+
+std::optional<CylinderFit> FitCylinder(const Grid& g, const Surface& surface) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (const int i : surface.cells) m += g.n[static_cast<size_t>(i)] * g.n[static_cast<size_t>(i)].transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  CylinderFit fit;
+  fit.axis = eig.eigenvectors().col(0);
+  // At most 1500 points for the fit, evenly through the surface.
+  std::vector<Eigen::Vector3d> points;
+  const size_t stride = std::max<size_t>(1, surface.cells.size() / 1500);
+  for (size_t k = 0; k < surface.cells.size(); k += stride)
+    points.push_back(g.p[static_cast<size_t>(surface.cells[k])]);
+  // Algebraic circle fit in the plane across the axis: u² + v² + D u + E v + F = 0.
+  const auto b = Perpendiculars(fit.axis);
+  Eigen::MatrixXd a(points.size(), 3);
+  Eigen::VectorXd rhs(points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Eigen::Vector2d uv = b.transpose() * (points[k] - surface.centroid);
+    a.row(static_cast<Eigen::Index>(k)) << uv.x(), uv.y(), 1.0;
+    rhs(static_cast<Eigen::Index>(k)) = -uv.squaredNorm();
+  }
+  const Eigen::Vector3d def = a.colPivHouseholderQr().solve(rhs);
+  const Eigen::Vector2d centre(-def(0) / 2.0, -def(1) / 2.0);
+  const double r2 = centre.squaredNorm() - def(2);
+  if (!(r2 > 0.0) || !def.allFinite()) return std::nullopt;
+  fit.point = surface.centroid + b * centre;
+  fit.radius = std::sqrt(r2);
+  // Gauss-Newton on the geometric distance, over the axis' tilt (2), its offset (2) and the radius.
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const auto basis = Perpendiculars(fit.axis);
+    const auto residuals = [&](const Eigen::Matrix<double, 5, 1>& x) {
+      CylinderFit f = fit;
+      f.axis = (fit.axis + basis * x.head<2>()).normalized();
+      f.point = fit.point + basis * x.segment<2>(2);
+      f.radius = fit.radius + x(4);
+      Eigen::VectorXd e(points.size());
+      for (size_t k = 0; k < points.size(); ++k) {
+        const Eigen::Vector3d d = points[k] - f.point;
+        e(static_cast<Eigen::Index>(k)) = (d - f.axis.dot(d) * f.axis).norm() - f.radius;
+      }
+      return e;
+    };
+    const Eigen::Matrix<double, 5, 1> zero = Eigen::Matrix<double, 5, 1>::Zero();
+    const Eigen::VectorXd e0 = residuals(zero);
+    Eigen::MatrixXd jac(points.size(), 5);
+    for (int p = 0; p < 5; ++p) {
+      Eigen::Matrix<double, 5, 1> h = zero;
+      h(p) = 1e-5;
+      jac.col(p) = (residuals(h) - e0) / 1e-5;
+    }
+    const Eigen::Matrix<double, 5, 5> jtj = jac.transpose() * jac + 1e-9 * Eigen::Matrix<double, 5, 5>::Identity();
+    const Eigen::Matrix<double, 5, 1> dx = -jtj.ldlt().solve(jac.transpose() * e0);
+    if (!dx.allFinite()) break;
+    fit.axis = (fit.axis + basis * dx.head<2>()).normalized();
+    fit.point += basis * dx.segment<2>(2);
+    fit.radius += dx(4);
+    if (dx.norm() < 1e-6) break;
+  }
+  fit.rms = CylinderRms(points, fit);
+  if (!(fit.radius > 0.0) || !std::isfinite(fit.rms)) return std::nullopt;
+  return fit;
+}
+
+// The rotation that best maps the body axes e_k onto the face normals n_k (weights w_k).
+Eigen::Matrix3d AxesFromNormals(const std::vector<std::pair<int, Eigen::Vector3d>>& axis_normals,
+                                const std::vector<double>& weights) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < axis_normals.size(); ++k) {
+    m += weights[k] * axis_normals[k].second * Eigen::Vector3d::Unit(axis_normals[k].first).transpose();
+  }
+  if (axis_normals.size() == 2) {
+    // The third axis follows from the two seen.
+    const int a = axis_normals[0].first;
+    const int b = axis_normals[1].first;
+    const int c = 3 - a - b;
+    Eigen::Vector3d third = axis_normals[0].second.cross(axis_normals[1].second);
+    // e_a × e_b = ±e_c: keep the frame right-handed.
+    if (Eigen::Vector3d::Unit(a).cross(Eigen::Vector3d::Unit(b)).dot(Eigen::Vector3d::Unit(c)) < 0) third = -third;
+    m += std::min(weights[0], weights[1]) * third.normalized() * Eigen::Vector3d::Unit(c).transpose();
+  }
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+// In-plane directions of a face's minimum-area bounding rectangle (rotating calipers on the
+// 2D convex hull of its points).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> RectangleAxes(const std::vector<Eigen::Vector3d>& points,
+                                                          const Eigen::Vector3d& normal) {
+  const auto b = Perpendiculars(normal);
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(points.size());
+  for (const auto& q : points) uv.push_back(b.transpose() * q);
+  std::sort(uv.begin(), uv.end(),
+            [](const auto& x, const auto& y) { return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y()); });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
+    return (a - o).x() * (c - o).y() - (a - o).y() * (c - o).x();
+  };
+  std::vector<Eigen::Vector2d> hull(2 * uv.size());
+  size_t h = 0;
+  for (size_t i = 0; i < uv.size(); ++i) {
+    while (h >= 2 && cross(hull[h - 2], hull[h - 1], uv[i]) <= 0) --h;
+    hull[h++] = uv[i];
+  }
+  for (size_t i = uv.size() - 1, t = h + 1; i-- > 0;) {
+    while (h >= t && cross(hull[h - 2], hull[h - 1], uv[i]) <= 0) --h;
+    hull[h++] = uv[i];
+  }
+  hull.resize(h > 1 ? h - 1 : h);
+  Eigen::Vector2d best_dir(1.0, 0.0);
+  double best_area = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+    if (edge.norm() < 1e-6) continue;
+    const Eigen::Vector2d d = edge.normalized();
+    const Eigen::Vector2d e(-d.y(), d.x());
+    double lo_d = 1e300, hi_d = -1e300, lo_e = 1e300, hi_e = -1e300;
+    for (const auto& q : hull) {
+      lo_d = std::min(lo_d, d.dot(q));
+      hi_d = std::max(hi_d, d.dot(q));
+      lo_e = std::min(lo_e, e.dot(q));
+      hi_e = std::max(hi_e, e.dot(q));
+    }
+    const double area = (hi_d - lo_d) * (hi_e - lo_e);
+    if (area < best_area) {
+      best_area = area;
+      best_dir = d;
+    }
+  }
+  const Eigen::Vector3d u = b * best_dir;
+  return {u, normal.cross(u)};
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(static_cast<size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int x) {
+    while (parent[static_cast<size_t>(x)] != x)
+      x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+    return x;
+  }
+};
+
+PoseCovariance CovarianceInFrame(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& sigma_t_B,
+                                 const Eigen::Vector3d& sigma_r_B) {
+  const Eigen::Matrix3d t = R_WB * sigma_t_B.cwiseProduct(sigma_t_B).asDiagonal() * R_WB.transpose();
+  const Eigen::Matrix3d r = R_WB * sigma_r_B.cwiseProduct(sigma_r_B).asDiagonal() * R_WB.transpose();
+  PoseCovariance cov{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      cov[static_cast<size_t>(6 * i + j)] = t(i, j);
+      cov[static_cast<size_t>(6 * (i + 3) + j + 3)] = r(i, j);
+    }
+  }
+  return cov;
+}
+
+Eigen::Quaterniond ToQuaternion(const Eigen::Matrix3d& r) { return Eigen::Quaterniond(r).normalized(); }
+
+void AddIndices(const Grid& g, const Surface& surface, DetectedObject& object) {
+  for (const int i : surface.cells) object.cloud_index.push_back(g.full_index[static_cast<size_t>(i)]);
+  object.points += static_cast<int>(surface.cells.size());
+}
+
+// A box from a group of mutually perpendicular faces (each assigned a body axis).
+std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& surfaces, const std::vector<int>& faces,
+                                   const DetectorSettings& s) {
+  // Axes: faces sorted by size, the largest on x, the next on y, then z.
+  std::vector<int> sorted = faces;
+  std::sort(sorted.begin(), sorted.end(), [&](int a, int b) {
+    return surfaces[static_cast<size_t>(a)].cells.size() > surfaces[static_cast<size_t>(b)].cells.size();
+  });
+  std::vector<std::pair<int, Eigen::Vector3d>> axis_normals;
+  std::vector<double> weights;
+  for (size_t k = 0; k < sorted.size() && k < 3; ++k) {
+    axis_normals.emplace_back(static_cast<int>(k), surfaces[static_cast<size_t>(sorted[k])].normal);
+    weights.push_back(static_cast<double>(surfaces[static_cast<size_t>(sorted[k])].cells.size()));
+  }
+  std::vector<Eigen::Vector3d> all;
+  for (const int f : sorted) {
+    const auto q = Points(g, surfaces[static_cast<size_t>(f)].cells);
+    all.insert(all.end(), q.begin(), q.end());
+  }
+  Eigen::Matrix3d R;
+  if (axis_normals.size() == 1) {
+    const Eigen::Vector3d n = axis_normals[0].second;
+    const auto [u, v] = RectangleAxes(all, n);
+    R.col(0) = n;
+    R.col(1) = u;
+    R.col(2) = v;
+  } else {
+    R = AxesFromNormals(axis_normals, weights);
+  }
+  // Per axis: the face's plane (the box's side towards the sensor) and how far the box spans.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::array<bool, 3> has_face{false, false, false};
+  std::array<bool, 3> known{true, true, true};
+  std::array<double, 3> face_at{0.0, 0.0, 0.0};
+  std::array<double, 3> sign{1.0, 1.0, 1.0};
+  for (size_t k = 0; k < axis_normals.size(); ++k) {
+    const int axis = axis_normals[k].first;
+    has_face[static_cast<size_t>(axis)] = true;
+    sign[static_cast<size_t>(axis)] = R.col(axis).dot(axis_normals[k].second) >= 0.0 ? 1.0 : -1.0;
+    face_at[static_cast<size_t>(axis)] = R.col(axis).dot(surfaces[static_cast<size_t>(sorted[k])].centroid);
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto ua = static_cast<size_t>(axis);
+    if (!has_face[ua]) {
+      const auto [lo, hi] = Span(all, R.col(axis));
+      size(axis) = hi - lo;
+      centre(axis) = (lo + hi) / 2.0;
+      continue;
+    }
+    // The other faces' points reach from this face to the far side.
+    std::vector<Eigen::Vector3d> others;
+    for (size_t k = 0; k < sorted.size() && k < 3; ++k) {
+      if (axis_normals[k].first == axis) continue;
+      const auto q = Points(g, surfaces[static_cast<size_t>(sorted[k])].cells);
+      others.insert(others.end(), q.begin(), q.end());
+    }
+    if (others.empty()) {
+      known[ua] = false;
+      size(axis) = s.unseen_depth;
+    } else {
+      const auto [lo, hi] = Span(others, R.col(axis));
+      size(axis) = sign[ua] > 0 ? face_at[ua] - lo : hi - face_at[ua];
+    }
+    centre(axis) = face_at[ua] - sign[ua] * size(axis) / 2.0;
+  }
+  // The catalogue: the entry and axis order nearest the measured sizes, and how many of it
+  // the span along each face-less axis holds (identical boxes side by side look like one).
+  bool from_catalogue = false;
+  Eigen::Vector3i count(1, 1, 1);
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d measured = size;
+  for (const auto& entry : s.catalogue) {
+    const auto* box = std::get_if<Box>(&entry);
+    if (box == nullptr) continue;
+    std::array<int, 3> perm{0, 1, 2};
+    do {
+      const Eigen::Vector3d e(box->size(perm[0]), box->size(perm[1]), box->size(perm[2]));
+      double cost = 0.0;
+      Eigen::Vector3i n(1, 1, 1);
+      bool ok = true;
+      for (int axis = 0; axis < 3 && ok; ++axis) {
+        const auto ua = static_cast<size_t>(axis);
+        if (!known[ua]) continue;
+        if (!has_face[ua]) n(axis) = std::max(1, static_cast<int>(std::lround(measured(axis) / e(axis))));
+        // A span may fall short of the entry where something in front hides the object's
+        // far side, never reach beyond it.
+        const double d = measured(axis) - n(axis) * e(axis);
+        const double tolerance = s.catalogue_tolerance * n(axis);
+        ok = d <= tolerance;
+        cost += d >= -tolerance ? std::abs(d) : tolerance + 0.5 * (-d - tolerance);
+      }
+      if (ok && cost < best) {
+        best = cost;
+        size = e;
+        count = n;
+        from_catalogue = true;
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+  }
+  if (from_catalogue) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto ua = static_cast<size_t>(axis);
+      if (has_face[ua]) centre(axis) = face_at[ua] - sign[ua] * size(axis) / 2.0;
+      known[ua] = true;
+    }
+  }
+  std::vector<DetectedObject> boxes;
+  const Eigen::Vector3d extent = size.cwiseProduct(count.cast<double>());
+  for (int i = 0; i < count(0); ++i) {
+    for (int j = 0; j < count(1); ++j) {
+      for (int k = 0; k < count(2); ++k) {
+        Eigen::Vector3d c_B = centre;
+        const Eigen::Vector3i ijk(i, j, k);
+        for (int axis = 0; axis < 3; ++axis) {
+          if (count(axis) > 1) c_B(axis) = centre(axis) - extent(axis) / 2.0 + (ijk(axis) + 0.5) * size(axis);
+        }
+        DetectedObject box;
+        box.shape = Box{size};
+        box.pose.p_WB = R * c_B;
+        box.pose.q_WB = ToQuaternion(R);
+        box.faces = static_cast<int>(axis_normals.size());
+        box.from_catalogue = from_catalogue;
+        double rms = 0.0;
+        for (const int f : sorted) rms = std::max(rms, surfaces[static_cast<size_t>(f)].plane_rms);
+        Eigen::Vector3d sigma_t = Eigen::Vector3d::Constant(0.005 + rms);
+        for (int axis = 0; axis < 3; ++axis) {
+          if (!known[static_cast<size_t>(axis)]) sigma_t(axis) = s.unseen_depth / 2.0;
+        }
+        const double sigma_r = (box.faces >= 2 ? 1.0 : 2.0) * kDeg;
+        box.pose_covariance = CovarianceInFrame(R, sigma_t, Eigen::Vector3d::Constant(sigma_r));
+        const bool all_known = known[0] && known[1] && known[2];
+        box.confidence = std::clamp(0.4 + 0.2 * box.faces + (all_known ? 0.0 : -0.3), 0.0, 1.0);
+        for (const int f : sorted) {
+          // The grid points of a split face go to the box whose slab they lie in.
+          for (const int cell : surfaces[static_cast<size_t>(f)].cells) {
+            const Eigen::Vector3d q_B = R.transpose() * g.p[static_cast<size_t>(cell)] - c_B;
+            bool inside = true;
+            for (int axis = 0; axis < 3; ++axis) {
+              if (count(axis) > 1 && std::abs(q_B(axis)) > size(axis) / 2.0) inside = false;
+            }
+            if (!inside) continue;
+            box.cloud_index.push_back(g.full_index[static_cast<size_t>(cell)]);
+            ++box.points;
+          }
+        }
+        boxes.push_back(std::move(box));
+      }
+    }
+  }
+  return boxes;
+}
+
+// The crop hides the last crop_margin of an object that touches the container: a box face
+// or cylinder end that stops short of a wall parallel to it, by no more than the margin
+// (and a centimetre of noise), is taken to reach it.
+void ReachCroppedWalls(const std::vector<ConvexPolyhedron>& walls, const DetectorSettings& s, DetectedObject& object) {
+  const Eigen::Matrix3d R = object.pose.q_WB.toRotationMatrix();
+  Eigen::Vector3d half;
+  std::array<bool, 3> may_grow{true, true, true};
+  if (auto* box = std::get_if<Box>(&object.shape)) {
+    half = box->size / 2.0;
+  } else if (auto* cylinder = std::get_if<Cylinder>(&object.shape)) {
+    half = Eigen::Vector3d(cylinder->radius, cylinder->radius, cylinder->height / 2.0);
+    may_grow = {false, false, true};
+  } else {
+    return;
+  }
+  for (const auto& wall : walls) {
+    for (const auto& face : wall.faces()) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!may_grow[static_cast<size_t>(axis)]) continue;
+        const double along = face.n_W.dot(R.col(axis));
+        if (std::abs(along) < std::cos(10.0 * kDeg)) continue;
+        // The object's side facing this wall face, and its gap to the face's plane.
+        const Eigen::Vector3d towards = -(along > 0 ? 1.0 : -1.0) * R.col(axis);
+        const Eigen::Vector3d side = object.pose.p_WB + half(axis) * towards;
+        const double gap = face.n_W.dot(side) - face.offset;
+        if (gap <= 0.0 || gap > s.crop_margin + 0.01) continue;
+        // Only where the side lies over the face, not beside the wall.
+        const Eigen::Vector3d foot = side - gap * face.n_W;
+        double outside = -std::numeric_limits<double>::infinity();
+        for (const auto& f : wall.faces()) outside = std::max(outside, f.n_W.dot(foot) - f.offset);
+        if (outside > 1e-3) continue;
+        half(axis) += gap / 2.0;
+        object.pose.p_WB += gap / 2.0 * towards;
+      }
+    }
+  }
+  if (auto* box = std::get_if<Box>(&object.shape)) {
+    box->size = 2.0 * half;
+  } else if (auto* cylinder = std::get_if<Cylinder>(&object.shape)) {
+    cylinder->height = 2.0 * half(2);
+  }
+}
+
+}  // namespace
+
+WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS) {
+  if (width <= 0 || height <= 0 || points_S.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
+    throw InputError(fmt::format("cloud of {} points is not {} × {}", points_S.size(), width, height));
+  }
+  WorldCloud cloud{width, height, {}, X_WS};
+  const Eigen::Isometry3f X = X_WS.ToIsometry().cast<float>();
+  cloud.points_W.reserve(points_S.size());
+  for (const auto& p : points_S) cloud.points_W.push_back(p.allFinite() ? Eigen::Vector3f(X * p) : p);
+  return cloud;
+}
+
+DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                              const DetectorSettings& settings) {
+  if (cloud.width <= 0 || cloud.height <= 0 ||
+      cloud.points_W.size() != static_cast<size_t>(cloud.width) * static_cast<size_t>(cloud.height)) {
+    throw InputError(
+        fmt::format("cloud of {} points is not {} × {}", cloud.points_W.size(), cloud.width, cloud.height));
+  }
+  if (!cloud.X_WS.p_WB.allFinite() || !cloud.X_WS.q_WB.coeffs().allFinite()) {
+    throw InputError("cloud viewpoint is not finite");
+  }
+  DetectionResult result;
+  const Eigen::Vector3d eye = cloud.X_WS.p_WB;
+  std::vector<ConvexPolyhedron> walls;
+  for (const auto& object : container) {
+    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
+  }
+  Grid g = BuildGrid(cloud, walls, settings, result);
+  EstimateNormals(g, eye, settings);
+  std::vector<Surface> surfaces;
+  const std::vector<int> label = GrowSurfaces(g, settings, surfaces);
+  result.surfaces = static_cast<int>(surfaces.size());
+  for (auto& surface : surfaces) FitPlane(g, eye, surface);
+
+  // Curved surfaces: cylinders, with the planar caps that close them.
+  for (auto& side : surfaces) {
+    if (!side.curved) continue;
+    const auto fit = FitCylinder(g, side);
+    if (!fit || fit->radius > settings.max_radius || fit->rms > std::max(0.01, 0.8 * side.plane_rms)) continue;
+    side.used = true;
+    DetectedObject object;
+    AddIndices(g, side, object);
+    const auto points = Points(g, side.cells);
+    auto [lo, hi] = Span(points, fit->axis);
+    int caps = 0;
+    for (auto& cap : surfaces) {
+      if (cap.used || cap.curved || std::abs(cap.normal.dot(fit->axis)) < std::cos(15.0 * kDeg)) continue;
+      const Eigen::Vector3d d = cap.centroid - fit->point;
+      if ((d - fit->axis.dot(d) * fit->axis).norm() > fit->radius) continue;
+      const double t = fit->axis.dot(cap.centroid);
+      if (std::abs(t - lo) < 0.05) {
+        lo = t;
+      } else if (std::abs(t - hi) < 0.05) {
+        hi = t;
+      } else {
+        continue;
+      }
+      cap.used = true;
+      ++caps;
+      AddIndices(g, cap, object);
+    }
+    double radius = fit->radius;
+    double height = hi - lo;
+    for (const auto& entry : settings.catalogue) {
+      const auto* c = std::get_if<Cylinder>(&entry);
+      if (c != nullptr && std::abs(c->radius - radius) < settings.catalogue_tolerance &&
+          std::abs(c->height - height) < settings.catalogue_tolerance) {
+        radius = c->radius;
+        height = c->height;
+        object.from_catalogue = true;
+      }
+    }
+    const double axis_mid = (lo + hi) / 2.0;
+    const Eigen::Vector3d centre = fit->point + (axis_mid - fit->axis.dot(fit->point)) * fit->axis;
+    Eigen::Matrix3d R;
+    R.col(2) = fit->axis;
+    R.col(0) = fit->axis.unitOrthogonal();
+    R.col(1) = R.col(2).cross(R.col(0));
+    object.shape = Cylinder{radius, height, 36};
+    object.pose.p_WB = centre;
+    object.pose.q_WB = ToQuaternion(R);
+    object.faces = 1 + caps;
+    const double sigma_axis = caps > 0 ? 0.005 + fit->rms : 0.02 + fit->rms;
+    const double tilt = std::atan2(fit->rms + 0.005, std::max(height, 0.05)) + 1.0 * kDeg;
+    object.pose_covariance = CovarianceInFrame(R, Eigen::Vector3d(0.005 + fit->rms, 0.005 + fit->rms, sigma_axis),
+                                               Eigen::Vector3d(tilt, tilt, 1.0 * kDeg));
+    object.confidence = std::clamp(0.6 + 0.2 * caps, 0.0, 1.0);
+    result.objects.push_back(std::move(object));
+  }
+
+  // Planes: faces of one box meet at a convex crease, perpendicular, each lying on the
+  // other's plane where they meet.
+  const int count = static_cast<int>(surfaces.size());
+  std::vector<int> crease(static_cast<size_t>(count) * static_cast<size_t>(count), 0);
+  // Normals blur across a crease over the normal window on either side, so its two faces'
+  // nearest labelled points lie up to twice the window apart.
+  const int reach = 2 * settings.normal_window + 2;
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      const int a = label[static_cast<size_t>(g.at(r, c))];
+      if (a < 0 || surfaces[static_cast<size_t>(a)].used || surfaces[static_cast<size_t>(a)].curved) continue;
+      for (int dr = 0; dr <= reach; ++dr) {
+        for (int dc = -reach; dc <= reach; ++dc) {
+          if (dr == 0 && dc <= 0) continue;
+          const int rr = r + dr;
+          const int cc = c + dc;
+          if (rr >= g.height || cc < 0 || cc >= g.width) continue;
+          const int b = label[static_cast<size_t>(g.at(rr, cc))];
+          if (b < 0 || b == a) continue;
+          const auto& sa = surfaces[static_cast<size_t>(a)];
+          const auto& sb = surfaces[static_cast<size_t>(b)];
+          if (sb.used || sb.curved) continue;
+          const Eigen::Vector3d& pa = g.p[static_cast<size_t>(g.at(r, c))];
+          const Eigen::Vector3d& pb = g.p[static_cast<size_t>(g.at(rr, cc))];
+          if ((pa - pb).norm() > 2.0 * settings.normal_radius) continue;
+          if (std::abs(sb.normal.dot(pa - sb.centroid)) < 0.02 && std::abs(sa.normal.dot(pb - sa.centroid)) < 0.02) {
+            ++crease[static_cast<size_t>(std::min(a, b) * count + std::max(a, b))];
+          }
+        }
+      }
+    }
+  }
+  UnionFind groups(count);
+  std::vector<std::vector<int>> members(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i) members[static_cast<size_t>(i)] = {i};
+  std::vector<std::tuple<int, int, int>> pairs;
+  for (int a = 0; a < count; ++a) {
+    for (int b = a + 1; b < count; ++b) {
+      const int n = crease[static_cast<size_t>(a * count + b)];
+      if (n >= 5) pairs.emplace_back(n, a, b);
+    }
+  }
+  std::sort(pairs.rbegin(), pairs.rend());
+  for (const auto& [n, a, b] : pairs) {
+    const auto& sa = surfaces[static_cast<size_t>(a)];
+    const auto& sb = surfaces[static_cast<size_t>(b)];
+    if (std::abs(sa.normal.dot(sb.normal)) > std::sin(15.0 * kDeg)) continue;
+    // Convex: each face lies behind the other's plane.
+    if (sa.normal.dot(sb.centroid - sa.centroid) > 0.01 || sb.normal.dot(sa.centroid - sb.centroid) > 0.01) continue;
+    const int ra = groups.Find(a);
+    const int rb = groups.Find(b);
+    if (ra == rb) continue;
+    auto& ma = members[static_cast<size_t>(ra)];
+    auto& mb = members[static_cast<size_t>(rb)];
+    if (ma.size() + mb.size() > 3) continue;
+    bool perpendicular = true;
+    for (const int x : ma) {
+      for (const int y : mb) {
+        if (std::abs(surfaces[static_cast<size_t>(x)].normal.dot(surfaces[static_cast<size_t>(y)].normal)) >
+            std::sin(15.0 * kDeg)) {
+          perpendicular = false;
+        }
+      }
+    }
+    if (!perpendicular) continue;
+    groups.parent[static_cast<size_t>(rb)] = ra;
+    ma.insert(ma.end(), mb.begin(), mb.end());
+    mb.clear();
+  }
+  for (int root = 0; root < count; ++root) {
+    if (groups.Find(root) != root) continue;
+    const auto& faces = members[static_cast<size_t>(root)];
+    if (faces.empty() || surfaces[static_cast<size_t>(faces[0])].used ||
+        surfaces[static_cast<size_t>(faces[0])].curved) {
+      continue;
+    }
+    for (auto& box : FitBox(g, surfaces, faces, settings)) result.objects.push_back(std::move(box));
+  }
+  int explained = 0;
+  for (auto& object : result.objects) {
+    if (!object.from_catalogue) ReachCroppedWalls(walls, settings, object);
+    explained += object.points;
+  }
+  result.unexplained = std::max(0, result.kept - explained);
+  return result;
+}
+
+std::optional<PoseError> DetectionError(const SceneObject& truth, const Shape& shape, const Pose& X_WB) {
+  PoseError error;
+  error.translation = (truth.pose.p_WB - X_WB.p_WB).norm();
+  const Eigen::Matrix3d R_t = truth.pose.q_WB.toRotationMatrix();
+  const Eigen::Matrix3d R_d = X_WB.q_WB.toRotationMatrix();
+  const auto angle = [](const Eigen::Matrix3d& r) { return std::acos(std::clamp((r.trace() - 1.0) / 2.0, -1.0, 1.0)); };
+  const auto* box_t = std::get_if<Box>(&truth.shape);
+  const auto* box_d = std::get_if<Box>(&shape);
+  if (box_t != nullptr && box_d != nullptr) {
+    // The 24 rotations that map the axes onto the axes: signed permutation matrices with det 1.
+    double best_matching = std::numeric_limits<double>::infinity();
+    double best_any = std::numeric_limits<double>::infinity();
+    double size_at_best = std::numeric_limits<double>::infinity();
+    double size_any = std::numeric_limits<double>::infinity();
+    std::array<int, 3> perm{0, 1, 2};
+    do {
+      for (int signs = 0; signs < 8; ++signs) {
+        Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+        for (int i = 0; i < 3; ++i) g(i, perm[static_cast<size_t>(i)]) = (signs >> i & 1) ? -1.0 : 1.0;
+        if (g.determinant() < 0.0) continue;
+        // Detected axis perm[i] plays the truth's axis i.
+        const double a = angle(R_t.transpose() * R_d * g.transpose());
+        double size = 0.0;
+        for (int i = 0; i < 3; ++i)
+          size = std::max(size, std::abs(box_t->size(i) - box_d->size(perm[static_cast<size_t>(i)])));
+        if (size <= 0.05 && a < best_matching) {
+          best_matching = a;
+          size_at_best = size;
+        }
+        if (a < best_any) {
+          best_any = a;
+          size_any = size;
+        }
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    const bool matched = std::isfinite(best_matching);
+    error.rotation = matched ? best_matching : best_any;
+    error.size = matched ? size_at_best : size_any;
+    return error;
+  }
+  const auto round = [](const Shape& s) -> std::optional<std::pair<double, double>> {
+    if (const auto* c = std::get_if<Cylinder>(&s)) return std::pair{c->radius, c->height};
+    if (const auto* b = std::get_if<Barrel>(&s)) return std::pair{b->mid_radius, b->height};
+    return std::nullopt;
+  };
+  const auto round_t = round(truth.shape);
+  const auto round_d = round(shape);
+  if (!round_t || !round_d) return std::nullopt;
+  const double cos_axes = std::abs(R_t.col(2).dot(R_d.col(2)));
+  error.rotation = std::acos(std::clamp(cos_axes, -1.0, 1.0));
+  error.size = std::max(std::abs(round_t->first - round_d->first), std::abs(round_t->second - round_d->second));
+  return error;
+}
+
+}  // namespace pilesafe

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/pose.h"
+#include "core/geometry/shape.h"
+#include "core/scene/scene.h"
+
+namespace pilesafe {
+
+/// An organised range scan in the world frame W: row-major, `width` × `height`, NaN where the
+/// sensor had no return. Metres.
+struct WorldCloud {
+  int width = 0;
+  int height = 0;
+  std::vector<Eigen::Vector3f> points_W;
+  Pose X_WS;  ///< the sensor's pose (the PCD VIEWPOINT)
+};
+
+/// Moves a scan from the sensor frame S into W by X_WS.
+/// @throws InputError when the sizes disagree with width × height.
+WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS);
+
+/// pilesafe's detector (docs/design.md, "Detector"). Defaults suit the four sensors of the
+/// cell at 0.5–3 m.
+struct DetectorSettings {
+  double crop_margin = 0.03;  ///< metres: points nearer the container's surfaces than this are dropped
+  int max_columns = 320;      ///< the grid is subsampled to at most this many columns
+  int normal_window = 3;      ///< normals from the (2k+1)² grid neighbours within normal_radius
+  double normal_radius = 0.04;
+  double smooth_angle_deg = 10.0;  ///< neighbours whose normals differ by less join a surface
+  double max_curvature = 0.06;     ///< points with a larger PCA curvature are edges, in no surface
+  double step_distance = 0.012;    ///< metres off a neighbour's tangent plane that still join
+  double gap = 0.03;               ///< metres between grid neighbours that make a depth edge
+  int min_points = 30;             ///< smaller surfaces are ignored
+  double max_radius = 1.0;         ///< metres: a curved surface of larger radius is no object
+  /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
+  /// box takes the size of the entry nearest its measured sizes that none of them exceeds by
+  /// more than catalogue_tolerance (a measured size may fall short: something in front can
+  /// hide the far side), and a face spanning a whole multiple of an entry is split into that
+  /// many boxes (identical boxes side by side). A cylinder takes an entry within the tolerance.
+  std::vector<Shape> catalogue;
+  double catalogue_tolerance = 0.06;  ///< metres
+  /// The depth of a box of which one face alone is seen, when no catalogue entry matches.
+  double unseen_depth = 0.4;
+};
+
+/// One detected object: the shape and its pose, the pose's covariance (docs/design.md,
+/// "Pose covariance"), a confidence in [0, 1] and the points it explains.
+struct DetectedObject {
+  Shape shape;
+  Pose pose;  ///< X_WB
+  PoseCovariance pose_covariance{};
+  double confidence = 0.0;
+  int points = 0;
+  int faces = 0;                 ///< box faces or cylinder caps + side seen
+  bool from_catalogue = false;   ///< its size is a catalogue entry's
+  std::vector<int> cloud_index;  ///< the grid points it explains, indices into the full cloud
+};
+
+struct DetectionResult {
+  std::vector<DetectedObject> objects;
+  int returns = 0;      ///< finite points of the cloud
+  int kept = 0;         ///< on the grid and inside the container
+  int surfaces = 0;     ///< smooth surfaces found
+  int unexplained = 0;  ///< kept points no object explains
+};
+
+/// Finds boxes and cylinders in `cloud`. `container` holds the static objects (the
+/// container's walls, floor and ceiling, in W), whose points are cropped first.
+/// @throws InputError when the cloud's sizes are wrong or its viewpoint not finite.
+DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                              const DetectorSettings& settings = {});
+
+/// How far a detection is from the truth, under the shape's symmetries: a box's 24 axis
+/// rotations (those that map its sizes onto the truth's within 5 cm when one does), a
+/// cylinder's turns about and flip of its axis.
+struct PoseError {
+  double translation = 0.0;  ///< metres, between the centres
+  double rotation = 0.0;     ///< radians
+  double size = 0.0;         ///< metres, the largest size difference along matched axes
+};
+
+/// std::nullopt when the two shapes are of different kinds (a barrel counts as a cylinder).
+std::optional<PoseError> DetectionError(const SceneObject& truth, const Shape& shape, const Pose& X_WB);
+
+}  // namespace pilesafe

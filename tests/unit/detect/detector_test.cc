@@ -1,0 +1,173 @@
+#include "core/detect/detector.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "core/common/input_error.h"
+#include "core/sim/container.h"
+#include "core/sim/range_sensor.h"
+
+namespace pilesafe {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The thresholds an estimate must meet (docs/design.md, "Detector").
+constexpr double kMaxTranslation = 0.02;
+constexpr double kMaxRotation = 5.0 * kDeg;
+
+SceneObject Movable(const std::string& id, const Shape& shape, const Eigen::Vector3d& p, double yaw = 0.0,
+                    double roll = 0.0) {
+  SceneObject o;
+  o.id = id;
+  o.shape = shape;
+  o.pose.p_WB = p;
+  o.pose.q_WB = RollPitchYaw(roll, 0.0, yaw);
+  o.surface = std::holds_alternative<Box>(shape) ? "carton" : "metal";
+  return o;
+}
+
+Scene InContainer(std::vector<SceneObject> objects) {
+  Scene scene;
+  scene.objects = Container::Walls();
+  for (auto& o : objects) scene.objects.push_back(std::move(o));
+  return scene;
+}
+
+// A Kinect at the container's opening, 1.6 m high, looking in and 35° down.
+Pose SensorAtOpening() {
+  Pose X_WS;
+  X_WS.p_WB = Eigen::Vector3d(0.3, 0.0, 1.6);
+  X_WS.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) *
+              Eigen::Quaterniond(Eigen::AngleAxisd(35 * kDeg, Eigen::Vector3d::UnitY()));
+  return X_WS;
+}
+
+DetectionResult ScanAndDetect(const Scene& scene, const DetectorSettings& settings = {}, std::uint64_t seed = 1,
+                              const std::string& sensor = "kinect") {
+  const Pose X_WS = SensorAtOpening();
+  const RangeScan scan = SimulateScan(scene, SensorByName(sensor), X_WS, seed);
+  const WorldCloud cloud = CloudToWorld(scan.points_S, scan.width, scan.height, X_WS);
+  return DetectObjects(cloud, scene.objects, settings);
+}
+
+// The detection nearest `truth` and its error.
+std::pair<const DetectedObject*, PoseError> Nearest(const DetectionResult& result, const SceneObject& truth) {
+  const DetectedObject* best = nullptr;
+  PoseError best_error;
+  best_error.translation = std::numeric_limits<double>::infinity();
+  for (const auto& object : result.objects) {
+    const auto error = DetectionError(truth, object.shape, object.pose);
+    if (error && error->translation < best_error.translation) {
+      best = &object;
+      best_error = *error;
+    }
+  }
+  return {best, best_error};
+}
+
+void ExpectFound(const DetectionResult& result, const SceneObject& truth, double max_size = 0.03) {
+  const auto [found, error] = Nearest(result, truth);
+  ASSERT_NE(found, nullptr) << truth.id << " not detected";
+  EXPECT_LT(error.translation, kMaxTranslation) << truth.id;
+  EXPECT_LT(error.rotation, kMaxRotation) << truth.id;
+  EXPECT_LT(error.size, max_size) << truth.id;
+  EXPECT_GT(found->confidence, 0.0);
+  EXPECT_GT(found->points, 0);
+}
+
+const Box kCarton{{0.59, 0.57, 0.55}};  // the thesis' carton boxes
+
+TEST(Detector, FindsASingleBoxAtItsPoseWithoutACatalogue) {
+  const Scene scene = InContainer({Movable("box", kCarton, {-1.2, 0.2, 0.275}, 25 * kDeg)});
+  const DetectionResult result = ScanAndDetect(scene);
+  ASSERT_EQ(result.objects.size(), 1u);
+  EXPECT_TRUE(std::holds_alternative<Box>(result.objects[0].shape));
+  EXPECT_FALSE(result.objects[0].from_catalogue);
+  ExpectFound(result, scene.objects.back());
+}
+
+TEST(Detector, SplitsTwoTouchingIdenticalBoxesByTheCatalogue) {
+  const Scene scene =
+      InContainer({Movable("left", kCarton, {-1.2, 0.285, 0.275}), Movable("right", kCarton, {-1.2, -0.285, 0.275})});
+  DetectorSettings settings;
+  settings.catalogue = {kCarton};
+  const DetectionResult result = ScanAndDetect(scene, settings);
+  EXPECT_EQ(result.objects.size(), 2u);
+  for (const auto& truth : {scene.objects[scene.objects.size() - 2], scene.objects.back()}) {
+    ExpectFound(result, truth, 1e-9);
+  }
+  // Without the catalogue the two look like one box twice as wide.
+  EXPECT_EQ(ScanAndDetect(scene).objects.size(), 1u);
+}
+
+TEST(Detector, FindsALyingAndAStandingCylinder) {
+  const Scene scene = InContainer({Movable("standing", Cylinder{0.2, 0.6, 36}, {-1.3, 0.5, 0.3}),
+                                   Movable("lying", Cylinder{0.15, 0.8, 36}, {-1.1, -0.4, 0.15}, 0.0, 90 * kDeg)});
+  const DetectionResult result = ScanAndDetect(scene);
+  for (const auto& truth : {scene.objects[scene.objects.size() - 2], scene.objects.back()}) {
+    const auto [found, error] = Nearest(result, truth);
+    ASSERT_NE(found, nullptr) << truth.id;
+    EXPECT_TRUE(std::holds_alternative<Cylinder>(found->shape)) << truth.id;
+    ExpectFound(result, truth);
+  }
+}
+
+TEST(Detector, FindsAPartlyOccludedBoxOfTheCatalogue) {
+  // A low box in front hides the lower half of the carton's front face.
+  const Box low{{0.3, 0.8, 0.3}};
+  const Scene scene =
+      InContainer({Movable("carton", kCarton, {-1.6, 0.0, 0.275}), Movable("front", low, {-1.0, 0.0, 0.15})});
+  DetectorSettings settings;
+  settings.catalogue = {kCarton, low};
+  const DetectionResult result = ScanAndDetect(scene, settings);
+  EXPECT_EQ(result.objects.size(), 2u);
+  ExpectFound(result, scene.objects[scene.objects.size() - 2], 1e-9);
+  ExpectFound(result, scene.objects.back(), 1e-9);
+}
+
+TEST(Detector, AnEmptyContainerHasNoObjects) {
+  const DetectionResult result = ScanAndDetect(InContainer({}));
+  EXPECT_TRUE(result.objects.empty());
+  EXPECT_GT(result.returns, 0);
+  EXPECT_LT(result.kept, result.returns / 100);  // the walls and floor are cropped
+}
+
+TEST(Detector, RefusesACloudWhoseSizesDisagree) {
+  WorldCloud cloud;
+  cloud.width = 4;
+  cloud.height = 4;
+  cloud.points_W.assign(15, Eigen::Vector3f::Zero());
+  EXPECT_THROW(DetectObjects(cloud, {}), InputError);
+  EXPECT_THROW(CloudToWorld(cloud.points_W, 4, 4, Pose{}), InputError);
+  cloud.points_W.assign(16, Eigen::Vector3f::Zero());
+  cloud.X_WS.p_WB.x() = std::nan("");
+  EXPECT_THROW(DetectObjects(cloud, {}), InputError);
+}
+
+TEST(DetectionError, AllowsTheSymmetriesOfABoxAndACylinder) {
+  SceneObject truth = Movable("b", Box{{0.6, 0.4, 0.3}}, {0, 0, 0});
+  // The same box described with its x and y axes swapped and turned 90° about z.
+  Pose turned;
+  turned.q_WB = RollPitchYaw(0, 0, 90 * kDeg);
+  auto error = DetectionError(truth, Box{{0.4, 0.6, 0.3}}, turned);
+  ASSERT_TRUE(error);
+  EXPECT_NEAR(error->rotation, 0.0, 1e-9);
+  EXPECT_NEAR(error->size, 0.0, 1e-9);
+  // The same sizes turned 90°: a different box.
+  error = DetectionError(truth, Box{{0.6, 0.4, 0.3}}, turned);
+  EXPECT_NEAR(error->rotation, 90 * kDeg, 1e-9);
+
+  truth = Movable("c", Cylinder{0.2, 0.5, 36}, {0, 0, 0});
+  Pose flipped;
+  flipped.q_WB = RollPitchYaw(180 * kDeg, 0, 33 * kDeg);
+  error = DetectionError(truth, Cylinder{0.2, 0.5, 36}, flipped);
+  ASSERT_TRUE(error);
+  EXPECT_NEAR(error->rotation, 0.0, 1e-6);
+  EXPECT_FALSE(DetectionError(truth, Box{{0.6, 0.4, 0.3}}, flipped));
+}
+
+}  // namespace
+}  // namespace pilesafe
