@@ -19,9 +19,10 @@ add_executable(pilesafe
   learning_data.cc
   learn_commands.cc
   eval_decide_command.cc
-  capture_commands.cc)
+  capture_commands.cc
+  detect_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::pcd pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
-  pilesafe::pipeline pilesafe::services pilesafe::learn pilesafe::capture
+  pilesafe::pipeline pilesafe::detect pilesafe::services pilesafe::learn pilesafe::capture
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -36,6 +36,8 @@ Command EvalSupportCommand();
 Command EvalDecideCommand();
 Command EvalRefineCommand();
 Command EvalNoiseCommand();
+Command DetectCommand();
+Command EvalDetectCommand();
 
 inline const std::string kJsonHelp = "Print one JSON document on stdout";
 
@@ -44,6 +46,8 @@ int DefaultJobs();
 
 /// The kinds of generated pile (PileOptions::kind), for defaults and option checks.
 inline const std::vector<std::string> kPileKinds = {"box", "cylinder", "barrel", "mix"};
+/// With the thesis' tires (P205/55R16), a kind of its own for the detector's evaluation.
+inline const std::vector<std::string> kAllPileKinds = {"box", "cylinder", "barrel", "tire", "mix"};
 
 struct OverlapsOptions {
   std::string scene_path;
@@ -199,6 +203,29 @@ struct ScanOptions {
 };
 /// A simulated scan of a scene, written as a PCD file (points in the sensor frame).
 int RunScan(const ScanOptions& options);
+
+struct DetectOptions {
+  std::string cloud_path;
+  std::string container_path;  ///< empty: Container::Walls()
+  std::string catalogue_path;  ///< empty: the P205/55R16 tire
+  std::string method = "pilesafe";
+  std::string output;
+  bool json = false;
+};
+
+struct EvalDetectOptions {
+  std::vector<std::string> kinds = {"box", "tire", "mix"};
+  int piles = 2;  ///< per kind
+  int objects = 20;
+  std::uint64_t seed = 501;
+  std::vector<std::string> sensors = {"kinect", "sr4000", "fotonic", "sick_lms200"};
+  std::vector<double> distances = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+  std::string catalogue_path;
+  double max_translation = 0.02;  ///< metres
+  double max_rotation_deg = 5.0;
+  int jobs = 2;
+  std::string output;
+};
 
 struct OracleCommandOptions : SceneOptions {
   double seconds = OracleOptions{}.seconds;  ///< simulated after each removal (and with none)

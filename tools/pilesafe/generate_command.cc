@@ -124,8 +124,8 @@ Command GenerateCommand() {
           [o](Arguments& args) {
             args.Add({.names = "--kind",
                       .target = &o->kind,
-                      .help = "box, cylinder, barrel or mix",
-                      .check = {.choices = kPileKinds}});
+                      .help = "box, cylinder, barrel, tire (P205/55R16) or mix (box, cylinder, barrel)",
+                      .check = {.choices = kAllPileKinds}});
             args.Add({.names = "--objects",
                       .target = &o->objects,
                       .help = "Number of objects, 1 to 100",

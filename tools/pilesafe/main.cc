@@ -33,10 +33,10 @@ const std::map<std::string, std::string> kGroups = {
 
 std::vector<Command> Commands() {
   using namespace pilesafe::cli;
-  return {OverlapsCommand(),   SupportCommand(),    DecideCommand(),   OracleCommand(),      UnloadCommand(),
-          CellCommand(),       ScanCommand(),       RefineCommand(),   GenerateCommand(),    DatasetCommand(),
-          TrainCommand(),      RecordCommand(),     ReplayCommand(),   CaptureInfoCommand(), EvalSupportCommand(),
-          EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand()};
+  return {OverlapsCommand(),   SupportCommand(),    DecideCommand(),    OracleCommand(),      UnloadCommand(),
+          CellCommand(),       ScanCommand(),       RefineCommand(),    GenerateCommand(),    DatasetCommand(),
+          TrainCommand(),      RecordCommand(),     ReplayCommand(),    CaptureInfoCommand(), EvalSupportCommand(),
+          EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(), DetectCommand(),      EvalDetectCommand()};
 }
 
 // Arguments over one CLI11 subcommand.

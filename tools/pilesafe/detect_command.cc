@@ -1,0 +1,377 @@
+// pilesafe detect: objects from a PCD cloud; pilesafe eval detect: the detector against the
+// truth on generated piles scanned by the four simulated sensors (thesis chapter 3).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/common/input_error.h"
+#include "core/detect/detector.h"
+#include "core/io/pcd_io.h"
+#include "core/io/scene_io.h"
+#include "core/sim/container.h"
+#include "core/sim/pile_generator.h"
+#include "core/sim/range_sensor.h"
+#include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/parallel_jobs.h"
+
+namespace pilesafe::cli {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The P205/55R16 tire of the thesis, the default catalogue (docs/design.md, "Detector").
+const Shape kTire = Cylinder{0.316, 0.205, 36};
+
+// A catalogue file: a JSON list of shapes as scene files write them, e.g.
+// [{"box": {"size": [0.59, 0.57, 0.55]}}, {"cylinder": {"radius": 0.316, "height": 0.205}}].
+std::vector<Shape> ReadCatalogue(const std::string& path) {
+  if (path.empty()) return {kTire};
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the catalogue", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json list;
+  try {
+    list = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
+  }
+  if (!list.is_array() || list.empty())
+    throw InputError(fmt::format("{}: the catalogue must be a non-empty list of shapes", path));
+  // Each entry is checked as the shape of an object in a scene file.
+  nlohmann::json scene = {{"objects", nlohmann::json::array()}};
+  for (size_t i = 0; i < list.size(); ++i) {
+    scene["objects"].push_back({{"id", fmt::format("entry {}", i)},
+                                {"shape", list[i]},
+                                {"pose", {{"position", {0, 0, 0}}, {"orientation", {1, 0, 0, 0}}}}});
+  }
+  std::vector<Shape> catalogue;
+  for (const auto& object : ParseSceneJson(scene.dump(), path).objects) {
+    if (!std::holds_alternative<Box>(object.shape) && !std::holds_alternative<Cylinder>(object.shape)) {
+      throw InputError(fmt::format("{}: {} is a {}; the catalogue holds boxes and cylinders", path, object.id,
+                                   ShapeKindName(object.shape)));
+    }
+    catalogue.push_back(object.shape);
+  }
+  return catalogue;
+}
+
+std::vector<SceneObject> ReadContainer(const std::string& path) {
+  if (path.empty()) return Container::Walls();
+  std::vector<SceneObject> statics;
+  for (auto& object : ReadSceneFile(path).objects) {
+    if (object.is_static) statics.push_back(std::move(object));
+  }
+  if (statics.empty()) throw InputError(fmt::format("{}: no static objects to take as the container", path));
+  return statics;
+}
+
+int RunDetect(const DetectOptions& options) {
+  const PcdCloud pcd = ReadPcdFile(options.cloud_path);
+  DetectorSettings settings;
+  settings.catalogue = ReadCatalogue(options.catalogue_path);
+  const std::vector<SceneObject> container = ReadContainer(options.container_path);
+  const auto start = std::chrono::steady_clock::now();
+  const WorldCloud cloud =
+      CloudToWorld(pcd.points, static_cast<int>(pcd.width), static_cast<int>(pcd.height), pcd.viewpoint);
+  const DetectionResult result = DetectObjects(cloud, container, settings);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  Scene scene;
+  scene.name = fmt::format("detected in {}", std::filesystem::path(options.cloud_path).filename().string());
+  scene.complete = false;  // only what is seen is detected
+  scene.objects = container;
+  scene.points = options.cloud_path;
+  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < result.objects.size(); ++i) {
+    const DetectedObject& d = result.objects[i];
+    SceneObject o;
+    o.id = fmt::format("D{}", i);
+    o.shape = d.shape;
+    o.pose = d.pose;
+    o.pose_covariance = d.pose_covariance;
+    o.surface = std::holds_alternative<Box>(d.shape) ? "carton" : "";
+    scene.objects.push_back(o);
+    objects.push_back({{"id", o.id},
+                       {"shape", ShapeKindName(d.shape)},
+                       {"confidence", d.confidence},
+                       {"points", d.points},
+                       {"faces", d.faces},
+                       {"from_catalogue", d.from_catalogue}});
+  }
+  WriteSceneFile(scene, options.output);
+  if (options.json) {
+    std::cout << nlohmann::ordered_json{{"file", options.output},
+                                        {"objects", objects},
+                                        {"returns", result.returns},
+                                        {"kept", result.kept},
+                                        {"surfaces", result.surfaces},
+                                        {"unexplained_points", result.unexplained},
+                                        {"time_ms", ms}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  fmt::print("{}: {} objects from {} returns ({} inside the container, {} explained) in {:.0f} ms → {}\n",
+             options.cloud_path, result.objects.size(), result.returns, result.kept, result.kept - result.unexplained,
+             ms, options.output);
+  return 0;
+}
+
+// ---- eval detect ----
+
+// The thesis' protocol: the sensor at the container's middle height, `distance` in front of
+// its open end, looking in and 15° down.
+Pose EvalSensorPose(double distance) {
+  Pose X_WS;
+  X_WS.p_WB = Eigen::Vector3d(distance, 0.0, Container::kHeight / 2.0);
+  X_WS.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) *
+              Eigen::Quaterniond(Eigen::AngleAxisd(15.0 * kDeg, Eigen::Vector3d::UnitY()));
+  return X_WS;
+}
+
+// One scan's score against the truth.
+struct ScanScore {
+  int visible = 0;    // movable objects at least half visible
+  int found = 0;      // of them, matched by a detection of their kind within kFoundDistance
+  int successes = 0;  // of them, matched within the success thresholds
+  int detections = 0;
+  int true_detections = 0;                    // matched to some movable object, seen or not
+  std::vector<double> translation, rotation;  // of the matched visible objects
+  double time_ms = 0.0;
+};
+
+constexpr double kFoundDistance = 0.15;  // metres between centres
+
+ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult& result, const EvalDetectOptions& o) {
+  ScanScore score;
+  score.detections = static_cast<int>(result.objects.size());
+  // Greedy one-to-one matching by centre distance.
+  struct Pair {
+    double distance;
+    int truth, detection;
+    PoseError error;
+  };
+  std::vector<Pair> pairs;
+  for (size_t t = 0; t < pile.objects.size(); ++t) {
+    if (pile.objects[t].is_static) continue;
+    for (size_t d = 0; d < result.objects.size(); ++d) {
+      const auto error = DetectionError(pile.objects[t], result.objects[d].shape, result.objects[d].pose);
+      if (error && error->translation < kFoundDistance) {
+        pairs.push_back({error->translation, static_cast<int>(t), static_cast<int>(d), *error});
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.distance < b.distance; });
+  std::vector<char> truth_used(pile.objects.size(), 0);
+  std::vector<char> detection_used(result.objects.size(), 0);
+  std::vector<std::optional<PoseError>> matched(pile.objects.size());
+  for (const auto& p : pairs) {
+    if (truth_used[static_cast<size_t>(p.truth)] || detection_used[static_cast<size_t>(p.detection)]) continue;
+    truth_used[static_cast<size_t>(p.truth)] = detection_used[static_cast<size_t>(p.detection)] = 1;
+    matched[static_cast<size_t>(p.truth)] = p.error;
+    ++score.true_detections;
+  }
+  for (size_t t = 0; t < pile.objects.size(); ++t) {
+    if (pile.objects[t].is_static || scan.visible_fraction[t] < 0.5) continue;
+    ++score.visible;
+    if (!matched[t]) continue;
+    ++score.found;
+    score.translation.push_back(matched[t]->translation);
+    score.rotation.push_back(matched[t]->rotation);
+    if (matched[t]->translation <= o.max_translation && matched[t]->rotation <= o.max_rotation_deg * kDeg) {
+      ++score.successes;
+    }
+  }
+  return score;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int RunEvalDetect(const EvalDetectOptions& o) {
+  DetectorSettings settings;
+  settings.catalogue = ReadCatalogue(o.catalogue_path);
+  std::vector<RangeSensor> sensors;
+  for (const auto& name : o.sensors) sensors.push_back(SensorByName(name));
+
+  struct PileJob {
+    std::string kind;
+    std::uint64_t seed;
+  };
+  std::vector<PileJob> jobs;
+  for (const auto& kind : o.kinds) {
+    for (int k = 0; k < o.piles; ++k) jobs.push_back({kind, o.seed + static_cast<std::uint64_t>(k)});
+  }
+  // Cells: sensor × kind × distance.
+  std::map<std::tuple<std::string, std::string, double>, std::vector<ScanScore>> cells;
+  std::mutex mutex;
+  const auto errors = RunParallel(
+      static_cast<int>(jobs.size()), o.jobs,
+      [&](int k) {
+        return fmt::format("{} pile seed {}", jobs[static_cast<size_t>(k)].kind, jobs[static_cast<size_t>(k)].seed);
+      },
+      [&](int k) {
+        const PileJob& job = jobs[static_cast<size_t>(k)];
+        PileOptions pile_options;
+        pile_options.kind = job.kind;
+        pile_options.objects = o.objects;
+        pile_options.seed = job.seed;
+        const Scene pile = GeneratePile(pile_options);
+        for (const auto& sensor : sensors) {
+          for (const double distance : o.distances) {
+            const Pose X_WS = EvalSensorPose(distance);
+            const RangeScan scan =
+                SimulateScan(pile, sensor, X_WS, job.seed * 1000 + static_cast<std::uint64_t>(distance * 10));
+            const auto start = std::chrono::steady_clock::now();
+            const DetectionResult result =
+                DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, settings);
+            ScanScore score = Score(pile, scan, result, o);
+            score.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            const std::lock_guard lock(mutex);
+            cells[{sensor.name, job.kind, distance}].push_back(std::move(score));
+          }
+        }
+      });
+  for (const auto& e : errors) std::fprintf(stderr, "pilesafe eval detect: %s\n", e.c_str());
+
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  fmt::print("{:<12} {:<9} {:>5} {:>7} {:>8} {:>7} {:>9} {:>8} {:>8} {:>8}\n", "sensor", "kind", "dist", "visible",
+             "success", "recall", "precision", "med_cm", "med_deg", "ms/frame");
+  for (const auto& [key, scores] : cells) {
+    const auto& [sensor, kind, distance] = key;
+    int visible = 0, found = 0, successes = 0, detections = 0, true_detections = 0;
+    std::vector<double> translation, rotation, times;
+    for (const auto& s : scores) {
+      visible += s.visible;
+      found += s.found;
+      successes += s.successes;
+      detections += s.detections;
+      true_detections += s.true_detections;
+      translation.insert(translation.end(), s.translation.begin(), s.translation.end());
+      rotation.insert(rotation.end(), s.rotation.begin(), s.rotation.end());
+      times.push_back(s.time_ms);
+    }
+    const auto ratio = [](int a, int b) { return b > 0 ? static_cast<double>(a) / b : std::nan(""); };
+    nlohmann::ordered_json row = {{"sensor", sensor},
+                                  {"kind", kind},
+                                  {"distance_m", distance},
+                                  {"method", "pilesafe"},
+                                  {"scans", scores.size()},
+                                  {"visible", visible},
+                                  {"found", found},
+                                  {"successes", successes},
+                                  {"detections", detections},
+                                  {"true_detections", true_detections},
+                                  {"success_rate", ratio(successes, visible)},
+                                  {"recall", ratio(found, visible)},
+                                  {"precision", ratio(true_detections, detections)},
+                                  {"median_translation_m", Median(translation)},
+                                  {"median_rotation_deg", Median(rotation) / kDeg},
+                                  {"median_ms", Median(times)}};
+    fmt::print("{:<12} {:<9} {:>5.1f} {:>7} {:>8.2f} {:>7.2f} {:>9.2f} {:>8.2f} {:>8.2f} {:>8.0f}\n", sensor, kind,
+               distance, visible, row["success_rate"].get<double>(), row["recall"].get<double>(),
+               row["precision"].get<double>(), 100 * row["median_translation_m"].get<double>(),
+               row["median_rotation_deg"].get<double>(), row["median_ms"].get<double>());
+    rows.push_back(std::move(row));
+  }
+  if (!o.output.empty()) {
+    nlohmann::ordered_json report = {{"protocol",
+                                      {{"kinds", o.kinds},
+                                       {"piles_per_kind", o.piles},
+                                       {"objects", o.objects},
+                                       {"seed", o.seed},
+                                       {"sensors", o.sensors},
+                                       {"distances_m", o.distances},
+                                       {"sensor_height_m", Container::kHeight / 2.0},
+                                       {"sensor_pitch_down_deg", 15.0},
+                                       {"max_translation_m", o.max_translation},
+                                       {"max_rotation_deg", o.max_rotation_deg},
+                                       {"found_within_m", kFoundDistance},
+                                       {"visible_fraction_min", 0.5}}},
+                                     {"rows", rows},
+                                     {"errors", errors}};
+    std::ofstream(o.output) << report.dump(2) << "\n";
+  }
+  return errors.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+Command DetectCommand() {
+  auto o = std::make_shared<DetectOptions>();
+  return {"detect",
+          "Objects (boxes, cylinders) from a PCD cloud with its VIEWPOINT as the sensor pose; writes a detection "
+          "(complete: false) as a scene file.",
+          [o](Arguments& args) {
+            args.Add({.names = "cloud",
+                      .target = &o->cloud_path,
+                      .help = "PCD file (as pilesafe scan writes it)",
+                      .required = true});
+            args.Add({.names = "--container",
+                      .target = &o->container_path,
+                      .help = "Scene file whose static objects are the container (default: the generator's 20-foot "
+                              "container)"});
+            args.Add({.names = "--catalogue",
+                      .target = &o->catalogue_path,
+                      .help = "JSON list of the shapes to look for, as scene files write shapes (default: the "
+                              "P205/55R16 tire; other sizes from the cloud)"});
+            args.Add({.names = "--method",
+                      .target = &o->method,
+                      .help = "pilesafe (planes and creases, cylinders)",
+                      .check = {.choices = {"pilesafe"}}});
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "Scene file to write", .required = true});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunDetect(*o); }};
+}
+
+Command EvalDetectCommand() {
+  auto o = std::make_shared<EvalDetectOptions>();
+  o->jobs = DefaultJobs();
+  return {
+      "eval detect",
+      "The detector on generated piles scanned by the simulated sensors at several distances: success rate, "
+      "recall, precision, median errors and time per sensor, kind and distance.",
+      [o](Arguments& args) {
+        args.Add({.names = "--kinds", .target = &o->kinds, .help = "Pile kinds", .check = {.choices = kAllPileKinds}});
+        args.Add({.names = "--piles", .target = &o->piles, .help = "Piles per kind", .check = {.min = 1}});
+        args.Add(
+            {.names = "--objects", .target = &o->objects, .help = "Objects per pile", .check = {.min = 1, .max = 100}});
+        args.Add({.names = "--seed", .target = &o->seed, .help = "Seed of the first pile (the next ones follow)"});
+        args.Add({.names = "--sensors",
+                  .target = &o->sensors,
+                  .help = "Sensors",
+                  .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
+        args.Add({.names = "--distances",
+                  .target = &o->distances,
+                  .help = "Sensor distances in front of the container's open end, metres"});
+        args.Add({.names = "--catalogue", .target = &o->catalogue_path, .help = "Catalogue file (see detect)"});
+        args.Add({.names = "--max-translation",
+                  .target = &o->max_translation,
+                  .help = "Success: centre within this many metres",
+                  .check = {.positive = true}});
+        args.Add({.names = "--max-rotation-deg",
+                  .target = &o->max_rotation_deg,
+                  .help = "Success: rotation within this many degrees (under the shape's symmetries)",
+                  .check = {.positive = true}});
+        args.Add({.names = "--jobs", .target = &o->jobs, .help = "Piles in parallel", .check = {.min = 1, .max = 64}});
+        args.Add({.names = "-o,--output", .target = &o->output, .help = "JSON report to write"});
+      },
+      [o] { return RunEvalDetect(*o); }};
+}
+
+}  // namespace pilesafe::cli
