@@ -214,6 +214,67 @@ void FitPlane(const Grid& g, const Eigen::Vector3d& eye_W, Surface& surface) {
   surface.curved = spread.eigenvalues()(1) > 0.02;
 }
 
+// Noise breaks a face into fragments and leaves its pixels nearest the edges in no surface.
+// Each planar surface, largest first, grows again over the pixels that lie on its plane
+// (whatever their normal's noise allows) and takes in the coplanar surfaces it reaches, so
+// that a face is one surface; a gap in the cloud between two boxes still parts them.
+void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s, std::vector<int>& label,
+                  std::vector<Surface>& surfaces) {
+  std::vector<int> order(surfaces.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return surfaces[static_cast<size_t>(a)].cells.size() > surfaces[static_cast<size_t>(b)].cells.size();
+  });
+  const double cos_loose = std::cos(25.0 * kDeg);
+  const double cos_parallel = std::cos(8.0 * kDeg);
+  std::deque<int> queue;
+  for (const int id : order) {
+    Surface& plane = surfaces[static_cast<size_t>(id)];
+    if (plane.curved || plane.cells.empty()) continue;
+    const double tolerance = std::max(s.step_distance, 3.0 * plane.plane_rms);
+    const auto on_plane = [&](const Eigen::Vector3d& p) {
+      return std::abs(plane.normal.dot(p - plane.centroid)) < tolerance;
+    };
+    for (const int i : plane.cells) queue.push_back(i);
+    bool grew = false;
+    while (!queue.empty()) {
+      const int i = queue.front();
+      queue.pop_front();
+      const int r = i / g.width;
+      const int c = i % g.width;
+      const std::array<std::pair<int, int>, 4> next{{{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}}};
+      for (const auto& [rr, cc] : next) {
+        if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
+        const int j = g.at(rr, cc);
+        const auto uj = static_cast<size_t>(j);
+        if (!g.valid[uj] || label[uj] == id || (g.p[uj] - g.p[static_cast<size_t>(i)]).norm() > s.gap ||
+            !on_plane(g.p[uj])) {
+          continue;
+        }
+        const int other = label[uj];
+        if (other >= 0) {
+          Surface& o = surfaces[static_cast<size_t>(other)];
+          if (o.curved || o.normal.dot(plane.normal) < cos_parallel || !on_plane(o.centroid)) continue;
+          for (const int k : o.cells) {
+            label[static_cast<size_t>(k)] = id;
+            plane.cells.push_back(k);
+            queue.push_back(k);
+          }
+          o.cells.clear();
+          grew = true;
+          continue;
+        }
+        if (g.n[uj].dot(plane.normal) < cos_loose && g.n[uj] != Eigen::Vector3d::Zero()) continue;
+        label[uj] = id;
+        plane.cells.push_back(j);
+        queue.push_back(j);
+        grew = true;
+      }
+    }
+    if (grew) FitPlane(g, eye_W, plane);
+  }
+}
+
 // A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
 struct CylinderFit {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
@@ -470,6 +531,8 @@ std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& su
     }
     centre(axis) = face_at[ua] - sign[ua] * size(axis) / 2.0;
   }
+  // A lone face narrower than min_face_extent is too little to place a box by.
+  if (axis_normals.size() == 1 && std::min(size(1), size(2)) < s.min_face_extent) return {};
   // The catalogue: the entry and axis order nearest the measured sizes, and how many of it
   // the span along each face-less axis holds (identical boxes side by side look like one).
   bool from_catalogue = false;
@@ -488,7 +551,7 @@ std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& su
       for (int axis = 0; axis < 3 && ok; ++axis) {
         const auto ua = static_cast<size_t>(axis);
         if (!known[ua]) continue;
-        if (!has_face[ua]) n(axis) = std::max(1, static_cast<int>(std::lround(measured(axis) / e(axis))));
+        n(axis) = std::max(1, static_cast<int>(std::lround(measured(axis) / e(axis))));
         // A span may fall short of the entry where something in front hides the object's
         // far side, never reach beyond it.
         const double d = measured(axis) - n(axis) * e(axis);
@@ -507,7 +570,7 @@ std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& su
   if (from_catalogue) {
     for (int axis = 0; axis < 3; ++axis) {
       const auto ua = static_cast<size_t>(axis);
-      if (has_face[ua]) centre(axis) = face_at[ua] - sign[ua] * size(axis) / 2.0;
+      if (has_face[ua]) centre(axis) = face_at[ua] - sign[ua] * size(axis) * count(axis) / 2.0;
       known[ua] = true;
     }
   }
@@ -632,9 +695,11 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   Grid g = BuildGrid(cloud, walls, settings, result);
   EstimateNormals(g, eye, settings);
   std::vector<Surface> surfaces;
-  const std::vector<int> label = GrowSurfaces(g, settings, surfaces);
-  result.surfaces = static_cast<int>(surfaces.size());
+  std::vector<int> label = GrowSurfaces(g, settings, surfaces);
   for (auto& surface : surfaces) FitPlane(g, eye, surface);
+  ExtendPlanes(g, eye, settings, label, surfaces);
+  result.surfaces = 0;
+  for (const auto& surface : surfaces) result.surfaces += surface.cells.empty() ? 0 : 1;
 
   // Curved surfaces: cylinders, with the planar caps that close them.
   for (auto& side : surfaces) {
@@ -648,7 +713,8 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
     auto [lo, hi] = Span(points, fit->axis);
     int caps = 0;
     for (auto& cap : surfaces) {
-      if (cap.used || cap.curved || std::abs(cap.normal.dot(fit->axis)) < std::cos(15.0 * kDeg)) continue;
+      if (cap.used || cap.curved || cap.cells.empty() || std::abs(cap.normal.dot(fit->axis)) < std::cos(15.0 * kDeg))
+        continue;
       const Eigen::Vector3d d = cap.centroid - fit->point;
       if ((d - fit->axis.dot(d) * fit->axis).norm() > fit->radius) continue;
       const double t = fit->axis.dot(cap.centroid);
@@ -764,8 +830,8 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   for (int root = 0; root < count; ++root) {
     if (groups.Find(root) != root) continue;
     const auto& faces = members[static_cast<size_t>(root)];
-    if (faces.empty() || surfaces[static_cast<size_t>(faces[0])].used ||
-        surfaces[static_cast<size_t>(faces[0])].curved) {
+    if (faces.empty() || surfaces[static_cast<size_t>(faces[0])].cells.empty() ||
+        surfaces[static_cast<size_t>(faces[0])].used || surfaces[static_cast<size_t>(faces[0])].curved) {
       continue;
     }
     for (auto& box : FitBox(g, surfaces, faces, settings)) result.objects.push_back(std::move(box));

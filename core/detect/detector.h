@@ -37,6 +37,7 @@ struct DetectorSettings {
   double step_distance = 0.012;    ///< metres off a neighbour's tangent plane that still join
   double gap = 0.03;               ///< metres between grid neighbours that make a depth edge
   int min_points = 30;             ///< smaller surfaces are ignored
+  double min_face_extent = 0.1;    ///< metres: a box seen by one face only needs it this wide both ways
   double max_radius = 1.0;         ///< metres: a curved surface of larger radius is no object
   /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
   /// box takes the size of the entry nearest its measured sizes that none of them exceeds by

@@ -43,6 +43,11 @@ SceneObject RandomObject(const std::string& kind, int index, double friction_max
     o.shape = Cylinder{draw.Uniform(0.1, 0.4), draw.Uniform(0.2, 1.0), 36};
     density = draw.Uniform(150, 600);
     o.surface = draw.Uniform(0, 3) < 1 ? "rubber" : "metal";
+  } else if (chosen == "carton") {
+    // The thesis' carton boxes, all alike.
+    o.shape = Box{{0.59, 0.57, 0.55}};
+    density = draw.Uniform(50, 250);
+    o.surface = "carton";
   } else if (chosen == "tire") {
     // P205/55R16: 0.632 m across, 0.205 m wide, about 9 kg.
     o.shape = Cylinder{0.316, 0.205, 36};
@@ -55,7 +60,12 @@ SceneObject RandomObject(const std::string& kind, int index, double friction_max
     density = draw.Uniform(150, 600);
     o.surface = "metal";
   }
-  o.id = fmt::format("{}{}", chosen == "box" ? "B" : chosen == "cylinder" ? "C" : chosen == "tire" ? "T" : "R", index);
+  o.id = fmt::format("{}{}",
+                     chosen == "box" || chosen == "carton" ? "B"
+                     : chosen == "cylinder"                ? "C"
+                     : chosen == "tire"                    ? "T"
+                                                           : "R",
+                     index);
   o.mass = density * ConvexPolyhedron::FromShape(o.shape, Pose{}).volume();
   o.friction = friction_max * draw.Uniform(0.75, 1.0);
   return o;
@@ -250,8 +260,8 @@ double MaxPenetration(const std::vector<SceneObject>& objects) {
 
 Scene GeneratePile(const PileOptions& options) {
   if (options.kind != "box" && options.kind != "cylinder" && options.kind != "barrel" && options.kind != "tire" &&
-      options.kind != "mix") {
-    throw InputError(fmt::format("kind \"{}\" is not one of box, cylinder, barrel, tire, mix", options.kind));
+      options.kind != "carton" && options.kind != "mix") {
+    throw InputError(fmt::format("kind \"{}\" is not one of box, cylinder, barrel, carton, tire, mix", options.kind));
   }
   if (options.objects < 1 || options.objects > 100) {
     throw InputError(fmt::format("{} objects: a pile has 1 to 100", options.objects));

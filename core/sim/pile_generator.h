@@ -13,13 +13,13 @@ namespace pilesafe {
 /// physics engine until they rest).
 ///
 /// Sizes, uniform: boxes 0.2–0.8 m edges; cylinders radius 0.1–0.4 m, height 0.2–1.0 m;
-/// barrels end radius 0.1–0.35 m, mid radius 1.05–1.25 × end, height 0.3–1.0 m; tires
-/// P205/55R16, cylinders of radius 0.316 m and height 0.205 m, rubber, class "tire"; 36
-/// segments. Densities, uniform: boxes (carton) 50–250 kg/m³, cylinders and barrels 150–600 (tires 130–150)
-/// kg/m³. Per-object friction uniform in [0.75, 1] × friction_max. Surfaces: boxes carton,
-/// barrels metal, cylinders metal or (one in three) rubber.
+/// barrels end radius 0.1–0.35 m, mid radius 1.05–1.25 × end, height 0.3–1.0 m; the
+/// thesis' objects alike: cartons 0.59 × 0.57 × 0.55 m, tires P205/55R16 (cylinders of
+/// radius 0.316 m and height 0.205 m, rubber, class "tire"); 36 segments. Densities, uniform: boxes (carton) 50–250
+/// kg/m³, cylinders and barrels 150–600 (tires 130–150) kg/m³. Per-object friction uniform in [0.75, 1] × friction_max.
+/// Surfaces: boxes carton, barrels metal, cylinders metal or (one in three) rubber.
 struct PileOptions {
-  std::string kind = "mix";  ///< box, cylinder, barrel, tire or mix (box, cylinder, barrel equally likely)
+  std::string kind = "mix";  ///< box, cylinder, barrel, carton, tire or mix (box, cylinder, barrel equally likely)
   int objects = 10;          ///< 1 to 100
   std::uint64_t seed = 1;
   double friction_max = 0.8;

@@ -46,8 +46,8 @@ int DefaultJobs();
 
 /// The kinds of generated pile (PileOptions::kind), for defaults and option checks.
 inline const std::vector<std::string> kPileKinds = {"box", "cylinder", "barrel", "mix"};
-/// With the thesis' tires (P205/55R16), a kind of its own for the detector's evaluation.
-inline const std::vector<std::string> kAllPileKinds = {"box", "cylinder", "barrel", "tire", "mix"};
+/// With piles of the thesis' cartons and tires, for the detector's evaluation.
+inline const std::vector<std::string> kAllPileKinds = {"box", "cylinder", "barrel", "carton", "tire", "mix"};
 
 struct OverlapsOptions {
   std::string scene_path;
@@ -207,14 +207,14 @@ int RunScan(const ScanOptions& options);
 struct DetectOptions {
   std::string cloud_path;
   std::string container_path;  ///< empty: Container::Walls()
-  std::string catalogue_path;  ///< empty: the P205/55R16 tire
+  std::string catalogue_path;  ///< empty: the thesis' carton and tire
   std::string method = "pilesafe";
   std::string output;
   bool json = false;
 };
 
 struct EvalDetectOptions {
-  std::vector<std::string> kinds = {"box", "tire", "mix"};
+  std::vector<std::string> kinds = {"carton", "tire", "box", "mix"};
   int piles = 2;  ///< per kind
   int objects = 20;
   std::uint64_t seed = 501;

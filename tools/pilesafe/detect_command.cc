@@ -29,13 +29,14 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The P205/55R16 tire of the thesis, the default catalogue (docs/design.md, "Detector").
-const Shape kTire = Cylinder{0.316, 0.205, 36};
+// The thesis' carton and P205/55R16 tire, the generator's objects of fixed size: the
+// default catalogue (docs/design.md, "Detector").
+const std::vector<Shape> kDefaultCatalogue = {Box{{0.59, 0.57, 0.55}}, Cylinder{0.316, 0.205, 36}};
 
 // A catalogue file: a JSON list of shapes as scene files write them, e.g.
 // [{"box": {"size": [0.59, 0.57, 0.55]}}, {"cylinder": {"radius": 0.316, "height": 0.205}}].
 std::vector<Shape> ReadCatalogue(const std::string& path) {
-  if (path.empty()) return {kTire};
+  if (path.empty()) return kDefaultCatalogue;
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot read the catalogue", path));
   std::stringstream text;
@@ -328,7 +329,7 @@ Command DetectCommand() {
             args.Add({.names = "--catalogue",
                       .target = &o->catalogue_path,
                       .help = "JSON list of the shapes to look for, as scene files write shapes (default: the "
-                              "P205/55R16 tire; other sizes from the cloud)"});
+                              "thesis' carton 0.59 × 0.57 × 0.55 m and P205/55R16 tire; other sizes from the cloud)"});
             args.Add({.names = "--method",
                       .target = &o->method,
                       .help = "pilesafe (planes and creases, cylinders)",

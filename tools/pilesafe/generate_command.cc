@@ -124,7 +124,8 @@ Command GenerateCommand() {
           [o](Arguments& args) {
             args.Add({.names = "--kind",
                       .target = &o->kind,
-                      .help = "box, cylinder, barrel, tire (P205/55R16) or mix (box, cylinder, barrel)",
+                      .help = "box, cylinder, barrel, carton (0.59 × 0.57 × 0.55 m), tire (P205/55R16) or mix (box, "
+                              "cylinder, barrel)",
                       .check = {.choices = kAllPileKinds}});
             args.Add({.names = "--objects",
                       .target = &o->objects,
