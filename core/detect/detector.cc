@@ -32,6 +32,8 @@ struct Grid {
   std::vector<int> full_index;     // index into the input cloud
   std::vector<Eigen::Vector3d> n;  // unit normals, towards the sensor
   std::vector<double> curvature;   // λ0 / (λ0 + λ1 + λ2) of the neighbourhood
+  std::vector<double> sigma;       // the range noise there
+  std::vector<int> window;         // the grid half-width its normal was taken over
   int at(int r, int c) const { return r * width + c; }
 };
 
@@ -109,17 +111,34 @@ void EstimateNormals(Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettin
   const size_t cells = g.p.size();
   g.n.assign(cells, Eigen::Vector3d::Zero());
   g.curvature.assign(cells, 1.0);
-  const int k = std::max(1, s.normal_window);
-  const double r2 = s.normal_radius * s.normal_radius;
+  g.sigma.assign(cells, s.noise_sigma0);
+  g.window.assign(cells, 1);
   std::vector<Eigen::Vector3d> near;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const int i = g.at(r, c);
       if (!g.valid[static_cast<size_t>(i)]) continue;
       const Eigen::Vector3d& p = g.p[static_cast<size_t>(i)];
+      const double range = (p - eye_W).norm();
+      const double sigma = s.noise_sigma0 + s.noise_sigma2 * range * range;
+      const double radius = std::clamp(8.0 * sigma, s.min_normal_radius, s.max_normal_radius);
+      // The grid spacing here, from the nearest valid neighbour on the same surface.
+      double spacing = std::numeric_limits<double>::infinity();
+      for (const auto& [dr, dc] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
+        const int rr = r + dr;
+        const int cc = c + dc;
+        if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width || !g.valid[static_cast<size_t>(g.at(rr, cc))])
+          continue;
+        const double d = (g.p[static_cast<size_t>(g.at(rr, cc))] - p).norm();
+        if (d < s.gap) spacing = std::min(spacing, d);
+      }
+      if (!std::isfinite(spacing)) continue;
+      const int k = std::clamp(static_cast<int>(std::ceil(radius / std::max(spacing, 1e-4))), 2, 10);
+      const int stride = std::max(1, k / 3);
+      const double r2 = radius * radius;
       near.clear();
-      for (int dr = -k; dr <= k; ++dr) {
-        for (int dc = -k; dc <= k; ++dc) {
+      for (int dr = -k; dr <= k; dr += stride) {
+        for (int dc = -k; dc <= k; dc += stride) {
           const int rr = r + dr;
           const int cc = c + dc;
           if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
@@ -140,6 +159,8 @@ void EstimateNormals(Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettin
       const double sum = eig.eigenvalues().sum();
       g.n[static_cast<size_t>(i)] = normal;
       g.curvature[static_cast<size_t>(i)] = sum > 0.0 ? eig.eigenvalues()(0) / sum : 0.0;
+      g.sigma[static_cast<size_t>(i)] = sigma;
+      g.window[static_cast<size_t>(i)] = k;
     }
   }
 }
@@ -174,7 +195,7 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
         if (label[uj] >= 0 || !g.valid[uj] || g.curvature[uj] > s.max_curvature) continue;
         const Eigen::Vector3d d = g.p[uj] - g.p[static_cast<size_t>(i)];
         if (d.norm() > s.gap || g.n[uj].dot(g.n[static_cast<size_t>(i)]) < cos_smooth ||
-            std::abs(g.n[static_cast<size_t>(i)].dot(d)) > s.step_distance) {
+            std::abs(g.n[static_cast<size_t>(i)].dot(d)) > std::max(s.step_distance, 3.0 * g.sigma[uj])) {
           continue;
         }
         label[uj] = id;
@@ -763,12 +784,26 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   const int count = static_cast<int>(surfaces.size());
   std::vector<int> crease(static_cast<size_t>(count) * static_cast<size_t>(count), 0);
   // Normals blur across a crease over the normal window on either side, so its two faces'
-  // nearest labelled points lie up to twice the window apart.
-  const int reach = 2 * settings.normal_window + 2;
+  // nearest labelled points lie up to twice the window apart. Only points on a surface's
+  // border look.
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
-      const int a = label[static_cast<size_t>(g.at(r, c))];
+      const int i = g.at(r, c);
+      const int a = label[static_cast<size_t>(i)];
       if (a < 0 || surfaces[static_cast<size_t>(a)].used || surfaces[static_cast<size_t>(a)].curved) continue;
+      bool border = false;
+      for (const auto& [dr, dc] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
+        const int rr = r + dr;
+        const int cc = c + dc;
+        if (rr >= 0 && cc >= 0 && rr < g.height && cc < g.width && label[static_cast<size_t>(g.at(rr, cc))] != a) {
+          border = true;
+        }
+      }
+      if (!border) continue;
+      const int reach = 2 * g.window[static_cast<size_t>(i)] + 2;
+      const double sigma = g.sigma[static_cast<size_t>(i)];
+      const double near = 2.5 * std::clamp(8.0 * sigma, settings.min_normal_radius, settings.max_normal_radius);
+      const double on_plane = std::max(0.02, 3.0 * sigma);
       for (int dr = 0; dr <= reach; ++dr) {
         for (int dc = -reach; dc <= reach; ++dc) {
           if (dr == 0 && dc <= 0) continue;
@@ -780,10 +815,11 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
           const auto& sa = surfaces[static_cast<size_t>(a)];
           const auto& sb = surfaces[static_cast<size_t>(b)];
           if (sb.used || sb.curved) continue;
-          const Eigen::Vector3d& pa = g.p[static_cast<size_t>(g.at(r, c))];
+          const Eigen::Vector3d& pa = g.p[static_cast<size_t>(i)];
           const Eigen::Vector3d& pb = g.p[static_cast<size_t>(g.at(rr, cc))];
-          if ((pa - pb).norm() > 2.0 * settings.normal_radius) continue;
-          if (std::abs(sb.normal.dot(pa - sb.centroid)) < 0.02 && std::abs(sa.normal.dot(pb - sa.centroid)) < 0.02) {
+          if ((pa - pb).norm() > near) continue;
+          if (std::abs(sb.normal.dot(pa - sb.centroid)) < on_plane &&
+              std::abs(sa.normal.dot(pb - sa.centroid)) < on_plane) {
             ++crease[static_cast<size_t>(std::min(a, b) * count + std::max(a, b))];
           }
         }
@@ -835,6 +871,16 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       continue;
     }
     for (auto& box : FitBox(g, surfaces, faces, settings)) result.objects.push_back(std::move(box));
+  }
+  std::vector<int> owner(cloud.points_W.size(), -1);
+  for (size_t k = 0; k < result.objects.size(); ++k) {
+    for (const int i : result.objects[k].cloud_index) owner[static_cast<size_t>(i)] = static_cast<int>(k);
+  }
+  for (const auto& surface : surfaces) {
+    if (surface.cells.empty()) continue;
+    result.found_surfaces.push_back({surface.centroid, surface.normal, static_cast<int>(surface.cells.size()),
+                                     surface.curved,
+                                     owner[static_cast<size_t>(g.full_index[static_cast<size_t>(surface.cells[0])])]});
   }
   int explained = 0;
   for (auto& object : result.objects) {

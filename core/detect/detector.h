@@ -30,15 +30,21 @@ WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width,
 struct DetectorSettings {
   double crop_margin = 0.03;  ///< metres: points nearer the container's surfaces than this are dropped
   int max_columns = 320;      ///< the grid is subsampled to at most this many columns
-  int normal_window = 3;      ///< normals from the (2k+1)² grid neighbours within normal_radius
-  double normal_radius = 0.04;
-  double smooth_angle_deg = 10.0;  ///< neighbours whose normals differ by less join a surface
-  double max_curvature = 0.06;     ///< points with a larger PCA curvature are edges, in no surface
-  double step_distance = 0.012;    ///< metres off a neighbour's tangent plane that still join
-  double gap = 0.03;               ///< metres between grid neighbours that make a depth edge
-  int min_points = 30;             ///< smaller surfaces are ignored
-  double min_face_extent = 0.1;    ///< metres: a box seen by one face only needs it this wide both ways
-  double max_radius = 1.0;         ///< metres: a curved surface of larger radius is no object
+  /// The sensor's range noise, σ(r) = noise_sigma0 + noise_sigma2·r² metres at range r
+  /// (metres); the default is the Kinect's (axial noise and quantisation). It sizes the
+  /// neighbourhood a normal is taken over (radius 8σ within the bounds below) and the
+  /// distances that still count as one surface (3σ).
+  double noise_sigma0 = 0.001;
+  double noise_sigma2 = 0.0027;
+  double min_normal_radius = 0.025;  ///< metres
+  double max_normal_radius = 0.10;   ///< metres
+  double smooth_angle_deg = 10.0;    ///< neighbours whose normals differ by less join a surface
+  double max_curvature = 0.06;       ///< points with a larger PCA curvature are edges, in no surface
+  double step_distance = 0.012;      ///< metres off a neighbour's tangent plane that still join
+  double gap = 0.03;                 ///< metres between grid neighbours that make a depth edge
+  int min_points = 30;               ///< smaller surfaces are ignored
+  double min_face_extent = 0.1;      ///< metres: a box seen by one face only needs it this wide both ways
+  double max_radius = 1.0;           ///< metres: a curved surface of larger radius is no object
   /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
   /// box takes the size of the entry nearest its measured sizes that none of them exceeds by
   /// more than catalogue_tolerance (a measured size may fall short: something in front can
@@ -63,8 +69,18 @@ struct DetectedObject {
   std::vector<int> cloud_index;  ///< the grid points it explains, indices into the full cloud
 };
 
+/// A smooth surface the detector found, for diagnostics.
+struct FoundSurface {
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< of the best plane, towards the sensor
+  int points = 0;
+  bool curved = false;
+  int object = -1;  ///< index into DetectionResult::objects, or −1 when no object took it
+};
+
 struct DetectionResult {
   std::vector<DetectedObject> objects;
+  std::vector<FoundSurface> found_surfaces;
   int returns = 0;      ///< finite points of the cloud
   int kept = 0;         ///< on the grid and inside the container
   int surfaces = 0;     ///< smooth surfaces found

@@ -111,12 +111,21 @@ int RunDetect(const DetectOptions& options) {
                        {"from_catalogue", d.from_catalogue}});
   }
   WriteSceneFile(scene, options.output);
+  nlohmann::ordered_json surfaces = nlohmann::ordered_json::array();
+  for (const auto& f : result.found_surfaces) {
+    const auto v = [](const Eigen::Vector3d& x) { return std::vector<double>{x.x(), x.y(), x.z()}; };
+    surfaces.push_back({{"centroid", v(f.centroid_W)},
+                        {"normal", v(f.normal_W)},
+                        {"points", f.points},
+                        {"curved", f.curved},
+                        {"object", f.object >= 0 ? nlohmann::ordered_json(fmt::format("D{}", f.object)) : nullptr}});
+  }
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"file", options.output},
                                         {"objects", objects},
                                         {"returns", result.returns},
                                         {"kept", result.kept},
-                                        {"surfaces", result.surfaces},
+                                        {"surfaces", surfaces},
                                         {"unexplained_points", result.unexplained},
                                         {"time_ms", ms}}
                      .dump(2)
