@@ -235,6 +235,20 @@ void FitPlane(const Grid& g, const Eigen::Vector3d& eye_W, Surface& surface) {
   surface.curved = spread.eigenvalues()(1) > 0.02;
 }
 
+// The grid steps within 3 cells, nearest first.
+const std::vector<std::pair<int, int>> kHoleSteps = [] {
+  std::vector<std::pair<int, int>> steps;
+  for (int dr = -3; dr <= 3; ++dr) {
+    for (int dc = -3; dc <= 3; ++dc) {
+      if (dr != 0 || dc != 0) steps.emplace_back(dr, dc);
+    }
+  }
+  std::sort(steps.begin(), steps.end(), [](const auto& a, const auto& b) {
+    return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
+  });
+  return steps;
+}();
+
 // Noise breaks a face into fragments and leaves its pixels nearest the edges in no surface.
 // Each planar surface, largest first, grows again over the pixels that lie on its plane
 // (whatever their normal's noise allows) and takes in the coplanar surfaces it reaches, so
@@ -263,8 +277,10 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
       queue.pop_front();
       const int r = i / g.width;
       const int c = i % g.width;
-      const std::array<std::pair<int, int>, 4> next{{{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}}};
-      for (const auto& [rr, cc] : next) {
+      // Over holes of a few missing returns too (dark surfaces lose many).
+      for (const auto& [dr, dc] : kHoleSteps) {
+        const int rr = r + dr;
+        const int cc = c + dc;
         if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
         const int j = g.at(rr, cc);
         const auto uj = static_cast<size_t>(j);
@@ -407,20 +423,30 @@ Eigen::Matrix3d AxesFromNormals(const std::vector<std::pair<int, Eigen::Vector3d
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
-// In-plane directions of a face's minimum-area bounding rectangle (rotating calipers on the
-// 2D convex hull of its points).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> RectangleAxes(const std::vector<Eigen::Vector3d>& points,
-                                                          const Eigen::Vector3d& normal) {
-  const auto b = Perpendiculars(normal);
+// A planar face's outline in its plane: the 2D convex hull of its points and its
+// minimum-area bounding rectangle (rotating calipers).
+struct Outline {
+  Eigen::Matrix<double, 3, 2> basis;  // in-plane axes the 2D points are taken along
+  std::vector<Eigen::Vector2d> hull;
+  double hull_area = 0.0;
+  double rectangle_area = 0.0;
+  Eigen::Vector3d u = Eigen::Vector3d::UnitX();  // the rectangle's sides
+  Eigen::Vector3d v = Eigen::Vector3d::UnitY();
+};
+
+Outline FaceOutline(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal) {
+  Outline o;
+  o.basis = Perpendiculars(normal);
   std::vector<Eigen::Vector2d> uv;
   uv.reserve(points.size());
-  for (const auto& q : points) uv.push_back(b.transpose() * q);
+  for (const auto& q : points) uv.push_back(o.basis.transpose() * q);
   std::sort(uv.begin(), uv.end(),
             [](const auto& x, const auto& y) { return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y()); });
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
-    return (a - o).x() * (c - o).y() - (a - o).y() * (c - o).x();
+  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   };
-  std::vector<Eigen::Vector2d> hull(2 * uv.size());
+  std::vector<Eigen::Vector2d>& hull = o.hull;
+  hull.resize(2 * uv.size());
   size_t h = 0;
   for (size_t i = 0; i < uv.size(); ++i) {
     while (h >= 2 && cross(hull[h - 2], hull[h - 1], uv[i]) <= 0) --h;
@@ -431,8 +457,11 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> RectangleAxes(const std::vector<Eige
     hull[h++] = uv[i];
   }
   hull.resize(h > 1 ? h - 1 : h);
+  for (size_t i = 0; i + 2 < hull.size() + 1 && hull.size() >= 3; ++i) {
+    o.hull_area += 0.5 * cross(hull[0], hull[i], hull[(i + 1) % hull.size()]);
+  }
   Eigen::Vector2d best_dir(1.0, 0.0);
-  double best_area = std::numeric_limits<double>::infinity();
+  o.rectangle_area = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
     if (edge.norm() < 1e-6) continue;
@@ -446,13 +475,41 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> RectangleAxes(const std::vector<Eige
       hi_e = std::max(hi_e, e.dot(q));
     }
     const double area = (hi_d - lo_d) * (hi_e - lo_e);
-    if (area < best_area) {
-      best_area = area;
+    if (area < o.rectangle_area) {
+      o.rectangle_area = area;
       best_dir = d;
     }
   }
-  const Eigen::Vector3d u = b * best_dir;
-  return {u, normal.cross(u)};
+  o.u = o.basis * best_dir;
+  o.v = normal.cross(o.u);
+  return o;
+}
+
+// The circle of a disk-shaped face: its hull fills π/4 of the bounding rectangle, its
+// vertices lie on one circle and no more than 2 % of its points lie beyond it (a square
+// face has a fifth of its points in the corners). Centre (in the outline's 2D frame) and radius.
+std::optional<std::pair<Eigen::Vector2d, double>> DiskOf(const Outline& o, const std::vector<Eigen::Vector3d>& points) {
+  if (o.hull.size() < 8 || !(o.rectangle_area > 0.0)) return std::nullopt;
+  const double fill = o.hull_area / o.rectangle_area;
+  if (fill < 0.70 || fill > 0.86) return std::nullopt;
+  Eigen::MatrixXd a(o.hull.size(), 3);
+  Eigen::VectorXd rhs(o.hull.size());
+  for (size_t k = 0; k < o.hull.size(); ++k) {
+    a.row(static_cast<Eigen::Index>(k)) << o.hull[k].x(), o.hull[k].y(), 1.0;
+    rhs(static_cast<Eigen::Index>(k)) = -o.hull[k].squaredNorm();
+  }
+  const Eigen::Vector3d def = a.colPivHouseholderQr().solve(rhs);
+  const Eigen::Vector2d centre(-def(0) / 2.0, -def(1) / 2.0);
+  const double r2 = centre.squaredNorm() - def(2);
+  if (!(r2 > 0.0)) return std::nullopt;
+  const double radius = std::sqrt(r2);
+  double sum = 0.0;
+  for (const auto& q : o.hull) sum += std::pow((q - centre).norm() - radius, 2);
+  if (std::sqrt(sum / static_cast<double>(o.hull.size())) > 0.08 * radius) return std::nullopt;
+  int beyond = 0;
+  for (const auto& q : points) beyond += (o.basis.transpose() * q - centre).norm() > 1.05 * radius ? 1 : 0;
+  if (beyond > 0.02 * static_cast<double>(points.size())) return std::nullopt;
+  return std::pair{centre, radius};
 }
 
 struct UnionFind {
@@ -508,10 +565,10 @@ std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& su
   Eigen::Matrix3d R;
   if (axis_normals.size() == 1) {
     const Eigen::Vector3d n = axis_normals[0].second;
-    const auto [u, v] = RectangleAxes(all, n);
+    const Outline outline = FaceOutline(all, n);
     R.col(0) = n;
-    R.col(1) = u;
-    R.col(2) = v;
+    R.col(1) = outline.u;
+    R.col(2) = outline.v;
   } else {
     R = AxesFromNormals(axis_normals, weights);
   }
@@ -826,6 +883,46 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       }
     }
   }
+  // A lone disk of a catalogue cylinder's radius is that cylinder's cap (a tire lying flat).
+  // A face with a crease to another is a box's.
+  for (int id = 0; id < count; ++id) {
+    Surface& cap = surfaces[static_cast<size_t>(id)];
+    if (cap.used || cap.curved || cap.cells.empty()) continue;
+    bool creased = false;
+    for (int other = 0; other < count; ++other) {
+      if (other != id && crease[static_cast<size_t>(std::min(id, other) * count + std::max(id, other))] >= 5)
+        creased = true;
+    }
+    if (creased) continue;
+    const auto points = Points(g, cap.cells);
+    const Outline outline = FaceOutline(points, cap.normal);
+    const auto disk = DiskOf(outline, points);
+    if (!disk) continue;
+    for (const auto& entry : settings.catalogue) {
+      const auto* c = std::get_if<Cylinder>(&entry);
+      if (c == nullptr || std::abs(c->radius - disk->second) > settings.catalogue_tolerance) continue;
+      const Eigen::Vector3d on_plane = outline.basis * disk->first + cap.normal * cap.normal.dot(cap.centroid);
+      Eigen::Matrix3d R;
+      R.col(2) = cap.normal;
+      R.col(0) = cap.normal.unitOrthogonal();
+      R.col(1) = R.col(2).cross(R.col(0));
+      DetectedObject object;
+      object.shape = *c;
+      object.pose.p_WB = on_plane - cap.normal * c->height / 2.0;
+      object.pose.q_WB = ToQuaternion(R);
+      object.faces = 1;
+      object.from_catalogue = true;
+      const double sigma = 0.005 + cap.plane_rms;
+      object.pose_covariance = CovarianceInFrame(R, Eigen::Vector3d(0.01 + sigma, 0.01 + sigma, sigma),
+                                                 Eigen::Vector3d(2.0 * kDeg, 2.0 * kDeg, 1.0 * kDeg));
+      object.confidence = 0.6;
+      AddIndices(g, cap, object);
+      cap.used = true;
+      result.objects.push_back(std::move(object));
+      break;
+    }
+  }
+
   UnionFind groups(count);
   std::vector<std::vector<int>> members(static_cast<size_t>(count));
   for (int i = 0; i < count; ++i) members[static_cast<size_t>(i)] = {i};
