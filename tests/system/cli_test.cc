@@ -299,10 +299,11 @@ TEST(CliTest, RefineLeavesNoOverlap) {
 }
 
 TEST(CliTest, HelpIsThereForEveryCommand) {
-  for (const char* args : {"--help", "overlaps --help", "support --help", "decide --help", "generate --help",
-                           "oracle --help", "eval support --help", "refine --help", "eval refine --help",
-                           "eval decide --help", "unload --help", "cell --help", "scan --help", "dataset --help",
-                           "train --help", "record --help", "replay --help", "capture info --help"}) {
+  for (const char* args :
+       {"--help",        "overlaps --help",     "support --help",      "decide --help",      "generate --help",
+        "oracle --help", "eval support --help", "refine --help",       "eval refine --help", "eval decide --help",
+        "unload --help", "cell --help",         "scan --help",         "dataset --help",     "train --help",
+        "record --help", "replay --help",       "capture info --help", "detect --help",      "eval detect --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;
@@ -428,6 +429,41 @@ TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
 }  // namespace
 
 namespace {
+
+TEST(CliTest, DetectFindsTheCartonsOfAScanAndRefusesBadInputByName) {
+  const auto dir = std::filesystem::temp_directory_path() / ("detect_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string pile = (dir / "pile.json").string();
+  const std::string pcd = (dir / "scan.pcd").string();
+  const std::string detection = (dir / "detection.json").string();
+  ASSERT_EQ(Pilesafe("generate --kind carton --objects 3 --seed 5 -o " + pile).exit_code, 0);
+  ASSERT_EQ(Pilesafe("scan --sensor kinect --pose 0.5 0 1.6 0 35 180 -o " + pcd + " " + pile).exit_code, 0);
+  const RunResult run = Pilesafe("detect --json -o " + detection + " " + pcd);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  ASSERT_GE(json["objects"].size(), 1u) << run.out;
+  EXPECT_LE(json["objects"].size(), 3u) << run.out;
+  const pilesafe::Scene scene = pilesafe::ReadSceneFile(detection);
+  EXPECT_FALSE(scene.complete);
+  int detected = 0;
+  for (const auto& object : scene.objects) {
+    if (object.is_static) continue;
+    ++detected;
+    EXPECT_GT(object.pose_covariance[0], 0.0) << object.id << " carries its uncertainty";
+  }
+  EXPECT_EQ(detected, static_cast<int>(json["objects"].size()));
+
+  const RunResult missing = Pilesafe("detect -o " + detection + " " + (dir / "nothing.pcd").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("nothing.pcd"), std::string::npos) << missing.err;
+  const std::string catalogue =
+      WriteTemp("catalogue_barrel.json", R"([{"barrel": {"end_radius": 0.2, "mid_radius": 0.25, "height": 0.5}}])");
+  const RunResult barrel = Pilesafe("detect --catalogue " + catalogue + " -o " + detection + " " + pcd);
+  EXPECT_EQ(barrel.exit_code, 2);
+  EXPECT_NE(barrel.err.find("barrel"), std::string::npos) << barrel.err;
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(catalogue);
+}
 
 TEST(CliTest, GenerateDetectKeepsVisibleObjectsAndSavesTheScan) {
   const auto dir = std::filesystem::temp_directory_path() / ("detect_" + std::to_string(getpid()));

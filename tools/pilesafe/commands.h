@@ -206,8 +206,9 @@ int RunScan(const ScanOptions& options);
 
 struct DetectOptions {
   std::string cloud_path;
-  std::string container_path;  ///< empty: Container::Walls()
-  std::string catalogue_path;  ///< empty: the thesis' carton and tire
+  std::string container_path;     ///< empty: Container::Walls()
+  std::string catalogue_path;     ///< empty: the thesis' carton and tire
+  std::string sensor = "kinect";  ///< for the range-noise model
   std::string method = "pilesafe";
   std::string output;
   bool json = false;

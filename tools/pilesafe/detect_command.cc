@@ -67,6 +67,14 @@ std::vector<Shape> ReadCatalogue(const std::string& path) {
   return catalogue;
 }
 
+// The detector's range-noise model for a sensor (docs/design.md, "Detector"): the Kinect's
+// grows with range squared, the time-of-flight cameras' and the laser's is flat.
+void SetRangeNoise(const RangeSensor& sensor, DetectorSettings& settings) {
+  if (sensor.model == RangeSensor::Model::kStructuredLight) return;  // the defaults
+  settings.noise_sigma0 = sensor.sigma;
+  settings.noise_sigma2 = 0.0;
+}
+
 std::vector<SceneObject> ReadContainer(const std::string& path) {
   if (path.empty()) return Container::Walls();
   std::vector<SceneObject> statics;
@@ -81,6 +89,7 @@ int RunDetect(const DetectOptions& options) {
   const PcdCloud pcd = ReadPcdFile(options.cloud_path);
   DetectorSettings settings;
   settings.catalogue = ReadCatalogue(options.catalogue_path);
+  SetRangeNoise(SensorByName(options.sensor), settings);
   const std::vector<SceneObject> container = ReadContainer(options.container_path);
   const auto start = std::chrono::steady_clock::now();
   const WorldCloud cloud =
@@ -242,13 +251,15 @@ int RunEvalDetect(const EvalDetectOptions& o) {
         pile_options.seed = job.seed;
         const Scene pile = GeneratePile(pile_options);
         for (const auto& sensor : sensors) {
+          DetectorSettings for_sensor = settings;
+          SetRangeNoise(sensor, for_sensor);
           for (const double distance : o.distances) {
             const Pose X_WS = EvalSensorPose(distance);
             const RangeScan scan =
                 SimulateScan(pile, sensor, X_WS, job.seed * 1000 + static_cast<std::uint64_t>(distance * 10));
             const auto start = std::chrono::steady_clock::now();
             const DetectionResult result =
-                DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, settings);
+                DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, for_sensor);
             ScanScore score = Score(pile, scan, result, o);
             score.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
             const std::lock_guard lock(mutex);
@@ -339,6 +350,11 @@ Command DetectCommand() {
                       .target = &o->catalogue_path,
                       .help = "JSON list of the shapes to look for, as scene files write shapes (default: the "
                               "thesis' carton 0.59 × 0.57 × 0.55 m and P205/55R16 tire; other sizes from the cloud)"});
+            args.Add({.names = "--sensor",
+                      .target = &o->sensor,
+                      .help = "The sensor that took the cloud, for its range noise: kinect, sr4000, fotonic or "
+                              "sick_lms200",
+                      .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
             args.Add({.names = "--method",
                       .target = &o->method,
                       .help = "pilesafe (planes and creases, cylinders)",
