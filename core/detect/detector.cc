@@ -27,14 +27,18 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Grid {
   int width = 0;
   int height = 0;
-  std::vector<Eigen::Vector3d> p;  // world points
-  std::vector<char> valid;         // finite and inside the container
-  std::vector<int> full_index;     // index into the input cloud
-  std::vector<Eigen::Vector3d> n;  // unit normals, towards the sensor
-  std::vector<double> curvature;   // λ0 / (λ0 + λ1 + λ2) of the neighbourhood
-  std::vector<double> sigma;       // the range noise there
-  std::vector<int> window;         // the grid half-width its normal was taken over
+  std::vector<Eigen::Vector3d> p;                 // world points
+  std::vector<char> valid;                        // finite and inside the container
+  std::vector<int> full_index;                    // index into the input cloud
+  std::vector<Eigen::Vector3d> n;                 // unit normals, towards the sensor
+  std::vector<double> curvature;                  // λ0 / (λ0 + λ1 + λ2) of the neighbourhood
+  std::vector<double> sigma;                      // the range noise there
+  std::vector<int> window;                        // the grid half-width its normal was taken over
+  double angle = 0.0;                             // radians between adjacent grid rays
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();  // the sensor, in W
   int at(int r, int c) const { return r * width + c; }
+  // Farthest two grid neighbours at range `range` may lie and still be one surface.
+  double Gap(double range, double gap) const { return std::max(gap, 3.0 * range * angle); }
 };
 
 // A smooth surface of the grid and its fits.
@@ -70,12 +74,39 @@ std::pair<double, double> Span(const std::vector<Eigen::Vector3d>& points, const
   return {lo, hi};
 }
 
+// The median angles between the rays of horizontally and of vertically adjacent returns.
+std::pair<double, double> RayAngles(const WorldCloud& cloud) {
+  const Eigen::Vector3f eye = cloud.X_WS.p_WB.cast<float>();
+  std::vector<double> h, v;
+  const auto angle = [&](size_t a, size_t b) {
+    const Eigen::Vector3f& p = cloud.points_W[a];
+    const Eigen::Vector3f& q = cloud.points_W[b];
+    if (!p.allFinite() || !q.allFinite()) return -1.0;
+    return static_cast<double>(std::acos(std::clamp((p - eye).normalized().dot((q - eye).normalized()), -1.0f, 1.0f)));
+  };
+  for (int r = 0; r + 1 < cloud.height; r += std::max(1, cloud.height / 60)) {
+    for (int c = 0; c + 1 < cloud.width; c += std::max(1, cloud.width / 60)) {
+      const size_t i = static_cast<size_t>(r) * static_cast<size_t>(cloud.width) + static_cast<size_t>(c);
+      if (const double a = angle(i, i + 1); a > 0.0) h.push_back(a);
+      if (const double a = angle(i, i + static_cast<size_t>(cloud.width)); a > 0.0) v.push_back(a);
+    }
+  }
+  return {h.empty() ? 0.0 : Quantile(h, 0.5), v.empty() ? 0.0 : Quantile(v, 0.5)};
+}
+
 Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls, const DetectorSettings& s,
                DetectionResult& result) {
-  const int step = std::max(1, (cloud.width + s.max_columns - 1) / std::max(1, s.max_columns));
+  // Columns are subsampled to at most max_columns, rows to the same angular step (a tilting
+  // laser's rows lie far closer than its beams).
+  const int col_step = std::max(1, (cloud.width + s.max_columns - 1) / std::max(1, s.max_columns));
+  const auto [h_angle, v_angle] = RayAngles(cloud);
+  const int row_step =
+      v_angle > 0.0 ? std::max(1, static_cast<int>(std::lround(col_step * h_angle / v_angle))) : col_step;
   Grid g;
-  g.width = (cloud.width + step - 1) / step;
-  g.height = (cloud.height + step - 1) / step;
+  g.eye = cloud.X_WS.p_WB;
+  g.angle = std::max(col_step * h_angle, row_step * v_angle);
+  g.width = (cloud.width + col_step - 1) / col_step;
+  g.height = (cloud.height + row_step - 1) / row_step;
   const size_t cells = static_cast<size_t>(g.width) * static_cast<size_t>(g.height);
   g.p.assign(cells, Eigen::Vector3d::Zero());
   g.valid.assign(cells, 0);
@@ -83,7 +114,7 @@ Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& wal
   for (const auto& q : cloud.points_W) result.returns += q.allFinite() ? 1 : 0;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
-      const int full = r * step * cloud.width + c * step;
+      const int full = r * row_step * cloud.width + c * col_step;
       const Eigen::Vector3f& q = cloud.points_W[static_cast<size_t>(full)];
       const int i = g.at(r, c);
       g.full_index[static_cast<size_t>(i)] = full;
@@ -121,7 +152,7 @@ void EstimateNormals(Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettin
       const Eigen::Vector3d& p = g.p[static_cast<size_t>(i)];
       const double range = (p - eye_W).norm();
       const double sigma = s.noise_sigma0 + s.noise_sigma2 * range * range;
-      const double radius = std::clamp(8.0 * sigma, s.min_normal_radius, s.max_normal_radius);
+      const double noise_radius = std::clamp(8.0 * sigma, s.min_normal_radius, s.max_normal_radius);
       // The grid spacing here, from the nearest valid neighbour on the same surface.
       double spacing = std::numeric_limits<double>::infinity();
       for (const auto& [dr, dc] : {std::pair{0, 1}, std::pair{0, -1}, std::pair{1, 0}, std::pair{-1, 0}}) {
@@ -130,9 +161,11 @@ void EstimateNormals(Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettin
         if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width || !g.valid[static_cast<size_t>(g.at(rr, cc))])
           continue;
         const double d = (g.p[static_cast<size_t>(g.at(rr, cc))] - p).norm();
-        if (d < s.gap) spacing = std::min(spacing, d);
+        if (d < g.Gap(range, s.gap)) spacing = std::min(spacing, d);
       }
       if (!std::isfinite(spacing)) continue;
+      // At least the nearest ring of neighbours, however sparse the grid.
+      const double radius = std::max(noise_radius, 2.5 * spacing);
       const int k = std::clamp(static_cast<int>(std::ceil(radius / std::max(spacing, 1e-4))), 2, 10);
       const int stride = std::max(1, k / 3);
       const double r2 = radius * radius;
@@ -194,8 +227,12 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
         const auto uj = static_cast<size_t>(j);
         if (label[uj] >= 0 || !g.valid[uj] || g.curvature[uj] > s.max_curvature) continue;
         const Eigen::Vector3d d = g.p[uj] - g.p[static_cast<size_t>(i)];
-        if (d.norm() > s.gap || g.n[uj].dot(g.n[static_cast<size_t>(i)]) < cos_smooth ||
-            std::abs(g.n[static_cast<size_t>(i)].dot(d)) > std::max(s.step_distance, 3.0 * g.sigma[uj])) {
+        // Off the tangent plane: the noise, and the normal's own error over the step.
+        const double step =
+            std::max(s.step_distance, 3.0 * g.sigma[uj]) + std::sin(s.smooth_angle_deg * kDeg) * d.norm();
+        if (d.norm() > g.Gap((g.p[uj] - g.eye).norm(), s.gap) ||
+            g.n[uj].dot(g.n[static_cast<size_t>(i)]) < cos_smooth ||
+            std::abs(g.n[static_cast<size_t>(i)].dot(d)) > step) {
           continue;
         }
         label[uj] = id;
@@ -284,7 +321,9 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
         if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
         const int j = g.at(rr, cc);
         const auto uj = static_cast<size_t>(j);
-        if (!g.valid[uj] || label[uj] == id || (g.p[uj] - g.p[static_cast<size_t>(i)]).norm() > s.gap ||
+        if (!g.valid[uj] || label[uj] == id ||
+            (g.p[uj] - g.p[static_cast<size_t>(i)]).norm() >
+                std::max(std::abs(dr), std::abs(dc)) * g.Gap((g.p[uj] - g.eye).norm(), s.gap) ||
             !on_plane(g.p[uj])) {
           continue;
         }
@@ -859,7 +898,10 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       if (!border) continue;
       const int reach = 2 * g.window[static_cast<size_t>(i)] + 2;
       const double sigma = g.sigma[static_cast<size_t>(i)];
-      const double near = 2.5 * std::clamp(8.0 * sigma, settings.min_normal_radius, settings.max_normal_radius);
+      const double range = (g.p[static_cast<size_t>(i)] - g.eye).norm();
+      const double near =
+          std::max(2.5 * std::clamp(8.0 * sigma, settings.min_normal_radius, settings.max_normal_radius),
+                   1.5 * reach * range * g.angle);
       const double on_plane = std::max(0.02, 3.0 * sigma);
       for (int dr = 0; dr <= reach; ++dr) {
         for (int dc = -reach; dc <= reach; ++dc) {
