@@ -582,6 +582,43 @@ void AddIndices(const Grid& g, const Surface& surface, DetectedObject& object) {
   object.points += static_cast<int>(surface.cells.size());
 }
 
+// Free space: grid points the sensor saw through the box, more than 2 cm beyond where its
+// ray would enter the box (shrunk by 2 cm). A box that is really there hides what lies behind it.
+int FreeSpaceViolations(const Grid& g, const Eigen::Matrix3d& R, const Eigen::Vector3d& centre_W,
+                        const Eigen::Vector3d& size) {
+  constexpr double kMargin = 0.02;
+  const Eigen::Vector3d half = (size / 2.0 - Eigen::Vector3d::Constant(kMargin)).cwiseMax(1e-3);
+  const Eigen::Vector3d to_centre = centre_W - g.eye;
+  const double distance = to_centre.norm();
+  if (distance <= half.norm()) return 0;
+  const double cos_cone = std::cos(std::asin(std::min(1.0, half.norm() / distance)));
+  const Eigen::Vector3d axis = to_centre / distance;
+  const Eigen::Vector3d o_B = R.transpose() * (g.eye - centre_W);
+  int violations = 0;
+  for (size_t i = 0; i < g.p.size(); ++i) {
+    if (!g.valid[i]) continue;
+    const Eigen::Vector3d d = g.p[i] - g.eye;
+    const double length = d.norm();
+    if (length < distance - half.norm() || d.dot(axis) < cos_cone * length) continue;
+    const Eigen::Vector3d d_B = R.transpose() * d;
+    double enter = 0.0;
+    double leave = 1.0;
+    for (int k = 0; k < 3 && enter <= leave; ++k) {
+      if (std::abs(d_B(k)) < 1e-12) {
+        if (std::abs(o_B(k)) > half(k)) leave = -1.0;
+        continue;
+      }
+      double t0 = (-half(k) - o_B(k)) / d_B(k);
+      double t1 = (half(k) - o_B(k)) / d_B(k);
+      if (t0 > t1) std::swap(t0, t1);
+      enter = std::max(enter, t0);
+      leave = std::min(leave, t1);
+    }
+    if (enter <= leave && (1.0 - enter) * length > kMargin) ++violations;
+  }
+  return violations;
+}
+
 // A box from a group of mutually perpendicular faces (each assigned a body axis).
 std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& surfaces, const std::vector<int>& faces,
                                    const DetectorSettings& s) {
@@ -689,6 +726,25 @@ std::vector<DetectedObject> FitBox(const Grid& g, const std::vector<Surface>& su
       const auto ua = static_cast<size_t>(axis);
       if (has_face[ua]) centre(axis) = face_at[ua] - sign[ua] * size(axis) * count(axis) / 2.0;
       known[ua] = true;
+    }
+    // A span shorter than the entry: something hides one end. Of the placements flush with
+    // either end or centred, the one the sensor did not see through.
+    for (int axis = 0; axis < 3; ++axis) {
+      const double shortfall = size(axis) * count(axis) - measured(axis);
+      if (has_face[static_cast<size_t>(axis)] || shortfall < 0.01) continue;
+      const Eigen::Vector3d block = size.cwiseProduct(count.cast<double>());
+      double best_centre = centre(axis);
+      int fewest = std::numeric_limits<int>::max();
+      for (const double shift : {0.0, -shortfall / 2.0, shortfall / 2.0}) {
+        Eigen::Vector3d c = centre;
+        c(axis) += shift;
+        const int violations = FreeSpaceViolations(g, R, R * c, block);
+        if (violations < fewest) {
+          fewest = violations;
+          best_centre = c(axis);
+        }
+      }
+      centre(axis) = best_centre;
     }
   }
   std::vector<DetectedObject> boxes;
