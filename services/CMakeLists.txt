@@ -8,12 +8,12 @@ add_library(pilesafe::service_common ALIAS pilesafe_service_common)
 pilesafe_target_defaults(pilesafe_service_common)
 target_compile_definitions(pilesafe_service_common PRIVATE PILESAFE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(pilesafe_service_common
-  PUBLIC pilesafe::dds_types pilesafe::pipeline spdlog::spdlog
+  PUBLIC pilesafe::dds_types pilesafe::pipeline pilesafe::detect pilesafe::sim spdlog::spdlog
   PRIVATE pilesafe::proto pilesafe::io fmt::fmt)
 
 # The services as classes, so that pilesafed, the tests and the benchmarks run them in-process.
 add_library(pilesafe_services STATIC
-  refiner/refiner_service.cc support/support_service.cc decision/decision_service.cc)
+  refiner/refiner_service.cc support/support_service.cc decision/decision_service.cc detector/detector_service.cc)
 add_library(pilesafe::services ALIAS pilesafe_services)
 pilesafe_target_defaults(pilesafe_services)
 target_link_libraries(pilesafe_services PUBLIC pilesafe::service_common PRIVATE fmt::fmt)
@@ -25,7 +25,7 @@ pilesafe_target_defaults(pilesafe_capture)
 target_compile_definitions(pilesafe_capture PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 target_link_libraries(pilesafe_capture PUBLIC pilesafe::service_common PRIVATE pilesafe::proto fmt::fmt)
 
-foreach(service refiner support decision)
+foreach(service refiner support decision detector)
   add_executable(pilesafe-${service} ${service}/main.cc)
   pilesafe_target_defaults(pilesafe-${service})
   target_link_libraries(pilesafe-${service} PRIVATE pilesafe::services)

@@ -838,6 +838,8 @@ void ReachCroppedWalls(const std::vector<ConvexPolyhedron>& walls, const Detecto
 
 }  // namespace
 
+std::vector<Shape> DefaultCatalogue() { return {Box{{0.59, 0.57, 0.55}}, Cylinder{0.316, 0.205, 36}}; }
+
 WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS) {
   if (width <= 0 || height <= 0 || points_S.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
     throw InputError(fmt::format("cloud of {} points is not {} × {}", points_S.size(), width, height));

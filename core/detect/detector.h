@@ -25,6 +25,10 @@ struct WorldCloud {
 /// @throws InputError when the sizes disagree with width × height.
 WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS);
 
+/// The generator's objects of fixed size: the thesis' carton 0.59 × 0.57 × 0.55 m and the
+/// P205/55R16 tire (radius 0.316 m, height 0.205 m).
+std::vector<Shape> DefaultCatalogue();
+
 /// pilesafe's detector (docs/design.md, "Detector"). Defaults suit the four sensors of the
 /// cell at 0.5–3 m.
 struct DetectorSettings {

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 #include <google/protobuf/util/json_util.h>
+#include <nlohmann/json.hpp>
 
 #include "core/common/input_error.h"
 #include "core/io/json_structure.h"
@@ -237,6 +238,38 @@ void WriteSceneFile(const Scene& scene, const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << SceneToJson(scene);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write the scene file", path.string()));
+}
+
+std::vector<Shape> ReadCatalogueFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the catalogue", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  CheckJsonStructure(text.str(), path.string());
+  nlohmann::json list;
+  try {
+    list = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not JSON: {}", path.string(), e.what()));
+  }
+  if (!list.is_array() || list.empty())
+    throw InputError(fmt::format("{}: the catalogue must be a non-empty list of shapes", path.string()));
+  // Each entry is checked as the shape of an object in a scene file.
+  nlohmann::json scene = {{"objects", nlohmann::json::array()}};
+  for (size_t i = 0; i < list.size(); ++i) {
+    scene["objects"].push_back({{"id", fmt::format("entry {}", i)},
+                                {"shape", list[i]},
+                                {"pose", {{"position", {0, 0, 0}}, {"orientation", {1, 0, 0, 0}}}}});
+  }
+  std::vector<Shape> catalogue;
+  for (const auto& object : ParseSceneJson(scene.dump(), path.string()).objects) {
+    if (!std::holds_alternative<Box>(object.shape) && !std::holds_alternative<Cylinder>(object.shape)) {
+      throw InputError(fmt::format("{}: {} is a {}; the catalogue holds boxes and cylinders", path.string(), object.id,
+                                   ShapeKindName(object.shape)));
+    }
+    catalogue.push_back(object.shape);
+  }
+  return catalogue;
 }
 
 }  // namespace pilesafe

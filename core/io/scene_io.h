@@ -32,4 +32,10 @@ std::string SceneToJson(const Scene& scene);
 /// Writes SceneToJson(scene) to `path`. @throws std::runtime_error when it cannot write.
 void WriteSceneFile(const Scene& scene, const std::filesystem::path& path);
 
+/// A detector's catalogue file: a JSON list of shapes as scene files write them, e.g.
+/// [{"box": {"size": [0.59, 0.57, 0.55]}}, {"cylinder": {"radius": 0.316, "height": 0.205}}].
+/// Boxes and cylinders only, each checked as a scene object's shape.
+/// @throws InputError naming the file and the entry that is wrong.
+std::vector<Shape> ReadCatalogueFile(const std::filesystem::path& path);
+
 }  // namespace pilesafe

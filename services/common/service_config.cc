@@ -11,6 +11,7 @@
 
 #include "core/common/input_error.h"
 #include "core/io/json_structure.h"
+#include "core/io/scene_io.h"
 #include "core/learn/icso_decider.h"
 #include "proto/config.pb.h"
 
@@ -186,6 +187,35 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
       fail("decision.samples_min", fmt::format("{} is not within [1, 100000]", d.samples_min()));
     }
     c.decision.samples_min = static_cast<int>(d.samples_min());
+  }
+  const auto& t = p.detector();
+  if (t.has_enabled()) c.detector.enabled = t.enabled();
+  if (t.has_sensor()) c.detector.sensor = t.sensor();
+  if (std::find(std::begin(kSensors), std::end(kSensors), c.detector.sensor) == std::end(kSensors)) {
+    fail("detector.sensor",
+         fmt::format("\"{}\" is not one of kinect, sr4000, fotonic, sick_lms200", c.detector.sensor));
+  }
+  const auto resolve = [&](const std::string& file) {
+    return std::filesystem::path(file).is_relative() ? std::filesystem::path(base_dir) / file
+                                                     : std::filesystem::path(file);
+  };
+  if (t.has_catalogue()) {
+    try {
+      c.detector.catalogue = ReadCatalogueFile(resolve(t.catalogue()));
+    } catch (const InputError& e) {
+      fail("detector.catalogue", e.what());
+    }
+  }
+  if (t.has_container()) {
+    c.detector.container.clear();
+    try {
+      for (auto& object : ReadSceneFile(resolve(t.container())).objects) {
+        if (object.is_static) c.detector.container.push_back(std::move(object));
+      }
+    } catch (const InputError& e) {
+      fail("detector.container", e.what());
+    }
+    if (c.detector.container.empty()) fail("detector.container", "the scene has no static objects");
   }
   return c;
 }

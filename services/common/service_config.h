@@ -5,7 +5,9 @@
 
 #include <vector>
 
+#include "core/detect/detector.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sim/container.h"
 #include "services/common/dds_node.h"
 
 namespace google::protobuf {
@@ -58,6 +60,12 @@ struct ServiceConfig {
     double time_budget_s = 2.0;  ///< DecisionSettings::time_budget
     int samples_min = 16;        ///< CsoSettings::samples_min (the support analysis samples)
   } decision;
+  struct Detector {
+    bool enabled = false;  ///< pilesafed only
+    std::string sensor = "kinect";
+    std::vector<Shape> catalogue = DefaultCatalogue();
+    std::vector<SceneObject> container = Container::Walls();  ///< static objects, in W
+  } detector;
 };
 
 /// Reads a JSON config. A relative qos_file is relative to the config file's folder.

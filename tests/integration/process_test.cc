@@ -108,7 +108,8 @@ class ProcessTest : public ::testing::Test {
 
 TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
   const fs::path config = LoopbackConfigFile(21);
-  for (const char* service : {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision"}) {
+  for (const char* service :
+       {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-detector"}) {
     for (int signal : {SIGINT, SIGTERM}) {
       SCOPED_TRACE(fmt::format("{} signal {}", service, signal));
       Child child({ServiceBinary(service), "--config", config.string()}, dir_ / "log.txt");
@@ -134,6 +135,7 @@ TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
 TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
   const fs::path unknown = WriteConfig("unknown.json", R"({"decision": {"max_age": 3}})");
   const fs::path bad_value = WriteConfig("bad.json", R"({"refiner": {"algorithm": "bfs"}})");
+  const fs::path bad_catalogue = WriteConfig("catalogue.json", R"({"detector": {"catalogue": "nowhere.json"}})");
   struct Case {
     std::vector<std::string> args;
     std::string expected;
@@ -141,6 +143,7 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
   const std::vector<Case> cases = {
       {{"--config", unknown.string()}, "max_age"},
       {{"--config", bad_value.string()}, "refiner.algorithm"},
+      {{"--config", bad_catalogue.string()}, "detector.catalogue"},
       {{"--config", (dir_ / "missing.json").string()}, "cannot open"},
       {{}, "--config FILE is required"},
       {{"--frobnicate"}, "unexpected argument"},
@@ -161,8 +164,8 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
 
 TEST_F(ProcessTest, EveryProgramSaysItsVersion) {
   for (const char* program :
-       {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-driver-kinect",
-        "pilesafe-driver-sr4000", "pilesafe-driver-fotonic", "pilesafe-driver-sick-lms200"}) {
+       {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-detector",
+        "pilesafe-driver-kinect", "pilesafe-driver-sr4000", "pilesafe-driver-fotonic", "pilesafe-driver-sick-lms200"}) {
     SCOPED_TRACE(program);
     const std::string name = program;
     const std::string binary = name.starts_with("pilesafe-driver")

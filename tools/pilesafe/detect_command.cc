@@ -29,42 +29,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The thesis' carton and P205/55R16 tire, the generator's objects of fixed size: the
-// default catalogue (docs/design.md, "Detector").
-const std::vector<Shape> kDefaultCatalogue = {Box{{0.59, 0.57, 0.55}}, Cylinder{0.316, 0.205, 36}};
-
-// A catalogue file: a JSON list of shapes as scene files write them, e.g.
-// [{"box": {"size": [0.59, 0.57, 0.55]}}, {"cylinder": {"radius": 0.316, "height": 0.205}}].
 std::vector<Shape> ReadCatalogue(const std::string& path) {
-  if (path.empty()) return kDefaultCatalogue;
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot read the catalogue", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json list;
-  try {
-    list = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
-  }
-  if (!list.is_array() || list.empty())
-    throw InputError(fmt::format("{}: the catalogue must be a non-empty list of shapes", path));
-  // Each entry is checked as the shape of an object in a scene file.
-  nlohmann::json scene = {{"objects", nlohmann::json::array()}};
-  for (size_t i = 0; i < list.size(); ++i) {
-    scene["objects"].push_back({{"id", fmt::format("entry {}", i)},
-                                {"shape", list[i]},
-                                {"pose", {{"position", {0, 0, 0}}, {"orientation", {1, 0, 0, 0}}}}});
-  }
-  std::vector<Shape> catalogue;
-  for (const auto& object : ParseSceneJson(scene.dump(), path).objects) {
-    if (!std::holds_alternative<Box>(object.shape) && !std::holds_alternative<Cylinder>(object.shape)) {
-      throw InputError(fmt::format("{}: {} is a {}; the catalogue holds boxes and cylinders", path, object.id,
-                                   ShapeKindName(object.shape)));
-    }
-    catalogue.push_back(object.shape);
-  }
-  return catalogue;
+  return path.empty() ? DefaultCatalogue() : ReadCatalogueFile(path);
 }
 
 // The detector's range-noise model for a sensor (docs/design.md, "Detector"): the Kinect's

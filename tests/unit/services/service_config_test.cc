@@ -1,7 +1,12 @@
 // The service config: the keys of the interface, their defaults, and bad values named.
 #include "services/common/service_config.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
+
+#include "core/common/input_error.h"
 
 #include "tests/common/test_helpers.h"
 
@@ -46,6 +51,49 @@ TEST(ServiceConfigTest, BadValuesAreRejectedByName) {
   EXPECT_TRUE(ThrowsInputError(parse(R"("decision": {"samples_min": 0})"), {"decision.samples_min"}));
   EXPECT_TRUE(ThrowsInputError(parse(R"("support": {"wall_friction": 3})"), {"cell.json", "wall_friction"}));
   EXPECT_TRUE(ThrowsInputError(parse(R"("decision": {"p_safe": 0.5})"), {"cell.json", "p_safe"}));
+}
+
+}  // namespace
+}  // namespace pilesafe::services
+
+namespace pilesafe::services {
+namespace {
+
+TEST(ServiceConfigTest, TheDetectorReadsItsCatalogueAndContainerRelativeToTheConfig) {
+  const ServiceConfig defaults = Parse("");
+  EXPECT_FALSE(defaults.detector.enabled) << "pilesafed's detector is off unless asked for";
+  EXPECT_EQ(defaults.detector.sensor, "kinect");
+  EXPECT_EQ(defaults.detector.catalogue.size(), 2u) << "the carton and the tire";
+
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "detector_config";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "catalogue.json") << R"([{"box": {"size": [0.4, 0.3, 0.2]}}])";
+  std::ofstream(dir / "container.json")
+      << R"({"objects": [{"id": "floor", "static": true, "shape": {"box": {"size": [4, 4, 0.2]}},
+            "pose": {"position": [0, 0, -0.1], "orientation": [1, 0, 0, 0]}}]})";
+  const ServiceConfig c = ParseServiceConfig(
+      R"({"detector": {"enabled": true, "sensor": "sr4000", "catalogue": "catalogue.json",
+          "container": "container.json"}})",
+      "cell.json", dir.string());
+  EXPECT_TRUE(c.detector.enabled);
+  EXPECT_EQ(c.detector.sensor, "sr4000");
+  ASSERT_EQ(c.detector.catalogue.size(), 1u);
+  EXPECT_EQ(std::get<Box>(c.detector.catalogue[0]).size, Eigen::Vector3d(0.4, 0.3, 0.2));
+  ASSERT_EQ(c.detector.container.size(), 1u);
+  EXPECT_EQ(c.detector.container[0].id, "floor");
+
+  for (const auto& [sections, key] : std::vector<std::pair<std::string, std::string>>{
+           {R"("detector": {"sensor": "radar"})", "detector.sensor"},
+           {R"("detector": {"catalogue": "missing.json"})", "detector.catalogue"},
+           {R"("detector": {"container": "missing.json"})", "detector.container"}}) {
+    try {
+      ParseServiceConfig("{" + sections + "}", "cell.json", dir.string());
+      ADD_FAILURE() << sections << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
