@@ -836,6 +836,49 @@ void ReachCroppedWalls(const std::vector<ConvexPolyhedron>& walls, const Detecto
   }
 }
 
+// A dark or partly hidden round surface breaks into fragments, each fitted as a cylinder of
+// its own. Cylinders with parallel axes (within 15°) on one line (each axis within half the
+// larger radius of the other's) and radii within 30 % are one: the one with more points
+// keeps its axis and takes the radius weighted by points and the union of the lengths.
+void MergeCylinderFragments(std::vector<DetectedObject>& objects) {
+  const auto axis_of = [](const DetectedObject& o) { return o.pose.q_WB.toRotationMatrix().col(2).eval(); };
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t a = 0; a < objects.size() && !merged; ++a) {
+      auto* ca = std::get_if<Cylinder>(&objects[a].shape);
+      if (ca == nullptr) continue;
+      for (size_t b = 0; b < objects.size() && !merged; ++b) {
+        auto* cb = std::get_if<Cylinder>(&objects[b].shape);
+        if (b == a || cb == nullptr || objects[b].points > objects[a].points) continue;
+        const Eigen::Vector3d axis = axis_of(objects[a]);
+        if (std::abs(axis.dot(axis_of(objects[b]))) < std::cos(15.0 * kDeg)) continue;
+        const double r = std::max(ca->radius, cb->radius);
+        if (std::abs(ca->radius - cb->radius) > 0.3 * r) continue;
+        const Eigen::Vector3d d = objects[b].pose.p_WB - objects[a].pose.p_WB;
+        if ((d - axis.dot(d) * axis).norm() > 0.5 * r) continue;
+        // The union of the two along a's axis.
+        const double ta = axis.dot(objects[a].pose.p_WB);
+        const double tb = axis.dot(objects[b].pose.p_WB);
+        const double lo = std::min(ta - ca->height / 2.0, tb - cb->height / 2.0);
+        const double hi = std::max(ta + ca->height / 2.0, tb + cb->height / 2.0);
+        const double wa = objects[a].points;
+        const double wb = objects[b].points;
+        if (!objects[a].from_catalogue) {
+          ca->radius = (wa * ca->radius + wb * cb->radius) / (wa + wb);
+          ca->height = hi - lo;
+          objects[a].pose.p_WB += ((lo + hi) / 2.0 - ta) * axis;
+        }
+        objects[a].faces = std::max(objects[a].faces, objects[b].faces);
+        objects[a].points += objects[b].points;
+        objects[a].cloud_index.insert(objects[a].cloud_index.end(), objects[b].cloud_index.begin(),
+                                      objects[b].cloud_index.end());
+        objects.erase(objects.begin() + static_cast<std::ptrdiff_t>(b));
+        merged = true;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Shape> DefaultCatalogue() { return {Box{{0.59, 0.57, 0.55}}, Cylinder{0.316, 0.205, 36}}; }
@@ -932,6 +975,9 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
     object.confidence = std::clamp(0.6 + 0.2 * caps, 0.0, 1.0);
     result.objects.push_back(std::move(object));
   }
+
+  MergeCylinderFragments(result.objects);
+  const size_t cylinders = result.objects.size();
 
   // Planes: faces of one box meet at a convex crease, perpendicular, each lying on the
   // other's plane where they meet.
@@ -1066,6 +1112,21 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
     if (faces.empty() || surfaces[static_cast<size_t>(faces[0])].cells.empty() ||
         surfaces[static_cast<size_t>(faces[0])].used || surfaces[static_cast<size_t>(faces[0])].curved) {
       continue;
+    }
+    // A lone flat patch on a cylinder found already is its cap or a facet of it, no box.
+    if (faces.size() == 1) {
+      const Eigen::Vector3d& c = surfaces[static_cast<size_t>(faces[0])].centroid;
+      bool on_cylinder = false;
+      for (size_t k = 0; k < cylinders; ++k) {
+        const auto& o = result.objects[k];
+        const auto* cylinder = std::get_if<Cylinder>(&o.shape);
+        if (cylinder == nullptr) continue;
+        const Eigen::Vector3d axis = o.pose.q_WB.toRotationMatrix().col(2);
+        const Eigen::Vector3d d = c - o.pose.p_WB;
+        on_cylinder |= std::abs(axis.dot(d)) <= cylinder->height / 2.0 + 0.05 &&
+                       (d - axis.dot(d) * axis).norm() <= cylinder->radius + 0.05;
+      }
+      if (on_cylinder) continue;
     }
     for (auto& box : FitBox(g, surfaces, faces, settings)) result.objects.push_back(std::move(box));
   }

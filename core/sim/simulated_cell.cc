@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -27,10 +29,61 @@ int SimulatedCell::remaining() const {
   return n;
 }
 
+bool SimulatedCell::Has(const std::string& id) const {
+  const auto index = scene_.FindObject(id);
+  return index && !scene_.objects[*index].is_static;
+}
+
 Scene SimulatedCell::Detect() {
+  if (options_.detector) {
+    last_sensor_pose_ = DefaultSensorPose();
+    if (options_.sensor_follows_pile) {
+      double front = -std::numeric_limits<double>::infinity();
+      for (const auto& o : scene_.objects) {
+        if (!o.is_static) front = std::max(front, o.pose.p_WB.x());
+      }
+      if (std::isfinite(front)) last_sensor_pose_.p_WB.x() = std::min(last_sensor_pose_.p_WB.x(), front + 1.5);
+    }
+    last_scan_ = SimulateScan(scene_, SensorByName("kinect"), last_sensor_pose_, rng_());
+    std::vector<CloudDetection> detected = options_.detector(*last_scan_, last_sensor_pose_);
+    // Name each detection after the true object most of its points lie on, most points first.
+    std::vector<std::tuple<int, size_t, size_t>> pairs;  // (−points, detection, object)
+    for (size_t d = 0; d < detected.size(); ++d) {
+      std::vector<int> on(scene_.objects.size(), 0);
+      for (const int ray : detected[d].rays) {
+        const int o = ray >= 0 && ray < static_cast<int>(last_scan_->object.size())
+                          ? last_scan_->object[static_cast<size_t>(ray)]
+                          : -1;
+        if (o >= 0 && !scene_.objects[static_cast<size_t>(o)].is_static) ++on[static_cast<size_t>(o)];
+      }
+      for (size_t t = 0; t < on.size(); ++t) {
+        if (2 * on[t] >= static_cast<int>(detected[d].rays.size()) && on[t] > 0) pairs.emplace_back(-on[t], d, t);
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<char> named(detected.size(), 0), taken(scene_.objects.size(), 0);
+    for (const auto& [points, d, t] : pairs) {
+      if (named[d] || taken[t]) continue;
+      named[d] = taken[t] = 1;
+      detected[d].object.id = scene_.objects[t].id;
+    }
+    Scene detection = scene_;
+    detection.objects.clear();
+    for (const auto& o : scene_.objects) {
+      if (o.is_static) detection.objects.push_back(o);
+    }
+    for (auto& d : detected) {
+      d.object.is_static = false;
+      detection.objects.push_back(std::move(d.object));
+    }
+    detection.complete = false;
+    detection.truth = scene_.objects;
+    return detection;
+  }
   Scene detection = scene_;
   if (options_.detect_visible > 0 || options_.miss_rate > 0.0) {
     last_scan_ = SimulateScan(scene_, SensorByName("kinect"), DefaultSensorPose(), rng_());
+    last_sensor_pose_ = DefaultSensorPose();
   }
   if (options_.detect_visible > 0) {
     const int visible = static_cast<int>(VisibleObjects(scene_, *last_scan_).size());

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -12,6 +13,12 @@
 
 namespace pilesafe {
 
+/// One object a detector found in a scan, and the rays of the scan it explains.
+struct CloudDetection {
+  SceneObject object;
+  std::vector<int> rays;  ///< indices into the scan's points
+};
+
 /// How the simulated cell sees and handles its pile.
 struct CellOptions {
   double noise_t = 0.0;      ///< σ of the detector's position error, metres (thesis: 0.05)
@@ -21,6 +28,17 @@ struct CellOptions {
   /// mounting, and this many objects drawn from its visible layer (all of them when fewer are
   /// visible; the whole pile when none is).
   int detect_visible = 0;
+  /// When set, detections come from clouds: a Kinect scan of the pile from the default
+  /// mounting is handed to this detector (scan, sensor pose X_WS), whose movable objects make
+  /// the detection (complete false). The arm takes the object whose surface it reaches at a
+  /// detection: each detected object is named after the true object that at least half of
+  /// its points lie on (one each, most points first); one with none keeps its id and is a
+  /// miss (Has() is false).
+  std::function<std::vector<CloudDetection>(const RangeScan& scan, const Pose& X_WS)> detector;
+  /// Clouds from a sensor that advances with the unloading (a robot that drives into the
+  /// container): the default mounting, moved in so that it stays 1.5 m in front of the
+  /// nearest remaining object's centre (never out of the container's front).
+  bool sensor_follows_pile = true;
   /// Physics after each removal: how long, and what counts as moving (as the oracle).
   OracleOptions physics;
   double max_settle_seconds = 20.0;  ///< after the removal's `physics.seconds`; damped after half
@@ -46,14 +64,18 @@ class SimulatedCell {
   const Scene& scene() const { return scene_; }
   /// Movable objects left.
   int remaining() const;
+  /// Whether `id` is a movable object of the pile.
+  bool Has(const std::string& id) const;
 
   /// A detection of the pile: true poses with the configured noise, each movable object
   /// missed with the miss rate or drawn from the visible layer (`complete` false when any is
   /// left out), the true pile in `truth`.
   Scene Detect();
   /// The Kinect scan (default mounting) of the last detection when detections can be
-  /// incomplete (detect_visible > 0 or miss_rate > 0), or nullptr.
+  /// incomplete (detect_visible > 0, miss_rate > 0 or a detector), or nullptr.
   const RangeScan* last_scan() const { return last_scan_ ? &*last_scan_ : nullptr; }
+  /// The sensor pose X_WS of last_scan().
+  const Pose& last_sensor_pose() const { return last_sensor_pose_; }
 
   /// Lifts object `id` out, simulates, lists what moved, lets the pile settle.
   /// @throws InputError when `id` is not a movable object of the pile.
@@ -64,6 +86,7 @@ class SimulatedCell {
   CellOptions options_;
   std::mt19937_64 rng_;
   std::optional<RangeScan> last_scan_;
+  Pose last_sensor_pose_ = DefaultSensorPose();
 };
 
 /// The movable object with the highest centroid (the "topmost" baseline policy), or

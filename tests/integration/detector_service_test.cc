@@ -55,13 +55,15 @@ class DetectorHarness {
         mounting_(sensor_node_.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(
             services::topics::Mounting("kinect"), services::profiles::kLatched)),
         points_(sensor_node_.CreateWriter<sensor_msgs::msg::PointCloud2PubSubType>(services::topics::Points("kinect"),
-                                                                                    services::profiles::kSensorData)),
+                                                                                   services::profiles::kSensorData)),
         detections_(sensor_node_, services::topics::kDetected, services::profiles::kObjects) {
     EXPECT_TRUE(test::WaitMatched([&] { return mounting_.matched(); }));
     EXPECT_TRUE(test::WaitMatched([&] { return points_.matched(); }));
     EXPECT_TRUE(test::WaitMatched([&] { return detections_.matched(); }));
   }
-  void PublishMounting(const Pose& X_WS) { ASSERT_TRUE(mounting_.Publish(services::ToPoseStamped(X_WS, "world", Clock::now()))); }
+  void PublishMounting(const Pose& X_WS) {
+    ASSERT_TRUE(mounting_.Publish(services::ToPoseStamped(X_WS, "world", Clock::now())));
+  }
   void PublishCloud(const sensor_msgs::msg::PointCloud2& cloud) { ASSERT_TRUE(points_.Publish(cloud)); }
   std::optional<msg::DetectedObjects> DetectionFor(std::uint64_t scan_id, std::chrono::milliseconds timeout = 10s) {
     return detections_.WaitFor([&](const msg::DetectedObjects& d) { return d.scan_id() == scan_id; }, timeout);

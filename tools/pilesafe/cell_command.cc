@@ -106,6 +106,10 @@ int RunCell(const CellCommandOptions& options) {
       const RangeScan scan = cell.last_scan() != nullptr
                                  ? *cell.last_scan()
                                  : SimulateScan(cell.scene(), kinect, DefaultSensorPose(), scan_id);
+      // A sensor that advances with the unloading says where it now is, before its cloud.
+      if (cell.last_scan() != nullptr && !(cell.last_sensor_pose() == DefaultSensorPose())) {
+        mounting.Publish(services::ToPoseStamped(cell.last_sensor_pose(), "world", stamp));
+      }
       points.Publish(
           services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp));
     }

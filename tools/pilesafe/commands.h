@@ -181,8 +181,12 @@ std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t
 /// The options unload and cell share.
 void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* options);
 /// Checks --detections against the noise options and completes the loop's options.
-/// @throws InputError for --detections clouds, noise with truth, or noisy without noise.
+/// @throws InputError for noise with truth or clouds, noisy without noise, or clouds with a
+/// simulated detector (--detect, --miss-rate).
 void ResolveDetections(UnloadCommandOptions& options);
+/// pilesafe's detector with the default catalogue and container, as the simulated cell's
+/// detector (--detections clouds).
+std::function<std::vector<CloudDetection>(const RangeScan&, const Pose&)> CloudDetector();
 
 struct CellCommandOptions {
   UnloadCommandOptions unload;

@@ -2,10 +2,12 @@
 #include <iostream>
 
 #include "core/common/input_error.h"
+#include "core/detect/detector.h"
 #include "core/io/scene_io.h"
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sim/container.h"
 #include "tools/pilesafe/commands.h"
 #include "tools/pilesafe/unload_loop.h"
 
@@ -46,6 +48,24 @@ std::optional<ScanDecision> DecideDirectly(const Scene& detection, std::uint64_t
   return decision;
 }
 
+std::function<std::vector<CloudDetection>(const RangeScan&, const Pose&)> CloudDetector() {
+  return [](const RangeScan& scan, const Pose& X_WS) {
+    const DetectionResult result = DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS),
+                                                 Container::Walls(), DetectorSettings{.catalogue = DefaultCatalogue()});
+    std::vector<CloudDetection> objects;
+    for (size_t i = 0; i < result.objects.size(); ++i) {
+      CloudDetection d;
+      d.object.id = "D" + std::to_string(i);
+      d.object.shape = result.objects[i].shape;
+      d.object.pose = result.objects[i].pose;
+      d.object.pose_covariance = result.objects[i].pose_covariance;
+      d.rays = result.objects[i].cloud_index;
+      objects.push_back(std::move(d));
+    }
+    return objects;
+  };
+}
+
 int RunUnload(const UnloadCommandOptions& options) {
   SimulatedCell cell(ReadSceneFile(options.scene_path), options.cell);
   UnloadOptions loop = options.loop;
@@ -56,12 +76,13 @@ int RunUnload(const UnloadCommandOptions& options) {
   if (options.refine == "translations") cso.refine.settle.reset();
   // Incomplete detections (--detect, --miss-rate) are decided by ICSO from the cell's scan.
   std::optional<SupportClassifier> classifier;
-  if (options.cell.detect_visible > 0 || options.cell.miss_rate > 0.0 || !options.model.empty()) {
+  if (options.cell.detect_visible > 0 || options.cell.miss_rate > 0.0 || options.cell.detector ||
+      !options.model.empty()) {
     classifier = LoadClassifierOrDefault(options.model);
   }
   const auto decide = [&](const Scene& detection, std::uint64_t scan) {
     std::vector<Eigen::Vector3f> cloud_W;
-    if (cell.last_scan() != nullptr) cloud_W = ScanPointsInWorld(cell.last_scan()->points_S, DefaultSensorPose());
+    if (cell.last_scan() != nullptr) cloud_W = ScanPointsInWorld(cell.last_scan()->points_S, cell.last_sensor_pose());
     return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W}, cso);
   };
   const auto result = RunUnloadLoop(cell, decide, loop);
@@ -81,8 +102,8 @@ void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* o) {
   args.Add({.names = "--detections",
             .target = &o->detections,
             .help = "Where each scan's objects come from: truth (the pile's true poses), noisy (true poses with "
-                    "Gaussian noise of --noise-t and --noise-r-deg, the σ² in each pose_covariance) or clouds (the "
-                    "detector on simulated sensor clouds; not available yet)",
+                    "Gaussian noise of --noise-t and --noise-r-deg, the σ² in each pose_covariance) or clouds "
+                    "(pilesafe's detector on a simulated Kinect scan: incomplete, decided by ICSO)",
             .check = {.choices = {"truth", "noisy", "clouds"}}});
   args.Add({.names = "--noise-t",
             .target = &o->cell.noise_t,
@@ -112,9 +133,11 @@ void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* o) {
 void ResolveDetections(UnloadCommandOptions& o) {
   const bool noise = o.cell.noise_t > 0.0 || o.cell.noise_r_deg > 0.0;
   if (o.detections == "clouds") {
-    throw InputError(
-        "--detections clouds: the detector that turns sensor clouds into objects is not part of this build; "
-        "use --detections truth or noisy");
+    if (noise) throw InputError("--noise-t and --noise-r-deg apply to --detections noisy, not clouds");
+    if (o.cell.detect_visible > 0 || o.cell.miss_rate > 0.0) {
+      throw InputError("--detect and --miss-rate simulate a detector; --detections clouds runs the real one");
+    }
+    o.cell.detector = CloudDetector();
   }
   if (o.detections == "truth" && noise) {
     throw InputError("--noise-t and --noise-r-deg apply to --detections noisy, not truth");

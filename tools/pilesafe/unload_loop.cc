@@ -17,7 +17,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   std::mt19937_64 rng(options.seed);
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   const int initial = cell.remaining();
-  int disturbing_steps = 0, disturbed = 0, unsettled = 0, rescans = 0;
+  int disturbing_steps = 0, disturbed = 0, unsettled = 0, rescans = 0, missed = 0, missed_in_a_row = 0;
   std::vector<double> latencies;
   std::string stopped;
   std::uint64_t scan = 0;
@@ -42,10 +42,13 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
         if (!decision) decision = ScanDecision{"NO ANSWER", "", "cso", {}, {}, 0.0};
         break;
       }
-      if (decision && (decision->status == "OK" || decision->status == "NO_SAFE_OBJECT")) break;
+      const bool ranked = decision && (decision->status == "OK" || decision->status == "NO_SAFE_OBJECT");
+      if (ranked && !decision->ranking.empty()) break;
       if (options.print) {
         fmt::print("  scan {}: {} {}; rescanning\n", scan, decision ? decision->status : "NO ANSWER",
-                   decision ? decision->reason : "");
+                   ranked     ? "no object detected"
+                   : decision ? decision->reason
+                              : "");
       }
       ++rescans;
       decision.reset();
@@ -79,6 +82,24 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     }
     const auto ranked =
         std::find_if(decision->ranking.begin(), decision->ranking.end(), [&](const auto& c) { return c.id == choice; });
+    if (!cell.Has(choice)) {
+      // A detection with no object where it says: the arm finds nothing to take.
+      ++missed;
+      if (++missed_in_a_row > options.max_rescans) {
+        stopped = fmt::format("{} picks in a row found nothing", missed_in_a_row);
+        break;
+      }
+      steps.push_back({{"step", step},
+                       {"scan", scan},
+                       {"status", decision->status},
+                       {"mode", decision->mode},
+                       {"detected", detected},
+                       {"missed", choice},
+                       {"latency_ms", decision->latency_ms}});
+      if (options.print) fmt::print("  step {:3}  scan {:3}  nothing at detection {}: missed\n", step, scan, choice);
+      continue;
+    }
+    missed_in_a_row = 0;
     nlohmann::ordered_json annotation;
     if (options.annotate) annotation = options.annotate(cell.scene(), *decision);
     const CellRemoval removal = cell.Remove(choice);
@@ -122,14 +143,16 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       {"objects_disturbed", disturbed},
       {"unsettled_steps", unsettled},
       {"rescans", rescans},
+      {"missed_picks", missed},
       {"latency_ms_p50", percentile(0.5)},
       {"latency_ms_max", latencies.empty() ? 0.0 : latencies.back()},
       {"stopped", stopped.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(stopped)}};
   if (options.print) {
     fmt::print(
-        "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; "
+        "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}"
         "decision latency p50 {:.1f} ms, max {:.1f} ms{}\n",
-        options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed, percentile(0.5),
+        options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed,
+        missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), percentile(0.5),
         latencies.empty() ? 0.0 : latencies.back(), stopped.empty() ? std::string() : fmt::format("; {}", stopped));
   }
   return {{"steps", steps}, {"totals", totals}};

@@ -36,7 +36,8 @@ using Decider = std::function<std::optional<ScanDecision>(const Scene& detection
 struct UnloadOptions {
   std::string policy = "pilesafe";  ///< pilesafe (best ranked), topmost, random
   int max_steps = 1000;
-  int max_rescans = 3;     ///< per step, when a scan gets no ranking (policy pilesafe only)
+  int max_rescans =
+      3;  ///< per step, when a scan gets no ranking (policy pilesafe only), and picks in a row that find nothing
   std::uint64_t seed = 1;  ///< the random policy's choices
   bool print = true;       ///< one line per step on stdout, and the totals
   /// When the loop stops for want of a ranking, the last detection is written here (a scene
