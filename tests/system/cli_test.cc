@@ -236,19 +236,18 @@ TEST(CliTest, DecideTakesTheSafeThreshold) {
 
 TEST(CliTest, TheClosedLoopSaysWhereItsDetectionsComeFrom) {
   const std::string plank = (kData / "plank_on_tall_box.json").string();
-  RunResult run = Pilesafe("unload --detections clouds " + plank);
+  RunResult run = Pilesafe("unload --detections clouds --noise-t 0.01 " + plank);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("--detections clouds: the detector"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("not clouds"), std::string::npos) << run.err;
+  run = Pilesafe("unload --detections clouds --detect 2 " + plank);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--detections clouds runs the real one"), std::string::npos) << run.err;
   run = Pilesafe("unload --noise-t 0.01 " + plank);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("apply to --detections noisy, not truth"), std::string::npos) << run.err;
   run = Pilesafe("unload --detections noisy " + plank);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--detections noisy needs --noise-t or --noise-r-deg"), std::string::npos) << run.err;
-  run = Pilesafe("cell --detections clouds --config " +
-                 (kData / ".." / ".." / "deploy" / "config" / "loopback.json").string() + " " + plank);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("--detections clouds"), std::string::npos) << run.err;
   run = Pilesafe("unload --json --detections noisy --noise-t 0.0005 --max-steps 1 " + plank);
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
@@ -429,6 +428,21 @@ TEST(CliTest, ScanWritesAPcdAndSaysWhatItSees) {
 }  // namespace
 
 namespace {
+
+TEST(CliTest, UnloadFromCloudsEmptiesASmallPileOfCartons) {
+  const std::string pile =
+      (std::filesystem::temp_directory_path() / ("cartons_" + std::to_string(getpid()) + ".json")).string();
+  ASSERT_EQ(Pilesafe("generate --kind carton --objects 4 --seed 3 -o " + pile).exit_code, 0);
+  const RunResult run = Pilesafe("unload --json --detections clouds " + pile);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  EXPECT_EQ(json["totals"]["removed"], 4) << run.out;
+  for (const auto& step : json["steps"]) {
+    EXPECT_EQ(step["mode"], "icso") << "a detection from clouds is incomplete";
+    EXPECT_TRUE(step.contains("removed") || step.contains("missed")) << step.dump();
+  }
+  std::filesystem::remove(pile);
+}
 
 TEST(CliTest, DetectFindsTheCartonsOfAScanAndRefusesBadInputByName) {
   const auto dir = std::filesystem::temp_directory_path() / ("detect_" + std::to_string(getpid()));

@@ -72,7 +72,13 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     if (options.policy == "pilesafe") {
       choice = decision->ranking.front().id;
     } else if (options.policy == "topmost") {
-      choice = *TopmostObject(cell.scene());
+      // Of what is known: the whole pile, or what an incomplete detection saw.
+      const auto topmost = TopmostObject(detection.complete ? cell.scene() : detection);
+      if (!topmost) {
+        stopped = "the detection holds no object";
+        break;
+      }
+      choice = *topmost;
     } else {
       std::vector<std::string> movable;
       for (const auto& o : cell.scene().objects) {

@@ -34,7 +34,9 @@ struct ScanDecision {
 using Decider = std::function<std::optional<ScanDecision>(const Scene& detection, std::uint64_t scan_id)>;
 
 struct UnloadOptions {
-  std::string policy = "pilesafe";  ///< pilesafe (best ranked), topmost, random
+  /// pilesafe (best ranked), topmost (the highest centroid of the pile, or of the detection
+  /// when it is incomplete), random
+  std::string policy = "pilesafe";
   int max_steps = 1000;
   int max_rescans =
       3;  ///< per step, when a scan gets no ranking (policy pilesafe only), and picks in a row that find nothing
