@@ -881,6 +881,15 @@ void MergeCylinderFragments(std::vector<DetectedObject>& objects) {
 
 }  // namespace
 
+SceneObject ToSceneObject(const DetectedObject& detected, std::string id) {
+  SceneObject o;
+  o.id = std::move(id);
+  o.shape = detected.shape;
+  o.pose = detected.pose;
+  o.pose_covariance = detected.pose_covariance;
+  return o;
+}
+
 std::vector<Shape> DefaultCatalogue() { return {Box{{0.59, 0.57, 0.55}}, Cylinder{0.316, 0.205, 36}}; }
 
 WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS) {

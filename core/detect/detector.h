@@ -82,6 +82,9 @@ struct FoundSurface {
   int object = -1;  ///< index into DetectionResult::objects, or −1 when no object took it
 };
 
+/// The detected object as an object of a scene: shape, pose and covariance, movable.
+SceneObject ToSceneObject(const DetectedObject& detected, std::string id);
+
 struct DetectionResult {
   std::vector<DetectedObject> objects;
   std::vector<FoundSurface> found_surfaces;

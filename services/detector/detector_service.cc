@@ -4,7 +4,7 @@
 
 #include "core/common/input_error.h"
 #include "core/detect/detector.h"
-#include "core/sim/range_sensor.h"
+#include "core/detect/sensor_noise.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
 
@@ -13,16 +13,10 @@ namespace pilesafe::services {
 namespace msg = pilesafe_msgs::msg;
 
 namespace {
-// The detector's range-noise model of a sensor: the Kinect's grows with range squared (the
-// defaults), the time-of-flight cameras' and the laser's is flat.
 DetectorSettings SettingsFor(const ServiceConfig::Detector& config) {
   DetectorSettings settings;
   settings.catalogue = config.catalogue;
-  const RangeSensor sensor = SensorByName(config.sensor);
-  if (sensor.model != RangeSensor::Model::kStructuredLight) {
-    settings.noise_sigma0 = sensor.sigma;
-    settings.noise_sigma2 = 0.0;
-  }
+  UseSensorNoise(SensorByName(config.sensor), settings);
   return settings;
 }
 }  // namespace
@@ -91,12 +85,7 @@ void DetectorService::Process(sensor_msgs::msg::PointCloud2&& cloud) {
   scene.complete = false;  // only what is seen is detected
   scene.objects = config_.container;
   for (size_t i = 0; i < result.objects.size(); ++i) {
-    SceneObject o;
-    o.id = "D" + std::to_string(i);
-    o.shape = result.objects[i].shape;
-    o.pose = result.objects[i].pose;
-    o.pose_covariance = result.objects[i].pose_covariance;
-    scene.objects.push_back(std::move(o));
+    scene.objects.push_back(ToSceneObject(result.objects[i], "D" + std::to_string(i)));
   }
   writer_.Publish(ToDetectedMsg(scene, scan_id, FromTime(cloud.header().stamp())));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

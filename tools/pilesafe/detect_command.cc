@@ -16,6 +16,7 @@
 
 #include "core/common/input_error.h"
 #include "core/detect/detector.h"
+#include "core/detect/sensor_noise.h"
 #include "core/io/pcd_io.h"
 #include "core/io/scene_io.h"
 #include "core/sim/container.h"
@@ -33,14 +34,6 @@ std::vector<Shape> ReadCatalogue(const std::string& path) {
   return path.empty() ? DefaultCatalogue() : ReadCatalogueFile(path);
 }
 
-// The detector's range-noise model for a sensor (docs/design.md, "Detector"): the Kinect's
-// grows with range squared, the time-of-flight cameras' and the laser's is flat.
-void SetRangeNoise(const RangeSensor& sensor, DetectorSettings& settings) {
-  if (sensor.model == RangeSensor::Model::kStructuredLight) return;  // the defaults
-  settings.noise_sigma0 = sensor.sigma;
-  settings.noise_sigma2 = 0.0;
-}
-
 std::vector<SceneObject> ReadContainer(const std::string& path) {
   if (path.empty()) return Container::Walls();
   std::vector<SceneObject> statics;
@@ -55,7 +48,7 @@ int RunDetect(const DetectOptions& options) {
   const PcdCloud pcd = ReadPcdFile(options.cloud_path);
   DetectorSettings settings;
   settings.catalogue = ReadCatalogue(options.catalogue_path);
-  SetRangeNoise(SensorByName(options.sensor), settings);
+  UseSensorNoise(SensorByName(options.sensor), settings);
   const std::vector<SceneObject> container = ReadContainer(options.container_path);
   const auto start = std::chrono::steady_clock::now();
   const WorldCloud cloud =
@@ -71,11 +64,7 @@ int RunDetect(const DetectOptions& options) {
   nlohmann::ordered_json objects = nlohmann::ordered_json::array();
   for (size_t i = 0; i < result.objects.size(); ++i) {
     const DetectedObject& d = result.objects[i];
-    SceneObject o;
-    o.id = fmt::format("D{}", i);
-    o.shape = d.shape;
-    o.pose = d.pose;
-    o.pose_covariance = d.pose_covariance;
+    SceneObject o = ToSceneObject(d, fmt::format("D{}", i));
     o.surface = std::holds_alternative<Box>(d.shape) ? "carton" : "";
     scene.objects.push_back(o);
     objects.push_back({{"id", o.id},
@@ -218,7 +207,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
         const Scene pile = GeneratePile(pile_options);
         for (const auto& sensor : sensors) {
           DetectorSettings for_sensor = settings;
-          SetRangeNoise(sensor, for_sensor);
+          UseSensorNoise(sensor, for_sensor);
           for (const double distance : o.distances) {
             const Pose X_WS = EvalSensorPose(distance);
             const RangeScan scan =

@@ -55,10 +55,7 @@ std::function<std::vector<CloudDetection>(const RangeScan&, const Pose&)> CloudD
     std::vector<CloudDetection> objects;
     for (size_t i = 0; i < result.objects.size(); ++i) {
       CloudDetection d;
-      d.object.id = "D" + std::to_string(i);
-      d.object.shape = result.objects[i].shape;
-      d.object.pose = result.objects[i].pose;
-      d.object.pose_covariance = result.objects[i].pose_covariance;
+      d.object = ToSceneObject(result.objects[i], "D" + std::to_string(i));
       d.rays = result.objects[i].cloud_index;
       objects.push_back(std::move(d));
     }
