@@ -44,11 +44,15 @@ struct DetectorSettings {
   double max_normal_radius = 0.10;   ///< metres
   double smooth_angle_deg = 10.0;    ///< neighbours whose normals differ by less join a surface
   double max_curvature = 0.06;       ///< points with a larger PCA curvature are edges, in no surface
-  double step_distance = 0.012;      ///< metres off a neighbour's tangent plane that still join
-  double gap = 0.03;                 ///< metres between grid neighbours that make a depth edge
-  int min_points = 30;               ///< smaller surfaces are ignored
-  double min_face_extent = 0.1;      ///< metres: a box seen by one face only needs it this wide both ways
-  double max_radius = 1.0;           ///< metres: a curved surface of larger radius is no object
+  /// Metres off a neighbour's tangent plane that still join it: at least this, 3σ(r) where
+  /// larger, plus the normal's error (sin smooth_angle) over the step.
+  double step_distance = 0.012;
+  /// Metres between grid neighbours that make a depth edge: at least this, three times the
+  /// grid's ray spacing at that range where larger.
+  double gap = 0.03;
+  int min_points = 30;           ///< smaller surfaces are ignored
+  double min_face_extent = 0.1;  ///< metres: a box seen by one face only needs it this wide both ways
+  double max_radius = 1.0;       ///< metres: a curved surface of larger radius is no object
   /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
   /// box takes the size of the entry nearest its measured sizes that none of them exceeds by
   /// more than catalogue_tolerance (a measured size may fall short: something in front can
@@ -60,8 +64,8 @@ struct DetectorSettings {
   double unseen_depth = 0.4;
 };
 
-/// One detected object: the shape and its pose, the pose's covariance (docs/design.md,
-/// "Pose covariance"), a confidence in [0, 1] and the points it explains.
+/// One detected object: the shape and its pose, the pose's covariance and a confidence in
+/// [0, 1] (docs/design.md, "Detector"), and the points it explains.
 struct DetectedObject {
   Shape shape;
   Pose pose;  ///< X_WB
