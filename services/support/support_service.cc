@@ -73,6 +73,11 @@ SupportService::SupportService(DdsNode& node, const ServiceConfig& config, std::
   health_.Ready();
 }
 
+bool SupportService::has_mounting() const {
+  std::lock_guard lock(cloud_mutex_);
+  return mounting_.has_value();
+}
+
 std::uint64_t SupportService::latest_cloud_points() const {
   std::lock_guard lock(cloud_mutex_);
   return clouds_.empty() ? 0

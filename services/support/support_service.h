@@ -44,6 +44,8 @@ class SupportService {
   int graph_readers() const { return writer_.matched(); }
   /// Points of the latest reference cloud received (0 before the first).
   std::uint64_t latest_cloud_points() const;
+  /// Whether the reference sensor's mounting has been received.
+  bool has_mounting() const;
 
  private:
   struct Cloud {

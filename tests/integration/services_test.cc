@@ -63,6 +63,7 @@ class Pipeline {
   }
 
   const services::ServiceConfig& config() const { return config_; }
+  const services::SupportService& support() const { return *support_; }
   void Publish(const Scene& scene, std::uint64_t scan_id, Clock::time_point stamp = Clock::now()) {
     ASSERT_TRUE(detected_.Publish(services::ToDetectedMsg(scene, scan_id, stamp)));
   }
@@ -302,6 +303,8 @@ TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   ASSERT_TRUE(WaitMatched([&] { return points.matched(); }));
   const Pose X_WS = DefaultSensorPose();
   ASSERT_TRUE(mounting.Publish(services::ToPoseStamped(X_WS, "world", Clock::now())));
+  // The mounting and the cloud travel on topics of their own: the detection comes after both.
+  ASSERT_TRUE(WaitMatched([&] { return pipeline.support().has_mounting() ? 1 : 0; }));
 
   Scene scene = ReadTestScene("stack_of_three.json");
   const RangeSensor kinect = SensorByName("kinect");
@@ -310,6 +313,7 @@ TEST(ServicesTest, AnIncompleteDetectionIsDecidedFromTheCloudOfItsScan) {
   const auto stamp = Clock::now();
   ASSERT_TRUE(points.Publish(
       services::ToPointCloud2(scan.points_S, scan.intensity, kinect.width, kinect.height, "kinect", stamp)));
+  ASSERT_TRUE(WaitMatched([&] { return pipeline.support().latest_cloud_points() > 0 ? 1 : 0; }));
   pipeline.Publish(scene, 1, stamp);
   auto candidates = pipeline.CandidatesFor(1);
   ASSERT_TRUE(candidates);
