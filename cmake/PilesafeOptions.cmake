@@ -21,6 +21,9 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
 endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/pilesafe_version.h.in ${PROJECT_BINARY_DIR}/generated/pilesafe_version.h)
 
+# No path of the source tree in the programs: __FILE__ (assertions, logs) is relative to it.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
+
 # pilesafe_target_defaults(<target>): warnings and the include roots for our own sources and
 # the generated version header.
 function(pilesafe_target_defaults target)

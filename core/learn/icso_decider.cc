@@ -2,17 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "core/common/data_dir.h"
 #include "core/common/input_error.h"
-
-#ifndef PILESAFE_DEPLOY_DIR
-#error "PILESAFE_DEPLOY_DIR must name the deploy/ folder"
-#endif
 
 namespace pilesafe {
 
-std::filesystem::path DefaultModelFile() {
-  return std::filesystem::path(PILESAFE_DEPLOY_DIR) / "models" / "support_random_forest.json";
-}
+std::filesystem::path DefaultModelFile() { return DataDir() / "models" / "support_random_forest.json"; }
 
 SupportClassifier LoadClassifierOrDefault(const std::string& path) {
   if (!path.empty()) return SupportClassifier::Load(path);

@@ -12,7 +12,7 @@
 
 namespace pilesafe {
 
-/// The model that ships in deploy/models/, used when no model is named.
+/// The model that ships with pilesafe (DataDir()/models), used when no model is named.
 std::filesystem::path DefaultModelFile();
 
 /// The classifier in `path`, or the shipped default when `path` is empty.

@@ -19,6 +19,7 @@
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/delimited_message_util.h>
 
+#include "core/common/data_dir.h"
 #include "core/common/input_error.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
@@ -29,10 +30,6 @@
 #include "pilesafe_msgs/msg/SupportGraphPubSubTypes.h"
 #include "proto/capture.pb.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
-
-#ifndef PILESAFE_IDL_DIR
-#error "PILESAFE_IDL_DIR must name the idl/ folder"
-#endif
 
 namespace pilesafe::services {
 namespace {
@@ -110,7 +107,9 @@ const TopicEntry& Entry(const std::string& name) {
 }
 
 std::string ReadIdl(const std::string& file) {
-  std::ifstream in(std::string(PILESAFE_IDL_DIR) + "/" + file);
+  const std::filesystem::path path = DataDir() / "idl" / file;
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("cannot read the IDL text {}", path.string()));
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

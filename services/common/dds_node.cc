@@ -6,15 +6,13 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
-#ifndef PILESAFE_DEPLOY_DIR
-#error "PILESAFE_DEPLOY_DIR must name the deploy/ folder"
-#endif
+#include "core/common/data_dir.h"
 
 namespace pilesafe::services {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 
-std::string DefaultQosFile() { return std::string(PILESAFE_DEPLOY_DIR) + "/dds/pilesafe_qos.xml"; }
+std::string DefaultQosFile() { return (DataDir() / "dds" / "pilesafe_qos.xml").string(); }
 
 namespace {
 std::atomic<std::uint64_t> malformed_samples{0};
