@@ -3,13 +3,12 @@
 # What every service shares: the DDS node, message conversions, config, health, process setup.
 add_library(pilesafe_service_common STATIC
   common/dds_node.cc common/convert.cc common/point_cloud.cc common/service_config.cc common/health_reporter.cc
-  common/process.cc)
+  common/process.cc common/systemd_notify.cc)
 add_library(pilesafe::service_common ALIAS pilesafe_service_common)
 pilesafe_target_defaults(pilesafe_service_common)
-target_compile_definitions(pilesafe_service_common PRIVATE PILESAFE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(pilesafe_service_common
   PUBLIC pilesafe::dds_types pilesafe::pipeline pilesafe::detect pilesafe::sim spdlog::spdlog
-  PRIVATE pilesafe::proto pilesafe::io fmt::fmt)
+  PRIVATE pilesafe::proto pilesafe::io pilesafe::data_dir PkgConfig::SYSTEMD fmt::fmt)
 
 # The services as classes, so that pilesafed, the tests and the benchmarks run them in-process.
 add_library(pilesafe_services STATIC
@@ -22,8 +21,7 @@ target_link_libraries(pilesafe_services PUBLIC pilesafe::service_common PRIVATE 
 add_library(pilesafe_capture STATIC capture/capture.cc)
 add_library(pilesafe::capture ALIAS pilesafe_capture)
 pilesafe_target_defaults(pilesafe_capture)
-target_compile_definitions(pilesafe_capture PRIVATE PILESAFE_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
-target_link_libraries(pilesafe_capture PUBLIC pilesafe::service_common PRIVATE pilesafe::proto fmt::fmt)
+target_link_libraries(pilesafe_capture PUBLIC pilesafe::service_common PRIVATE pilesafe::proto pilesafe::data_dir fmt::fmt)
 
 foreach(service refiner support decision detector)
   add_executable(pilesafe-${service} ${service}/main.cc)

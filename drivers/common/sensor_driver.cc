@@ -281,6 +281,7 @@ void SensorDriver::Reconnect(std::stop_token stop, const std::string& why) {
   recent_.clear();
   for (int attempt = 1; !stop.stop_requested(); ++attempt) {
     try {
+      health_.Working(frames_);  // an open that hangs is a stuck driver (the watchdog stops)
       source_ = open_();
       ++reconnections_;
       logger_->info("{}: reconnected to {} (attempt {})", sensor_.name, source_->description(), attempt);
@@ -290,7 +291,7 @@ void SensorDriver::Reconnect(std::stop_token stop, const std::string& why) {
       const std::string state =
           fmt::format("lost ({}); attempt {} failed: {}; next in {:.1f} s", why, attempt, e.what(), wait);
       logger_->warn("{}: {}", sensor_.name, state);
-      health_.Answered(frames_, 0.0, false, Detail(state));
+      health_.Fault(Detail(state));
       SleepFor(stop, wait);
     }
   }
@@ -299,9 +300,15 @@ void SensorDriver::Reconnect(std::stop_token stop, const std::string& why) {
 void SensorDriver::Run(std::stop_token stop) {
   while (!stop.stop_requested()) {
     try {
-      if (auto frame = source_->Next(std::chrono::milliseconds(50))) Publish(*frame);
+      // A read that hangs is a stuck driver; one that times out waits for the device.
+      health_.Working(frames_);
+      if (auto frame = source_->Next(std::chrono::milliseconds(50))) {
+        Publish(*frame);
+      } else {
+        health_.Idle();
+      }
     } catch (const DeviceError& e) {
-      health_.Answered(frames_, 0.0, false, Detail(fmt::format("lost ({})", e.what())));
+      health_.Fault(Detail(fmt::format("lost ({})", e.what())));
       Reconnect(stop, e.what());
     } catch (const std::exception& e) {  // a frame that cannot be made or sent: dropped, never fatal
       const std::string why = fmt::format("frame dropped: {}", services::EscapeForLog(e.what()));
@@ -324,7 +331,7 @@ int DriverMain(int argc, char** argv, const std::string& sensor_name, const Devi
       argc, argv, name,
       fmt::format("{}: publishes {} point clouds on {}, in the sensor frame (x forward, y left, z up; metres). "
                   "Backend \"sim\": a simulated {} looking at a scene file. Backend \"device\": {} "
-                  "Config keys: DriverConfig in idl/proto/config.proto, example deploy/config/driver_{}.json.",
+                  "Config keys: DriverConfig in idl/proto/config.proto, example /etc/pilesafe/driver_{}.json.",
                   name, sensor.name, services::topics::Points(sensor.name), sensor.name, device_help, sensor.name),
       [&](const std::string& path) { return LoadDriverConfig(path, sensor); },
       [&](const DriverConfig& config, std::shared_ptr<spdlog::logger> logger) {

@@ -58,7 +58,7 @@ std::string ParseCommandLine(int argc, char** argv, const std::string& name, con
     std::fprintf(out,
                  "%s\n\nUsage: %s --config FILE\n\n"
                  "  --config FILE  JSON service config (keys: idl/proto/config.proto; example:\n"
-                 "                 deploy/config/pilesafed.json); unknown keys are an error\n"
+                 "                 /etc/pilesafe/pilesafed.json); unknown keys are an error\n"
                  "  --help         this text\n"
                  "  --version      the version\n\n"
                  "Logs go to stderr. Stops cleanly on SIGINT or SIGTERM.\n"

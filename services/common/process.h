@@ -3,11 +3,13 @@
 #include <memory>
 #include <string>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "core/common/input_error.h"
 #include "services/common/dds_node.h"
 #include "services/common/service_config.h"
+#include "services/common/systemd_notify.h"
 
 /// What every service process shares: its command line, logging and signal handling.
 namespace pilesafe::services {
@@ -62,7 +64,12 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
     auto running = run(config, logger);
     logger->info("{} {} running on DDS domain {} with profile {} ({})", name, Version(), config.dds.domain_id,
                  config.dds.participant_profile, config.dds.qos_file);
-    const int signal = WaitForShutdownSignal();
+    NotifyReady(fmt::format("running on DDS domain {}", config.dds.domain_id));
+    const int signal = [&] {
+      Watchdog watchdog(logger);
+      return WaitForShutdownSignal();
+    }();
+    NotifyStopping();
     logger->info("signal {} received, stopping", signal);
   } catch (const InputError& e) {
     logger->error("{}", e.what());

@@ -34,7 +34,7 @@ void CheckHealthAndLogLevel(double health_period_s, const std::string& log_level
 }  // namespace config
 
 /// A service's configuration (the schema with every key and default is
-/// idl/proto/config.proto; examples in deploy/config/). SI units.
+/// idl/proto/config.proto; the cell's in deploy/config/, installed in /etc/pilesafe). SI units.
 struct ServiceConfig {
   DdsSettings dds;
   double health_period_s = 1.0;
