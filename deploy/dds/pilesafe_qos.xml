@@ -22,7 +22,9 @@
     sensor_data  best-effort, volatile, keep-last 2           rt/pilesafe/<sensor>/points
     objects      reliable, volatile, keep-last 10             objects/detected, objects/refined,
                                                               support/graph, cell/events
-    candidates   reliable, transient-local, keep-last 1       decision/candidates
+    candidates   reliable, transient-local, keep-last 1,      decision/candidates
+                 automatic liveliness with a 3 s lease (a dead
+                 decision service is noticed within 3 s)
     latched      reliable, transient-local, keep-last 1       <sensor>/mounting (a late reader gets it)
     health       best-effort, volatile, keep-last 1           health
 -->
@@ -149,6 +151,11 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+          <announcement_period><sec>1</sec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="candidates">
@@ -158,6 +165,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>3</sec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 

@@ -12,7 +12,7 @@ endfunction()
 pilesafe_integration_test(services_test services_test.cc LINKS pilesafe::services pilesafe::support pilesafe::decide pilesafe::sim pilesafe::learn)
 pilesafe_integration_test(process_test process_test.cc LINKS pilesafe::services nlohmann_json::nlohmann_json)
 add_dependencies(process_test pilesafe pilesafed pilesafe-refiner pilesafe-support pilesafe-decision pilesafe-detector
-  pilesafe-driver-kinect pilesafe-driver-sr4000 pilesafe-driver-fotonic pilesafe-driver-sick-lms200)
+  pilesafe-driver-kinect pilesafe-driver-sr4000 pilesafe-driver-fotonic pilesafe-driver-sick-lms200 pilesafe-arm-client)
 pilesafe_integration_test(large_cloud_test large_cloud_test.cc LINKS pilesafe::services)
 pilesafe_integration_test(capture_test capture_test.cc LINKS pilesafe::capture pilesafe::io pilesafe::proto)
 pilesafe_integration_test(lms200_link_test lms200_link_test.cc LINKS pilesafe::lms200)
@@ -21,3 +21,4 @@ target_sources(lms200_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sick_lms
 pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::driver)
 pilesafe_integration_test(hostile_input_test hostile_input_test.cc LINKS pilesafe::services)
 pilesafe_integration_test(detector_service_test detector_service_test.cc LINKS pilesafe::services pilesafe::sim)
+pilesafe_integration_test(supervision_test supervision_test.cc LINKS pilesafe::services)

@@ -16,6 +16,7 @@
 
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
+#include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "pilesafe_msgs/msg/HealthPubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
@@ -23,6 +24,7 @@
 #include "services/refiner/refiner_service.h"
 #include "services/support/support_service.h"
 #include "tests/integration/dds_test_helpers.h"
+#include "tests/integration/notify_socket.h"
 
 extern char** environ;
 
@@ -163,14 +165,15 @@ TEST_F(ProcessTest, ABadConfigExitsWithCodeTwoNamingTheKey) {
 }
 
 TEST_F(ProcessTest, EveryProgramSaysItsVersion) {
-  for (const char* program :
-       {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-detector",
-        "pilesafe-driver-kinect", "pilesafe-driver-sr4000", "pilesafe-driver-fotonic", "pilesafe-driver-sick-lms200"}) {
+  for (const char* program : {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision",
+                              "pilesafe-detector", "pilesafe-driver-kinect", "pilesafe-driver-sr4000",
+                              "pilesafe-driver-fotonic", "pilesafe-driver-sick-lms200", "pilesafe-arm-client"}) {
     SCOPED_TRACE(program);
     const std::string name = program;
     const std::string binary = name.starts_with("pilesafe-driver")
                                    ? std::string(PILESAFE_BINARY_DIR) + "/drivers/" + name
-                                   : ServiceBinary(name);
+                               : name == "pilesafe-arm-client" ? std::string(PILESAFE_BINARY_DIR) + "/examples/" + name
+                                                               : ServiceBinary(name);
     Child child({binary, "--version"}, dir_ / "log.txt", dir_ / "version.txt");
     EXPECT_EQ(child.Wait(5s), std::optional<int>(services::kExitOk));
     EXPECT_EQ(Slurp(dir_ / "version.txt"), name + " " + services::Version() + "\n");
@@ -265,6 +268,101 @@ TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
   // pilesafed logged each scan's decision, and the withdrawal after each removal.
   EXPECT_NE(daemon.log().find("scan 1: 2 candidates, best \"plank\""), std::string::npos) << daemon.log();
   EXPECT_NE(daemon.log().find("the arm removed \"plank\""), std::string::npos) << daemon.log();
+}
+
+// Started by systemd (Type=notify, WatchdogSec): READY=1 once the services run, the watchdog fed,
+// STOPPING=1 on SIGTERM.
+TEST_F(ProcessTest, PilesafedTellsSystemdItIsReadyFeedsItsWatchdogAndSaysWhenItStops) {
+  const fs::path config = LoopbackConfigFile(79);
+  NotifySocket socket(dir_ / "notify");
+  setenv("NOTIFY_SOCKET", socket.path().c_str(), 1);
+  setenv("WATCHDOG_USEC", "300000", 1);  // no WATCHDOG_PID: meant for whichever process reads it
+  Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");
+  unsetenv("NOTIFY_SOCKET");
+  unsetenv("WATCHDOG_USEC");
+  const auto ready = socket.WaitFor("READY=1", 10s);
+  ASSERT_TRUE(ready) << daemon.log();
+  EXPECT_NE(ready->find("STATUS=running on DDS domain 79"), std::string::npos) << *ready;
+  EXPECT_TRUE(socket.WaitFor("WATCHDOG=1", 2s));
+  EXPECT_TRUE(socket.WaitFor("WATCHDOG=1", 2s)) << "fed again and again";
+  daemon.Signal(SIGTERM);
+  EXPECT_TRUE(socket.WaitFor("STOPPING=1", 5s));
+  EXPECT_EQ(daemon.Wait(5s), std::optional<int>(services::kExitOk));
+  EXPECT_NE(daemon.log().find("systemd watchdog: fed every 0.1 s"), std::string::npos) << daemon.log();
+}
+
+// examples/arm_client against pilesafed: it takes the first candidate of an OK ranking, reports
+// OBJECT_REMOVED for that scan, and pilesafed withdraws the ranking.
+TEST_F(ProcessTest, TheExampleArmClientRemovesTheFirstSafeCandidateAndReportsIt) {
+  constexpr int kDomain = 80;
+  const fs::path config_file = LoopbackConfigFile(kDomain);
+  Child daemon({ServiceBinary("pilesafed"), "--config", config_file.string()}, dir_ / "pilesafed.txt");
+  const auto config = LoopbackConfig(kDomain);
+  services::DdsNode cell(config.dds, "test-cell");
+  auto detected =
+      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
+  Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
+  Inbox<msg::CellEventPubSubType> events(cell, services::topics::kCellEvents, services::profiles::kObjects);
+  ASSERT_TRUE(WaitMatched([&] { return detected.matched(); })) << daemon.log();
+  ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); })) << daemon.log();
+  // The services inside pilesafed match each other a moment after they exist: a scan published
+  // before that is lost, so scans go until one is decided.
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  std::optional<msg::Candidates> ranked;
+  std::uint64_t scan = 0;
+  while (!ranked && scan < 5) {
+    detected.Publish(services::ToDetectedMsg(scene, ++scan, Clock::now()));
+    ranked = candidates.WaitFor([&](const msg::Candidates& c) { return c.scan_id() == scan; }, 3s);
+  }
+  ASSERT_TRUE(ranked) << daemon.log();
+  ASSERT_EQ(ranked->status().code(), msg::Status_Constants::OK);
+  const std::string best = ranked->ranking().front().id();
+
+  const fs::path out = dir_ / "arm.txt";
+  Child arm({std::string(PILESAFE_BINARY_DIR) + "/examples/pilesafe-arm-client", "--domain", std::to_string(kDomain),
+             "--profile", "pilesafe_loopback", "--removals", "1", "--timeout", "20", "--grasp-s", "0"},
+            dir_ / "arm_log.txt", out);
+  ASSERT_EQ(arm.Wait(30s), std::optional<int>(0)) << arm.log() << Slurp(out);
+  EXPECT_NE(Slurp(out).find(fmt::format("scan {}: grasping {}", scan, best)), std::string::npos) << Slurp(out);
+  const auto event = events.WaitFor([](const msg::CellEvent&) { return true; });
+  ASSERT_TRUE(event);
+  EXPECT_EQ(event->kind(), msg::CellEvent_Constants::OBJECT_REMOVED);
+  EXPECT_EQ(event->object_id(), best);
+  EXPECT_EQ(event->scan_id(), scan);
+  const auto withdrawn = candidates.WaitFor([&](const msg::Candidates& c) {
+    return c.scan_id() == scan && c.status().code() == msg::Status_Constants::STALE_INPUT;
+  });
+  ASSERT_TRUE(withdrawn) << daemon.log();
+  EXPECT_NE(withdrawn->status().reason().find("removed \"" + best + "\""), std::string::npos)
+      << withdrawn->status().reason();
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.Wait(5s), std::optional<int>(services::kExitOk));
+}
+
+// A killed decision service is noticed by the arm through the candidates' liveliness.
+TEST_F(ProcessTest, TheArmClientNoticesADeadDecisionServiceByTheCandidatesLiveliness) {
+  constexpr int kDomain = 81;
+  const fs::path config_file = LoopbackConfigFile(kDomain);
+  auto daemon = std::make_unique<Child>(
+      std::vector<std::string>{ServiceBinary("pilesafed"), "--config", config_file.string()}, dir_ / "pilesafed.txt");
+  const fs::path out = dir_ / "arm.txt";
+  Child arm({std::string(PILESAFE_BINARY_DIR) + "/examples/pilesafe-arm-client", "--domain", std::to_string(kDomain),
+             "--profile", "pilesafe_loopback", "--timeout", "30"},
+            dir_ / "arm_log.txt", out);
+  const auto says = [&](const std::string& text) {
+    const auto end = std::chrono::steady_clock::now() + 15s;
+    while (std::chrono::steady_clock::now() < end) {
+      if (Slurp(out).find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(50ms);
+    }
+    return false;
+  };
+  ASSERT_TRUE(says("decision service alive")) << Slurp(out) << arm.log();
+  daemon->Signal(SIGKILL);
+  ASSERT_EQ(daemon->Wait(5s), std::optional<int>(-SIGKILL));
+  EXPECT_TRUE(says("decision service lost")) << Slurp(out) << arm.log();
+  arm.Signal(SIGTERM);
+  arm.Wait(5s);
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // The ROS 2 .msg definitions in idl/pilesafe_msgs/msg must describe the same types as the IDL
-// that fastddsgen compiles: same fields, same order, same types, same constants.
+// that fastddsgen compiles: same fields, same order, same types, same constants; and the ROS 2
+// package around them (package.xml, CMakeLists.txt) must build every one of them.
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -126,6 +128,57 @@ TEST(MsgIdlTest, EveryTypeKeepsItsVersion1FieldsInOrder) {
     ++checked;
   }
   EXPECT_EQ(checked, 15);
+}
+
+// The ROS 2 package: rosidl_generate_interfaces names exactly the .msg files, and both its
+// DEPENDENCIES and package.xml's <depend>s are exactly the other packages the messages use.
+TEST(MsgIdlTest, TheRos2PackageBuildsEveryMessageWithTheDependenciesItUses) {
+  const fs::path package = kMsgDir.parent_path();
+  std::set<std::string> messages;
+  std::set<std::string> used;  // packages other than pilesafe_msgs that a field's type names
+  const std::regex type_of_field(R"(^([a-z_]+)/[A-Z]\w*)");
+  for (const auto& entry : fs::directory_iterator(kMsgDir)) {
+    if (entry.path().extension() != ".msg") continue;
+    messages.insert("msg/" + entry.path().filename().string());
+    std::istringstream lines(Slurp(entry.path()));
+    std::string line;
+    std::smatch m;
+    while (std::getline(lines, line)) {
+      if (std::regex_search(line, m, type_of_field) && m[1] != "pilesafe_msgs") used.insert(m[1]);
+    }
+  }
+  ASSERT_EQ(messages.size(), 15u);
+  EXPECT_EQ(used, (std::set<std::string>{"builtin_interfaces", "geometry_msgs", "std_msgs"}));
+
+  const std::string cmake = Slurp(package / "CMakeLists.txt");
+  const auto begin = cmake.find("rosidl_generate_interfaces(${PROJECT_NAME}");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string call = cmake.substr(begin, cmake.find(')', begin) - begin);
+  std::set<std::string> listed;
+  const std::regex quoted("\"(msg/[A-Za-z]+\\.msg)\"");
+  for (auto it = std::sregex_iterator(call.begin(), call.end(), quoted); it != std::sregex_iterator(); ++it) {
+    listed.insert((*it)[1]);
+  }
+  EXPECT_EQ(listed, messages);
+  std::set<std::string> dependencies;
+  std::istringstream words(call.substr(call.find("DEPENDENCIES") + std::string("DEPENDENCIES").size()));
+  for (std::string word; words >> word;) dependencies.insert(word);
+  EXPECT_EQ(dependencies, used);
+  for (const std::string& dependency : used) {
+    EXPECT_NE(cmake.find("find_package(" + dependency + " REQUIRED)"), std::string::npos) << dependency;
+  }
+
+  const std::string xml = Slurp(package / "package.xml");
+  EXPECT_NE(xml.find("<name>pilesafe_msgs</name>"), std::string::npos);
+  EXPECT_NE(xml.find("<member_of_group>rosidl_interface_packages</member_of_group>"), std::string::npos);
+  EXPECT_NE(xml.find("<buildtool_depend>rosidl_default_generators</buildtool_depend>"), std::string::npos);
+  EXPECT_NE(xml.find("<exec_depend>rosidl_default_runtime</exec_depend>"), std::string::npos);
+  std::set<std::string> depends;
+  const std::regex depend("<depend>([a-z_]+)</depend>");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), depend); it != std::sregex_iterator(); ++it) {
+    depends.insert((*it)[1]);
+  }
+  EXPECT_EQ(depends, used);
 }
 
 }  // namespace
