@@ -17,7 +17,7 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libxgboost-dev libsvm-dev libfreenect-dev
+  libxgboost-dev libsvm-dev libfreenect-dev libsystemd-dev systemd dpkg-dev iproute2
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
@@ -52,7 +52,7 @@ case "${1:-}" in
   demo)
     build
     pilesafe=build/release/tools/pilesafe/pilesafe
-    config=deploy/config/loopback.json  # DDS domain 42, shared memory + UDP on 127.0.0.1 only
+    config=deploy/demo/loopback.json  # DDS domain 42, shared memory + UDP on 127.0.0.1 only
     # Three piles, seeds fixed here and not chosen for their outcome; the detections are the true
     # poses with 1 cm / 1° of Gaussian noise, their covariance carried to pilesafe.
     seeds=(7 8 9)
