@@ -34,6 +34,11 @@ install(FILES deploy/dds/pilesafe_qos.xml DESTINATION ${PILESAFE_DATADIR}/dds)
 install(FILES deploy/models/support_random_forest.json DESTINATION ${PILESAFE_DATADIR}/models)
 install(DIRECTORY idl/ DESTINATION ${PILESAFE_DATADIR}/idl FILES_MATCHING PATTERN "*.idl")
 install(DIRECTORY deploy/examples/ DESTINATION ${PILESAFE_DATADIR}/examples)
+# pilesafe_msgs as a ROS 2 package, for a colcon workspace (docs/interfaces.md, "ROS 2").
+install(FILES idl/pilesafe_msgs/package.xml idl/pilesafe_msgs/CMakeLists.txt
+        DESTINATION ${PILESAFE_DATADIR}/ros2/pilesafe_msgs)
+install(DIRECTORY idl/pilesafe_msgs/msg/ DESTINATION ${PILESAFE_DATADIR}/ros2/pilesafe_msgs/msg
+        FILES_MATCHING PATTERN "*.msg")
 install(DIRECTORY examples/arm_client DESTINATION ${PILESAFE_DATADIR}/examples)
 install(DIRECTORY deploy/config/ DESTINATION ${PILESAFE_CONFDIR})
 install(FILES docs/operations.md docs/interfaces.md docs/design.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

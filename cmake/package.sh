@@ -4,7 +4,5 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 cmake/setup.sh build
-# The conffiles list must name exactly the configs installed in /etc/pilesafe.
-diff <(for f in deploy/config/*.json; do echo "/etc/pilesafe/${f##*/}"; done) deploy/debian/conffiles
 (cd build/release && cpack -G DEB >/dev/null)
 ls -l build/release/pilesafe_*.deb

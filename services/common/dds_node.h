@@ -33,7 +33,7 @@ struct DdsSettings {
   std::string participant_profile;  ///< "pilesafe_cell" or "pilesafe_loopback"
 };
 
-/// The default XML profiles shipped in deploy/dds/.
+/// The XML profiles that ship with pilesafe: DataDir()/dds/pilesafe_qos.xml (core/common/data_dir.h).
 std::string DefaultQosFile();
 
 /// Samples this process dropped because they could not be deserialized (a malformed or

@@ -27,6 +27,7 @@ for f in usr/bin/pilesafe usr/bin/pilesafed usr/bin/pilesafe-refiner usr/bin/pil
   usr/share/pilesafe/dds/pilesafe_qos.xml usr/share/pilesafe/models/support_random_forest.json \
   usr/share/pilesafe/idl/pilesafe_msgs/msg/Candidates.idl usr/share/pilesafe/examples/driver_kinect_sim.json \
   usr/share/pilesafe/examples/arm_client/main.cc usr/share/doc/pilesafe/operations.md \
+  usr/share/pilesafe/ros2/pilesafe_msgs/package.xml usr/share/pilesafe/ros2/pilesafe_msgs/msg/Candidates.msg \
   etc/pilesafe/pilesafed.json etc/pilesafe/driver_kinect.json etc/pilesafe/driver_sr4000.json \
   etc/pilesafe/driver_fotonic.json etc/pilesafe/driver_sick_lms200.json \
   lib/systemd/system/pilesafed.service lib/systemd/system/pilesafe-driver@.service \
@@ -44,6 +45,9 @@ echo "no program names the source tree"
 domains=$(cat "$root"/etc/pilesafe/*.json | grep -o '"domain_id": *[0-9]*' | sort -u | wc -l)
 profiles=$(cat "$root"/etc/pilesafe/*.json | grep -o '"participant_profile": *"[a-z_]*"' | sort -u | wc -l)
 [[ $domains == 1 && $profiles == 1 ]] || fail "the configs in /etc/pilesafe use $domains domains and $profiles profiles"
+# The package's conffiles are exactly the configs installed in /etc/pilesafe.
+diff <(cd "$root" && ls etc/pilesafe/* | sed 's|^|/|') "$source/deploy/debian/conffiles" ||
+  fail "deploy/debian/conffiles does not list the configs installed in /etc/pilesafe"
 
 # systemd-analyze verify: the units' syntax, their ExecStart programs under the root.
 for unit in pilesafed.service pilesafe-driver@kinect.service; do

@@ -157,7 +157,7 @@ Command DecideCommand() {
         args.Add({.names = "--model",
                   .target = &o->model,
                   .help = "Support classifier (pilesafe train); default for incomplete scenes: "
-                          "deploy/models/support_random_forest.json",
+                          "the shipped model, share/pilesafe/models/support_random_forest.json",
                   .check = {.existing_file = true}});
         args.Add({.names = "--p-safe-min",
                   .target = &o->p_safe_min,
