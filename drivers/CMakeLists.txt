@@ -18,8 +18,14 @@ target_link_libraries(pilesafe_depth PUBLIC Eigen3::Eigen PRIVATE fmt::fmt ${CMA
 add_library(pilesafe_driver STATIC common/sensor_driver.cc)
 add_library(pilesafe::driver ALIAS pilesafe_driver)
 pilesafe_target_defaults(pilesafe_driver)
-target_link_libraries(pilesafe_driver PUBLIC pilesafe::service_common pilesafe::sim pilesafe::depth
-                                      PRIVATE pilesafe::lms200 pilesafe::io pilesafe::proto fmt::fmt)
+target_link_libraries(pilesafe_driver PUBLIC pilesafe::service_common pilesafe::sensor pilesafe::depth
+                                      PRIVATE pilesafe::lms200 pilesafe::proto fmt::fmt)
+
+# The simulated backend ("backend": "sim"), the only part of the drivers that links the simulator.
+add_library(pilesafe_driver_sim STATIC common/sim_source.cc)
+add_library(pilesafe::driver_sim ALIAS pilesafe_driver_sim)
+pilesafe_target_defaults(pilesafe_driver_sim)
+target_link_libraries(pilesafe_driver_sim PUBLIC pilesafe::driver PRIVATE pilesafe::sim pilesafe::io fmt::fmt)
 
 add_executable(pilesafe-driver-kinect kinect/main.cc kinect/kinect_source.cc)
 target_link_libraries(pilesafe-driver-kinect PRIVATE pilesafe::driver PkgConfig::FREENECT fmt::fmt)
@@ -31,4 +37,5 @@ add_executable(pilesafe-driver-sick-lms200 sick_lms200/main.cc sick_lms200/lms20
 target_link_libraries(pilesafe-driver-sick-lms200 PRIVATE pilesafe::driver pilesafe::lms200 fmt::fmt)
 foreach(driver kinect sr4000 fotonic sick-lms200)
   pilesafe_target_defaults(pilesafe-driver-${driver})
+  target_link_libraries(pilesafe-driver-${driver} PRIVATE pilesafe::driver_sim)
 endforeach()

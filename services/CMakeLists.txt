@@ -7,7 +7,7 @@ add_library(pilesafe_service_common STATIC
 add_library(pilesafe::service_common ALIAS pilesafe_service_common)
 pilesafe_target_defaults(pilesafe_service_common)
 target_link_libraries(pilesafe_service_common
-  PUBLIC pilesafe::dds_types pilesafe::pipeline pilesafe::detect pilesafe::sim spdlog::spdlog
+  PUBLIC pilesafe::dds_types pilesafe::pipeline pilesafe::detect spdlog::spdlog
   PRIVATE pilesafe::proto pilesafe::io pilesafe::data_dir PkgConfig::SYSTEMD fmt::fmt)
 
 # The services as classes, so that pilesafed, the tests and the benchmarks run them in-process.

@@ -10,7 +10,8 @@
 #   2. pilesafe train: random forest, boosted trees and SVM per kind, 5-fold cross-validated
 #      by pile, with the learning curve; reports in WORK_DIR/train_KIND_CLASSIFIER.json.
 #   3. The default model: a random forest (100 trees, depth 8) on the pairs of all four kinds, written to
-#      deploy/models/support_random_forest.json.
+#      WORK_DIR/models/support_random_forest.json. The shipped model (deploy/models/) is never
+#      overwritten: compare the two, then copy it there by hand to ship it.
 #   4. pilesafe eval decide: 100 test piles per kind (seeds from 1000001, apart from the
 #      training seeds), each kind's three classifiers against random and highest-centroid,
 #      with Bullet's verdict; reports in WORK_DIR/eval_decide_KIND.json, plots in WORK_DIR/plots.
@@ -32,7 +33,7 @@ for kind in "${kinds[@]}"; do
   done
 done
 
-default="$here/deploy/models/support_random_forest.json"
+default="$work/models/support_random_forest.json"
 all_pairs=()
 for kind in "${kinds[@]}"; do all_pairs+=("$work/pairs/$kind.csv"); done
 [[ -f "$work/train_default.json" ]] || "$pilesafe" train --json --classifier random_forest --trees 100 --max-depth 8 --folds 0 \

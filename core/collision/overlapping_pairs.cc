@@ -1,6 +1,5 @@
 #include "core/collision/overlapping_pairs.h"
-
-#include <cassert>
+#include "core/common/demand.h"
 
 #include "core/collision/broad_phase.h"
 
@@ -8,7 +7,7 @@ namespace pilesafe {
 
 std::vector<OverlappingPair> FindOverlappingPairs(const std::vector<ConvexPolyhedron>& polyhedra,
                                                   const std::vector<bool>& is_static, double tolerance) {
-  assert(is_static.size() == polyhedra.size());
+  PILESAFE_DEMAND(is_static.size() == polyhedra.size(), "one is_static flag per polyhedron");
   std::vector<OverlappingPair> out;
   for (const auto& [a, b] : FindNearbyPairs(polyhedra)) {
     if (is_static[a] && is_static[b]) continue;

@@ -1,7 +1,7 @@
 #include "core/contact/contact.h"
+#include "core/common/demand.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <optional>
 #include <tuple>
@@ -203,7 +203,7 @@ const char* ContactTypeName(ContactType type) {
 }
 
 std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tolerance) {
-  assert(tolerance > 0.0);
+  PILESAFE_DEMAND(tolerance > 0.0, "the contact tolerance is positive");
   const Separation separation = CalcSeparation(a, b);
   if (std::abs(separation.signed_distance) > tolerance) return std::nullopt;
   const Eigen::Vector3d& n = separation.n_W;
@@ -254,7 +254,7 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
 
 std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
                                   double tolerance) {
-  assert(is_static.size() == polyhedra.size());
+  PILESAFE_DEMAND(is_static.size() == polyhedra.size(), "one is_static flag per polyhedron");
   std::vector<Contact> contacts;
   for (const auto& [i, j] : FindNearbyPairs(polyhedra, tolerance / 2.0)) {
     if (is_static[i] && is_static[j]) continue;

@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <tuple>
 
+#include "core/common/demand.h"
+
 namespace pilesafe {
 
 std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
                                           const std::vector<double>& centroid_heights,
                                           const std::vector<bool>& is_static, const std::vector<std::string>& ids) {
+  PILESAFE_DEMAND(centroid_heights.size() == would_move.size() && is_static.size() == would_move.size() &&
+                      ids.size() == would_move.size(),
+                  "would_move, centroid_heights, is_static and ids have one entry per object");
   std::vector<RankedObject> ranking;
   for (size_t x = 0; x < would_move.size(); ++x) {
     if (is_static[x]) continue;

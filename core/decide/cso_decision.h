@@ -32,7 +32,8 @@ struct Decision {
 /// `ids`): cost |would_move|, p_safe 1 or 0; ties go to the higher centroid
 /// (`centroid_heights`, metres), then to the smaller id. Static objects (`is_static`) are
 /// not ranked.
-/// @pre would_move, centroid_heights, is_static and ids have one entry per object.
+/// @pre would_move, centroid_heights, is_static and ids have one entry per object (checked:
+/// ContractViolation, core/common/demand.h).
 std::vector<RankedObject> RankByWouldMove(const std::vector<std::vector<int>>& would_move,
                                           const std::vector<double>& centroid_heights,
                                           const std::vector<bool>& is_static, const std::vector<std::string>& ids);

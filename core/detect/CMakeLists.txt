@@ -1,4 +1,4 @@
 pilesafe_module(detect
   SOURCES detector.cc
-  PUBLIC_LINKS pilesafe::scene
+  PUBLIC_LINKS pilesafe::scene pilesafe::sensor
   PRIVATE_LINKS pilesafe::geometry fmt::fmt)

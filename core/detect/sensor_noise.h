@@ -1,7 +1,7 @@
 #pragma once
 
 #include "core/detect/detector.h"
-#include "core/sim/range_sensor.h"
+#include "core/sensor/sensor_model.h"
 
 namespace pilesafe {
 

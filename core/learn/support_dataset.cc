@@ -6,29 +6,11 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
+#include "core/scene/container.h"
 #include "core/sim/detection.h"
 #include "core/support/support_analyzer.h"
 
 namespace pilesafe {
-
-std::vector<Eigen::Vector3f> ScanPointsInWorld(const std::vector<Eigen::Vector3f>& points_S, const Pose& X_WS) {
-  const Eigen::Isometry3f X = X_WS.ToIsometry().cast<float>();
-  std::vector<Eigen::Vector3f> out;
-  out.reserve(points_S.size());
-  for (const auto& p : points_S) out.push_back(p.allFinite() ? Eigen::Vector3f(X * p) : p);
-  return out;
-}
-
-double FloorHeight(const Scene& scene) {
-  for (const auto& o : scene.objects) {
-    if (!o.is_static || o.id != "floor") continue;
-    double top = -std::numeric_limits<double>::infinity();
-    const std::vector<ConvexPolyhedron> floor = BuildPolyhedra({o}, "floor");
-    for (const auto& v : floor.front().vertices()) top = std::max(top, v.z());
-    return top;
-  }
-  return 0.0;
-}
 
 std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, const Pose& X_WS,
                                   const PairDatasetOptions& options, std::uint64_t seed) {

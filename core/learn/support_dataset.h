@@ -13,12 +13,6 @@
 
 namespace pilesafe {
 
-/// The world-frame points of a scan taken from X_WS (NaN where no return).
-std::vector<Eigen::Vector3f> ScanPointsInWorld(const std::vector<Eigen::Vector3f>& points_S, const Pose& X_WS);
-
-/// The top of the static object named "floor", or 0 when the scene has none (metres).
-double FloorHeight(const Scene& scene);
-
 /// How training pairs are drawn from a pile.
 struct PairDatasetOptions {
   int detected = 5;  ///< m: objects per simulated incomplete detection (thesis: 5)

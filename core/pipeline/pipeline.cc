@@ -13,7 +13,7 @@
 #include "core/common/parallel_for.h"
 #include "core/decide/icso_decision.h"
 #include "core/learn/icso_decider.h"
-#include "core/learn/support_dataset.h"
+#include "core/scene/container.h"
 #include "core/support/support_analyzer.h"
 
 namespace pilesafe {

@@ -1,4 +1,4 @@
 pilesafe_module(sim
-  SOURCES container.cc removal_oracle.cc pile_generator.cc pose_noise.cc simulated_cell.cc range_sensor.cc detection.cc
-  PUBLIC_LINKS pilesafe::scene pilesafe::physics
+  SOURCES removal_oracle.cc pile_generator.cc pose_noise.cc simulated_cell.cc range_sensor.cc detection.cc
+  PUBLIC_LINKS pilesafe::scene pilesafe::sensor pilesafe::physics
   PRIVATE_LINKS pilesafe::collision PkgConfig::BULLET fmt::fmt)

@@ -12,7 +12,7 @@
 
 #include "core/collision/overlapping_pairs.h"
 #include "core/common/input_error.h"
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 #include "core/sim/removal_oracle.h"
 
 namespace pilesafe {

@@ -98,37 +98,11 @@ constexpr double kEdgeJump = 0.05;       // metres between neighbours on two obj
 
 }  // namespace
 
-RangeSensor SensorByName(std::string_view name) {
-  using M = RangeSensor::Model;
-  if (name == "kinect") {
-    return {"kinect", 640, 480, 57 * kDeg, 43 * kDeg, false, 0.4, 3.5, 30, M::kStructuredLight, 0.0, 0.0, false};
-  }
-  if (name == "sr4000") {
-    return {"sr4000", 176, 144, 43 * kDeg, 34 * kDeg, false, 0.1, 5.0, 35, M::kTimeOfFlight, 0.01, 0.0, true};
-  }
-  if (name == "fotonic") {
-    return {"fotonic", 160, 120, 70 * kDeg, 50 * kDeg, false, 0.1, 7.0, 25, M::kTimeOfFlight, 0.01, 0.0, true};
-  }
-  if (name == "sick_lms200") {
-    return {"sick_lms200", 181, 850, 180 * kDeg, 45 * kDeg, true, 0.1, 8.0, 0.1, M::kLaser, 0.005, 0.015, true};
-  }
-  throw InputError(fmt::format("unknown sensor \"{}\": expected kinect, sr4000, fotonic or sick_lms200", name));
-}
-
 double SurfaceReflectivity(std::string_view surface) {
   if (surface == "carton") return 0.7;
   if (surface == "metal") return 0.5;
   if (surface == "rubber") return 0.05;
   return 0.6;
-}
-
-Pose DefaultSensorPose() {
-  Pose X_WS;
-  X_WS.p_WB = Eigen::Vector3d(1.5, 0.0, 1.6);
-  // Yaw 180° (look towards −x), then pitch 20° down about the sensor's own y axis.
-  X_WS.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) *
-              Eigen::Quaterniond(Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitY()));
-  return X_WS;
 }
 
 int RangeScan::returns() const {

@@ -1,7 +1,7 @@
 #include "core/support/support_analyzer.h"
+#include "core/common/demand.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -28,8 +28,8 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
       is_static_(std::move(is_static)),
       options_(options),
       masses_(std::move(masses)) {
-  assert(is_static_.size() == polyhedra_.size());
-  assert(masses_.empty() || masses_.size() == polyhedra_.size());
+  PILESAFE_DEMAND(is_static_.size() == polyhedra_.size(), "one is_static flag per polyhedron");
+  PILESAFE_DEMAND(masses_.empty() || masses_.size() == polyhedra_.size(), "no masses, or one per polyhedron");
   if (masses_.empty()) {
     for (const auto& body : polyhedra_) masses_.push_back(body.volume());
   }

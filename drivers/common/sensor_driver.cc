@@ -11,9 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
-#include "core/io/scene_io.h"
 #include "drivers/sick_lms200/lms2xx_protocol.h"
-#include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "proto/config.pb.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
@@ -131,78 +129,6 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
 
 namespace {
 
-/// The simulated sensor: ray-casts the scene file, or the simulated cell's latest true scene,
-/// at `rate_hz`; a frame that could not be taken on time (the ray cast took longer than a
-/// period) is dropped.
-class SimSource final : public FrameSource {
- public:
-  SimSource(services::DdsNode& node, const DriverConfig& config, const RangeSensor& sensor)
-      : sensor_(sensor),
-        X_WS_(config.X_WS),
-        seed_(config.seed),
-        period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(1.0 / config.rate_hz))),
-        next_(std::chrono::steady_clock::now()) {
-    if (!config.cell) {
-      scene_ = std::make_shared<const Scene>(ReadSceneFile(config.scene));
-      return;
-    }
-    truth_ = node.Subscribe<pilesafe_msgs::msg::DetectedObjectsPubSubType>(
-        services::topics::kCellTruth, services::profiles::kLatched, [this](pilesafe_msgs::msg::DetectedObjects&& m) {
-          // A scene that cannot be ray-cast (unknown shape kind, zero edge, NaN pose) is
-          // refused by name; the driver goes on with the last good one.
-          std::shared_ptr<const Scene> scene;
-          try {
-            Scene truth = services::SceneFromDetected(m);
-            ValidateScene(truth, "cell truth (" + services::ScanName(m.scan_id()) + ")");
-            BuildPolyhedra(truth.objects, "cell truth");
-            scene = std::make_shared<const Scene>(std::move(truth));
-          } catch (const InputError& e) {
-            spdlog::warn("{}: refused, keeping the last good scene", services::EscapeForLog(e.what()));
-            return;
-          }
-          std::lock_guard lock(mutex_);
-          scene_ = std::move(scene);
-        });
-  }
-
-  std::optional<Frame> Next(std::chrono::milliseconds timeout) override {
-    const auto now = std::chrono::steady_clock::now();
-    std::shared_ptr<const Scene> scene;
-    {
-      std::lock_guard lock(mutex_);
-      scene = scene_;
-    }
-    if (scene == nullptr) {  // the cell has not said what it holds yet: nothing is late
-      std::this_thread::sleep_for(timeout);
-      next_ = std::chrono::steady_clock::now();
-      return std::nullopt;
-    }
-    if (now < next_) {
-      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(next_ - now, timeout));
-      if (std::chrono::steady_clock::now() < next_) return std::nullopt;
-    }
-    const auto stamp = std::chrono::system_clock::now();
-    const RangeScan scan = SimulateScan(*scene, sensor_, X_WS_, seed_ + frame_++);
-    next_ += period_;
-    for (const auto late = std::chrono::steady_clock::now(); next_ + period_ <= late; next_ += period_) ++dropped_;
-    return Frame{scan.width, scan.height, scan.points_S, scan.intensity, stamp};
-  }
-  std::uint64_t dropped() const override { return dropped_; }
-  std::string description() const override { return truth_ ? "sim, live cell" : "sim"; }
-
- private:
-  RangeSensor sensor_;
-  Pose X_WS_;
-  std::uint64_t seed_;
-  std::chrono::steady_clock::duration period_;
-  std::chrono::steady_clock::time_point next_;
-  std::uint64_t frame_ = 0, dropped_ = 0;
-  std::mutex mutex_;
-  std::shared_ptr<const Scene> scene_;
-  std::unique_ptr<services::Subscription> truth_;  // last: stops delivering before the rest goes
-};
-
 /// Sleeps `seconds`, waking within 50 ms of a stop request.
 void SleepFor(std::stop_token stop, double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -216,7 +142,8 @@ void SleepFor(std::stop_token stop, double seconds) {
 }  // namespace
 
 SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, RangeSensor sensor,
-                           const DeviceOpener& open_device, std::shared_ptr<spdlog::logger> logger)
+                           const DeviceOpener& open_device, std::shared_ptr<spdlog::logger> logger,
+                           const SimOpener& open_sim)
     : config_(config),
       sensor_(std::move(sensor)),
       logger_(std::move(logger)),
@@ -226,7 +153,8 @@ SensorDriver::SensorDriver(services::DdsNode& node, const DriverConfig& config, 
       mounting_(node.CreateWriter<geometry_msgs::msg::PoseStampedPubSubType>(services::topics::Mounting(sensor_.name),
                                                                              services::profiles::kLatched)) {
   if (config.backend == "sim") {
-    open_ = [this, &node] { return std::make_unique<SimSource>(node, config_, sensor_); };
+    if (!open_sim) throw InputError(fmt::format("{}: this driver has no simulated backend", sensor_.name));
+    open_ = [this, &node, open_sim] { return open_sim(node, config_, sensor_); };
   } else {
     open_ = [this, open_device] { return open_device(config_, sensor_); };
   }
@@ -320,7 +248,7 @@ void SensorDriver::Run(std::stop_token stop) {
 }
 
 int DriverMain(int argc, char** argv, const std::string& sensor_name, const DeviceOpener& open_device,
-               const std::string& device_help) {
+               const std::string& device_help, const SimOpener& open_sim) {
   const std::string name = "pilesafe-driver-" + sensor_name;
   const RangeSensor sensor = SensorByName(sensor_name == "sick-lms200" ? "sick_lms200" : sensor_name);
   struct Running {
@@ -337,7 +265,7 @@ int DriverMain(int argc, char** argv, const std::string& sensor_name, const Devi
       [&](const DriverConfig& config, std::shared_ptr<spdlog::logger> logger) {
         auto running = std::make_unique<Running>();
         running->node = std::make_unique<services::DdsNode>(config.dds, name);
-        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, open_device, logger);
+        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, open_device, logger, open_sim);
         return running;
       });
 }

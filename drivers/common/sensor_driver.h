@@ -11,7 +11,7 @@
 #include <spdlog/logger.h>
 
 #include "core/geometry/pose.h"
-#include "core/sim/range_sensor.h"
+#include "core/sensor/sensor_model.h"
 #include "drivers/common/frame_source.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
@@ -75,21 +75,24 @@ DriverConfig LoadDriverConfig(const std::string& path, const RangeSensor& sensor
 /// Opens a sensor's device backend. @throws DeviceError when the device is absent or refuses,
 /// InputError when the config cannot work with it.
 using DeviceOpener = std::function<std::unique_ptr<FrameSource>(const DriverConfig&, const RangeSensor&)>;
+/// Opens the simulated backend (drivers/common/sim_source.h, OpenSimSource).
+using SimOpener =
+    std::function<std::unique_ptr<FrameSource>(services::DdsNode&, const DriverConfig&, const RangeSensor&)>;
 
 /// Publishes the sensor's clouds on rt/pilesafe/<name>/points (ROS 2 PointCloud2, organised,
 /// x, y, z, intensity, in the sensor frame `frame_id`), its mounting pose on
 /// rt/pilesafe/<name>/mounting (latched), and its health (achieved rate, dropped frames,
-/// device state) on rt/pilesafe/health as driver/<name>. The `sim` backend ray-casts the
-/// configured scene (core/sim), or with `cell` the latest true scene of the simulated cell
-/// (rt/pilesafe/cell/truth), at `rate_hz`; the `device` backend takes the device's frames
-/// as they come. A device that fails while running is reported DEGRADED in health and
-/// reopened after 0.5 s, 1 s, 2 s, … up to `retry_max_s`. Destroy it before `node`.
+/// device state) on rt/pilesafe/health as driver/<name>. The `sim` backend is `open_sim`
+/// (OpenSimSource), the `device` backend `open_device`, whose frames are taken as they come. A device that fails while
+/// running is reported DEGRADED in health and reopened after 0.5 s, 1 s, 2 s, … up to `retry_max_s`. Destroy it before
+/// `node`.
 class SensorDriver {
  public:
-  /// @throws InputError for a backend or scene that cannot be used; DeviceError when the
-  /// device cannot be opened at start-up (fail fast: nothing is retried then).
+  /// @throws InputError for a backend or scene that cannot be used (the sim backend without
+  /// `open_sim` included); DeviceError when the device cannot be opened at start-up (fail fast:
+  /// nothing is retried then).
   SensorDriver(services::DdsNode& node, const DriverConfig& config, RangeSensor sensor, const DeviceOpener& open_device,
-               std::shared_ptr<spdlog::logger> logger);
+               std::shared_ptr<spdlog::logger> logger, const SimOpener& open_sim = nullptr);
   ~SensorDriver();
   SensorDriver(const SensorDriver&) = delete;
   SensorDriver& operator=(const SensorDriver&) = delete;
@@ -123,6 +126,6 @@ class SensorDriver {
 /// services (0 stopped by a signal, 1 runtime failure such as an absent device, 2 bad command
 /// line or config). `device_help` says what the device backend needs.
 int DriverMain(int argc, char** argv, const std::string& sensor_name, const DeviceOpener& open_device,
-               const std::string& device_help);
+               const std::string& device_help, const SimOpener& open_sim);
 
 }  // namespace pilesafe::drivers

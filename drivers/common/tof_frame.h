@@ -11,7 +11,7 @@
 namespace pilesafe::drivers {
 
 /// A camera with full fields of view `h_fov` × `v_fov` (radians) and its principal point at
-/// the image centre, as the simulated sensors are (core/sim/range_sensor.h).
+/// the image centre, as the sensor models are (core/sensor/sensor_model.h).
 PinholeIntrinsics IntrinsicsFromFieldOfView(int width, int height, double h_fov, double v_fov);
 
 /// A time-of-flight frame in SI, row-major from the top left. `distance_m` is radial (along

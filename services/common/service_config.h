@@ -7,7 +7,7 @@
 
 #include "core/detect/detector.h"
 #include "core/pipeline/pipeline.h"
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 #include "services/common/dds_node.h"
 
 namespace google::protobuf {

@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include "core/common/input_error.h"
-#include "core/learn/support_dataset.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sensor/sensor_model.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
 

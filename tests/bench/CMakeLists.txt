@@ -22,7 +22,7 @@ target_compile_definitions(support_bench PRIVATE PILESAFE_TEST_DATA_DIR="${PROJE
 
 add_executable(driver_bench driver_bench.cc)
 pilesafe_target_defaults(driver_bench)
-target_link_libraries(driver_bench PRIVATE pilesafe::driver pilesafe::sim pilesafe::io fmt::fmt benchmark::benchmark)
+target_link_libraries(driver_bench PRIVATE pilesafe::driver_sim pilesafe::sim pilesafe::io fmt::fmt benchmark::benchmark)
 
 add_executable(refine_bench refine_bench.cc)
 pilesafe_target_defaults(refine_bench)

@@ -17,7 +17,9 @@
 
 #include "core/io/scene_io.h"
 #include "core/sim/pile_generator.h"
+#include "core/sim/range_sensor.h"
 #include "drivers/common/sensor_driver.h"
+#include "drivers/common/sim_source.h"
 #include "services/common/convert.h"
 #include "services/common/process.h"
 #include "services/common/service_config.h"
@@ -88,8 +90,8 @@ void BM_KinectDriverToSubscriber(benchmark::State& state) {
           latencies_ms.push_back(ms);
         });
     services::DdsNode node(config.dds, "bench-driver");
-    auto driver =
-        std::make_unique<drivers::SensorDriver>(node, config, kinect, fixed, services::MakeLogger("bench", "warn"));
+    auto driver = std::make_unique<drivers::SensorDriver>(
+        node, config, kinect, fixed, services::MakeLogger("bench", "warn"), drivers::OpenSimSource);
     std::this_thread::sleep_for(1s);  // discovery and the first frames
     {
       std::lock_guard lock(mutex);

@@ -18,7 +18,7 @@ pilesafe_integration_test(capture_test capture_test.cc LINKS pilesafe::capture p
 pilesafe_integration_test(lms200_link_test lms200_link_test.cc LINKS pilesafe::lms200)
 pilesafe_integration_test(lms200_driver_test lms200_driver_test.cc LINKS pilesafe::driver pilesafe::lms200)
 target_sources(lms200_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sick_lms200/lms200_source.cc)
-pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::driver)
+pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::driver_sim)
 pilesafe_integration_test(hostile_input_test hostile_input_test.cc LINKS pilesafe::services)
 pilesafe_integration_test(detector_service_test detector_service_test.cc LINKS pilesafe::services pilesafe::sim)
 pilesafe_integration_test(supervision_test supervision_test.cc LINKS pilesafe::services)

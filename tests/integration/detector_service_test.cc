@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 #include "core/sim/range_sensor.h"
 #include "services/common/point_cloud.h"
 #include "tests/integration/dds_test_helpers.h"

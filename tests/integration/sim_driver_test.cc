@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "drivers/common/sensor_driver.h"
+#include "drivers/common/sim_source.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "services/common/convert.h"
 #include "services/common/point_cloud.h"
@@ -36,7 +37,7 @@ TEST(SimDriverTest, FollowsTheLiveCellsTrueScene) {
   test::Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(cell, services::topics::Points("sr4000"),
                                                               services::profiles::kSensorData);
   services::DdsNode node(config.dds, "test-driver");
-  SensorDriver driver(node, config, SensorByName("sr4000"), none, services::MakeLogger("sim", "warn"));
+  SensorDriver driver(node, config, SensorByName("sr4000"), none, services::MakeLogger("sim", "warn"), OpenSimSource);
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(driver.frames(), 0u) << "nothing to look at before the cell says what it holds";
 

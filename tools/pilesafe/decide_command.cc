@@ -12,6 +12,7 @@
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
 #include "core/pipeline/pipeline.h"
+#include "core/scene/container.h"
 #include "tools/pilesafe/commands.h"
 #include "tools/pilesafe/loaded_scene.h"
 

@@ -19,7 +19,8 @@
 #include "core/detect/sensor_noise.h"
 #include "core/io/pcd_io.h"
 #include "core/io/scene_io.h"
-#include "core/sim/container.h"
+#include "core/metrics/metrics.h"
+#include "core/scene/container.h"
 #include "core/sim/pile_generator.h"
 #include "core/sim/range_sensor.h"
 #include "tools/pilesafe/commands.h"
@@ -170,12 +171,6 @@ ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult&
   return score;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 int RunEvalDetect(const EvalDetectOptions& o) {
   DetectorSettings settings;
   settings.catalogue = ReadCatalogue(o.catalogue_path);
@@ -255,9 +250,9 @@ int RunEvalDetect(const EvalDetectOptions& o) {
                                   {"success_rate", ratio(successes, visible)},
                                   {"recall", ratio(found, visible)},
                                   {"precision", ratio(true_detections, detections)},
-                                  {"median_translation_m", Median(translation)},
-                                  {"median_rotation_deg", Median(rotation) / kDeg},
-                                  {"median_ms", Median(times)}};
+                                  {"median_translation_m", metrics::Median(translation)},
+                                  {"median_rotation_deg", metrics::Median(rotation) / kDeg},
+                                  {"median_ms", metrics::Median(times)}};
     fmt::print("{:<12} {:<9} {:>5.1f} {:>7} {:>8.2f} {:>7.2f} {:>9.2f} {:>8.2f} {:>8.2f} {:>8.0f}\n", sensor, kind,
                distance, visible, row["success_rate"].get<double>(), row["recall"].get<double>(),
                row["precision"].get<double>(), 100 * row["median_translation_m"].get<double>(),

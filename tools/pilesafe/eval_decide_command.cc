@@ -16,6 +16,8 @@
 #include "core/common/input_error.h"
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
+#include "core/metrics/metrics.h"
+#include "core/scene/container.h"
 #include "core/sim/detection.h"
 #include "core/sim/range_sensor.h"
 #include "core/sim/removal_oracle.h"
@@ -38,11 +40,6 @@ struct MakerScore {
   double mse() const { return decisions ? squared_error / decisions : 0.0; }
   double average_entropy() const { return pairs.total() ? entropy / pairs.total() : 0.0; }
 };
-
-double Entropy(double p) {
-  p = std::clamp(p, 1e-12, 1.0 - 1e-12);
-  return -(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p));
-}
 
 // One test pile's ground truth and everyone's choice.
 struct PileOutcome {
@@ -148,7 +145,7 @@ int RunEvalDecide(const EvalDecideOptions& options) {
               for (int b = 0; b < m; ++b)
                 if (a != b) {
                   score.Add(decision.probabilities(a, b), supports[a][b]);
-                  entropy += Entropy(decision.probabilities(a, b));
+                  entropy += metrics::BinaryEntropy(decision.probabilities(a, b));
                 }
             out.pairs.push_back(score);
             out.entropy.push_back(entropy);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/input_error.h"
+#include "core/metrics/metrics.h"
 #include "core/sim/pile_generator.h"
 #include "core/sim/removal_oracle.h"
 #include "tools/pilesafe/commands.h"
@@ -115,12 +116,6 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
   return out;
 }
 
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<size_t>(p * values.size()))];
-}
-
 // Per (objects, kind, σ, policy): the counts over its piles.
 nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
   std::map<std::string, std::vector<nlohmann::ordered_json>> cells;
@@ -165,8 +160,8 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
                     {"unexplained_objects", unexplained},
                     {"first_scan_bullet_moves", bullet_moves},
                     {"first_scan_moved_called_resting", called_resting},
-                    {"decision_ms_p50", Percentile(latencies, 0.5)},
-                    {"decision_ms_p99", Percentile(latencies, 0.99)},
+                    {"decision_ms_p50", metrics::Percentile(latencies, 0.5)},
+                    {"decision_ms_p99", metrics::Percentile(latencies, 0.99)},
                     {"fewest_samples", k_min}});
   }
   return rows;

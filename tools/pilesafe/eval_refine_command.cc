@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/collision/overlapping_pairs.h"
+#include "core/metrics/metrics.h"
 #include "core/refine/refiner.h"
 #include "core/sim/pile_generator.h"
 #include "core/sim/pose_noise.h"
@@ -19,16 +20,6 @@
 
 namespace pilesafe::cli {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-double Mean(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
 
 // One refinement of one pile, for the plots against initial overlaps.
 struct PileRun {
@@ -166,31 +157,32 @@ int RunEvalRefine(const EvalRefineOptions& options) {
         successes += r.success;
         times.push_back(r.time_ms);
         nodes.push_back(r.nodes);
-        // Pose error reduction, translations only (thesis Eqs. 4.3–4.5), against truth.
-        double initial = 0.0, refined = 0.0;
+        // Pose error reduction against truth (thesis Eqs. 4.3–4.5).
+        std::vector<Eigen::Vector3d> detected, refined, truth;
         for (size_t i = 0; i < scene.objects.size(); ++i) {
           if (pile.is_static[i]) continue;
-          const Eigen::Vector3d& truth = scene.truth[i].pose.p_WB;
-          initial += (scene.objects[i].pose.p_WB - truth).norm();
-          refined += (scene.objects[i].pose.p_WB + r.translations_W[i] - truth).norm();
+          detected.push_back(scene.objects[i].pose.p_WB);
+          refined.push_back(scene.objects[i].pose.p_WB + r.translations_W[i]);
+          truth.push_back(scene.truth[i].pose.p_WB);
         }
-        const double reduction = initial > 0 ? (initial - refined) / initial : 0.0;
-        if (initial > 0) per.push_back(reduction);
-        runs.push_back({n, algo, pile.overlaps, reduction, r.time_ms, r.success});
+        const std::optional<double> reduction = metrics::PoseErrorReduction(detected, refined, truth);
+        if (reduction) per.push_back(*reduction);
+        runs.push_back({n, algo, pile.overlaps, reduction.value_or(0.0), r.time_ms, r.success});
       }
       const double rate = piles.empty() ? 0.0 : static_cast<double>(successes) / piles.size();
       rows.push_back({{"objects", n},
                       {"algorithm", algo},
                       {"piles", piles.size()},
                       {"success_rate", rate},
-                      {"mean_ms", Mean(times)},
-                      {"median_ms", Median(times)},
-                      {"median_nodes", Median(nodes)},
-                      {"mean_per", Mean(per)},
-                      {"mean_initial_overlaps", Mean(overlaps)}});
+                      {"mean_ms", metrics::Mean(times)},
+                      {"median_ms", metrics::Median(times)},
+                      {"median_nodes", metrics::Median(nodes)},
+                      {"mean_per", metrics::Mean(per)},
+                      {"mean_initial_overlaps", metrics::Mean(overlaps)}});
       if (!options.json) {
         fmt::print("{:>4} {:<6} {:>5} {:>7.1f}% {:>10.1f} {:>10.1f} {:>8.0f} {:>8.3f} {:>9.1f}\n", n, algo,
-                   piles.size(), 100 * rate, Mean(times), Median(times), Median(nodes), Mean(per), Mean(overlaps));
+                   piles.size(), 100 * rate, metrics::Mean(times), metrics::Median(times), metrics::Median(nodes),
+                   metrics::Mean(per), metrics::Mean(overlaps));
         std::fflush(stdout);
       }
     }

@@ -105,7 +105,7 @@ int RunTrain(const TrainOptions& options) {
                                    {"max_train", max_train}};
   if (options.folds >= 2) {
     const BinaryScore cv = CrossValidate(data, training, options.folds, max_train);
-    report["cross_validation"] = cv.Json();
+    report["cross_validation"] = ScoreJson(cv);
     report["cross_validation"]["folds"] = options.folds;
   }
   if (options.learning_curve) {

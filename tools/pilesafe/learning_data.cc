@@ -111,28 +111,14 @@ ScannedPile GenerateScannedPile(const std::string& kind, int objects, std::uint6
   return out;
 }
 
-void BinaryScore::Add(double probability, bool truth) {
-  const bool predicted = probability >= 0.5;
-  (predicted ? (truth ? tp : fp) : (truth ? fn : tn))++;
-}
-void BinaryScore::Add(const BinaryScore& o) {
-  tp += o.tp;
-  fp += o.fp;
-  tn += o.tn;
-  fn += o.fn;
-}
-double BinaryScore::success() const { return total() ? double(tp + tn) / total() : 0.0; }
-double BinaryScore::tpr() const { return tp + fn ? double(tp) / (tp + fn) : 0.0; }
-double BinaryScore::fpr() const { return fp + tn ? double(fp) / (fp + tn) : 0.0; }
-double BinaryScore::ber() const { return 0.5 * ((1.0 - tpr()) + fpr()); }
-nlohmann::ordered_json BinaryScore::Json() const {
-  return {{"pairs", total()},
-          {"positives", tp + fn},
-          {"success", success()},
-          {"ber", ber()},
-          {"tpr", tpr()},
-          {"fpr", fpr()},
-          {"confusion", {{"tp", tp}, {"fp", fp}, {"tn", tn}, {"fn", fn}}}};
+nlohmann::ordered_json ScoreJson(const BinaryScore& s) {
+  return {{"pairs", s.total()},
+          {"positives", s.tp + s.fn},
+          {"success", s.success()},
+          {"ber", s.ber()},
+          {"tpr", s.tpr()},
+          {"fpr", s.fpr()},
+          {"confusion", {{"tp", s.tp}, {"fp", s.fp}, {"tn", s.tn}, {"fn", s.fn}}}};
 }
 
 int FoldOf(std::uint64_t pile_seed, int folds) {

@@ -10,6 +10,7 @@
 #include "core/learn/pair_features.h"
 #include "core/learn/support_classifier.h"
 #include "core/learn/support_dataset.h"
+#include "core/metrics/metrics.h"
 
 namespace pilesafe::cli {
 
@@ -42,17 +43,9 @@ struct ScannedPile {
 ScannedPile GenerateScannedPile(const std::string& kind, int objects, std::uint64_t seed);
 
 /// Confusion counts at the 0.5 threshold, and the thesis' measures.
-struct BinaryScore {
-  long tp = 0, fp = 0, tn = 0, fn = 0;
-  void Add(double probability, bool truth);
-  void Add(const BinaryScore& other);
-  long total() const { return tp + fp + tn + fn; }
-  double success() const;  ///< (TP + TN) / all
-  double tpr() const;      ///< TP / (TP + FN)
-  double fpr() const;      ///< FP / (FP + TN)
-  double ber() const;      ///< balanced error rate, thesis Eq. 5.30: (FN/(TP+FN) + FP/(FP+TN)) / 2
-  nlohmann::ordered_json Json() const;
-};
+using metrics::BinaryScore;
+/// A score as the reports write it: pairs, positives, success, BER, TPR, FPR and the confusion.
+nlohmann::ordered_json ScoreJson(const BinaryScore& score);
 
 /// At most `max` of `pairs` (all when max ≤ 0), drawn at random with `seed`.
 std::vector<LabelledPair> Subsample(std::vector<LabelledPair> pairs, int max, std::uint64_t seed);

@@ -7,7 +7,7 @@
 #include "core/learn/icso_decider.h"
 #include "core/learn/support_dataset.h"
 #include "core/pipeline/pipeline.h"
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 #include "tools/pilesafe/commands.h"
 #include "tools/pilesafe/unload_loop.h"
 

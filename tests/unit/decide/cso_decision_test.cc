@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/demand.h"
 #include "core/io/scene_io.h"
 
 namespace pilesafe {
@@ -58,6 +59,17 @@ struct Analysed {
 };
 
 using Ids = std::vector<std::string>;
+
+// Preconditions hold in the release build too: mismatched lists throw, naming the rule.
+TEST(CsoDecisionTest, RankingListsOfDifferentLengthsBreakTheContract) {
+  try {
+    RankByWouldMove({{}, {0}}, {0.1, 0.2}, {false}, {"a", "b"});
+    FAIL() << "no ContractViolation";
+  } catch (const ContractViolation& e) {
+    EXPECT_NE(std::string(e.what()).find("one entry per object"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("core/decide/cso_decision.cc:"), std::string::npos) << e.what();
+  }
+}
 
 TEST(CsoDecisionTest, StackOfThree) {
   const Analysed s("stack_of_three.json");

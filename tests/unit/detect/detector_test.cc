@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/input_error.h"
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 #include "core/sim/range_sensor.h"
 
 namespace pilesafe {

@@ -1,4 +1,5 @@
 #include "core/learn/support_dataset.h"
+#include "core/scene/container.h"
 
 #include <algorithm>
 #include <set>

@@ -8,7 +8,7 @@
 #include "core/common/input_error.h"
 #include "core/contact/contact.h"
 #include "core/io/scene_io.h"
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 
 namespace pilesafe {
 namespace {

@@ -1,6 +1,8 @@
-#include "core/sim/container.h"
+#include "core/scene/container.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pilesafe {
 
@@ -15,8 +17,10 @@ std::vector<SceneObject> Container::Walls() {
     o.surface = "metal";
     return o;
   };
+  SceneObject floor = wall("floor", {L + t, W + 2 * t, t}, {-(L + t) / 2, 0, -t / 2});
+  floor.object_class = "floor";
   return {
-      wall("floor", {L + t, W + 2 * t, t}, {-(L + t) / 2, 0, -t / 2}),
+      floor,
       wall("ceiling", {L + t, W + 2 * t, t}, {-(L + t) / 2, 0, H + t / 2}),
       wall("left", {L + t, t, H}, {-(L + t) / 2, W / 2 + t / 2, H / 2}),
       wall("right", {L + t, t, H}, {-(L + t) / 2, -W / 2 - t / 2, H / 2}),
@@ -28,6 +32,17 @@ std::vector<SceneObject> Container::Walls() {
 bool Container::Contains(const Eigen::Vector3d& p, double slack) {
   return p.x() >= -kLength - slack && p.x() <= slack && std::abs(p.y()) <= kWidth / 2 + slack && p.z() >= -slack &&
          p.z() <= kHeight + slack;
+}
+
+double FloorHeight(const Scene& scene) {
+  for (const auto& o : scene.objects) {
+    if (!o.is_static || ObjectClass(o) != "floor") continue;
+    double top = -std::numeric_limits<double>::infinity();
+    const std::vector<ConvexPolyhedron> floor = BuildPolyhedra({o}, "floor");
+    for (const auto& v : floor.front().vertices()) top = std::max(top, v.z());
+    return top;
+  }
+  return 0.0;
 }
 
 }  // namespace pilesafe

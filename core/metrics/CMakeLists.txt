@@ -1,0 +1,3 @@
+pilesafe_module(metrics
+  SOURCES metrics.cc
+  PUBLIC_LINKS Eigen3::Eigen)
