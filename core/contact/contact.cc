@@ -69,36 +69,42 @@ std::vector<Point2> Feature(const std::vector<Point2>& points) {
   return {hull[i0], hull[i1]};
 }
 
-// Sutherland–Hodgman: `subject` clipped by the convex, counter-clockwise `clip`.
+// Sutherland–Hodgman: `subject` clipped by the convex, counter-clockwise `clip`, with the
+// slack of Inside: two faces that share an edge meet along it however their coordinates round.
 std::vector<Point2> ClipPolygon(std::vector<Point2> subject, const std::vector<Point2>& clip) {
   for (size_t i = 0; i < clip.size() && !subject.empty(); ++i) {
     const Point2& p = clip[i];
     const Point2& q = clip[(i + 1) % clip.size()];
-    const auto side = [&](const Point2& x) { return Cross(p, q, x); };
+    const double slack = kPlanarEpsilon * (q - p).norm();
     std::vector<Point2> out;
     for (size_t j = 0; j < subject.size(); ++j) {
       const Point2& s = subject[j];
       const Point2& e = subject[(j + 1) % subject.size()];
-      const double ds = side(s), de = side(e);
-      if (ds >= 0) out.push_back(s);
-      if ((ds >= 0) != (de >= 0)) out.push_back(s + (e - s) * (ds / (ds - de)));
+      const double ds = Cross(p, q, s), de = Cross(p, q, e);
+      const bool s_in = ds >= -slack, e_in = de >= -slack;
+      if (s_in) out.push_back(s);
+      if (s_in != e_in) out.push_back(s + (e - s) * std::clamp(ds / (ds - de), 0.0, 1.0));
     }
     subject = std::move(out);
   }
   return subject;
 }
 
-// The part of segment [s, e] inside the convex, counter-clockwise `polygon` (Cyrus–Beck).
+// The part of segment [s, e] inside the convex, counter-clockwise `polygon` (Cyrus–Beck),
+// with the slack of Inside: a segment along an edge of the polygon, as two edges side by side
+// give, lies inside however the last bit of its coordinates rounds.
 std::vector<Point2> ClipSegment(const Point2& s, const Point2& e, const std::vector<Point2>& polygon) {
   double t0 = 0.0, t1 = 1.0;
   for (size_t i = 0; i < polygon.size(); ++i) {
     const Point2& p = polygon[i];
     const Point2& q = polygon[(i + 1) % polygon.size()];
-    // Inside is Cross(p, q, x) ≥ 0, linear in t along the segment.
+    // Inside is Cross(p, q, x) ≥ −kPlanarEpsilon·|pq|; Cross is linear in t along the segment.
+    const double slack = kPlanarEpsilon * (q - p).norm();
     const double c0 = Cross(p, q, s), c1 = Cross(p, q, e);
-    if (c0 < 0 && c1 < 0) return {};
-    if (c0 < 0) t0 = std::max(t0, c0 / (c0 - c1));
-    if (c1 < 0) t1 = std::min(t1, c0 / (c0 - c1));
+    const bool s_in = c0 >= -slack, e_in = c1 >= -slack;
+    if (!s_in && !e_in) return {};
+    if (!s_in) t0 = std::max(t0, c0 / (c0 - c1));
+    if (!e_in) t1 = std::min(t1, c0 / (c0 - c1));
     if (t0 > t1) return {};
   }
   return {s + (e - s) * t0, s + (e - s) * t1};

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <numeric>
+#include <type_traits>
 
 #include <LinearMath/btConvexHullComputer.h>
 #include <fmt/format.h>
@@ -182,20 +184,51 @@ ConvexPolyhedron ConvexPolyhedron::FromPoints(const std::vector<Eigen::Vector3d>
   return polyhedron;
 }
 
+namespace {
+
+// A box, cylinder or barrel as a key: its kind and dimensions, bit for bit.
+std::vector<double> ShapeKey(const Shape& shape) {
+  if (const auto* box = std::get_if<Box>(&shape)) return {0, box->size.x(), box->size.y(), box->size.z()};
+  if (const auto* c = std::get_if<Cylinder>(&shape)) return {1, c->radius, c->height, double(c->segments)};
+  const auto& b = std::get<Barrel>(shape);
+  return {2, b.end_radius, b.mid_radius, b.height, double(b.segments)};
+}
+
+}  // namespace
+
 ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_WB) {
   ValidateShape(shape);
-  const Eigen::Isometry3d X = X_WB.ToIsometry();
-  std::vector<Eigen::Vector3d> points_W;
-  for (const auto& p_B : ShapePoints(shape)) points_W.push_back(X * p_B);
-
-  ConvexPolyhedron polyhedron;
-  const int n = RingSize(shape);
-  if (n == 0) {
+  if (RingSize(shape) == 0) {
+    const Eigen::Isometry3d X = X_WB.ToIsometry();
+    std::vector<Eigen::Vector3d> points_W;
+    for (const auto& p_B : ShapePoints(shape)) points_W.push_back(X * p_B);
+    ConvexPolyhedron polyhedron;
     polyhedron.BuildFromHull(points_W);
     return polyhedron;
   }
+  // The shape at the origin, built once: merging coplanar faces is most of the cost.
+  static std::mutex mutex;
+  static std::map<std::vector<double>, ConvexPolyhedron> cache;
+  const std::vector<double> key = ShapeKey(shape);
+  {
+    std::lock_guard lock(mutex);
+    if (const auto it = cache.find(key); it != cache.end()) return it->second.Transformed(X_WB.ToIsometry());
+  }
+  const ConvexPolyhedron local = AtOrigin(shape);
+  {
+    std::lock_guard lock(mutex);
+    if (cache.size() >= 512) cache.clear();
+    cache.emplace(key, local);
+  }
+  return local.Transformed(X_WB.ToIsometry());
+}
+
+ConvexPolyhedron ConvexPolyhedron::AtOrigin(const Shape& shape) {
+  const std::vector<Eigen::Vector3d> points = ShapePoints(shape);
+  ConvexPolyhedron polyhedron;
+  const int n = RingSize(shape);
   // Rings stacked from the top down: caps, and a quad between each ring and the next.
-  const int rings = static_cast<int>(points_W.size()) / n;
+  const int rings = static_cast<int>(points.size()) / n;
   std::vector<std::vector<int>> loops(2);
   for (int k = 0; k < n; ++k) {
     loops[0].push_back(k);
@@ -207,18 +240,48 @@ ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_W
       loops.push_back({i * n + k, (i + 1) * n + k, (i + 1) * n + next, i * n + next});
     }
   }
-  polyhedron.BuildFromLoops(points_W, loops);
-  polyhedron.p_WB_ = X_WB.p_WB;
-  const Eigen::Matrix3d R_WB = X.linear();
+  polyhedron.BuildFromLoops(points, loops);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   if (const auto* box = std::get_if<Box>(&shape)) {
-    polyhedron.support_ = internal::BoxSupport{R_WB, box->size / 2.0};
+    polyhedron.support_ = internal::BoxSupport{I, box->size / 2.0};
   } else if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
-    polyhedron.support_ = MakeRingSupport(R_WB, cylinder->segments, cylinder->radius, 0.0, cylinder->height / 2.0);
+    polyhedron.support_ = MakeRingSupport(I, cylinder->segments, cylinder->radius, 0.0, cylinder->height / 2.0);
   } else if (const auto* barrel = std::get_if<Barrel>(&shape)) {
     polyhedron.support_ =
-        MakeRingSupport(R_WB, barrel->segments, barrel->end_radius, barrel->mid_radius, barrel->height / 2.0);
+        MakeRingSupport(I, barrel->segments, barrel->end_radius, barrel->mid_radius, barrel->height / 2.0);
   }
   return polyhedron;
+}
+
+ConvexPolyhedron ConvexPolyhedron::Transformed(const Eigen::Isometry3d& X) const {
+  const Eigen::Matrix3d R = X.linear();
+  const Eigen::Vector3d& t = X.translation();
+  ConvexPolyhedron out = *this;
+  for (auto& v : out.vertices_W_) v = X * v;
+  for (auto& face : out.faces_) {
+    face.n_W = R * face.n_W;
+    face.offset += face.n_W.dot(t);
+  }
+  for (auto& n : out.unique_normals_W_) n = R * n;
+  for (auto& family : out.edge_families_) {
+    family.u_W = R * family.u_W;
+    for (auto& arc : family.arcs) {
+      arc.g1_W = R * arc.g1_W;
+      arc.g2_W = R * arc.g2_W;
+    }
+  }
+  out.centroid_W_ = X * centroid_W_;
+  out.p_WB_ = X * p_WB_;
+  out.bounding_box_W_.setEmpty();
+  for (const auto& v : out.vertices_W_) out.bounding_box_W_.extend(v);
+  std::visit(
+      [&R](auto& support) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(support)>, internal::VertexSupport>) {
+          support.R_WB = R * support.R_WB;
+        }
+      },
+      out.support_);
+  return out;
 }
 
 void ConvexPolyhedron::BuildFromHull(const std::vector<Eigen::Vector3d>& points_W) {

@@ -112,7 +112,9 @@ class ConvexPolyhedron {
   /// @throws InputError when the points span no volume (fewer than 4 points not in a plane).
   static ConvexPolyhedron FromPoints(const std::vector<Eigen::Vector3d>& points_W);
 
-  /// `shape` placed at X_WB. Boxes, cylinders and barrels keep a closed-form projection.
+  /// `shape` placed at X_WB. Boxes, cylinders and barrels keep a closed-form projection; they
+  /// are built once per shape at the origin (a cache of the last 512 shapes, shared by the
+  /// threads of the process) and moved into place. Thread-safe.
   /// @throws InputError when ValidateShape(shape) fails or the hull is degenerate.
   static ConvexPolyhedron FromShape(const Shape& shape, const Pose& X_WB);
 
@@ -131,8 +133,15 @@ class ConvexPolyhedron {
   /// Moves the polyhedron by t_W; normals and directions are unchanged.
   void Translate(const Eigen::Vector3d& t_W);
 
+  /// The polyhedron moved rigidly by X (a rotation then a translation, both in the world
+  /// frame): the same faces, edges and families, their vectors turned. FromShape(shape, X_WB)
+  /// is the shape built once at the origin, then Transformed(X_WB).
+  ConvexPolyhedron Transformed(const Eigen::Isometry3d& X) const;
+
  private:
   ConvexPolyhedron() = default;
+  /// A box, cylinder or barrel at the origin of its own frame.
+  static ConvexPolyhedron AtOrigin(const Shape& shape);
   void BuildFromHull(const std::vector<Eigen::Vector3d>& points_W);
   // Builds from face loops (counter-clockwise seen from outside) over `points_W`, merging
   // coplanar faces, and validates the result. @throws InputError.

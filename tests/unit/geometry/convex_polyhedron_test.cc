@@ -168,5 +168,54 @@ TEST(ConvexPolyhedronTest, TranslateMovesEverything) {
   }
 }
 
+// FromShape builds each shape once at the origin and moves it: moving a placed polyhedron
+// again is the shape placed at the composed pose, feature for feature.
+TEST(ConvexPolyhedronTest, TransformedIsTheShapeBuiltAtTheComposedPose) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  for (const Shape& shape :
+       std::vector<Shape>{Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36}, Barrel{0.2, 0.3, 0.9, 9}}) {
+    SCOPED_TRACE(ShapeKindName(shape));
+    const Pose A = RandomPose(rng), B = RandomPose(rng);
+    const Eigen::Isometry3d X_B = B.ToIsometry();
+    const auto moved = ConvexPolyhedron::FromShape(shape, A).Transformed(X_B);
+    Pose BA;
+    BA.q_WB = B.q_WB * A.q_WB;
+    BA.p_WB = X_B * A.p_WB;
+    const auto built = ConvexPolyhedron::FromShape(shape, BA);
+    ExpectWellFormed(moved);
+    ASSERT_EQ(moved.vertices().size(), built.vertices().size());
+    ASSERT_EQ(moved.faces().size(), built.faces().size());
+    ASSERT_EQ(moved.edge_families().size(), built.edge_families().size());
+    for (size_t v = 0; v < moved.vertices().size(); ++v) {
+      EXPECT_TRUE(VectorsNear(moved.vertices()[v], built.vertices()[v], 1e-12));
+    }
+    for (size_t f = 0; f < moved.faces().size(); ++f) {
+      EXPECT_TRUE(VectorsNear(moved.faces()[f].n_W, built.faces()[f].n_W, 1e-12));
+      EXPECT_NEAR(moved.faces()[f].offset, built.faces()[f].offset, 1e-12);
+    }
+    for (size_t e = 0; e < moved.edge_families().size(); ++e) {
+      EXPECT_TRUE(VectorsNear(moved.edge_families()[e].u_W, built.edge_families()[e].u_W, 1e-12));
+    }
+    EXPECT_TRUE(VectorsNear(moved.centroid(), built.centroid(), 1e-12));
+    EXPECT_NEAR(moved.volume(), built.volume(), 1e-12);
+    EXPECT_TRUE(VectorsNear(moved.bounding_box().max(), built.bounding_box().max(), 1e-12));
+    for (int trial = 0; trial < 50; ++trial) {
+      const Eigen::Vector3d axis(g(rng), g(rng), g(rng));
+      EXPECT_NEAR(moved.Project(axis).max, built.Project(axis).max, 1e-12);
+      EXPECT_NEAR(moved.Project(axis).min, built.Project(axis).min, 1e-12);
+    }
+  }
+}
+
+TEST(ConvexPolyhedronTest, ShapesThatDifferInOneDimensionAreNotConfused) {
+  const double a = ConvexPolyhedron::FromShape(Box{{0.5, 0.4, 0.3}}, Pose{}).volume();
+  const double b = ConvexPolyhedron::FromShape(Box{{0.5, 0.4, 0.3000001}}, Pose{}).volume();
+  EXPECT_NEAR(a, 0.06, 1e-15);
+  EXPECT_NEAR(b, 0.5 * 0.4 * 0.3000001, 1e-15);
+  EXPECT_EQ(ConvexPolyhedron::FromShape(Cylinder{0.3, 0.7, 36}, Pose{}).vertices().size(), 72u);
+  EXPECT_EQ(ConvexPolyhedron::FromShape(Cylinder{0.3, 0.7, 12}, Pose{}).vertices().size(), 24u);
+}
+
 }  // namespace
 }  // namespace pilesafe
