@@ -17,15 +17,10 @@ import sys
 
 source = pathlib.Path(sys.argv[1]).resolve()
 binary = pathlib.Path(sys.argv[2]).resolve()
-programs = {
-    "pilesafe": binary / "tools/pilesafe/pilesafe",
-    "pilesafed": binary / "services/pilesafed",
-    "pilesafe-arm-client": binary / "examples/pilesafe-arm-client",
-}
-for service in ("refiner", "support", "decision", "detector"):
-    programs[f"pilesafe-{service}"] = binary / f"services/pilesafe-{service}"
-for driver in ("kinect", "sr4000", "fotonic", "sick-lms200"):
-    programs[f"pilesafe-driver-{driver}"] = binary / f"drivers/pilesafe-driver-{driver}"
+sys.path.insert(0, str(source / "tools"))
+import cli_reference  # noqa: E402  (tools/cli_reference.py)
+
+programs = {"pilesafe": binary / "tools/pilesafe/pilesafe", **dict(cli_reference.programs(binary))}
 
 documents = [source / "README.md"] + sorted((source / "docs").rglob("*.md"))
 problems = []
@@ -40,15 +35,7 @@ def help_of(words):
     return helps[key]
 
 
-def subcommands(text):
-    """Names listed under "Subcommands:" in a CLI11 help text."""
-    names, listing = set(), False
-    for line in text.splitlines():
-        if line.startswith("Subcommands:"):
-            listing = True
-        elif listing and re.match(r"^  [a-z]", line):
-            names.add(line.split()[0])
-    return names
+subcommands = cli_reference.subcommands
 
 
 def check_command(words, where):
@@ -101,12 +88,11 @@ for document in documents:
         for words in commands_in(snippet):
             check_command(words, name)
 
-reference = subprocess.run([sys.executable, str(source / "tools/cli_reference.py"), str(binary)],
-                           capture_output=True, text=True)
-if reference.returncode != 0:
-    problems.append(f"tools/cli_reference.py failed: {reference.stderr.strip()}")
-elif (source / "docs/cli.md").read_text().rstrip() != reference.stdout.rstrip():
-    problems.append("docs/cli.md is stale: tools/cli_reference.py build/release > docs/cli.md")
+try:
+    if (source / "docs/cli.md").read_text().rstrip() != cli_reference.reference(binary):
+        problems.append("docs/cli.md is stale: tools/cli_reference.py build/release > docs/cli.md")
+except subprocess.CalledProcessError as e:
+    problems.append(f"tools/cli_reference.py: {e}")
 
 for problem in problems:
     print(problem)
