@@ -17,7 +17,7 @@ import sys
 
 source = pathlib.Path(sys.argv[1]).resolve()
 binary = pathlib.Path(sys.argv[2]).resolve()
-sys.path.insert(0, str(source / "tools"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tools"))
 import cli_reference  # noqa: E402  (tools/cli_reference.py)
 
 programs = {"pilesafe": binary / "tools/pilesafe/pilesafe", **dict(cli_reference.programs(binary))}
