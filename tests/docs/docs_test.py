@@ -88,8 +88,11 @@ for document in documents:
         for words in commands_in(snippet):
             check_command(words, name)
 
+cli_md = source / "docs/cli.md"
 try:
-    if (source / "docs/cli.md").read_text().rstrip() != cli_reference.reference(binary):
+    if not cli_md.exists():
+        problems.append("docs/cli.md is missing: tools/cli_reference.py build/release > docs/cli.md")
+    elif cli_md.read_text().rstrip() != cli_reference.reference(binary):
         problems.append("docs/cli.md is stale: tools/cli_reference.py build/release > docs/cli.md")
 except subprocess.CalledProcessError as e:
     problems.append(f"tools/cli_reference.py: {e}")
