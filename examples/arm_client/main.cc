@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   int removals = 0;
   double timeout_s = 0;
   double grasp_s = 0.5;
+  int event_readers = 1;
   app.add_option("--domain", domain, "DDS domain of the cell")->capture_default_str()->check(CLI::Range(0, 230));
   app.add_option("--qos-file", qos_file, "Fast DDS XML profiles (default: pilesafe's, share/pilesafe/dds)");
   app.add_option("--profile", profile, "Participant profile")->capture_default_str();
@@ -100,6 +101,11 @@ int main(int argc, char** argv) {
   app.add_option("--grasp-s", grasp_s, "How long the pretended grasp takes, seconds")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--event-readers", event_readers,
+                 "Act only once this many readers of rt/pilesafe/cell/events have matched (the decision service, "
+                 "and a recorder if one runs): an event written before its readers match is lost")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.set_version_flag("--version", std::string("pilesafe-arm-client ") + pilesafe::kVersion);
   CLI11_PARSE(app, argc, argv);
 
@@ -166,6 +172,19 @@ int main(int argc, char** argv) {
                   StatusName(status), ranking->status().reason().c_str());
       std::fflush(stdout);
       continue;
+    }
+    // The cell events topic is volatile: an event written before the decision service's reader
+    // has matched this writer never reaches it, and the ranking would not be withdrawn.
+    PublicationMatchedStatus matched;
+    while (events->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK &&
+           matched.current_count < event_readers && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (matched.current_count < event_readers) {
+      std::fprintf(stderr, "only %d of %d cell event readers matched within %.1f s\n", matched.current_count,
+                   event_readers, timeout_s);
+      exit_code = 1;
+      break;
     }
     const msg::Candidate& first = ranking->ranking().front();
     const auto& p = first.pose().pose().position();

@@ -320,7 +320,8 @@ TEST_F(ProcessTest, TheExampleArmClientRemovesTheFirstSafeCandidateAndReportsIt)
 
   const fs::path out = dir_ / "arm.txt";
   Child arm({std::string(PILESAFE_BINARY_DIR) + "/examples/pilesafe-arm-client", "--domain", std::to_string(kDomain),
-             "--profile", "pilesafe_loopback", "--removals", "1", "--timeout", "20", "--grasp-s", "0"},
+             "--profile", "pilesafe_loopback", "--removals", "1", "--timeout", "20", "--grasp-s", "0",
+             "--event-readers", "2"},  // pilesafed and this test
             dir_ / "arm_log.txt", out);
   ASSERT_EQ(arm.Wait(30s), std::optional<int>(0)) << arm.log() << Slurp(out);
   EXPECT_NE(Slurp(out).find(fmt::format("scan {}: grasping {}", scan, best)), std::string::npos) << Slurp(out);
