@@ -1,7 +1,7 @@
 #include "core/collision/overlapping_pairs.h"
-#include "core/common/demand.h"
 
 #include "core/collision/broad_phase.h"
+#include "core/common/demand.h"
 
 namespace pilesafe {
 

@@ -1,5 +1,4 @@
 #include "core/contact/contact.h"
-#include "core/common/demand.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +7,7 @@
 
 #include "core/collision/broad_phase.h"
 #include "core/collision/sat.h"
+#include "core/common/demand.h"
 
 namespace pilesafe {
 namespace {

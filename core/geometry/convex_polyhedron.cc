@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <numeric>
@@ -206,21 +207,23 @@ ConvexPolyhedron ConvexPolyhedron::FromShape(const Shape& shape, const Pose& X_W
     polyhedron.BuildFromHull(points_W);
     return polyhedron;
   }
-  // The shape at the origin, built once: merging coplanar faces is most of the cost.
+  // The shape at the origin, built once: merging coplanar faces is most of the cost. The lock
+  // covers the lookup only; threads move their copies into place in parallel.
   static std::mutex mutex;
-  static std::map<std::vector<double>, ConvexPolyhedron> cache;
+  static std::map<std::vector<double>, std::shared_ptr<const ConvexPolyhedron>> cache;
   const std::vector<double> key = ShapeKey(shape);
+  std::shared_ptr<const ConvexPolyhedron> local;
   {
     std::lock_guard lock(mutex);
-    if (const auto it = cache.find(key); it != cache.end()) return it->second.Transformed(X_WB.ToIsometry());
+    if (const auto it = cache.find(key); it != cache.end()) local = it->second;
   }
-  const ConvexPolyhedron local = AtOrigin(shape);
-  {
+  if (!local) {
+    local = std::make_shared<const ConvexPolyhedron>(AtOrigin(shape));
     std::lock_guard lock(mutex);
     if (cache.size() >= 512) cache.clear();
     cache.emplace(key, local);
   }
-  return local.Transformed(X_WB.ToIsometry());
+  return local->Transformed(X_WB.ToIsometry());
 }
 
 ConvexPolyhedron ConvexPolyhedron::AtOrigin(const Shape& shape) {

@@ -1,8 +1,6 @@
 #include "core/scene/container.h"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace pilesafe {
 
@@ -36,11 +34,7 @@ bool Container::Contains(const Eigen::Vector3d& p, double slack) {
 
 double FloorHeight(const Scene& scene) {
   for (const auto& o : scene.objects) {
-    if (!o.is_static || ObjectClass(o) != "floor") continue;
-    double top = -std::numeric_limits<double>::infinity();
-    const std::vector<ConvexPolyhedron> floor = BuildPolyhedra({o}, "floor");
-    for (const auto& v : floor.front().vertices()) top = std::max(top, v.z());
-    return top;
+    if (o.is_static && ObjectClass(o) == "floor") return BuildPolyhedra({o}, "floor").front().bounding_box().max().z();
   }
   return 0.0;
 }

@@ -1,5 +1,4 @@
 #include "core/support/support_analyzer.h"
-#include "core/common/demand.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/collision/overlapping_pairs.h"
+#include "core/common/demand.h"
 #include "core/common/parallel_for.h"
 #include "core/support/act.h"
 

@@ -5,7 +5,7 @@
 - Every `pilesafe ...` command line the docs show (in code spans and code blocks) names
   subcommands that exist, and options that the subcommand's --help lists; the same for the
   service, driver and example programs.
-- No path of a particular machine (/work/, /home/, /root/).
+- No path of a particular machine: the checkout's own absolute path, or a home folder.
 - docs/cli.md is what tools/cli_reference.py prints now.
 
     docs_test.py SOURCE_DIR BINARY_DIR
@@ -80,7 +80,7 @@ for document in documents:
             continue
         if not (document.parent / target.split("#")[0]).exists():
             problems.append(f"{name}: the link {target} leads nowhere")
-    for path in re.findall(r"(?<![\w.])/(?:work|home|root)/[^\s`)]*", text):
+    for path in re.findall(rf"(?<![\w.])(?:{re.escape(str(source))}|/home|/root)/[^\s`)]*", text):
         problems.append(f"{name}: names a machine path {path}")
     blocks = re.findall(r"```[a-z]*\n(.*?)```", text, re.S)
     spans = re.findall(r"`([^`\n]+)`", re.sub(r"```.*?```", "", text, flags=re.S))
