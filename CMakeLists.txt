@@ -23,7 +23,7 @@ add_subdirectory(drivers)
 add_subdirectory(tools)
 add_subdirectory(examples)
 
-if(PILESAFE_BUILD_TESTS OR PILESAFE_BUILD_BENCH)
+if(PILESAFE_BUILD_TESTS OR PILESAFE_BUILD_BENCH OR PILESAFE_FUZZ)
   enable_testing()
   add_subdirectory(tests)
 endif()

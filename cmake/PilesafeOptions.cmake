@@ -24,6 +24,29 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/pilesafe_version.h.in ${PROJECT_BINAR
 # No path of the source tree in the programs: __FILE__ (assertions, logs) is relative to it.
 add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
 
+# Sanitizers (docs/testing.md, "Sanitizers"), for every target of the build: "address"
+# (AddressSanitizer with LeakSanitizer, and UndefinedBehaviorSanitizer; any report fails) or
+# "thread" (ThreadSanitizer). PILESAFE_FUZZ builds the libFuzzer targets of tests/fuzz with
+# clang, every target instrumented for coverage under "address".
+set(PILESAFE_SANITIZE "" CACHE STRING "Sanitizers for every target: address, thread or empty")
+option(PILESAFE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies PILESAFE_SANITIZE=address)" OFF)
+if(PILESAFE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PILESAFE_FUZZ needs clang (libFuzzer): configure with the fuzz preset")
+  endif()
+  set(PILESAFE_SANITIZE address CACHE STRING "" FORCE)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(PILESAFE_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(PILESAFE_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT PILESAFE_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "PILESAFE_SANITIZE is \"${PILESAFE_SANITIZE}\": address, thread or empty")
+endif()
+
 # pilesafe_target_defaults(<target>): warnings and the include roots for our own sources and
 # the generated version header.
 function(pilesafe_target_defaults target)

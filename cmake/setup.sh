@@ -6,13 +6,14 @@
 #   cmake/setup.sh deps    install missing Debian packages only
 #   cmake/setup.sh build   deps + configure + build
 #   cmake/setup.sh demo    build + the main job
-#   cmake/setup.sh test    build + the whole test suite, the format check included (what CI runs)
+#   cmake/setup.sh test    build + the whole test suite, the format check included, then every
+#                          fuzz target for 10 s (the fuzz preset: clang, ASan + UBSan); what CI runs
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Only what the build uses, each with --no-install-recommends.
 PACKAGES=(
-  cmake ninja-build g++ ccache pkg-config git clang-format
+  cmake ninja-build g++ ccache pkg-config git clang-format clang libclang-rt-14-dev
   libeigen3-dev libfcl-dev libfmt-dev libnlopt-cxx-dev
   libprotobuf-dev protobuf-compiler
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
@@ -22,7 +23,7 @@ PACKAGES=(
 )
 
 log() { printf '[setup] %s\n' "$*" >&2; }
-usage() { sed -n '2,9p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 install_deps() {
   local missing=()
@@ -87,6 +88,7 @@ case "${1:-}" in
   test)
     build
     ctest --preset release
+    tools/fuzz.sh --time 10 --jobs 2  # smoke runs (docs/testing.md, "Fuzzing")
     ;;
   -h | --help) usage ;;
   *)

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -35,6 +37,10 @@ struct PcdLayout {
   std::uint64_t data_offset = 0;
 };
 
+// The keys of a PCD v0.7 header.
+const std::set<std::string> kHeaderKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                           "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
 // The header's layout, or InputError naming what is wrong. Sizes are bounded one by one
 // before they are multiplied (in 64 bits).
 PcdLayout CheckPcdHeader(std::istream& in, std::uint64_t file_size, const std::string& file) {
@@ -48,10 +54,20 @@ PcdLayout CheckPcdHeader(std::istream& in, std::uint64_t file_size, const std::s
   while (std::getline(in, line)) {
     if (static_cast<std::uint64_t>(in.tellg()) > kMaxHeaderBytes) return fail("no DATA line in the first 64 KiB");
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    // PCL splits header lines on spaces and tabs alone and knows its keys by their first
+    // letters: only lines that both readers take the same way pass.
+    if (std::any_of(line.begin(), line.end(), [](char c) { return c != '\t' && (c < 0x20 || c > 0x7e); })) {
+      return fail("a header line holds a control character or a byte outside ASCII");
+    }
+    if (!line.empty() && (std::isspace(static_cast<unsigned char>(line.front())) ||
+                          std::isspace(static_cast<unsigned char>(line.back())))) {
+      return fail("a header line starts or ends with a space");
+    }
     std::istringstream words(line);
     std::string key, word;
     words >> key;
+    if (key.empty() || key[0] == '#') continue;
+    if (!kHeaderKeys.contains(key)) return fail(fmt::format("unknown header line {}", key.substr(0, 40)));
     std::vector<std::string> values;
     while (words >> word) values.push_back(word);
     if (keys.contains(key)) return fail(fmt::format("header line {} appears twice", key));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -90,7 +91,9 @@ Pose ToPose(const proto::Object& object, const Context& context) {
   if (std::abs(norm - 1.0) > kUnitQuaternionSlack) {
     context.Fail("pose.orientation", fmt::format("is not a unit quaternion (norm {})", norm));
   }
-  pose.q_WB.normalize();
+  // A quaternion already unit to rounding is kept as it is, so that a scene written and read
+  // back is equal to the one written (normalising again can move its last bits).
+  if (std::abs(norm - 1.0) > 4 * std::numeric_limits<double>::epsilon()) pose.q_WB.normalize();
   return pose;
 }
 

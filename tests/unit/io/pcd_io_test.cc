@@ -159,6 +159,14 @@ TEST(PcdIoTest, HostileHeadersAreRefusedBeforePclReadsThem) {
   ExpectRefused(path, "SIZE 3 is not 1, 2, 4 or 8");
   WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nDATA lzma\n");
   ExpectRefused(path, "DATA \"lzma\"");
+  // Lines PCL reads by their first letters or splits on spaces and tabs alone: a DATA line
+  // run into other words makes PCL throw std::out_of_range (found by tests/fuzz/pcd).
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nDATACOLUMNS x\nDATA ascii\n1 2 3\n");
+  ExpectRefused(path, "unknown header line DATACOLUMNS");
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nDATA\vascii\n1 2 3\n");
+  ExpectRefused(path, "control character");
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1 \nDATA ascii\n1 2 3\n");
+  ExpectRefused(path, "starts or ends with a space");
   // A sound ASCII file still reads.
   WriteFile(path, fields + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   EXPECT_EQ(ReadPcdFile(path).points.size(), 2u);
