@@ -31,6 +31,8 @@ install(TARGETS pilesafe pilesafed pilesafe-refiner pilesafe-support pilesafe-de
                 pilesafe-arm-client
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES deploy/dds/pilesafe_qos.xml DESTINATION ${PILESAFE_DATADIR}/dds)
+install(FILES deploy/dds/security/governance.xml DESTINATION ${PILESAFE_DATADIR}/dds/security)
+install(PROGRAMS deploy/dds/security/make_identities.sh DESTINATION ${PILESAFE_DATADIR}/dds/security)
 install(FILES deploy/models/support_random_forest.json DESTINATION ${PILESAFE_DATADIR}/models)
 install(DIRECTORY idl/ DESTINATION ${PILESAFE_DATADIR}/idl FILES_MATCHING PATTERN "*.idl")
 install(DIRECTORY deploy/examples/ DESTINATION ${PILESAFE_DATADIR}/examples)

@@ -18,7 +18,7 @@ PACKAGES=(
   libprotobuf-dev protobuf-compiler
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libxgboost-dev libsvm-dev libfreenect-dev libsystemd-dev systemd dpkg-dev iproute2 python3
+  libxgboost-dev libsvm-dev libfreenect-dev libsystemd-dev systemd dpkg-dev iproute2 python3 openssl
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

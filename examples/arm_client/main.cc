@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   std::uint32_t domain = 0;
   std::string qos_file;
   std::string profile = "pilesafe_cell";
+  std::string security_dir;
   int removals = 0;
   double timeout_s = 0;
   double grasp_s = 0.5;
@@ -92,6 +94,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain of the cell")->capture_default_str()->check(CLI::Range(0, 230));
   app.add_option("--qos-file", qos_file, "Fast DDS XML profiles (default: pilesafe's, share/pilesafe/dds)");
   app.add_option("--profile", profile, "Participant profile")->capture_default_str();
+  app.add_option("--security", security_dir,
+                 "Join with DDS Security as identity \"arm\": the folder of ca.pem, arm.pem, arm_key.pem, "
+                 "governance.p7s and permissions_arm.p7s (deploy/dds/security/make_identities.sh)");
   app.add_option("--removals", removals, "Stop after this many removals (0: run until SIGINT)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -120,9 +125,31 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot load the DDS profiles %s\n", qos_file.c_str());
     return 2;
   }
-  DomainParticipant* participant = factory->create_participant_with_profile(domain, profile);
+  DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    std::fprintf(stderr, "no participant profile %s in %s\n", profile.c_str(), qos_file.c_str());
+    return 2;
+  }
+  if (!security_dir.empty()) {
+    // The builtin plugins: PKI-DH authentication, access control, AES-GCM-GMAC cryptography.
+    const auto file = [&](const std::string& name) {
+      return "file://" + std::filesystem::absolute(std::filesystem::path(security_dir) / name).string();
+    };
+    auto& properties = qos.properties().properties();
+    properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file("arm.pem"));
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file("arm_key.pem"));
+    properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file("permissions_arm.p7s"));
+    properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
+  DomainParticipant* participant = factory->create_participant(domain, qos);
   if (participant == nullptr) {
-    std::fprintf(stderr, "cannot join DDS domain %u with profile %s\n", domain, profile.c_str());
+    std::fprintf(stderr, "cannot join DDS domain %u with profile %s%s\n", domain, profile.c_str(),
+                 security_dir.empty() ? "" : " and the DDS Security files of --security");
     return 1;
   }
   TypeSupport candidates_type(new msg::CandidatesPubSubType());

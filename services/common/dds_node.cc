@@ -1,6 +1,7 @@
 #include "services/common/dds_node.h"
 
 #include <atomic>
+#include <filesystem>
 #include <mutex>
 #include <set>
 
@@ -23,6 +24,18 @@ std::uint64_t MalformedSamples() { return malformed_samples.load(); }
 std::uint64_t ListenerFailures() { return listener_failures.load(); }
 void internal::CountMalformedSample() { malformed_samples.fetch_add(1); }
 void internal::CountListenerFailure() { listener_failures.fetch_add(1); }
+
+SecurityFiles::SecurityFiles(const DdsSettings::Security& security) {
+  const std::filesystem::path dir = security.dir;
+  const std::string& id = security.identity;
+  identity_ca = (dir / "ca.pem").string();
+  certificate = (dir / (id + ".pem")).string();
+  private_key = (dir / (id + "_key.pem")).string();
+  permissions_ca =
+      std::filesystem::exists(dir / "permissions_ca.pem") ? (dir / "permissions_ca.pem").string() : identity_ca;
+  governance = (dir / "governance.p7s").string();
+  permissions = (dir / ("permissions_" + id + ".p7s")).string();
+}
 
 std::string topics::Points(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/points"; }
 std::string topics::Mounting(const std::string& sensor) { return "rt/pilesafe/" + sensor + "/mounting"; }
@@ -64,10 +77,29 @@ DdsNode::DdsNode(const DdsSettings& settings, const std::string& name) {
     throw DdsError("no participant profile \"" + settings.participant_profile + "\" in " + settings.qos_file);
   }
   qos.name(name);
+  if (settings.security) {
+    const SecurityFiles files(*settings.security);
+    const auto uri = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+    auto& properties = qos.properties().properties();
+    properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.identity_ca));
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.certificate));
+    properties.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(files.private_key));
+    properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(files.permissions_ca));
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(files.governance));
+    properties.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions));
+    properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
   participant_ = factory->create_participant(settings.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot join DDS domain " + std::to_string(settings.domain_id) + " with profile \"" +
-                   settings.participant_profile + "\"");
+                   settings.participant_profile + "\"" +
+                   (settings.security
+                        ? " as secured identity \"" + settings.security->identity + "\" of " + settings.security->dir +
+                              " (its certificate, key, governance and "
+                              "permissions must be the cell CA's and valid now)"
+                        : ""));
   }
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);

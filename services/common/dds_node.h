@@ -5,8 +5,10 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -31,6 +33,24 @@ struct DdsSettings {
   std::uint32_t domain_id = 0;
   std::string qos_file;             ///< path of the XML profiles
   std::string participant_profile;  ///< "pilesafe_cell" or "pilesafe_loopback"
+  /// DDS Security (docs/operations.md, "DDS Security"): the folder of the cell's CA,
+  /// governance and identities, and this participant's identity; none: no security.
+  struct Security {
+    std::string dir;
+    std::string identity;
+  };
+  std::optional<Security> security;
+};
+
+/// The files a secured participant needs, in `security.dir`: the identity CA (ca.pem), the
+/// identity's certificate and key, the permissions CA (permissions_ca.pem when there is one,
+/// else ca.pem), the governance and the permissions.
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+  explicit SecurityFiles(const DdsSettings::Security& security);
+  std::vector<std::string> all() const {
+    return {identity_ca, certificate, private_key, permissions_ca, governance, permissions};
+  }
 };
 
 /// The XML profiles that ship with pilesafe: DataDir()/dds/pilesafe_qos.xml (core/common/data_dir.h).

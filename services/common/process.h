@@ -62,9 +62,11 @@ int ProcessMain(int argc, char** argv, const std::string& name, const std::strin
   logger->set_level(spdlog::level::from_str(config.log_level));
   try {
     auto running = run(config, logger);
-    logger->info("{} {} running on DDS domain {} with profile {} ({})", name, Version(), config.dds.domain_id,
-                 config.dds.participant_profile, config.dds.qos_file);
-    NotifyReady(fmt::format("running on DDS domain {}", config.dds.domain_id));
+    const std::string secured =
+        config.dds.security ? fmt::format(", secured as {}", config.dds.security->identity) : std::string();
+    logger->info("{} {} running on DDS domain {} with profile {} ({}){}", name, Version(), config.dds.domain_id,
+                 config.dds.participant_profile, config.dds.qos_file, secured);
+    NotifyReady(fmt::format("running on DDS domain {}{}", config.dds.domain_id, secured));
     const int signal = [&] {
       Watchdog watchdog(logger);
       return WaitForShutdownSignal();

@@ -49,6 +49,23 @@ DdsSettings Dds(const proto::DdsConfig& dds, std::string_view source, const std:
     throw InputError(fmt::format("{}: dds.qos_file: {} does not exist", source, settings.qos_file));
   }
   settings.participant_profile = dds.has_participant_profile() ? dds.participant_profile() : "pilesafe_cell";
+  if (dds.has_security()) {
+    const auto& security = dds.security();
+    if (security.dir().empty() || security.identity().empty()) {
+      throw InputError(fmt::format("{}: dds.security: needs both dir and identity", source));
+    }
+    std::filesystem::path dir = security.dir();
+    if (dir.is_relative()) dir = std::filesystem::path(base_dir) / dir;
+    settings.security = DdsSettings::Security{.dir = dir.string(), .identity = security.identity()};
+    for (const auto& file : SecurityFiles(*settings.security).all()) {
+      if (!std::filesystem::exists(file)) {
+        throw InputError(
+            fmt::format("{}: dds.security: {} does not exist (make it with "
+                        "deploy/dds/security/make_identities.sh)",
+                        source, file));
+      }
+    }
+  }
   return settings;
 }
 

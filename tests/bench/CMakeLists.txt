@@ -6,6 +6,7 @@ target_link_libraries(sat_bench PRIVATE pilesafe::collision fcl fmt::fmt benchma
 add_executable(pipeline_bench pipeline_bench.cc)
 pilesafe_target_defaults(pipeline_bench)
 target_link_libraries(pipeline_bench PRIVATE pilesafe::services fmt::fmt benchmark::benchmark)
+target_compile_definitions(pipeline_bench PRIVATE PILESAFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(icso_bench icso_bench.cc)
 pilesafe_target_defaults(icso_bench)

@@ -1,7 +1,9 @@
 // Latency from a published detection to received candidates, through the three services over
 // Fast DDS (in-process, loopback profile, as pilesafed runs them) and as a direct call of the
 // same three stages, for 10 and 50 objects; then the throughput of Kinect-size clouds
-// (640 × 480, x, y, z, intensity: 4.9 MB) at 30 Hz between two processes.
+// (640 × 480, x, y, z, intensity: 4.9 MB) at 30 Hz between two processes. The DDS latency is
+// measured twice: plain, and with DDS Security (the services as identity pilesafed, the cell
+// as operator, with files make_identities.sh writes in a temporary folder).
 //
 // The scenes are columns of boxes two high on a floor (exact contacts, nothing to refine),
 // so that the figures measure the transport and the analysis, not a search.
@@ -13,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <map>
 #include <thread>
 
@@ -93,15 +96,34 @@ void BM_DirectCall(benchmark::State& state) {
   Percentiles(state, ms, fmt::format("direct/{}", state.range(0)));
 }
 
+// The DDS Security files of a cell, made once per run.
+const std::string& SecurityDir() {
+  static const std::string dir = [] {
+    const std::string path = fmt::format("/tmp/pilesafe_bench_security_{}", getpid());
+    const std::string command = fmt::format(
+        "{}/deploy/dds/security/make_identities.sh {} pilesafed operator 2>/dev/null", PILESAFE_SOURCE_DIR, path);
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("make_identities.sh failed");
+    return path;
+  }();
+  return dir;
+}
+
+// Arguments: objects, secured (0 or 1).
 void BM_ThroughDds(benchmark::State& state) {
   const Scene scene = Columns(static_cast<int>(state.range(0)));
-  const auto config = BenchConfig(140 + static_cast<int>(state.range(0)) % 50);
+  const bool secured = state.range(1) != 0;
+  auto config = BenchConfig(140 + static_cast<int>(state.range(0)) % 50 + (secured ? 1 : 0));
+  auto cell_config = config;
+  if (secured) {
+    config.dds.security = services::DdsSettings::Security{SecurityDir(), "pilesafed"};
+    cell_config.dds.security = services::DdsSettings::Security{SecurityDir(), "operator"};
+  }
   auto logger = services::MakeLogger("bench", "warn");
   services::DdsNode services_node(config.dds, "bench-services");
   auto refiner = std::make_unique<services::RefinerService>(services_node, config, logger);
   auto support = std::make_unique<services::SupportService>(services_node, config, logger);
   auto decision = std::make_unique<services::DecisionService>(services_node, config, logger);
-  services::DdsNode cell(config.dds, "bench-cell");
+  services::DdsNode cell(cell_config.dds, "bench-cell");
   auto writer =
       cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
   std::mutex mutex;
@@ -128,7 +150,7 @@ void BM_ThroughDds(benchmark::State& state) {
     }
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
-  if (!ms.empty()) Percentiles(state, ms, fmt::format("dds/{}", state.range(0)));
+  if (!ms.empty()) Percentiles(state, ms, fmt::format("{}/{}", secured ? "secured" : "dds", state.range(0)));
   reader.reset();
 }
 
@@ -201,7 +223,13 @@ void BM_KinectCloudsAt30Hz(benchmark::State& state) {
 }
 
 BENCHMARK(BM_DirectCall)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_ThroughDds)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ThroughDds)
+    ->Args({10, 0})
+    ->Args({50, 0})
+    ->Args({10, 1})
+    ->Args({50, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 BENCHMARK(BM_KinectCloudsAt30Hz)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
@@ -224,5 +252,14 @@ int main(int argc, char** argv) {
       std::printf("  %2d objects: %.3f ms / %.3f ms = %.2f\n", n, s->second, d->second, s->second / d->second);
     }
   }
+  std::printf("DDS Security overhead (p50 secured / p50 plain, both over DDS):\n");
+  for (int n : {10, 50}) {
+    const auto p = pilesafe::g_p50_ms.find(fmt::format("dds/{}", n));
+    const auto s = pilesafe::g_p50_ms.find(fmt::format("secured/{}", n));
+    if (p != pilesafe::g_p50_ms.end() && s != pilesafe::g_p50_ms.end()) {
+      std::printf("  %2d objects: %.3f ms / %.3f ms = %.2f\n", n, s->second, p->second, s->second / p->second);
+    }
+  }
+  std::system(fmt::format("rm -rf /tmp/pilesafe_bench_security_{}", getpid()).c_str());
   return 0;
 }

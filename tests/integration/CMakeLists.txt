@@ -22,3 +22,5 @@ pilesafe_integration_test(sim_driver_test sim_driver_test.cc LINKS pilesafe::dri
 pilesafe_integration_test(hostile_input_test hostile_input_test.cc LINKS pilesafe::services)
 pilesafe_integration_test(detector_service_test detector_service_test.cc LINKS pilesafe::services pilesafe::sim)
 pilesafe_integration_test(supervision_test supervision_test.cc LINKS pilesafe::services)
+pilesafe_integration_test(security_test security_test.cc LINKS pilesafe::services)
+target_compile_definitions(security_test PRIVATE PILESAFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
