@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <functional>
@@ -141,7 +143,22 @@ struct CaptureRecorder::State {
   std::ofstream out;
   std::int64_t samples = 0, bytes = 0;
   std::string path;
+  std::uint64_t complete_bytes = 0;  ///< the file's size up to its last complete record
+  std::string error;                 ///< why writing stopped (a full disk, ...); empty while it goes on
   std::jthread writer;
+
+  // A write that failed: the file is cut back to its last complete record (a capture that reads
+  // whole), and nothing more is written; what is queued or arrives later counts as dropped.
+  void Fail(int error_number) {
+    out.close();
+    std::error_code ignored;
+    std::filesystem::resize_file(path, complete_bytes, ignored);
+    error = fmt::format("{}: cannot write the capture after {} samples: {}; the file holds every sample up to there",
+                        path, samples, std::strerror(error_number));
+    dropped += static_cast<std::int64_t>(queue.size()) + 1;
+    queue.clear();
+    queued_bytes = 0;
+  }
 
   void Write() {
     std::unique_lock lock(mutex);
@@ -156,9 +173,16 @@ struct CaptureRecorder::State {
       record.set_topic(topic);
       record.set_receive_time_ns(sample.receive_time_ns);
       record.set_payload(sample.sample.bytes.data(), sample.sample.bytes.size());
-      google::protobuf::util::SerializeDelimitedToOstream(record, &out);
-      out.flush();  // a crash loses at most the record being written
+      errno = 0;
+      // Flushed record by record: a crash loses at most the record being written.
+      const bool written = google::protobuf::util::SerializeDelimitedToOstream(record, &out) && out.flush();
+      const int error_number = errno != 0 ? errno : EIO;
       lock.lock();
+      if (!written) {
+        Fail(error_number);
+        return;
+      }
+      complete_bytes = static_cast<std::uint64_t>(out.tellp());
       ++samples;
       bytes += static_cast<std::int64_t>(sample.sample.bytes.size());
     }
@@ -188,6 +212,7 @@ CaptureRecorder::CaptureRecorder(DdsNode& node, const std::filesystem::path& pat
       !state_->out.flush()) {
     throw InputError(fmt::format("{}: cannot write the capture", state_->path));
   }
+  state_->complete_bytes = static_cast<std::uint64_t>(state_->out.tellp());
   for (size_t i = 0; i < topics.size(); ++i) {
     State* state = state_.get();
     const auto index = static_cast<std::uint32_t>(i);
@@ -196,6 +221,10 @@ CaptureRecorder::CaptureRecorder(DdsNode& node, const std::filesystem::path& pat
           CapturedSample captured{static_cast<int>(index), NowNs(), std::move(sample)};
           {
             std::lock_guard lock(state->mutex);
+            if (!state->error.empty()) {
+              ++state->dropped;  // writing has stopped
+              return;
+            }
             const auto size = static_cast<std::int64_t>(captured.sample.bytes.size());
             if (state->queued_bytes + size > CaptureRecorder::kMaxQueuedBytes) {
               ++state->dropped;  // the disk cannot keep up: count it rather than exhaust memory
@@ -229,6 +258,10 @@ std::int64_t CaptureRecorder::samples() const {
 std::int64_t CaptureRecorder::dropped() const {
   std::lock_guard lock(state_->mutex);
   return state_->dropped;
+}
+std::string CaptureRecorder::error() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->error;
 }
 std::int64_t CaptureRecorder::bytes() const {
   std::lock_guard lock(state_->mutex);

@@ -97,7 +97,10 @@ class CaptureRecorder {
   void Stop();
   std::int64_t samples() const;  ///< written
   std::int64_t bytes() const;    ///< payload bytes written
-  std::int64_t dropped() const;  ///< not written because the queue was full
+  std::int64_t dropped() const;  ///< not written: the queue was full, or writing had failed
+  /// Empty while writing goes on; else why it stopped (a full disk, ...), naming the file.
+  /// The file then holds every sample written before, and reads whole.
+  std::string error() const;
 
  private:
   struct State;

@@ -24,3 +24,4 @@ pilesafe_integration_test(detector_service_test detector_service_test.cc LINKS p
 pilesafe_integration_test(supervision_test supervision_test.cc LINKS pilesafe::services)
 pilesafe_integration_test(security_test security_test.cc LINKS pilesafe::services)
 target_compile_definitions(security_test PRIVATE PILESAFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+pilesafe_integration_test(fault_test fault_test.cc LINKS pilesafe::services)

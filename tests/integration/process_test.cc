@@ -1,16 +1,5 @@
-// The service processes as a supervisor sees them: exit codes, clean stops on signals, and a
-// decision process killed and restarted mid-stream.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <csignal>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <thread>
-
+// The service processes as a supervisor sees them: exit codes, clean stops on signals, readiness
+// and the watchdog (processes killed mid-stream: fault_test.cc).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -21,12 +10,9 @@
 #include "pilesafe_msgs/msg/HealthPubSubTypes.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "services/common/point_cloud.h"
-#include "services/refiner/refiner_service.h"
-#include "services/support/support_service.h"
+#include "tests/integration/child_process.h"
 #include "tests/integration/dds_test_helpers.h"
 #include "tests/integration/notify_socket.h"
-
-extern char** environ;
 
 namespace pilesafe::test {
 namespace {
@@ -34,56 +20,6 @@ namespace {
 namespace msg = pilesafe_msgs::msg;
 namespace fs = std::filesystem;
 using services::Clock;
-
-std::string ServiceBinary(const std::string& name) { return std::string(PILESAFE_BINARY_DIR) + "/services/" + name; }
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// A child process with stderr captured in a file.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& out = "/dev/null") : log_(log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  void Signal(int signal) { kill(pid_, signal); }
-  /// The exit code, or -signal, or nullopt when it has not exited within `timeout`.
-  std::optional<int> Wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > end) return std::nullopt;
-      std::this_thread::sleep_for(5ms);
-    }
-    exited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-  }
-  std::string log() const { return Slurp(log_); }
-
- private:
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  fs::path log_;
-};
 
 class ProcessTest : public ::testing::Test {
  protected:
@@ -183,68 +119,6 @@ TEST_F(ProcessTest, EveryProgramSaysItsVersion) {
 
 // Over UDP (loopback): with shared memory, Fast DDS 2.9 may never deliver to a restarted
 // process (see deploy/dds/pilesafe_qos.xml).
-TEST_F(ProcessTest, AKilledDecisionProcessResumesWithoutPublishingStaleCandidates) {
-  constexpr int kDomain = 22;
-  const fs::path config_file = LoopbackConfigFile(kDomain, "pilesafe_loopback_udp");
-  auto config = LoopbackConfig(kDomain);
-  config.dds.participant_profile = "pilesafe_loopback_udp";
-  auto logger = services::MakeLogger("process-test", "warn");
-  services::DdsNode services_node(config.dds, "test-services");
-  services::RefinerService refiner(services_node, config, logger);
-  services::SupportService support(services_node, config, logger);
-  services::DdsNode cell(config.dds, "test-cell");
-  auto detected =
-      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
-  Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
-  const Scene scene = ReadTestScene("stack_of_three.json");
-  // Candidates for this scan or a later one: the decision's writer may match our reader only
-  // after it published, and then (keep-last 1) we receive just its newest decision.
-  const auto decide = [&](std::uint64_t scan) {
-    detected.Publish(services::ToDetectedMsg(scene, scan, Clock::now()));
-    return candidates.WaitFor([&](const msg::Candidates& c) { return c.scan_id() >= scan; });
-  };
-
-  auto first = std::make_unique<Child>(
-      std::vector<std::string>{ServiceBinary("pilesafe-decision"), "--config", config_file.string()},
-      dir_ / "first.txt", dir_ / "first_stdout.txt");
-  ASSERT_TRUE(WaitMatched([&] { return detected.matched(); }));
-  ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
-  ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
-  for (std::uint64_t scan = 1; scan <= 3; ++scan) {
-    ASSERT_TRUE(decide(scan)) << first->log() << Slurp(dir_ / "first_stdout.txt") << "refiner published "
-                              << refiner.health().Snapshot().published() << ", support published "
-                              << support.health().Snapshot().published() << ", graph readers "
-                              << support.graph_readers() << ", candidates writers " << candidates.matched();
-  }
-  first->Signal(SIGKILL);
-  ASSERT_EQ(first->Wait(5s), std::optional<int>(-SIGKILL));
-  first.reset();
-  ASSERT_TRUE(WaitMatched([&] { return candidates.matched() == 0 && support.graph_readers() == 0 ? 1 : 0; }, 1, 15s))
-      << "the killed process's endpoints linger";
-  // A scan while no decision process runs: nobody decides it.
-  detected.Publish(services::ToDetectedMsg(scene, 4, Clock::now()));
-  std::this_thread::sleep_for(300ms);
-  candidates.Clear();
-
-  Child second({ServiceBinary("pilesafe-decision"), "--config", config_file.string()}, dir_ / "second.txt",
-               dir_ / "second_stdout.txt");
-  ASSERT_TRUE(WaitMatched([&] { return candidates.matched(); }));
-  ASSERT_TRUE(WaitMatched([&] { return support.graph_readers(); }));
-  std::this_thread::sleep_for(300ms);  // anything the new process would publish unprompted
-  for (std::uint64_t scan = 5; scan <= 6; ++scan) {
-    ASSERT_TRUE(decide(scan)) << second.log() << "stdout:\n" << Slurp(dir_ / "second_stdout.txt");
-  }
-  const auto received = candidates.messages();
-  ASSERT_FALSE(received.empty());
-  for (const auto& c : received) {
-    EXPECT_GE(c.scan_id(), 5u) << "a restarted decision process published scan " << c.scan_id();
-    EXPECT_EQ(c.status().code(), msg::Status_Constants::OK);
-  }
-  EXPECT_LE(received.front().decision_id(), 2u) << "a restarted process counts its decisions from 1";
-  second.Signal(SIGTERM);
-  EXPECT_EQ(second.Wait(5s), std::optional<int>(services::kExitOk));
-}
-
 TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
   const fs::path config = LoopbackConfigFile(23);
   Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");

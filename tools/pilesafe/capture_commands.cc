@@ -4,6 +4,8 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -31,26 +33,31 @@ int RunRecord(const RecordOptions& options) {
   fmt::print(stderr, "pilesafe record: {} topics on DDS domain {} into {}; {}\n", topics.size(), config.dds.domain_id,
              options.output,
              options.seconds > 0.0 ? fmt::format("for {} s", options.seconds) : std::string("Ctrl-C stops"));
-  if (options.seconds > 0.0) {
-    services::WaitForShutdownSignal(options.seconds);
-  } else {
-    services::WaitForShutdownSignal();
+  // Until a signal, the time is up, or writing fails (a full disk).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.seconds);
+  while (recorder.error().empty()) {
+    const double left =
+        options.seconds > 0.0 ? std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count() : 0.2;
+    if (left <= 0.0 || services::WaitForShutdownSignal(std::min(left, 0.2)) != 0) break;
   }
   recorder.Stop();
   const auto samples = recorder.samples();
   const auto bytes = recorder.bytes();
   const auto dropped = recorder.dropped();
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"file", options.output},
-                                        {"topics", topics},
-                                        {"samples", samples},
-                                        {"payload_bytes", bytes},
-                                        {"dropped", dropped}}
+    std::cout << nlohmann::ordered_json{{"file", options.output}, {"topics", topics},   {"samples", samples},
+                                        {"payload_bytes", bytes}, {"dropped", dropped}, {"error", recorder.error()}}
                      .dump(2)
               << "\n";
   } else {
     fmt::print("{}: {} samples, {:.1f} MB of payload{}\n", options.output, samples, bytes / 1e6,
-               dropped ? fmt::format("; {} samples dropped: the disk did not keep up", dropped) : std::string());
+               dropped ? fmt::format("; {} samples dropped: {}", dropped,
+                                     recorder.error().empty() ? "the disk did not keep up" : "not written")
+                       : std::string());
+  }
+  if (const std::string error = recorder.error(); !error.empty()) {
+    fmt::print(stderr, "pilesafe record: {}\n", error);
+    return 1;
   }
   return 0;
 }
