@@ -20,6 +20,7 @@ add_executable(pilesafe
   learn_commands.cc
   eval_decide_command.cc
   capture_commands.cc
+  soak_command.cc
   detect_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE

@@ -30,6 +30,7 @@ Command GenerateCommand();
 Command DatasetCommand();
 Command TrainCommand();
 Command RecordCommand();
+Command SoakCommand();
 Command ReplayCommand();
 Command CaptureInfoCommand();
 Command EvalSupportCommand();
@@ -277,6 +278,19 @@ struct RecordOptions {
 };
 /// Records topics as raw bytes into a capture file.
 int RunRecord(const RecordOptions& options);
+
+struct SoakOptions {
+  std::string config_path;
+  double minutes = 15.0;
+  double interval_s = 60.0;
+  double cloud_hz = 30.0;
+  std::string scene;      ///< empty: 20 boxes in columns
+  std::string pilesafed;  ///< empty: beside this program
+  bool json = false;
+};
+/// Runs pilesafed for a long time under load and reports its memory and latency; exit 1 when a
+/// decision was missed or stale or pilesafed did not stop cleanly.
+int RunSoak(const SoakOptions& options);
 
 struct ReplayCommandOptions {
   std::string input;

@@ -36,7 +36,8 @@ std::vector<Command> Commands() {
   return {OverlapsCommand(),   SupportCommand(),    DecideCommand(),    OracleCommand(),      UnloadCommand(),
           CellCommand(),       ScanCommand(),       RefineCommand(),    GenerateCommand(),    DatasetCommand(),
           TrainCommand(),      RecordCommand(),     ReplayCommand(),    CaptureInfoCommand(), EvalSupportCommand(),
-          EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(), DetectCommand(),      EvalDetectCommand()};
+          EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(), DetectCommand(),      EvalDetectCommand(),
+          SoakCommand()};
 }
 
 // Arguments over one CLI11 subcommand.
