@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -40,6 +41,38 @@ struct PcdLayout {
 // The keys of a PCD v0.7 header.
 const std::set<std::string> kHeaderKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
+// PCL's reader goes on taking lines after DATA for header lines while their first word starts
+// with a header key (by its first letters) or '#', and a later POINTS or FIELDS line then
+// overrides the header (found by tests/fuzz/pcd: an allocation of 6.9 EB). The first such key
+// among the lines PCL would look at, reading only their first words; none: PCL stops at the
+// first line that is not one.
+std::optional<std::string> PclHeaderLineAfterData(std::istream& in) {
+  static const char* const kPrefixes[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                          "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  const auto start = in.tellg();
+  std::optional<std::string> found;
+  for (;;) {
+    int c = in.get();
+    if (c == EOF) break;
+    if (c == '\n') continue;  // an empty line: PCL skips it
+    while (c != EOF && c != '\n' && std::isspace(c)) c = in.get();
+    std::string word;
+    while (c != EOF && c != '\n' && !std::isspace(c) && word.size() < 16) {
+      word += static_cast<char>(c);
+      c = in.get();
+    }
+    if (c != '\n' && c != EOF) in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    if (!word.empty() && word[0] == '#') continue;  // PCL takes it for a comment and reads on
+    for (const char* prefix : kPrefixes) {
+      if (word.starts_with(prefix)) found = prefix;
+    }
+    break;
+  }
+  in.clear();
+  in.seekg(start);
+  return found;
+}
 
 // The header's layout, or InputError naming what is wrong. Sizes are bounded one by one
 // before they are multiplied (in 64 bits).
@@ -79,6 +112,9 @@ PcdLayout CheckPcdHeader(std::istream& in, std::uint64_t file_size, const std::s
     }
   }
   if (!keys.contains("DATA")) return fail("not a PCD file (no DATA line)");
+  if (const auto line = PclHeaderLineAfterData(in)) {
+    return fail(fmt::format("a {} line after DATA (PCL would read it as part of the header)", *line));
+  }
   if (layout.data != "ascii" && layout.data != "binary" && layout.data != "binary_compressed") {
     return fail(fmt::format("DATA \"{}\" is not ascii, binary or binary_compressed", layout.data));
   }

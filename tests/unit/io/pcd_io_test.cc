@@ -167,6 +167,10 @@ TEST(PcdIoTest, HostileHeadersAreRefusedBeforePclReadsThem) {
   ExpectRefused(path, "control character");
   WriteFile(path, fields + "WIDTH 1\nHEIGHT 1 \nDATA ascii\n1 2 3\n");
   ExpectRefused(path, "starts or ends with a space");
+  // PCL reads on after DATA while lines look like header lines: a second POINTS line made it
+  // allocate 6.9 EB (found by tests/fuzz/pcd). A comment between is read on too.
+  WriteFile(path, fields + "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n# x\n\nPOINTS 377777777777777\n1 2 3\n");
+  ExpectRefused(path, "a POINTS line after DATA");
   // A sound ASCII file still reads.
   WriteFile(path, fields + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   EXPECT_EQ(ReadPcdFile(path).points.size(), 2u);
