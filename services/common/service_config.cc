@@ -1,6 +1,7 @@
 #include "services/common/service_config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,14 @@ DdsSettings Dds(const proto::DdsConfig& dds, std::string_view source, const std:
     const auto& security = dds.security();
     if (security.dir().empty() || security.identity().empty()) {
       throw InputError(fmt::format("{}: dds.security: needs both dir and identity", source));
+    }
+    if (!std::all_of(security.identity().begin(), security.identity().end(), [](char c) {
+          return std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+        })) {
+      throw InputError(
+          fmt::format("{}: dds.security.identity: \"{}\" is not a name of lower-case letters, digits "
+                      "and _ (pilesafed, arm, operator, driver_kinect, ...)",
+                      source, security.identity()));
     }
     std::filesystem::path dir = security.dir();
     if (dir.is_relative()) dir = std::filesystem::path(base_dir) / dir;

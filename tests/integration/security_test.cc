@@ -196,7 +196,7 @@ TEST_F(SecurityTest, TheArmMayNotPublishCandidatesNorForgeItsPermissions) {
   EXPECT_FALSE(cell.candidates().WaitFor([](const msg::Candidates& c) { return c.scan_id() == 999; }, 1s));
 }
 
-TEST_F(SecurityTest, MissingSecurityFilesAreNamedInTheConfigError) {
+TEST_F(SecurityTest, MissingFilesAndBadIdentitiesAreConfigErrors) {
   const std::string json = R"({"dds": {"domain_id": 82, "participant_profile": "pilesafe_loopback",
                                         "security": {"dir": "no_such_folder", "identity": "arm"}}})";
   try {
@@ -205,6 +205,10 @@ TEST_F(SecurityTest, MissingSecurityFilesAreNamedInTheConfigError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_folder/ca.pem does not exist"), std::string::npos) << e.what();
   }
+  const std::string traversal = R"({"dds": {"security": {"dir": "cell", "identity": "../rogue/arm"}}})";
+  EXPECT_THROW(services::ParseServiceConfig(traversal, "secured.json", root_->string()), InputError);
+  const std::string good = R"({"dds": {"security": {"dir": "cell", "identity": "arm"}}})";
+  EXPECT_EQ(services::ParseServiceConfig(good, "secured.json", root_->string()).dds.security->identity, "arm");
 }
 
 }  // namespace
