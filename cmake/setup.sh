@@ -88,7 +88,7 @@ case "${1:-}" in
   test)
     build
     ctest --preset release
-    tools/fuzz.sh --time 10 --jobs 2  # smoke runs (docs/testing.md, "Fuzzing")
+    tools/fuzz.sh --time 10 --jobs 2 --seed 1  # smoke runs (docs/testing.md, "Fuzzing")
     ;;
   -h | --help) usage ;;
   *)

@@ -2,9 +2,10 @@
 # Runs the libFuzzer targets of tests/fuzz (docs/testing.md, "Fuzzing") and reports, per target,
 # executions, coverage and findings. Builds the `fuzz` preset first (clang, ASan + UBSan).
 #
-#   tools/fuzz.sh [--time SECONDS] [--jobs N] [TARGET...]
+#   tools/fuzz.sh [--time SECONDS] [--jobs N] [--seed N] [TARGET...]
 #       --time   seconds per target (default 600: ten minutes of one core)
 #       --jobs   targets run at once (default 1; each uses one core)
+#       --seed   libFuzzer's random seed (default 0: a new one each run; CI's smoke runs use 1)
 #       TARGET   scene_json service_config pcd capture detected_objects refined_objects
 #                support_graph point_cloud messages lms2xx tof (default: all)
 #
@@ -17,12 +18,13 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 all=(scene_json service_config pcd capture detected_objects refined_objects support_graph point_cloud messages
   lms2xx tof)
-seconds=600 jobs=1 targets=()
+seconds=600 jobs=1 seed=0 targets=()
 while (($#)); do
   case "$1" in
     --time) seconds="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
-    -h | --help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --seed) seed="$2"; shift 2 ;;
+    -h | --help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -64,7 +66,7 @@ run() {
   local dict=()
   [[ -f "$work/dict/$t.dict" ]] && dict=(-dict="$work/dict/$t.dict")
   ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0" UBSAN_OPTIONS="print_stacktrace=1" \
-    "$bin/${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 \
+    "$bin/${t}_fuzz" -seed="$seed" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 \
     -print_final_stats=1 -artifact_prefix="$work/findings/$t/" "${dict[@]}" \
     "$work/corpus/$t" "${corpus[@]}" > "$work/$t.log" 2>&1 || true
 }
