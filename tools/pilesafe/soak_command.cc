@@ -231,12 +231,13 @@ int RunSoak(const SoakOptions& options) {
       current.p99_ms = Percentile(latencies_ms, 0.99);
       current.clouds = clouds.exchange(0);
       missed_total += current.missed;
+      std::FILE* lines = options.json ? stderr : stdout;  // stdout holds the JSON document alone
       fmt::print(
-          "{:7.0f} s  rss {:7.1f} MB  detections {:4d}  answered {:4d}  p50 {:7.1f} ms  p99 {:7.1f} ms  missed "
+          lines, "{:7.0f} s  rss {:7.1f} MB  detections {:4d}  answered {:4d}  p50 {:7.1f} ms  p99 {:7.1f} ms  missed "
           "{:2d}  stale {:2d}  clouds {:5d}\n",
           current.end_s, current.rss_mb, current.detections, current.answered, current.p50_ms, current.p99_ms,
           current.missed, current.stale, current.clouds);
-      std::fflush(stdout);
+      std::fflush(lines);
       intervals.push_back(current);
       current = {};
       answered = stale = 0;
