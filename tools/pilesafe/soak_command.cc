@@ -61,17 +61,20 @@ double ResidentMb(pid_t pid) {
 Scene Columns() {
   Scene scene;
   scene.name = "soak-columns";
-  scene.objects.push_back({.id = "floor",
-                           .is_static = true,
-                           .shape = Box{{10, 10, 0.2}},
-                           .pose = {{0, 0, -0.1}, Eigen::Quaterniond::Identity()},
-                           .object_class = "floor"});
+  SceneObject floor;
+  floor.id = "floor";
+  floor.is_static = true;
+  floor.shape = Box{{10, 10, 0.2}};
+  floor.pose = {{0, 0, -0.1}, Eigen::Quaterniond::Identity()};
+  floor.object_class = "floor";
+  scene.objects.push_back(floor);
   for (int c = 0; c < 10; ++c) {
     for (int level = 0; level < 2; ++level) {
-      scene.objects.push_back(
-          {.id = fmt::format("B{}", 2 * c + level + 1),
-           .shape = Box{{0.4, 0.4, 0.3}},
-           .pose = {{(c % 4) * 0.45, (c / 4) * 0.45, 0.15 + 0.3 * level}, Eigen::Quaterniond::Identity()}});
+      SceneObject box;
+      box.id = fmt::format("B{}", 2 * c + level + 1);
+      box.shape = Box{{0.4, 0.4, 0.3}};
+      box.pose = {{(c % 4) * 0.45, (c / 4) * 0.45, 0.15 + 0.3 * level}, Eigen::Quaterniond::Identity()};
+      scene.objects.push_back(box);
     }
   }
   return scene;
@@ -232,11 +235,11 @@ int RunSoak(const SoakOptions& options) {
       current.clouds = clouds.exchange(0);
       missed_total += current.missed;
       std::FILE* lines = options.json ? stderr : stdout;  // stdout holds the JSON document alone
-      fmt::print(
-          lines, "{:7.0f} s  rss {:7.1f} MB  detections {:4d}  answered {:4d}  p50 {:7.1f} ms  p99 {:7.1f} ms  missed "
-          "{:2d}  stale {:2d}  clouds {:5d}\n",
-          current.end_s, current.rss_mb, current.detections, current.answered, current.p50_ms, current.p99_ms,
-          current.missed, current.stale, current.clouds);
+      fmt::print(lines,
+                 "{:7.0f} s  rss {:7.1f} MB  detections {:4d}  answered {:4d}  p50 {:7.1f} ms  p99 {:7.1f} ms  missed "
+                 "{:2d}  stale {:2d}  clouds {:5d}\n",
+                 current.end_s, current.rss_mb, current.detections, current.answered, current.p50_ms, current.p99_ms,
+                 current.missed, current.stale, current.clouds);
       std::fflush(lines);
       intervals.push_back(current);
       current = {};
