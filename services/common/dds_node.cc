@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
@@ -56,11 +57,16 @@ void LoadProfiles(const std::string& path) {
 
 }  // namespace
 
-Subscription::~Subscription() {
-  if (reader_ != nullptr) {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
-  }
+Subscription::~Subscription() { Close(); }
+
+void Subscription::Close() {
+  if (reader_ == nullptr) return;
+  reader_->set_listener(nullptr);
+  subscriber_->delete_datareader(reader_);
+  reader_ = nullptr;
+  // A listener call that began before may still run on a Fast DDS thread (AddressSanitizer
+  // found one using the callback after it was freed): wait for it.
+  while (in_listener_.load() > 0) std::this_thread::yield();
 }
 
 int Subscription::matched() const {

@@ -140,9 +140,13 @@ class Subscription {
 
  protected:
   Subscription() = default;
+  /// Deletes the reader and waits for a listener call still running: no callback runs once it
+  /// returns. A derived class calls it in its own destructor, before its callback is destroyed.
+  void Close();
   friend class DdsNode;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::atomic<int> in_listener_{0};  ///< listener calls running
 };
 
 /// One DomainParticipant with a publisher and a subscriber, its types registered under
@@ -182,7 +186,13 @@ class DdsNode {
    public:
     using Message = typename PubSubType::type;
     explicit TypedSubscription(std::function<void(Message&&)> on_sample) : on_sample_(std::move(on_sample)) {}
+    ~TypedSubscription() override { Close(); }
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      ++in_listener_;
+      struct Leave {
+        std::atomic<int>& count;
+        ~Leave() { --count; }
+      } leave{in_listener_};
       Message message;
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
