@@ -63,7 +63,9 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
         // nothing removed (marginal rest), and which of them pilesafe calls resting.
         first = false;
         std::vector<std::string> moves, called_resting;
-        for (int i : RunRemovalOracle(pile.objects, {-1}, OracleOptions{}).front().moved) {
+        // Held in a variable: the loop over a member of a temporary would read freed memory.
+        const auto at_rest = RunRemovalOracle(pile.objects, {-1}, OracleOptions{});
+        for (int i : at_rest.front().moved) {
           moves.push_back(pile.objects[i].id);
           const auto& u = decision.unexplained;
           if (std::find(u.begin(), u.end(), moves.back()) == u.end()) called_resting.push_back(moves.back());
