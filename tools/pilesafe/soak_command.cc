@@ -23,6 +23,7 @@
 
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
+#include "core/metrics/metrics.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
@@ -90,12 +91,6 @@ struct Interval {
   double p50_ms = 0, p99_ms = 0;
   int clouds = 0;
 };
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
-}
 
 }  // namespace
 
@@ -230,8 +225,8 @@ int RunSoak(const SoakOptions& options) {
       current.rss_mb = ResidentMb(daemon);
       current.answered = answered;
       current.stale = stale;
-      current.p50_ms = Percentile(latencies_ms, 0.5);
-      current.p99_ms = Percentile(latencies_ms, 0.99);
+      current.p50_ms = metrics::Percentile(latencies_ms, 0.5);
+      current.p99_ms = metrics::Percentile(latencies_ms, 0.99);
       current.clouds = clouds.exchange(0);
       missed_total += current.missed;
       std::FILE* lines = options.json ? stderr : stdout;  // stdout holds the JSON document alone
