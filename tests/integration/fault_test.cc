@@ -133,16 +133,14 @@ TEST_P(FaultTest, AKilledProcessResumesWithoutStaleOrDuplicateDecisions) {
   EXPECT_EQ(second->Wait(5s), std::optional<int>(services::kExitOk)) << second->log();
 }
 
-// Domains 85–92.
+// Domains 85–88. Over UDP only: over shared memory a restarted process is sometimes matched
+// but never delivered to (Fast DDS 2.9.1, eProsima/Fast-DDS#5053; deploy/dds/pilesafe_qos.xml),
+// which a clean-clone CI run showed with pilesafe-support.
 INSTANTIATE_TEST_SUITE_P(EachProcess, FaultTest,
                          ::testing::Values(KillCase{"pilesafe-refiner", "pilesafe_loopback_udp", 85},
                                            KillCase{"pilesafe-support", "pilesafe_loopback_udp", 86},
                                            KillCase{"pilesafe-decision", "pilesafe_loopback_udp", 87},
-                                           KillCase{"pilesafed", "pilesafe_loopback_udp", 88},
-                                           KillCase{"pilesafe-refiner", "pilesafe_loopback", 89},
-                                           KillCase{"pilesafe-support", "pilesafe_loopback", 90},
-                                           KillCase{"pilesafe-decision", "pilesafe_loopback", 91},
-                                           KillCase{"pilesafed", "pilesafe_loopback", 92}),
+                                           KillCase{"pilesafed", "pilesafe_loopback_udp", 88}),
                          Name);
 
 }  // namespace
