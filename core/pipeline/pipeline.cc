@@ -396,22 +396,32 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
 }
 
 ScanGate::Result ScanGate::Admit(std::uint64_t scan_id, Clock::time_point stamp, Clock::time_point now) {
+  Result result;
   const std::chrono::duration<double> age = now - stamp;
   if (age > max_age_) {
-    return {Verdict::kTooOld, fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id,
-                                          age.count(), max_age_.count())};
+    result.verdict = Verdict::kTooOld;
+    result.reason =
+        fmt::format("scan {} is {:.3f} s old, more than the allowed {:.3f} s", scan_id, age.count(), max_age_.count());
+    return result;
   }
   if (-age > max_future_) {
-    return {Verdict::kFromTheFuture, fmt::format("scan {} is stamped {:.3f} s ahead of this clock, more than the "
-                                                 "allowed {:.3f} s",
-                                                 scan_id, -age.count(), max_future_.count())};
+    result.verdict = Verdict::kFromTheFuture;
+    result.reason = fmt::format("scan {} is stamped {:.3f} s ahead of this clock, more than the allowed {:.3f} s",
+                                scan_id, -age.count(), max_future_.count());
+    return result;
+  }
+  if (newest_ && newest_->first - now > max_future_) {
+    result.clock_stepped_back_s = std::chrono::duration<double>(newest_->first - now).count();
+    newest_.reset();
   }
   if (newest_ && std::pair(stamp, scan_id) <= *newest_) {
-    return {Verdict::kSuperseded,
-            fmt::format("scan {} is superseded: the later scan {} was already decided", scan_id, newest_->second)};
+    result.verdict = Verdict::kSuperseded;
+    result.reason =
+        fmt::format("scan {} is superseded: the later scan {} was already decided", scan_id, newest_->second);
+    return result;
   }
   newest_ = std::pair(stamp, scan_id);
-  return {};
+  return result;
 }
 
 }  // namespace pilesafe

@@ -179,7 +179,10 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
 /// `max_age` before now, and from the future when it is more than `max_future` after now (a
 /// sender's clock that is wrong, or a forged stamp: never adopted as the newest). It is superseded when a scan with a
 /// later stamp (or the same stamp and a higher id) was accepted before: scans are ordered by stamp, so that a sensor
-/// process that restarts its ids from 1 is not mistaken for a stream of old scans.
+/// process that restarts its ids from 1 is not mistaken for a stream of old scans. When the newest
+/// accepted scan is itself more than `max_future` ahead of now, this clock has stepped back since
+/// (docs/design.md, "Clocks"): that order is forgotten, so a step back does not supersede every
+/// scan until the clock catches up.
 class ScanGate {
  public:
   using Clock = std::chrono::system_clock;
@@ -187,6 +190,8 @@ class ScanGate {
   struct Result {
     Verdict verdict = Verdict::kAccepted;
     std::string reason;  ///< empty when accepted
+    /// Accepted after a step back of this clock: the seconds the newest scan was ahead of now.
+    std::optional<double> clock_stepped_back_s;
   };
   ScanGate(std::chrono::duration<double> max_age, std::chrono::duration<double> max_future)
       : max_age_(max_age), max_future_(max_future) {}

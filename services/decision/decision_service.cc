@@ -19,12 +19,14 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
       writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
       gate_(std::chrono::duration<double>(config.decision.max_age_s),
             std::chrono::duration<double>(config.decision.max_future_s)),
+      max_age_(config.decision.max_age_s),
       max_future_(
           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.decision.max_future_s))),
       settings_{.p_safe_min = config.decision.p_safe_min,
                 .time_budget = std::chrono::duration<double>(config.decision.time_budget_s)},
       stage_(std::move(stage)),
       worker_([this](msg::SupportGraph&& graph) { Process(std::move(graph)); }),
+      expiry_([this](std::stop_token stop) { Expire(stop); }),
       events_(node.Subscribe<msg::CellEventPubSubType>(topics::kCellEvents, profiles::kObjects,
                                                        [this](msg::CellEvent&& event) { OnCellEvent(event); })),
       graphs_(node.Subscribe<msg::SupportGraphPubSubType>(topics::kGraph, profiles::kObjects,
@@ -39,7 +41,36 @@ void DecisionService::Publish(msg::Candidates&& candidates) {
   std::lock_guard lock(mutex_);
   candidates.decision_id(++decisions_);
   writer_.Publish(candidates);
+  expires_.reset();
+  if (candidates.status().code() <= msg::Status_Constants::NO_SAFE_OBJECT) {
+    const auto age = Clock::now() - FromTime(candidates.header().stamp());
+    expires_ = std::chrono::steady_clock::now() +
+               std::chrono::duration_cast<std::chrono::steady_clock::duration>(max_age_ - age);
+  }
   last_ = std::move(candidates);
+  expiry_changed_.notify_all();
+}
+
+void DecisionService::Expire(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  while (!stop.stop_requested()) {
+    if (!expires_) {
+      expiry_changed_.wait(lock, stop, [&] { return expires_.has_value(); });
+      continue;
+    }
+    // Woken at the expiry, when a new ranking replaces this one, and at least once a second to
+    // notice a step of the system clock.
+    const auto wake = std::min(*expires_, std::chrono::steady_clock::now() + std::chrono::seconds(1));
+    expiry_changed_.wait_until(lock, stop, wake, [&, seen = decisions_] { return decisions_ != seen; });
+    if (!expires_ || !last_) continue;
+    const std::chrono::duration<double> age = Clock::now() - FromTime(last_->header().stamp());
+    if (std::chrono::steady_clock::now() < *expires_ && age <= max_age_) continue;
+    const std::string reason =
+        fmt::format("{}: the ranking aged out: no newer scan was decided within decision.max_age_s ({:.3f} s)",
+                    ScanName(last_->scan_id()), max_age_.count());
+    logger_->warn("{}", reason);
+    Withdraw(reason);
+  }
 }
 
 void DecisionService::Process(msg::SupportGraph&& message) {
@@ -51,11 +82,17 @@ void DecisionService::Process(msg::SupportGraph&& message) {
     std::lock_guard lock(mutex_);
     const Clock::time_point stamp = FromTime(message.header().stamp());
     if (rescan_after_ && stamp <= *rescan_after_) {
-      admitted = {ScanGate::Verdict::kTooOld,
-                  fmt::format("{} was taken before the rescan the arm requested; waiting for a newer scan", scan)};
+      admitted.verdict = ScanGate::Verdict::kTooOld;
+      admitted.reason = fmt::format("{} was taken before the rescan the arm requested; waiting for a newer scan", scan);
     } else {
       admitted = gate_.Admit(message.scan_id(), stamp, Clock::now());
     }
+  }
+  if (admitted.clock_stepped_back_s) {
+    logger_->warn(
+        "{}: this clock stepped back {:.3f} s since the newest scan was decided; scans are ordered from "
+        "this one on",
+        scan, *admitted.clock_stepped_back_s);
   }
   if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -146,6 +183,8 @@ void DecisionService::Withdraw(const std::string& reason) {
   withdrawn.decision_id(++decisions_);
   writer_.Publish(withdrawn);
   last_ = std::move(withdrawn);
+  expires_.reset();
+  expiry_changed_.notify_all();
 }
 
 }  // namespace pilesafe::services

@@ -1,11 +1,14 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stop_token>
+#include <thread>
 
 #include <spdlog/logger.h>
 
@@ -40,6 +43,10 @@ namespace pilesafe::services {
 /// - RESCAN_REQUESTED withdraws the latest ranking ("rescan requested"); scans stamped up to
 ///   the request's stamp are answered STALE_INPUT, and the next ranking is of a scan taken
 ///   after it.
+/// - a ranking ages out: when its scan becomes older than decision.max_age_s before a newer
+///   scan is decided (a sensor that stopped, a partitioned network), it is replaced with
+///   STALE_INPUT. The age is kept on the steady clock from the moment the scan was admitted,
+///   and on this system clock as well, so that a clock step shortens it but never lengthens it.
 /// Destroy it before `node`.
 class DecisionService {
  public:
@@ -60,12 +67,19 @@ class DecisionService {
   void Publish(pilesafe_msgs::msg::Candidates&& candidates);
   /// Replaces the latest ranking with STALE_INPUT and `reason`. @pre mutex_ held, last_ set.
   void Withdraw(const std::string& reason);
+  /// The expiry thread: withdraws the ranking in force when its scan is older than max_age_.
+  void Expire(std::stop_token stop);
 
   std::shared_ptr<spdlog::logger> logger_;
   HealthReporter health_;
   Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
-  std::mutex mutex_;  // gate_, last_, decisions_, unmatched_events_: held briefly, never during a decision
+  std::mutex mutex_;  // gate_, last_, decisions_, unmatched_events_, expiry: held briefly, never during a decision
   ScanGate gate_;
+  std::chrono::duration<double> max_age_;
+  /// The ranking in force (last_, OK or NO_SAFE_OBJECT) ages out at this steady time, or when its
+  /// stamp is max_age_ old on the system clock; nullopt when no ranking is in force.
+  std::optional<std::chrono::steady_clock::time_point> expires_;
+  std::condition_variable_any expiry_changed_;
   std::chrono::system_clock::duration max_future_;
   std::optional<std::chrono::system_clock::time_point> rescan_after_;  ///< scans stamped up to here are stale
   DecisionSettings settings_;
@@ -74,6 +88,7 @@ class DecisionService {
   std::uint64_t decisions_ = 0;
   std::uint64_t unmatched_events_ = 0;
   LatestInputWorker<pilesafe_msgs::msg::SupportGraph> worker_;
+  std::jthread expiry_;
   std::unique_ptr<Subscription> events_;  // last: stop delivering first
   std::unique_ptr<Subscription> graphs_;
 };

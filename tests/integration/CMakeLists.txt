@@ -25,3 +25,9 @@ pilesafe_integration_test(supervision_test supervision_test.cc LINKS pilesafe::s
 pilesafe_integration_test(security_test security_test.cc LINKS pilesafe::services)
 target_compile_definitions(security_test PRIVATE PILESAFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pilesafe_integration_test(fault_test fault_test.cc LINKS pilesafe::services)
+# The clock step: libfaketime's preload (Debian libfaketime), found here so the test names it when absent.
+find_file(PILESAFE_FAKETIME_LIBRARY libfaketimeMT.so.1 PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/faketime
+          NO_DEFAULT_PATH)
+target_compile_definitions(fault_test PRIVATE PILESAFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              PILESAFE_FAKETIME_LIBRARY="${PILESAFE_FAKETIME_LIBRARY}")
+add_dependencies(fault_test pilesafed pilesafe-refiner pilesafe-support pilesafe-decision pilesafe-driver-kinect)

@@ -33,10 +33,13 @@ std::string Slurp(const fs::path& path) {
   return s.str();
 }
 
-/// A child process with stderr captured in a file.
+/// A child process with stderr captured in a file, and this process's environment with `env`
+/// ("NAME=value") added.
 class Child {
  public:
-  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& out = "/dev/null") : log_(log) {
+  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& out = "/dev/null",
+        const std::vector<std::string>& env = {})
+      : log_(log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -44,7 +47,11 @@ class Child {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
+    std::vector<char*> envp;
+    for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), envp.data()) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
   }
   ~Child() {

@@ -1,9 +1,14 @@
-// Faults (docs/testing.md, "Faults"): each service process, and pilesafed, killed with SIGKILL
-// mid-stream and started again, over UDP and over shared memory. The rest of the cell runs in
-// this process. What must hold: the cell resumes, and nothing stale or duplicated is published.
-// After the restart only scans detected after it are decided: not the scan in flight at the
-// kill, nor one detected while the process was down. No scan is decided twice, and decisions
-// come in scan order.
+// Faults (docs/testing.md, "Faults"), over UDP loopback:
+// - each service process, and pilesafed, killed with SIGKILL mid-stream and started again, the
+//   rest of the cell in this process. The cell resumes, and nothing stale or duplicated is
+//   published: after the restart only scans detected after it are decided (not the scan in
+//   flight at the kill, nor one detected while the process was down), no scan is decided
+//   twice, and decisions come in scan order;
+// - the Kinect driver killed, then stopped, under a running pilesafed: the ranking is withdrawn
+//   within decision.max_age_s, and the cell resumes when the clouds do;
+// - the system clock of pilesafed's host stepped back an hour, then forward two (libfaketime):
+//   scans taken after a step back are decided, and a step forward ages the ranking out.
+#include <cstdlib>
 #include <map>
 #include <memory>
 
@@ -142,6 +147,169 @@ INSTANTIATE_TEST_SUITE_P(EachProcess, FaultTest,
                                            KillCase{"pilesafe-decision", "pilesafe_loopback_udp", 87},
                                            KillCase{"pilesafed", "pilesafe_loopback_udp", 88}),
                          Name);
+
+bool Ranked(const msg::Candidates& c) { return c.status().code() <= msg::Status_Constants::NO_SAFE_OBJECT; }
+bool AgedOut(const msg::Candidates& c) {
+  return c.status().code() == msg::Status_Constants::STALE_INPUT &&
+         c.status().reason().find("the ranking aged out") != std::string::npos;
+}
+Clock::time_point Stamp(const msg::Candidates& c) { return services::FromTime(c.header().stamp()); }
+
+/// A folder of its own for a test's configs and logs, removed at the end.
+class CellFaultTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("pilesafe_{}_{}", ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  static std::string Dds(int domain) {
+    return fmt::format(
+        R"("dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback_udp"}})", domain,
+        services::DefaultQosFile());
+  }
+
+  fs::path dir_;
+};
+
+// Domain 89. The simulated Kinect looks at the shipped example pile; pilesafed detects, refines,
+// analyses and decides. A killed driver, and one that stops (SIGSTOP: no clouds, but a process
+// still there), leave no ranking in force for longer than its max age.
+TEST_F(CellFaultTest, ADriverKilledOrStoppedMidStreamLeavesNoRankingOlderThanItsMaxAge) {
+  constexpr int kDomain = 89;
+  constexpr auto kMaxAge = 3s;
+  const fs::path cell_config = Write("pilesafed.json", fmt::format(R"({{{}, "health_period_s": 0.2,
+      "detector": {{"enabled": true, "sensor": "kinect"}}, "support": {{"reference_sensor": "kinect"}},
+      "decision": {{"max_age_s": 3.0}}}})",
+                                                                   Dds(kDomain)));
+  const fs::path driver_config = Write("driver.json", fmt::format(R"({{{}, "backend": "sim", "frame_id": "kinect",
+      "rate_hz": 2, "scene": "{}/deploy/examples/cartons.json", "health_period_s": 0.2}})",
+                                                                  Dds(kDomain), PILESAFE_SOURCE_DIR));
+  auto config = LoopbackConfig(kDomain);
+  config.dds.participant_profile = "pilesafe_loopback_udp";
+  services::DdsNode cell(config.dds, "arm");
+  Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
+  Child pilesafed({ServiceBinary("pilesafed"), "--config", cell_config.string()}, dir_ / "pilesafed.txt");
+  const std::vector<std::string> driver_argv{std::string(PILESAFE_BINARY_DIR) + "/drivers/pilesafe-driver-kinect",
+                                             "--config", driver_config.string()};
+  const auto logs = [&] { return Slurp(dir_ / "pilesafed.txt") + Slurp(dir_ / "driver.txt"); };
+  const auto ranked_after = [&](Clock::time_point t) {
+    return candidates.WaitFor([&](const msg::Candidates& c) { return Ranked(c) && Stamp(c) > t; }, 30s);
+  };
+  // After the clouds stop at `stopped`, `ranked` or a later ranking in force ages out by its
+  // scan's stamp plus kMaxAge, and nothing is ranked after that.
+  const auto withdrawn_in_time = [&](const msg::Candidates& ranked, Clock::time_point stopped) {
+    const auto withdrawn = candidates.WaitFor(
+        [&](const msg::Candidates& c) {
+          return AgedOut(c) && c.decision_id() > ranked.decision_id() && Stamp(c) <= stopped;
+        },
+        kMaxAge + 10s);
+    const auto at = Clock::now();
+    ASSERT_TRUE(withdrawn) << "the ranking was not withdrawn after the clouds stopped\n" << logs();
+    EXPECT_LE(at - Stamp(*withdrawn), kMaxAge + 1s) << "the ranking outlived its max age\n" << logs();
+    std::this_thread::sleep_for(1s);
+    const auto all = candidates.messages();
+    EXPECT_EQ(all.back().decision_id(), withdrawn->decision_id()) << "a decision after the withdrawal";
+  };
+
+  auto driver = std::make_unique<Child>(driver_argv, dir_ / "driver.txt");
+  const auto first = ranked_after(Clock::now() - 1s);
+  ASSERT_TRUE(first) << "no ranking from the simulated Kinect\n" << logs();
+
+  driver->Signal(SIGKILL);
+  ASSERT_EQ(driver->Wait(5s), std::optional<int>(-SIGKILL));
+  withdrawn_in_time(*first, Clock::now());
+
+  const auto restarted = Clock::now();
+  driver = std::make_unique<Child>(driver_argv, dir_ / "driver.txt");
+  const auto resumed = ranked_after(restarted);
+  ASSERT_TRUE(resumed) << "the cell did not resume after the driver restarted\n" << logs();
+
+  driver->Signal(SIGSTOP);
+  withdrawn_in_time(*resumed, Clock::now());
+  const auto continued = Clock::now();
+  driver->Signal(SIGCONT);
+  ASSERT_TRUE(ranked_after(continued)) << "the cell did not resume after the driver continued\n" << logs();
+
+  // Every scan decided once, in the order it was taken.
+  std::optional<Clock::time_point> previous;
+  std::uint64_t decision = 0;
+  for (const auto& c : candidates.messages()) {
+    EXPECT_GT(c.decision_id(), decision);
+    decision = c.decision_id();
+    if (!Ranked(c)) continue;
+    if (previous) EXPECT_GT(Stamp(c), *previous) << "scan " << c.scan_id() << " decided twice or out of order";
+    previous = Stamp(c);
+  }
+  driver->Signal(SIGTERM);
+  EXPECT_EQ(driver->Wait(5s), std::optional<int>(services::kExitOk)) << logs();
+  pilesafed.Signal(SIGTERM);
+  EXPECT_EQ(pilesafed.Wait(5s), std::optional<int>(services::kExitOk)) << logs();
+}
+
+// Domain 90. pilesafed runs under libfaketime with the real monotonic clock, as an NTP step
+// would leave it; this process stamps the detections with the same stepped clock, as a
+// sensor on the same host would.
+TEST_F(CellFaultTest, AClockStepNeitherStopsTheDecisionsNorProlongsARanking) {
+  constexpr int kDomain = 90;
+  ASSERT_TRUE(fs::exists(PILESAFE_FAKETIME_LIBRARY)) << "libfaketime is not installed (apt-get install libfaketime)";
+  const fs::path step_file = Write("faketime", "+0\n");
+  const fs::path config_file =
+      Write("pilesafed.json",
+            fmt::format(R"({{{}, "health_period_s": 0.2, "decision": {{"max_age_s": 5.0}}}})", Dds(kDomain)));
+  auto config = LoopbackConfig(kDomain);
+  config.dds.participant_profile = "pilesafe_loopback_udp";
+  services::DdsNode cell(config.dds, "cell");
+  auto detected =
+      cell.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);
+  Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
+  Child pilesafed(
+      {ServiceBinary("pilesafed"), "--config", config_file.string()}, dir_ / "pilesafed.txt", "/dev/null",
+      {std::string("LD_PRELOAD=") + PILESAFE_FAKETIME_LIBRARY, "FAKETIME_TIMESTAMP_FILE=" + step_file.string(),
+       "FAKETIME_NO_CACHE=1", "FAKETIME_DONT_FAKE_MONOTONIC=1"});
+  const Scene scene = ReadTestScene("stack_of_three.json");
+  std::chrono::hours offset{0};  // the step of pilesafed's clock
+  std::uint64_t scan = 0;
+  const auto decided = [&](std::chrono::seconds timeout) -> std::optional<msg::Candidates> {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {  // discovery may take a while
+      const std::uint64_t s = ++scan;
+      detected.Publish(services::ToDetectedMsg(scene, s, Clock::now() + offset));
+      if (auto c = candidates.WaitFor([&](const msg::Candidates& m) { return m.scan_id() == s; }, 1s)) return c;
+    }
+    return std::nullopt;
+  };
+  const auto step = [&](std::chrono::hours to) {
+    offset = to;
+    std::ofstream(step_file) << fmt::format("{:+d}h\n", to.count());
+  };
+
+  auto first = decided(20s);
+  ASSERT_TRUE(first) << pilesafed.log();
+  ASSERT_TRUE(Ranked(*first)) << first->status().reason();
+
+  step(-1h);
+  const auto after_back = decided(5s);
+  ASSERT_TRUE(after_back) << "no decision after the clock stepped back\n" << pilesafed.log();
+  EXPECT_EQ(after_back->status().code(), msg::Status_Constants::OK) << after_back->status().reason();
+  EXPECT_EQ(after_back->scan_id(), first->scan_id() + 1) << "scans after the step were lost";
+  EXPECT_NE(pilesafed.log().find("this clock stepped back"), std::string::npos) << pilesafed.log();
+
+  step(+1h);  // two hours forward: the ranking in force is two hours old
+  const auto aged = candidates.WaitFor(
+      [&](const msg::Candidates& c) { return AgedOut(c) && c.scan_id() == after_back->scan_id(); }, 3s);
+  ASSERT_TRUE(aged) << "the ranking outlived a step forward of the clock\n" << pilesafed.log();
+  const auto after_forward = decided(5s);
+  ASSERT_TRUE(after_forward) << pilesafed.log();
+  EXPECT_EQ(after_forward->status().code(), msg::Status_Constants::OK) << after_forward->status().reason();
+  pilesafed.Signal(SIGTERM);
+  EXPECT_EQ(pilesafed.Wait(5s), std::optional<int>(services::kExitOk)) << pilesafed.log();
+}
 
 }  // namespace
 }  // namespace pilesafe::test

@@ -177,6 +177,32 @@ TEST(ServicesTest, AnOldScanIsStale) {
   EXPECT_TRUE(candidates->ranking().empty());
 }
 
+// A sensor that stops, or a network between it and the decision service that fails: the
+// ranking in force is withdrawn when its scan becomes older than decision.max_age_s.
+TEST(ServicesTest, ARankingAgesOutWhenNoNewerScanIsDecided) {
+  Pipeline pipeline(18, R"("decision": {"max_age_s": 1.5})");
+  const auto stamp = Clock::now();
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 7, stamp);
+  const auto ranked = pipeline.CandidatesFor(7);
+  ASSERT_TRUE(ranked);
+  ASSERT_EQ(ranked->status().code(), msg::Status_Constants::OK) << ranked->status().reason();
+  const auto withdrawn = pipeline.candidates().WaitFor(
+      [](const msg::Candidates& c) { return c.status().code() == msg::Status_Constants::STALE_INPUT; }, 5s);
+  const auto at = Clock::now();
+  ASSERT_TRUE(withdrawn) << "the ranking of scan 7 was never withdrawn";
+  EXPECT_GE(at - stamp, 1500ms) << "withdrawn before its scan was 1.5 s old";
+  EXPECT_EQ(withdrawn->scan_id(), 7u);
+  EXPECT_GT(withdrawn->decision_id(), ranked->decision_id());
+  EXPECT_TRUE(withdrawn->ranking().empty());
+  EXPECT_NE(withdrawn->status().reason().find("scan 7: the ranking aged out"), std::string::npos)
+      << withdrawn->status().reason();
+  // A newer scan is ranked again.
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 8, Clock::now());
+  const auto again = pipeline.CandidatesFor(8);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status().code(), msg::Status_Constants::OK);
+}
+
 TEST(ServicesTest, ASupersededScanIsNeverPublishedOverANewerDecision) {
   Pipeline pipeline(5);
   const Scene scene = ReadTestScene("stack_of_three.json");

@@ -97,7 +97,9 @@ TEST(SystemdNotifyTest, TheWatchdogIsFedOnlyWhileNoWorkerIsStuck) {
   const auto end = std::chrono::steady_clock::now() + 500ms;
   while (std::chrono::steady_clock::now() < end) {
     const auto message = socket.Receive(50ms);
-    if (message) EXPECT_EQ(message->find("WATCHDOG=1"), std::string::npos) << *message;
+    if (message) {
+      EXPECT_EQ(message->find("WATCHDOG=1"), std::string::npos) << *message;
+    }
   }
 
   health.Answered(7, 600.0, true, "");

@@ -287,5 +287,23 @@ TEST(ScanGateTest, OldScansAreTooOldAndEarlierScansAreSuperseded) {
       << too_old.reason;
 }
 
+TEST(ScanGateTest, AClockSteppedBackDoesNotSupersedeTheScansTakenAfterTheStep) {
+  ScanGate gate(10s, 1s);
+  const auto before = ScanGate::Clock::now();
+  EXPECT_EQ(gate.Admit(7, before, before).verdict, ScanGate::Verdict::kAccepted);
+  EXPECT_FALSE(gate.Admit(8, before + 100ms, before + 100ms).clock_stepped_back_s);
+  // The clock steps back an hour: the next scan is stamped an hour before the newest one.
+  const auto after = before - 1h;
+  const auto stepped = gate.Admit(9, after, after);
+  EXPECT_EQ(stepped.verdict, ScanGate::Verdict::kAccepted) << stepped.reason;
+  ASSERT_TRUE(stepped.clock_stepped_back_s);
+  EXPECT_NEAR(*stepped.clock_stepped_back_s, 3600.1, 1e-6);
+  // From then on the order is that of the new clock again.
+  EXPECT_EQ(gate.Admit(10, after + 100ms, after + 100ms).verdict, ScanGate::Verdict::kAccepted);
+  EXPECT_EQ(gate.Admit(9, after, after + 200ms).verdict, ScanGate::Verdict::kSuperseded);
+  // A step back within the allowed skew changes nothing: scans are still ordered by stamp.
+  EXPECT_EQ(gate.Admit(11, after - 500ms, after - 500ms).verdict, ScanGate::Verdict::kSuperseded);
+}
+
 }  // namespace
 }  // namespace pilesafe
