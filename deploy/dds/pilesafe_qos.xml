@@ -10,6 +10,8 @@
                        nothing leaves this machine; announcements every 0.5 s and a 2 s lease,
                        so a killed process is noticed within 2 s
     pilesafe_loopback_udp  UDPv4 on 127.0.0.1 only, no shared memory, otherwise as above
+    pilesafe_cell_udp  UDPv4 on every interface, no shared memory: hosts that share no memory,
+                       or processes that may crash and restart (the problem below)
   The shared-memory profiles use 32 MiB segments: Fast DDS's default 512 KiB segment silently
   drops any sample larger than it, and a 640×480 Kinect cloud with x, y, z and intensity is
   4.9 MB.
@@ -56,6 +58,15 @@
       <rtps>
         <userTransports>
           <transport_id>pilesafe_shm</transport_id>
+          <transport_id>pilesafe_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="pilesafe_cell_udp">
+      <rtps>
+        <userTransports>
           <transport_id>pilesafe_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -75,6 +75,12 @@ int Subscription::matched() const {
   return status.current_count;
 }
 
+int Subscription::alive_writers() const {
+  eprosima::fastdds::dds::LivelinessChangedStatus status;
+  reader_->get_liveliness_changed_status(status);
+  return status.alive_count;
+}
+
 DdsNode::DdsNode(const DdsSettings& settings, const std::string& name) {
   LoadProfiles(settings.qos_file);
   auto* factory = DomainParticipantFactory::get_instance();

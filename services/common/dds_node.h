@@ -137,6 +137,9 @@ class Subscription {
   Subscription(const Subscription&) = delete;
   Subscription& operator=(const Subscription&) = delete;
   int matched() const;
+  /// Matched writers whose liveliness is asserted (a writer profile with a liveliness lease:
+  /// 0 once its lease lapses, docs/interfaces.md).
+  int alive_writers() const;
 
  protected:
   Subscription() = default;

@@ -5,3 +5,6 @@ add_test(NAME faults.record_on_a_full_disk
 # (the command's exit status). The long runs: docs/evaluation/soak.md.
 add_test(NAME faults.short_soak
          COMMAND pilesafe soak --config ${CMAKE_CURRENT_SOURCE_DIR}/soak_config.json --minutes 0.25 --interval-s 5)
+add_test(NAME faults.network_partition
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/partition_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults.network_partition PROPERTIES TIMEOUT 180)

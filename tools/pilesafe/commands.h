@@ -33,6 +33,8 @@ Command RecordCommand();
 Command SoakCommand();
 Command ReplayCommand();
 Command CaptureInfoCommand();
+Command WatchCommand();
+Command PublishCommand();
 Command EvalSupportCommand();
 Command EvalDecideCommand();
 Command EvalRefineCommand();
