@@ -21,7 +21,7 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cat > "$work/config.json" << JSON
-{"dds": {"domain_id": 89, "qos_file": "$build/share/pilesafe/dds/pilesafe_qos.xml",
+{"dds": {"domain_id": 92, "qos_file": "$build/share/pilesafe/dds/pilesafe_qos.xml",
          "participant_profile": "pilesafe_cell_udp"},
  "health_period_s": 0.5, "log_level": "info", "decision": {"max_age_s": 3.0}}
 JSON

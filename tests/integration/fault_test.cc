@@ -1,13 +1,15 @@
-// Faults (docs/testing.md, "Faults"), over UDP loopback:
+// Faults (docs/testing.md, "Faults"):
 // - each service process, and pilesafed, killed with SIGKILL mid-stream and started again, the
-//   rest of the cell in this process. The cell resumes, and nothing stale or duplicated is
+//   rest of the cell in this process, over UDP. The cell resumes, and nothing stale or duplicated is
 //   published: after the restart only scans detected after it are decided (not the scan in
 //   flight at the kill, nor one detected while the process was down), no scan is decided
 //   twice, and decisions come in scan order;
-// - the Kinect driver killed, then stopped, under a running pilesafed: the ranking is withdrawn
-//   within decision.max_age_s, and the cell resumes when the clouds do;
+// - the Kinect driver killed, then stopped, under a running pilesafed, over UDP and shared
+//   memory: the ranking is withdrawn within decision.max_age_s, and the cell resumes when the
+//   clouds do;
 // - the system clock of pilesafed's host stepped back an hour, then forward two (libfaketime):
 //   scans taken after a step back are decided, and a step forward ages the ranking out.
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -159,8 +161,9 @@ Clock::time_point Stamp(const msg::Candidates& c) { return services::FromTime(c.
 class CellFaultTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("pilesafe_{}_{}", ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = fs::temp_directory_path() / fmt::format("pilesafe_{}_{}", name, getpid());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -168,30 +171,38 @@ class CellFaultTest : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
-  static std::string Dds(int domain) {
-    return fmt::format(
-        R"("dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback_udp"}})", domain,
-        services::DefaultQosFile());
+  static std::string Dds(int domain, const std::string& profile) {
+    return fmt::format(R"("dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "{}"}})", domain,
+                       services::DefaultQosFile(), profile);
   }
 
   fs::path dir_;
 };
 
-// Domain 89. The simulated Kinect looks at the shipped example pile; pilesafed detects, refines,
-// analyses and decides. A killed driver, and one that stops (SIGSTOP: no clouds, but a process
-// still there), leave no ranking in force for longer than its max age.
-TEST_F(CellFaultTest, ADriverKilledOrStoppedMidStreamLeavesNoRankingOlderThanItsMaxAge) {
-  constexpr int kDomain = 89;
+struct Transport {
+  const char* profile;
+  int domain;
+};
+class DriverFaultTest : public CellFaultTest, public ::testing::WithParamInterface<Transport> {};
+
+// The simulated Kinect looks at the shipped example pile; pilesafed detects, refines, analyses
+// and decides. A killed driver, and one that stops (SIGSTOP: no clouds, but a process still
+// there), leave no ranking in force for longer than its max age. Over UDP, and over shared
+// memory as deployed (pilesafe_cell): a restarted writer is delivered from, unlike a restarted
+// reader (eProsima/Fast-DDS#5053).
+TEST_P(DriverFaultTest, AKilledOrStoppedDriverLeavesNoRankingOlderThanItsMaxAge) {
+  const int kDomain = GetParam().domain;
+  const std::string profile = GetParam().profile;
   constexpr auto kMaxAge = 3s;
   const fs::path cell_config = Write("pilesafed.json", fmt::format(R"({{{}, "health_period_s": 0.2,
       "detector": {{"enabled": true, "sensor": "kinect"}}, "support": {{"reference_sensor": "kinect"}},
       "decision": {{"max_age_s": 3.0}}}})",
-                                                                   Dds(kDomain)));
+                                                                   Dds(kDomain, profile)));
   const fs::path driver_config = Write("driver.json", fmt::format(R"({{{}, "backend": "sim", "frame_id": "kinect",
       "rate_hz": 2, "scene": "{}/deploy/examples/cartons.json", "health_period_s": 0.2}})",
-                                                                  Dds(kDomain), PILESAFE_SOURCE_DIR));
+                                                                  Dds(kDomain, profile), PILESAFE_SOURCE_DIR));
   auto config = LoopbackConfig(kDomain);
-  config.dds.participant_profile = "pilesafe_loopback_udp";
+  config.dds.participant_profile = profile;
   services::DdsNode cell(config.dds, "arm");
   Inbox<msg::CandidatesPubSubType> candidates(cell, services::topics::kCandidates, services::profiles::kCandidates);
   Child pilesafed({ServiceBinary("pilesafed"), "--config", cell_config.string()}, dir_ / "pilesafed.txt");
@@ -252,6 +263,13 @@ TEST_F(CellFaultTest, ADriverKilledOrStoppedMidStreamLeavesNoRankingOlderThanIts
   EXPECT_EQ(pilesafed.Wait(5s), std::optional<int>(services::kExitOk)) << logs();
 }
 
+// Domains 89 and 91.
+INSTANTIATE_TEST_SUITE_P(EachTransport, DriverFaultTest,
+                         ::testing::Values(Transport{"pilesafe_loopback_udp", 89}, Transport{"pilesafe_loopback", 91}),
+                         [](const ::testing::TestParamInfo<Transport>& info) {
+                           return std::string(info.param.profile);
+                         });
+
 // Domain 90. pilesafed runs under libfaketime with the real monotonic clock, as an NTP step
 // would leave it; this process stamps the detections with the same stepped clock, as a
 // sensor on the same host would.
@@ -260,8 +278,8 @@ TEST_F(CellFaultTest, AClockStepNeitherStopsTheDecisionsNorProlongsARanking) {
   ASSERT_TRUE(fs::exists(PILESAFE_FAKETIME_LIBRARY)) << "libfaketime is not installed (apt-get install libfaketime)";
   const fs::path step_file = Write("faketime", "+0\n");
   const fs::path config_file =
-      Write("pilesafed.json",
-            fmt::format(R"({{{}, "health_period_s": 0.2, "decision": {{"max_age_s": 5.0}}}})", Dds(kDomain)));
+      Write("pilesafed.json", fmt::format(R"({{{}, "health_period_s": 0.2, "decision": {{"max_age_s": 5.0}}}})",
+                                          Dds(kDomain, "pilesafe_loopback_udp")));
   auto config = LoopbackConfig(kDomain);
   config.dds.participant_profile = "pilesafe_loopback_udp";
   services::DdsNode cell(config.dds, "cell");
