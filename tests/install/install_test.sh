@@ -6,10 +6,13 @@
 # inside a network and mount namespace made for the test (only a loopback interface, a /dev/shm of
 # its own), so that their DDS domain 0 reaches nothing else. The arm client must remove an object.
 #
-#   tests/install/install_test.sh BUILD_DIR SOURCE_DIR
+#   tests/install/install_test.sh BUILD_DIR SOURCE_DIR [SANITIZER]
+# SANITIZER (address, thread): the build is instrumented, and its programs name their sources
+# for the sanitizer's reports; the source-tree check is left out, everything else holds.
 set -euo pipefail
 build=$(realpath "$1")
 source=$(realpath "$2")
+sanitizer=${3:-}
 work=$(mktemp -d /tmp/pilesafe_install_test.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 root="$work/root"
@@ -36,10 +39,13 @@ for f in usr/bin/pilesafe usr/bin/pilesafed usr/bin/pilesafe-refiner usr/bin/pil
 done
 echo "layout: every file in place"
 
-if grep -l -F "$source" "$root"/usr/bin/* >"$work/named"; then
+if [[ -n "$sanitizer" ]]; then
+  echo "source-tree check left out: a $sanitizer-sanitized build names its sources for its reports"
+elif grep -l -F "$source" "$root"/usr/bin/* >"$work/named"; then
   fail "these programs name the source tree $source: $(cat "$work/named")"
+else
+  echo "no program names the source tree"
 fi
-echo "no program names the source tree"
 
 # Every config in /etc/pilesafe is on one domain with one profile.
 domains=$(cat "$root"/etc/pilesafe/*.json | grep -o '"domain_id": *[0-9]*' | sort -u | wc -l)

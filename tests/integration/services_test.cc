@@ -502,11 +502,23 @@ TEST(ServicesTest, EveryServiceReportsItsHealth) {
 }
 
 // Resident set size of this process, bytes.
-long ResidentBytes() {
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer runtime's (GCC ships no header for it).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+#endif
+
+/// The memory this process holds: resident pages, or under AddressSanitizer (whose quarantine
+/// keeps up to 256 MB of freed blocks resident) the bytes its allocator has handed out and not
+/// had back.
+long HeldBytes() {
+#if defined(__SANITIZE_ADDRESS__)
+  return static_cast<long>(__sanitizer_get_current_allocated_bytes());
+#else
   std::ifstream statm("/proc/self/statm");
   long pages = 0, resident = 0;
   statm >> pages >> resident;
   return resident * sysconf(_SC_PAGESIZE);
+#endif
 }
 
 TEST(ServicesTest, AThousandScansInARowDoNotLeakMemory) {
@@ -520,12 +532,12 @@ TEST(ServicesTest, AThousandScansInARowDoNotLeakMemory) {
     ASSERT_EQ(candidates->status().code(), msg::Status_Constants::OK);
     if (scan == 100) {
       pipeline.candidates().Clear();
-      after_warmup = ResidentBytes();
+      after_warmup = HeldBytes();
     }
     if (scan % 100 == 0) pipeline.candidates().Clear();
   }
-  const long growth = ResidentBytes() - after_warmup;
-  std::printf("resident memory growth from scan 100 to 1000: %.1f KiB\n", growth / 1024.0);
+  const long growth = HeldBytes() - after_warmup;
+  std::printf("memory growth from scan 100 to 1000: %.1f KiB\n", growth / 1024.0);
   // 900 scans of ~20 KB of messages each: a leak of one message per scan would be ~18 MB.
   EXPECT_LT(growth, 4l << 20);
 }
