@@ -46,6 +46,12 @@ elseif(PILESAFE_SANITIZE STREQUAL "thread")
 elseif(NOT PILESAFE_SANITIZE STREQUAL "")
   message(FATAL_ERROR "PILESAFE_SANITIZE is \"${PILESAFE_SANITIZE}\": address, thread or empty")
 endif()
+if(NOT PILESAFE_SANITIZE STREQUAL "")
+  # Tests are listed when ctest runs, under the test preset's sanitizer options and
+  # suppressions (tests/sanitizers), not while building, where a third-party report would fail
+  # the build.
+  set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
+endif()
 
 # pilesafe_target_defaults(<target>): warnings and the include roots for our own sources and
 # the generated version header.

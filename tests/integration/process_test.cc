@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <map>
+#include <sstream>
+
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "pilesafe_msgs/msg/HealthPubSubTypes.h"
+#include "pilesafe_version.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
 #include "services/common/point_cloud.h"
 #include "tests/integration/child_process.h"
@@ -249,6 +253,33 @@ namespace {
 // Each driver in sim mode: organised clouds of its sensor's size in the configured frame, at
 // the configured rate (a lenient count: the machine may be loaded), its mounting latched, and
 // its health.
+// The operator's view: `pilesafe health --json` hears every service of pilesafed, with its
+// state and version.
+TEST_F(ProcessTest, PilesafeHealthHearsEveryServiceOfPilesafed) {
+  const fs::path config = LoopbackConfigFile(19);
+  Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");
+  const fs::path out = dir_ / "health.jsonl";
+  Child health({std::string(PILESAFE_BINARY_DIR) + "/tools/pilesafe/pilesafe", "health", "--json", "--seconds", "3",
+                "--config", config.string()},
+               dir_ / "health.txt", out);
+  ASSERT_EQ(health.Wait(20s), std::optional<int>(0)) << health.log();
+  std::map<std::string, nlohmann::json> latest;
+  std::istringstream lines(Slurp(out));
+  for (std::string line; std::getline(lines, line);) {
+    const auto h = nlohmann::json::parse(line);
+    latest[h["service"]] = h;
+  }
+  for (const char* service : {"refiner", "support", "decision"}) {
+    ASSERT_TRUE(latest.count(service)) << service << " not heard\n" << Slurp(out) << daemon.log();
+    EXPECT_EQ(latest[service]["state"], "OK") << latest[service];
+    EXPECT_EQ(latest[service]["interface_version"], 1);
+    EXPECT_TRUE(latest[service]["software_version"].get<std::string>().starts_with(pilesafe::kVersion))
+        << latest[service];
+  }
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.Wait(5s), std::optional<int>(services::kExitOk)) << daemon.log();
+}
+
 TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
   struct Expected {
     const char* sensor;

@@ -302,7 +302,8 @@ TEST(CliTest, HelpIsThereForEveryCommand) {
        {"--help",        "overlaps --help",     "support --help",      "decide --help",      "generate --help",
         "oracle --help", "eval support --help", "refine --help",       "eval refine --help", "eval decide --help",
         "unload --help", "cell --help",         "scan --help",         "dataset --help",     "train --help",
-        "record --help", "replay --help",       "capture info --help", "detect --help",      "eval detect --help"}) {
+        "record --help", "replay --help",       "capture info --help", "detect --help",      "eval detect --help",
+        "soak --help",   "health --help",       "watch --help",        "publish --help"}) {
     const RunResult run = Pilesafe(args);
     EXPECT_EQ(run.exit_code, 0) << args;
     EXPECT_NE(run.out.find("Usage"), std::string::npos) << args << ": " << run.out;

@@ -21,7 +21,7 @@ add_executable(pilesafe
   eval_decide_command.cc
   capture_commands.cc
   soak_command.cc
-  watch_command.cc
+  operator_commands.cc
   detect_command.cc)
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE

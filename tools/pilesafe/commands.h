@@ -33,6 +33,7 @@ Command RecordCommand();
 Command SoakCommand();
 Command ReplayCommand();
 Command CaptureInfoCommand();
+Command HealthCommand();
 Command WatchCommand();
 Command PublishCommand();
 Command EvalSupportCommand();

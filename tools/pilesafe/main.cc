@@ -37,7 +37,7 @@ std::vector<Command> Commands() {
           CellCommand(),       ScanCommand(),       RefineCommand(),    GenerateCommand(),    DatasetCommand(),
           TrainCommand(),      RecordCommand(),     ReplayCommand(),    CaptureInfoCommand(), EvalSupportCommand(),
           EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(), DetectCommand(),      EvalDetectCommand(),
-          SoakCommand(),       WatchCommand(),      PublishCommand()};
+          SoakCommand(),       HealthCommand(),     WatchCommand(),     PublishCommand()};
 }
 
 // Arguments over one CLI11 subcommand.

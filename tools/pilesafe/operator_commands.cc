@@ -1,10 +1,11 @@
-// pilesafe watch and pilesafe publish: the arm's and the detector's ends of the cell, for an
-// operator or a test on a host of its own. watch prints every ranking as it arrives and the
-// decision service's liveliness (docs/interfaces.md); publish feeds a scene file to the cell
-// as detections, freshly stamped, as a detector would.
+// The operator's commands: health, a live table of every service and driver; watch, every
+// ranking as the arm receives it and the decision service's liveliness (docs/interfaces.md);
+// publish, a scene file fed to the cell as freshly stamped detections, as a detector would.
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <mutex>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "core/io/scene_io.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
+#include "pilesafe_msgs/msg/HealthPubSubTypes.h"
 #include "services/common/convert.h"
 #include "services/common/process.h"
 #include "services/common/service_config.h"
@@ -45,6 +47,103 @@ void RunFor(double seconds, Tick tick) {
   }
 }
 
+/// hh:mm:ss.mmm (UTC) of Unix seconds `t`.
+std::string ClockTime(double t) {
+  const auto seconds = static_cast<std::time_t>(t);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  return fmt::format("{:02d}:{:02d}:{:02d}.{:03d}Z", utc.tm_hour, utc.tm_min, utc.tm_sec,
+                     static_cast<int>((t - seconds) * 1000));
+}
+
+struct HealthOptions {
+  std::string config_path;
+  double seconds = 0.0;
+  double silent_s = 5.0;
+  bool json = false;
+};
+
+std::string StateName(std::uint8_t state) {
+  switch (state) {
+    case msg::Health_Constants::STARTING: return "STARTING";
+    case msg::Health_Constants::OK: return "OK";
+    case msg::Health_Constants::DEGRADED: return "DEGRADED";
+    case msg::Health_Constants::STOPPING: return "STOPPING";
+    default: return fmt::format("state {}", state);
+  }
+}
+
+int RunHealth(const HealthOptions& options) {
+  const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
+  services::BlockShutdownSignals();
+  services::DdsNode node(config.dds, "pilesafe-health");
+  struct Seen {
+    msg::Health health;
+    double at_s = 0.0;  ///< received, this host's clock
+  };
+  std::mutex mutex;
+  std::map<std::string, Seen> heard;  // by service name
+  auto subscription = node.Subscribe<msg::HealthPubSubType>(
+      services::topics::kHealth, services::profiles::kHealth, [&](msg::Health&& h) {
+        const double now = Seconds(Clock::now());
+        std::lock_guard lock(mutex);
+        if (options.json) {
+          std::fputs((nlohmann::ordered_json{{"time_s", now},
+                                             {"service", h.service()},
+                                             {"state", StateName(h.state())},
+                                             {"last_scan_id", h.last_scan_id()},
+                                             {"processing_time_ms", h.processing_time_ms()},
+                                             {"received", h.received()},
+                                             {"published", h.published()},
+                                             {"rejected", h.rejected()},
+                                             {"detail", h.detail()},
+                                             {"interface_version", h.interface_version()},
+                                             {"software_version", h.software_version()}}
+                          .dump() +
+                      "\n")
+                         .c_str(),
+                     stdout);
+          std::fflush(stdout);
+        }
+        const std::string name = h.service();
+        heard[name] = {std::move(h), now};
+      });
+  fmt::print(stderr, "pilesafe health: {} on DDS domain {}; {}\n", services::topics::kHealth, config.dds.domain_id,
+             options.seconds > 0.0 ? fmt::format("for {} s", options.seconds) : std::string("Ctrl-C stops"));
+  if (options.json) {
+    RunFor(options.seconds, [] {});
+    return 0;
+  }
+  // The table: redrawn in place on a terminal, else printed once a second.
+  const bool terminal = isatty(STDOUT_FILENO) != 0;
+  auto next = std::chrono::steady_clock::now();
+  RunFor(options.seconds, [&] {
+    if (std::chrono::steady_clock::now() < next) return;
+    next += std::chrono::seconds(1);
+    const double now = Seconds(Clock::now());
+    std::string table =
+        fmt::format("pilesafe health, DDS domain {}, {}\n{:<22} {:<16} {:>8} {:>9} {:>8} {:>9} {:>8}  {:<22} {}\n",
+                    config.dds.domain_id, ClockTime(now), "SERVICE", "STATE", "SCAN", "LAST MS", "RECEIVED",
+                    "PUBLISHED", "REJECTED", "VERSION", "DETAIL");
+    std::lock_guard lock(mutex);
+    if (heard.empty()) table += "(no service or driver heard yet)\n";
+    for (const auto& [name, seen] : heard) {
+      const auto& h = seen.health;
+      const double quiet = now - seen.at_s;
+      const std::string state = quiet > options.silent_s ? fmt::format("SILENT {:.0f} s", quiet) : StateName(h.state());
+      table +=
+          fmt::format("{:<22} {:<16} {:>8} {:>9.1f} {:>8} {:>9} {:>8}  {:<22} {}\n", services::EscapeForLog(name, 22),
+                      state, h.last_scan_id(), h.processing_time_ms(), h.received(), h.published(), h.rejected(),
+                      services::EscapeForLog(h.software_version(), 22), services::EscapeForLog(h.detail(), 120));
+    }
+    if (terminal) table = "\x1b[H\x1b[J" + table;  // home, clear: the table in place
+    std::fputs(table.c_str(), stdout);
+    if (!terminal) std::fputs("\n", stdout);
+    std::fflush(stdout);
+  });
+  return 0;
+}
+
 struct WatchOptions {
   std::string config_path;
   double seconds = 0.0;
@@ -61,12 +160,7 @@ int RunWatch(const WatchOptions& options) {
     if (options.json) {
       std::fputs((event.dump() + "\n").c_str(), stdout);
     } else {
-      const double t = event["time_s"].get<double>();
-      const auto seconds = static_cast<std::time_t>(t);
-      std::tm utc{};
-      gmtime_r(&seconds, &utc);
-      fmt::print("{:02d}:{:02d}:{:02d}.{:03d}Z  {}\n", utc.tm_hour, utc.tm_min, utc.tm_sec,
-                 static_cast<int>((t - seconds) * 1000), text);
+      fmt::print("{}  {}\n", ClockTime(event["time_s"].get<double>()), text);
     }
     std::fflush(stdout);
   };
@@ -141,6 +235,32 @@ int RunPublish(const PublishOptions& options) {
 }
 
 }  // namespace
+
+Command HealthCommand() {
+  auto o = std::make_shared<HealthOptions>();
+  return {"health",
+          "A live table of every service and driver on rt/pilesafe/health: state, last scan, processing time, "
+          "counters, version, detail; redrawn in place on a terminal; Ctrl-C stops.",
+          [o](Arguments& args) {
+            args.Add({.names = "--config",
+                      .target = &o->config_path,
+                      .help = "Service config naming the DDS domain and profile",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "--seconds",
+                      .target = &o->seconds,
+                      .help = "Stop after this many seconds (0: at Ctrl-C)",
+                      .check = {.min = 0.0}});
+            args.Add({.names = "--silent-s",
+                      .target = &o->silent_s,
+                      .help = "A service not heard for this long is shown SILENT",
+                      .check = {.positive = true}});
+            args.Flag("--json", &o->json,
+                      "One JSON object per health message on stdout instead of the table (time_s: this host's clock, "
+                      "Unix s)");
+          },
+          [o] { return RunHealth(*o); }};
+}
 
 Command WatchCommand() {
   auto o = std::make_shared<WatchOptions>();
