@@ -193,11 +193,15 @@ class DriverFaultTest : public CellFaultTest, public ::testing::WithParamInterfa
 TEST_P(DriverFaultTest, AKilledOrStoppedDriverLeavesNoRankingOlderThanItsMaxAge) {
   const int kDomain = GetParam().domain;
   const std::string profile = GetParam().profile;
+#if defined(__SANITIZE_THREAD__)
+  constexpr auto kMaxAge = 20s;  // ThreadSanitizer: the detector alone takes 3 s a scan
+#else
   constexpr auto kMaxAge = 3s;
+#endif
   const fs::path cell_config = Write("pilesafed.json", fmt::format(R"({{{}, "health_period_s": 0.2,
       "detector": {{"enabled": true, "sensor": "kinect"}}, "support": {{"reference_sensor": "kinect"}},
-      "decision": {{"max_age_s": 3.0}}}})",
-                                                                   Dds(kDomain, profile)));
+      "decision": {{"max_age_s": {}}}}})",
+                                                                   Dds(kDomain, profile), kMaxAge.count()));
   const fs::path driver_config = Write("driver.json", fmt::format(R"({{{}, "backend": "sim", "frame_id": "kinect",
       "rate_hz": 2, "scene": "{}/deploy/examples/cartons.json", "health_period_s": 0.2}})",
                                                                   Dds(kDomain, profile), PILESAFE_SOURCE_DIR));

@@ -19,6 +19,13 @@ namespace {
 constexpr int kDomain = 30;
 constexpr std::uint32_t kWidth = 640, kHeight = 480;
 constexpr int kClouds = 30;
+#if defined(__SANITIZE_THREAD__)
+// ThreadSanitizer slows the receiver's unpacking about tenfold, so a best-effort stream at
+// 30 Hz loses clouds there by design: the clouds' integrity is what is checked, at 10 Hz.
+constexpr auto kPeriod = std::chrono::microseconds(100000);
+#else
+constexpr auto kPeriod = std::chrono::microseconds(33333);  // 30 Hz
+#endif
 
 Eigen::Vector4f Point(std::uint32_t i, std::uint32_t frame) {
   return {static_cast<float>(i % kWidth) * 1e-3f, static_cast<float>(i / kWidth) * 1e-3f,
@@ -83,7 +90,7 @@ TEST(LargeCloudTest, KinectSizeCloudsCrossSharedMemoryAt30Hz) {
       EXPECT_EQ(cloud.data().size(), 640u * 480u * 16u);  // 4.9 MB
     }
     writer.Publish(cloud);
-    next += std::chrono::microseconds(33333);
+    next += kPeriod;
     std::this_thread::sleep_until(next);
     exited = waitpid(child, &status, WNOHANG) == child;
   }

@@ -502,16 +502,16 @@ TEST(ServicesTest, EveryServiceReportsItsHealth) {
 }
 
 // Resident set size of this process, bytes.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 // The sanitizer runtime's (GCC ships no header for it).
 extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #endif
 
-/// The memory this process holds: resident pages, or under AddressSanitizer (whose quarantine
-/// keeps up to 256 MB of freed blocks resident) the bytes its allocator has handed out and not
-/// had back.
+/// The memory this process holds: resident pages, or under a sanitizer (AddressSanitizer's
+/// quarantine keeps up to 256 MB of freed blocks resident, ThreadSanitizer's shadow grows with
+/// every page touched) the bytes its allocator has handed out and not had back.
 long HeldBytes() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   return static_cast<long>(__sanitizer_get_current_allocated_bytes());
 #else
   std::ifstream statm("/proc/self/statm");
