@@ -21,8 +21,8 @@ constexpr std::uint32_t kWidth = 640, kHeight = 480;
 constexpr int kClouds = 30;
 #if defined(__SANITIZE_THREAD__)
 // ThreadSanitizer slows the receiver's unpacking about tenfold, so a best-effort stream at
-// 30 Hz loses clouds there by design: the clouds' integrity is what is checked, at 10 Hz.
-constexpr auto kPeriod = std::chrono::microseconds(100000);
+// 30 Hz loses clouds there by design: the clouds' integrity is what is checked, at 4 Hz.
+constexpr auto kPeriod = std::chrono::microseconds(250000);
 #else
 constexpr auto kPeriod = std::chrono::microseconds(33333);  // 30 Hz
 #endif
