@@ -28,15 +28,24 @@ namespace pilesafe::test {
 
 using namespace std::chrono_literals;
 
-/// A service config on `domain` with the loopback profile; `sections` adds JSON members
+/// The tests' loopback profile: shared memory and UDP on 127.0.0.1, but UDP alone under
+/// ThreadSanitizer, which cannot follow the synchronisation inside shared-memory segments
+/// between processes (tests/sanitizers/README.md). The release and ASan suites run both.
+#if defined(__SANITIZE_THREAD__)
+inline constexpr const char* kLoopbackProfile = "pilesafe_loopback_udp";
+#else
+inline constexpr const char* kLoopbackProfile = "pilesafe_loopback";
+#endif
+
+/// A service config on `domain` with kLoopbackProfile; `sections` adds JSON members
 /// (e.g. R"("decision": {"max_age_s": 1})").
 inline services::ServiceConfig LoopbackConfig(int domain, const std::string& sections = "") {
   if (!IsSafeTestDomain(domain))
     throw std::invalid_argument(fmt::format("test domain {} is not in 1–100 (or is 42)", domain));
   const std::string json = fmt::format(
-      R"({{"dds": {{"domain_id": {}, "participant_profile": "pilesafe_loopback"}}, "log_level": "warn",
+      R"({{"dds": {{"domain_id": {}, "participant_profile": "{}"}}, "log_level": "warn",
            "health_period_s": 0.2{}{}}})",
-      domain, sections.empty() ? "" : ", ", sections);
+      domain, kLoopbackProfile, sections.empty() ? "" : ", ", sections);
   return services::ParseServiceConfig(json, "test config", ".");
 }
 

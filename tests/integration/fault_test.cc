@@ -269,7 +269,7 @@ TEST_P(DriverFaultTest, AKilledOrStoppedDriverLeavesNoRankingOlderThanItsMaxAge)
 
 // Domains 89 and 91.
 INSTANTIATE_TEST_SUITE_P(EachTransport, DriverFaultTest,
-                         ::testing::Values(Transport{"pilesafe_loopback_udp", 89}, Transport{"pilesafe_loopback", 91}),
+                         ::testing::Values(Transport{"pilesafe_loopback_udp", 89}, Transport{kLoopbackProfile, 91}),
                          [](const ::testing::TestParamInfo<Transport>& info) {
                            return std::string(info.param.profile);
                          });

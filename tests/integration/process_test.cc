@@ -39,7 +39,7 @@ class ProcessTest : public ::testing::Test {
     std::ofstream(path) << json;
     return path;
   }
-  fs::path LoopbackConfigFile(int domain, const std::string& profile = "pilesafe_loopback") {
+  fs::path LoopbackConfigFile(int domain, const std::string& profile = kLoopbackProfile) {
     return WriteConfig("config.json", fmt::format(R"({{"dds": {{"domain_id": {}, "qos_file": "{}",
         "participant_profile": "{}"}}, "health_period_s": 0.2}})",
                                                   domain, services::DefaultQosFile(), profile));
@@ -198,8 +198,8 @@ TEST_F(ProcessTest, TheExampleArmClientRemovesTheFirstSafeCandidateAndReportsIt)
 
   const fs::path out = dir_ / "arm.txt";
   Child arm({std::string(PILESAFE_BINARY_DIR) + "/examples/pilesafe-arm-client", "--domain", std::to_string(kDomain),
-             "--profile", "pilesafe_loopback", "--removals", "1", "--timeout", "20", "--grasp-s", "0",
-             "--event-readers", "2"},  // pilesafed and this test
+             "--profile", kLoopbackProfile, "--removals", "1", "--timeout", "20", "--grasp-s", "0", "--event-readers",
+             "2"},  // pilesafed and this test
             dir_ / "arm_log.txt", out);
   ASSERT_EQ(arm.Wait(30s), std::optional<int>(0)) << arm.log() << Slurp(out);
   EXPECT_NE(Slurp(out).find(fmt::format("scan {}: grasping {}", scan, best)), std::string::npos) << Slurp(out);
@@ -226,7 +226,7 @@ TEST_F(ProcessTest, TheArmClientNoticesADeadDecisionServiceByTheCandidatesLiveli
       std::vector<std::string>{ServiceBinary("pilesafed"), "--config", config_file.string()}, dir_ / "pilesafed.txt");
   const fs::path out = dir_ / "arm.txt";
   Child arm({std::string(PILESAFE_BINARY_DIR) + "/examples/pilesafe-arm-client", "--domain", std::to_string(kDomain),
-             "--profile", "pilesafe_loopback", "--timeout", "30"},
+             "--profile", kLoopbackProfile, "--timeout", "30"},
             dir_ / "arm_log.txt", out);
   const auto says = [&](const std::string& text) {
     const auto end = std::chrono::steady_clock::now() + 15s;
@@ -291,12 +291,12 @@ TEST_F(ProcessTest, EachSimulatedDriverPublishesCloudsItsMountingAndItsHealth) {
        {Expected{"sr4000", "sr4000", 176, 144}, Expected{"kinect", "kinect", 640, 480},
         Expected{"fotonic", "fotonic", 160, 120}, Expected{"sick_lms200", "sick-lms200", 181, 850}}) {
     SCOPED_TRACE(e.sensor);
-    const fs::path config =
-        WriteConfig("driver.json", fmt::format(R"({{
-        "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "pilesafe_loopback"}},
+    const fs::path config = WriteConfig("driver.json", fmt::format(R"({{
+        "dds": {{"domain_id": {}, "qos_file": "{}", "participant_profile": "{}"}},
         "frame_id": "{}_left", "mounting_xyz": [3.0, 0.0, 0.6], "mounting_rpy_deg": [0, 0, 180], "rate_hz": 4,
         "scene": "{}/stack_of_three.json", "health_period_s": 0.2}})",
-                                               domain, services::DefaultQosFile(), e.sensor, PILESAFE_TEST_DATA_DIR));
+                                                                   domain, services::DefaultQosFile(), kLoopbackProfile,
+                                                                   e.sensor, PILESAFE_TEST_DATA_DIR));
     auto settings = LoopbackConfig(domain++);
     services::DdsNode node(settings.dds, "test-arm");
     Inbox<sensor_msgs::msg::PointCloud2PubSubType> clouds(node, services::topics::Points(e.sensor),
