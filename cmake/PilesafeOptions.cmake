@@ -54,9 +54,11 @@ if(NOT PILESAFE_SANITIZE STREQUAL "")
 endif()
 
 # pilesafe_target_defaults(<target>): warnings and the include roots for our own sources and
-# the generated version header.
+# the generated version header. Option structs are built with designated initialisers that
+# name only what differs from the defaults, each default being defined once in the struct;
+# -Wmissing-field-initializers would flag every such use.
 function(pilesafe_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 endfunction()

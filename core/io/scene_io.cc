@@ -162,7 +162,7 @@ void FromObjects(const std::vector<SceneObject>& in, google::protobuf::RepeatedP
 
 }  // namespace
 
-Scene ParseSceneJson(std::string_view json, std::string_view source) {
+SceneFile ParseSceneFileJson(std::string_view json, std::string_view source) {
   CheckJsonStructure(json, source);
   proto::Scene message;
   google::protobuf::util::JsonParseOptions options;
@@ -176,25 +176,28 @@ Scene ParseSceneJson(std::string_view json, std::string_view source) {
     }
     throw InputError(fmt::format("{}: not a valid scene: {}", source, why));
   }
-  Scene scene;
+  SceneFile file;
+  Scene& scene = file.scene;
   scene.name = message.name();
   if (message.has_friction_max()) scene.friction_max = message.friction_max();
   if (message.has_contact_tolerance()) scene.contact_tolerance = message.contact_tolerance();
   if (message.has_complete()) scene.complete = message.complete();
   scene.objects = ToObjects(message.objects(), source, "objects");
-  scene.points = message.points();
-  scene.truth = ToObjects(message.truth().objects(), source, "truth.objects");
+  file.points = message.points();
+  file.truth = ToObjects(message.truth().objects(), source, "truth.objects");
   if (message.has_generator()) {
     const proto::Generator& g = message.generator();
-    scene.generator = GeneratorInfo{g.seed(),        static_cast<int>(g.tries()),   g.max_penetration(),
-                                    g.kind(),        static_cast<int>(g.objects()), g.noise_t(),
-                                    g.noise_r_deg(), static_cast<int>(g.detect())};
+    file.generator = GeneratorInfo{g.seed(),        static_cast<int>(g.tries()),   g.max_penetration(),
+                                   g.kind(),        static_cast<int>(g.objects()), g.noise_t(),
+                                   g.noise_r_deg(), static_cast<int>(g.detect())};
   }
-  ValidateScene(scene, source);
-  return scene;
+  ValidateSceneFile(file, source);
+  return file;
 }
 
-Scene ReadSceneFile(const std::filesystem::path& path) {
+Scene ParseSceneJson(std::string_view json, std::string_view source) { return ParseSceneFileJson(json, source).scene; }
+
+SceneFile ReadSceneFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path.string()));
   std::error_code error;
@@ -204,20 +207,23 @@ Scene ReadSceneFile(const std::filesystem::path& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseSceneJson(text.str(), path.string());
+  return ParseSceneFileJson(text.str(), path.string());
 }
 
-std::string SceneToJson(const Scene& scene) {
+Scene ReadScene(const std::filesystem::path& path) { return ReadSceneFile(path).scene; }
+
+std::string SceneToJson(const SceneFile& file) {
+  const Scene& scene = file.scene;
   proto::Scene message;
   message.set_name(scene.name);
   message.set_friction_max(scene.friction_max);
   message.set_contact_tolerance(scene.contact_tolerance);
   message.set_complete(scene.complete);
   FromObjects(scene.objects, message.mutable_objects());
-  message.set_points(scene.points);
-  FromObjects(scene.truth, message.mutable_truth()->mutable_objects());
-  if (scene.generator) {
-    const GeneratorInfo& g = *scene.generator;
+  message.set_points(file.points);
+  FromObjects(file.truth, message.mutable_truth()->mutable_objects());
+  if (file.generator) {
+    const GeneratorInfo& g = *file.generator;
     proto::Generator& out = *message.mutable_generator();
     out.set_seed(g.seed);
     out.set_tries(g.tries);
@@ -237,10 +243,16 @@ std::string SceneToJson(const Scene& scene) {
   return json;
 }
 
-void WriteSceneFile(const Scene& scene, const std::filesystem::path& path) {
+std::string SceneToJson(const Scene& scene) { return SceneToJson(SceneFile{.scene = scene}); }
+
+void WriteSceneFile(const SceneFile& file, const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << SceneToJson(scene);
+  out << SceneToJson(file);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write the scene file", path.string()));
+}
+
+void WriteSceneFile(const Scene& scene, const std::filesystem::path& path) {
+  WriteSceneFile(SceneFile{.scene = scene}, path);
 }
 
 std::vector<Shape> ReadCatalogueFile(const std::filesystem::path& path) {

@@ -33,9 +33,10 @@ std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, cons
       DescribeObjects(polyhedra, ScanPointsInWorld(scan.points_S, X_WS), FloorHeight(pile), options.features);
   std::vector<PileSample> out;
   for (int s = 0; s < options.subsets; ++s) {
-    const Scene detection = SelectDetection(pile, scan, options.detected, seed * 1000003ull + s);
+    const SceneFile detection =
+        SelectDetection(SceneFile{.scene = pile}, scan, options.detected, seed * 1000003ull + s);
     std::vector<int> seen;
-    for (const auto& o : detection.objects) {
+    for (const auto& o : detection.scene.objects) {
       if (!o.is_static) seen.push_back(*pile.FindObject(o.id));
     }
     for (int x : seen) {

@@ -30,6 +30,14 @@ std::string_view StageStatusName(StageStatus status) {
   return "UNKNOWN";
 }
 
+std::string_view AnalysisModeName(AnalysisMode mode) { return mode == AnalysisMode::kIcso ? "icso" : "cso"; }
+
+std::optional<AnalysisMode> ParseAnalysisMode(std::string_view name) {
+  if (name == "cso") return AnalysisMode::kCso;
+  if (name == "icso") return AnalysisMode::kIcso;
+  return std::nullopt;
+}
+
 namespace {
 
 // The scene's polyhedra when it keeps the scene rules; otherwise kInvalid and the reason.
@@ -199,7 +207,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     graph.centroids_W.push_back((*polyhedra)[i].centroid());
   }
   if (!scene.complete) {
-    graph.mode = "icso";
+    graph.mode = AnalysisMode::kIcso;
     if (icso.classifier == nullptr || icso.cloud_W == nullptr || icso.cloud_W->empty()) {
       graph.status = StageStatus::kInvalid;
       graph.reason =
@@ -368,7 +376,7 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
   CheckGraph(graph);
   std::vector<double> heights;
   for (const auto& c : graph.centroids_W) heights.push_back(c.z());
-  out.ranking = graph.mode == "icso" ? RankIcso(graph, heights, deadline) : RankCso(graph, heights);
+  out.ranking = graph.mode == AnalysisMode::kIcso ? RankIcso(graph, heights, deadline) : RankCso(graph, heights);
   out.unexplained = graph.unexplained;
   for (auto& ranked : out.ranking) {  // held by something unseen: never safe
     if (std::find(out.unexplained.begin(), out.unexplained.end(), ranked.object) != out.unexplained.end()) {

@@ -36,6 +36,16 @@ enum class StageStatus : std::uint8_t {
 /// "OK", "NO_SAFE_OBJECT", "STALE_INPUT", "INCONSISTENT_INPUT", "INVALID_INPUT", "INTERNAL_ERROR".
 std::string_view StageStatusName(StageStatus status);
 
+/// Which support analysis a scene gets: the complete set's statics (CSO) when the detection
+/// is the whole pile, the classifier's probabilities (ICSO, thesis §5.3) when it is not.
+enum class AnalysisMode : std::uint8_t { kCso, kIcso };
+
+/// "cso" or "icso", as the DDS messages and reports spell the mode.
+std::string_view AnalysisModeName(AnalysisMode mode);
+
+/// The mode of a name AnalysisModeName gives; std::nullopt for any other text.
+std::optional<AnalysisMode> ParseAnalysisMode(std::string_view name);
+
 struct RefineStageOptions {
   RefineOptions search;  ///< the penetration search (thesis chapter 4)
   /// The settle that restores the resting contacts noise broke, each object within
@@ -88,7 +98,7 @@ struct SupportRelation {
 struct SupportGraph {
   StageStatus status = StageStatus::kOk;
   std::string reason;
-  std::string mode = "cso";
+  AnalysisMode mode = AnalysisMode::kCso;
   std::vector<std::string> ids;
   std::vector<bool> is_static;
   std::vector<Eigen::Vector3d> centroids_W;  ///< metres
@@ -134,7 +144,7 @@ struct CsoSettings {
   int samples_max = 256;  ///< at most kMaxSamples
   std::chrono::duration<double> time_budget{0.0};
   std::uint64_t seed = 1;  ///< of the draws (the scan id is a good one: reproducible per scan)
-  RefineStageOptions refine{.settle = SampleSettleOptions()};  ///< of each draw
+  RefineStageOptions refine{.search = {}, .settle = SampleSettleOptions()};  ///< of each draw
 };
 
 /// Validates the scene and analyses its support. A complete scene gets the CSO analysis:
@@ -149,7 +159,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
 struct CandidateRanking {
   StageStatus status = StageStatus::kOk;
   std::string reason;
-  std::string mode = "cso";
+  AnalysisMode mode = AnalysisMode::kCso;
   std::vector<RankedObject> ranking;  ///< best first; empty unless kOk or kNoSafeObject
   std::vector<int> unexplained;       ///< the graph's unexplained objects
   std::vector<TwoArmPair> two_arm;    ///< the graph's pairs, when no candidate is safe

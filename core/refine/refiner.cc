@@ -226,7 +226,7 @@ class Search {
 
 struct Outcome {
   bool success = false;
-  std::string why;
+  RefineLimit stopped_by = RefineLimit::kNone;
   State result;
   int nodes = 0;
 };
@@ -243,11 +243,11 @@ class Budget {
     bytes_ += sizeof(State) + s.t_W.size() * sizeof(Eigen::Vector3d) + s.moves.size() * sizeof(int) +
               s.pairs.size() * (sizeof(PairKey) + sizeof(Penetration) + 4 * sizeof(void*));
   }
-  // Why the search must stop now, or nullptr.
-  const char* Exhausted() const {
-    if (options_.max_state_bytes > 0 && bytes_ > options_.max_state_bytes) return "memory limit reached";
-    if (options_.max_seconds > 0.0 && std::chrono::steady_clock::now() > deadline_) return "time limit reached";
-    return nullptr;
+  // Why the search must stop now, or kNone.
+  RefineLimit Exhausted() const {
+    if (options_.max_state_bytes > 0 && bytes_ > options_.max_state_bytes) return RefineLimit::kMemory;
+    if (options_.max_seconds > 0.0 && std::chrono::steady_clock::now() > deadline_) return RefineLimit::kTime;
+    return RefineLimit::kNone;
   }
 
  private:
@@ -269,22 +269,22 @@ Outcome RunAStar(const Search& search, const State& initial, const RefineOptions
   auto start = std::make_shared<const State>(initial);
   const double w = options.heuristic_weight;
   open.push({initial.g + w * initial.total_dop, initial.total_dop, start});
-  Outcome out{false, "", initial, 0};
+  Outcome out{false, RefineLimit::kNone, initial, 0};
   Budget budget(options);
   budget.Hold(initial);
   while (!open.empty()) {
     const Node node = open.top();
     open.pop();
     const State& s = *node.state;
-    if (s.pairs.empty()) return {true, "", s, out.nodes};
+    if (s.pairs.empty()) return {true, RefineLimit::kNone, s, out.nodes};
     if (!closed.insert(search.Key(s)).second) continue;
     if (s.total_dop < out.result.total_dop) out.result = s;
     if (out.nodes >= options.max_nodes) {
-      out.why = "expanded-node limit reached";
+      out.stopped_by = RefineLimit::kNodes;
       return out;
     }
-    if (const char* why = budget.Exhausted()) {
-      out.why = why;
+    if (const RefineLimit limit = budget.Exhausted(); limit != RefineLimit::kNone) {
+      out.stopped_by = limit;
       return out;
     }
     ++out.nodes;
@@ -295,16 +295,16 @@ Outcome RunAStar(const Search& search, const State& initial, const RefineOptions
       open.push({child->g + w * child->total_dop, child->total_dop, child});
     }
   }
-  out.why = "no state left to expand";
+  out.stopped_by = RefineLimit::kExhausted;
   return out;
 }
 
 Outcome RunDepthLimited(const Search& search, const State& initial, const RefineOptions& options) {
-  Outcome out{false, "", initial, 0};
+  Outcome out{false, RefineLimit::kNone, initial, 0};
   std::set<std::vector<long long>> on_path;
   bool cut_off = false;
   Budget budget(options);
-  const char* exhausted = nullptr;
+  RefineLimit exhausted = RefineLimit::kNone;
   // Depth first; returns true when a goal is found (left in out.result).
   const std::function<bool(const State&)> visit = [&](const State& s) -> bool {
     if (s.pairs.empty()) {
@@ -316,7 +316,7 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
       cut_off = true;
       return false;
     }
-    if (out.nodes >= options.max_nodes || (exhausted = budget.Exhausted()) != nullptr) return false;
+    if (out.nodes >= options.max_nodes || (exhausted = budget.Exhausted()) != RefineLimit::kNone) return false;
     ++out.nodes;
     on_path.insert(search.Key(s));
     std::vector<State> children;
@@ -329,7 +329,7 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
     });
     for (const auto& child : children) {
       if (visit(child)) return true;
-      if (out.nodes >= options.max_nodes || exhausted != nullptr) break;
+      if (out.nodes >= options.max_nodes || exhausted != RefineLimit::kNone) break;
     }
     on_path.erase(search.Key(s));
     return false;
@@ -339,14 +339,27 @@ Outcome RunDepthLimited(const Search& search, const State& initial, const Refine
     out.success = true;
     return out;
   }
-  out.why = exhausted != nullptr             ? exhausted
-            : out.nodes >= options.max_nodes ? "expanded-node limit reached"
-            : cut_off                        ? "depth limit reached"
-                                             : "every path leads back to a visited state";
+  out.stopped_by = exhausted != RefineLimit::kNone  ? exhausted
+                   : out.nodes >= options.max_nodes ? RefineLimit::kNodes
+                   : cut_off                        ? RefineLimit::kDepth
+                                                    : RefineLimit::kRevisiting;
   return out;
 }
 
 }  // namespace
+
+std::string_view RefineLimitText(RefineLimit limit) {
+  switch (limit) {
+    case RefineLimit::kNone: return "";
+    case RefineLimit::kNodes: return "expanded-node limit reached";
+    case RefineLimit::kDepth: return "depth limit reached";
+    case RefineLimit::kTime: return "time limit reached";
+    case RefineLimit::kMemory: return "memory limit reached";
+    case RefineLimit::kExhausted: return "no state left to expand";
+    case RefineLimit::kRevisiting: return "every path leads back to a visited state";
+  }
+  return "unknown limit";
+}
 
 std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name) {
   if (name == "every") return RefineOptions::Actions::kEveryPair;
@@ -365,7 +378,7 @@ RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::v
                               : RunDepthLimited(search, initial, options);
   RefineResult result;
   result.success = outcome.success || initial.pairs.empty();
-  result.why = result.success ? "" : outcome.why;
+  result.stopped_by = result.success ? RefineLimit::kNone : outcome.stopped_by;
   result.nodes = outcome.nodes;
   result.depth = outcome.result.depth;
   result.initial_total_dop = initial.total_dop;

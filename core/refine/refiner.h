@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,11 +26,11 @@ struct RefineOptions {
   int max_nodes = 5000;  ///< expanded nodes (thesis: 5,000)
   int max_depth = 1000;  ///< depth-limited search only (thesis: 1,000)
   /// Wall time the search may take, seconds; 0: unbounded. The best state found by then is
-  /// the result (why: "time limit reached").
+  /// the result (RefineLimit::kTime).
   double max_seconds = 0.0;
   /// A* only (the depth-limited search holds one path): memory its states may hold, bytes
-  /// (estimated from their translations, pairs and moves); 0: unbounded. Why: "memory limit
-  /// reached".
+  /// (estimated from their translations, pairs and moves); 0: unbounded. Stops with
+  /// RefineLimit::kMemory.
   std::size_t max_state_bytes = 0;
   /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
   /// Default 10: along a productive path g grows about as h falls, so with w = 1 every
@@ -60,11 +61,26 @@ struct RefineOptions {
 /// another name.
 std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name);
 
+/// What stopped a search that did not resolve every penetration.
+enum class RefineLimit : std::uint8_t {
+  kNone,        ///< nothing: it succeeded
+  kNodes,       ///< RefineOptions::max_nodes expanded
+  kDepth,       ///< every path reached RefineOptions::max_depth (depth-limited search)
+  kTime,        ///< RefineOptions::max_seconds
+  kMemory,      ///< RefineOptions::max_state_bytes
+  kExhausted,   ///< no state left to expand (A*)
+  kRevisiting,  ///< every path leads back to a visited state (depth-limited search)
+};
+
+/// The limit in words, as the logs and the refined-objects message say it: "expanded-node
+/// limit reached", "time limit reached", ...; "" for kNone.
+std::string_view RefineLimitText(RefineLimit limit);
+
 struct RefineResult {
   bool success = false;
-  std::string why;  ///< when not: the limit that stopped the search
-  int nodes = 0;    ///< expanded
-  int depth = 0;    ///< actions on the path to the result
+  RefineLimit stopped_by = RefineLimit::kNone;  ///< kNone exactly when success
+  int nodes = 0;                                ///< expanded
+  int depth = 0;                                ///< actions on the path to the result
   double time_ms = 0.0;
   double initial_total_dop = 0.0;  ///< sum of the depths of all penetrating pairs, metres
   double final_total_dop = 0.0;

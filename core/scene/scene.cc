@@ -31,7 +31,13 @@ std::string CovarianceProblem(const PoseCovariance& c) {
   return {};
 }
 
+}  // namespace
+
 void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source, std::string_view list) {
+  if (objects.size() > static_cast<size_t>(Scene::kMaxObjects)) {
+    throw InputError(
+        fmt::format("{}: {} {}, more than the limit of {}", source, objects.size(), list, Scene::kMaxObjects));
+  }
   std::set<std::string> ids;
   for (size_t i = 0; i < objects.size(); ++i) {
     const SceneObject& object = objects[i];
@@ -70,8 +76,6 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
   }
 }
 
-}  // namespace
-
 PoseCovariance DiagonalPoseCovariance(double sigma_t, double sigma_r) {
   PoseCovariance c{};
   for (int i = 0; i < 6; ++i) c[i * 6 + i] = i < 3 ? sigma_t * sigma_t : sigma_r * sigma_r;
@@ -98,14 +102,7 @@ void ValidateScene(const Scene& scene, std::string_view source) {
     throw InputError(
         fmt::format("{}: contact_tolerance {} must be finite and positive", source, scene.contact_tolerance));
   }
-  for (const auto* list : {&scene.objects, &scene.truth}) {
-    if (list->size() > static_cast<size_t>(Scene::kMaxObjects)) {
-      throw InputError(
-          fmt::format("{}: {} objects, more than the limit of {}", source, list->size(), Scene::kMaxObjects));
-    }
-  }
   ValidateObjects(scene.objects, source, "objects");
-  ValidateObjects(scene.truth, source, "truth.objects");
 }
 
 std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects, std::string_view source) {

@@ -35,19 +35,6 @@ struct SceneObject {
   bool operator==(const SceneObject&) const = default;
 };
 
-/// How a generated scene was made.
-struct GeneratorInfo {
-  std::uint64_t seed = 0;
-  int tries = 0;
-  double max_penetration = 0.0;  ///< metres
-  std::string kind;
-  int objects = 0;
-  double noise_t = 0.0;      ///< metres
-  double noise_r_deg = 0.0;  ///< degrees
-  int detect = 0;
-  bool operator==(const GeneratorInfo&) const = default;
-};
-
 struct Scene {
   static constexpr double kDefaultFrictionMax = 0.8;
   static constexpr double kDefaultContactTolerance = 0.002;  // metres
@@ -58,9 +45,6 @@ struct Scene {
   double contact_tolerance = kDefaultContactTolerance;  ///< ε of docs/design.md, metres
   bool complete = true;                                 ///< the objects are the whole pile (CSO) or a detection (ICSO)
   std::vector<SceneObject> objects;
-  std::string points;              ///< path of a point cloud, or empty
-  std::vector<SceneObject> truth;  ///< ground-truth objects, or empty
-  std::optional<GeneratorInfo> generator;
 
   /// Index of the object with this id in `objects`, or std::nullopt.
   std::optional<int> FindObject(std::string_view id) const;
@@ -77,6 +61,11 @@ std::string ObjectClass(const SceneObject& object);
 /// name the object.
 /// @throws InputError on the first problem found.
 void ValidateScene(const Scene& scene, std::string_view source);
+
+/// ValidateScene's checks of one list of objects; `field` names the list in messages
+/// ("objects", "truth.objects").
+/// @throws InputError on the first problem found.
+void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view source, std::string_view field);
 
 /// The objects' polyhedra in the world frame, in the order of `objects`.
 /// @throws InputError naming the object whose shape is degenerate.

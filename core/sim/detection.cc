@@ -24,9 +24,10 @@ std::vector<int> VisibleObjects(const Scene& pile, const RangeScan& scan, const 
   return visible;
 }
 
-Scene SelectDetection(const Scene& pile, const RangeScan& scan, int m, std::uint64_t seed, const VisibleLayer& layer) {
+SceneFile SelectDetection(const SceneFile& pile, const RangeScan& scan, int m, std::uint64_t seed,
+                          const VisibleLayer& layer) {
   if (m < 1) throw InputError(fmt::format("--detect {}: at least one object must be detected", m));
-  std::vector<int> visible = VisibleObjects(pile, scan, layer);
+  std::vector<int> visible = VisibleObjects(pile.scene, scan, layer);
   if (static_cast<int>(visible.size()) < m) {
     throw InputError(
         fmt::format("cannot detect {} objects: only {} are in the visible layer (≥ {:.0f} % seen, ≥ {} returns)", m,
@@ -37,15 +38,16 @@ Scene SelectDetection(const Scene& pile, const RangeScan& scan, int m, std::uint
   visible.resize(m);
   std::sort(visible.begin(), visible.end());
 
-  Scene detection = pile;
-  if (detection.truth.empty()) detection.truth = pile.objects;
-  detection.objects.clear();
-  for (size_t i = 0, next = 0; i < pile.objects.size(); ++i) {
+  SceneFile detection = pile;
+  detection.truth = pile.TrueObjects();
+  const std::vector<SceneObject>& objects = pile.scene.objects;
+  detection.scene.objects.clear();
+  for (size_t i = 0, next = 0; i < objects.size(); ++i) {
     const bool chosen = next < visible.size() && visible[next] == static_cast<int>(i);
     if (chosen) ++next;
-    if (pile.objects[i].is_static || chosen) detection.objects.push_back(pile.objects[i]);
+    if (objects[i].is_static || chosen) detection.scene.objects.push_back(objects[i]);
   }
-  detection.complete = false;
+  detection.scene.complete = false;
   if (detection.generator) detection.generator->detect = m;
   return detection;
 }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "core/scene/scene_file.h"
 #include "core/sim/range_sensor.h"
 
 namespace pilesafe {
@@ -23,7 +24,7 @@ std::vector<int> VisibleObjects(const Scene& pile, const RangeScan& scan, const 
 /// `complete` false, the whole pile in `truth` (or the truth it already has, e.g. after pose
 /// noise). The chosen objects keep their order in the pile.
 /// @throws InputError when fewer than `m` objects are visible, or m < 1.
-Scene SelectDetection(const Scene& pile, const RangeScan& scan, int m, std::uint64_t seed,
-                      const VisibleLayer& layer = {});
+SceneFile SelectDetection(const SceneFile& pile, const RangeScan& scan, int m, std::uint64_t seed,
+                          const VisibleLayer& layer = {});
 
 }  // namespace pilesafe

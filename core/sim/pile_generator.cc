@@ -164,7 +164,7 @@ constexpr int kDropRounds = 6;
 constexpr int kRestChecks = 8;
 
 // One attempt: the scene, or why it failed.
-std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
+std::variant<SceneFile, std::string> TryPile(const PileOptions& options, std::uint64_t seed) {
   Draw draw{std::mt19937_64(seed)};
   const std::vector<SceneObject> walls = Container::Walls();
   std::vector<SceneObject> pending;
@@ -213,7 +213,8 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
                                     : std::string("objects kept rolling out of the open end");
   }
 
-  Scene scene;
+  SceneFile file;
+  Scene& scene = file.scene;
   scene.friction_max = options.friction_max;
   scene.contact_tolerance = options.contact_tolerance;
   scene.objects = walls;
@@ -242,8 +243,9 @@ std::variant<Scene, std::string> TryPile(const PileOptions& options, std::uint64
   if (max_penetration >= options.contact_tolerance / 2.0) {
     return fmt::format("penetration {:.2e} m is not below ε/2", max_penetration);
   }
-  scene.generator = GeneratorInfo{options.seed, 0, max_penetration, options.kind, options.objects, 0.0, 0.0, 0};
-  return scene;
+  file.generator = GeneratorInfo{
+      .seed = options.seed, .max_penetration = max_penetration, .kind = options.kind, .objects = options.objects};
+  return file;
 }
 
 }  // namespace
@@ -258,7 +260,7 @@ double MaxPenetration(const std::vector<SceneObject>& objects) {
   return worst;
 }
 
-Scene GeneratePile(const PileOptions& options) {
+SceneFile GeneratePile(const PileOptions& options) {
   if (options.kind != "box" && options.kind != "cylinder" && options.kind != "barrel" && options.kind != "tire" &&
       options.kind != "carton" && options.kind != "mix") {
     throw InputError(fmt::format("kind \"{}\" is not one of box, cylinder, barrel, carton, tire, mix", options.kind));
@@ -271,10 +273,10 @@ Scene GeneratePile(const PileOptions& options) {
     // Each try has its own stream, so a pile is reproducible from (seed, tries) alone.
     const std::uint64_t seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(attempt - 1);
     auto result = TryPile(options, seed);
-    if (auto* scene = std::get_if<Scene>(&result)) {
-      scene->name = fmt::format("{}-{}-seed{}", options.kind, options.objects, options.seed);
-      scene->generator->tries = attempt;
-      return std::move(*scene);
+    if (auto* file = std::get_if<SceneFile>(&result)) {
+      file->scene.name = fmt::format("{}-{}-seed{}", options.kind, options.objects, options.seed);
+      file->generator->tries = attempt;
+      return std::move(*file);
     }
     failures.push_back(std::get<std::string>(result));
   }

@@ -6,6 +6,7 @@
 
 #include "core/physics/physics_world.h"
 #include "core/scene/scene.h"
+#include "core/scene/scene_file.h"
 
 namespace pilesafe {
 
@@ -38,10 +39,11 @@ struct NoSettledPile : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A settled pile inside the container's walls (which come first in `objects`, static).
-/// The same options give the same scene on the same binary and machine.
+/// A settled pile inside the container's walls (which come first in `scene.objects`,
+/// static), with how it was made in `generator`. The same options give the same scene on the
+/// same binary and machine.
 /// @throws InputError for bad options; NoSettledPile when no try succeeds.
-Scene GeneratePile(const PileOptions& options);
+SceneFile GeneratePile(const PileOptions& options);
 
 /// Largest penetration between any two objects (exact SAT), metres.
 double MaxPenetration(const std::vector<SceneObject>& objects);

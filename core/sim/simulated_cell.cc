@@ -16,7 +16,6 @@ namespace pilesafe {
 
 SimulatedCell::SimulatedCell(Scene pile, CellOptions options)
     : scene_(std::move(pile)), options_(options), rng_(options_.seed) {
-  scene_.truth.clear();
   scene_.complete = true;
   if (!(options_.miss_rate >= 0.0 && options_.miss_rate < 1.0)) {
     throw InputError(fmt::format("miss rate {} is not in [0, 1)", options_.miss_rate));
@@ -34,7 +33,7 @@ bool SimulatedCell::Has(const std::string& id) const {
   return index && !scene_.objects[*index].is_static;
 }
 
-Scene SimulatedCell::Detect() {
+SceneFile SimulatedCell::Detect() {
   if (options_.detector) {
     last_sensor_pose_ = DefaultSensorPose();
     if (options_.sensor_follows_pile) {
@@ -67,20 +66,19 @@ Scene SimulatedCell::Detect() {
       named[d] = taken[t] = 1;
       detected[d].object.id = scene_.objects[t].id;
     }
-    Scene detection = scene_;
-    detection.objects.clear();
+    SceneFile detection{.scene = scene_, .truth = scene_.objects};
+    detection.scene.objects.clear();
     for (const auto& o : scene_.objects) {
-      if (o.is_static) detection.objects.push_back(o);
+      if (o.is_static) detection.scene.objects.push_back(o);
     }
     for (auto& d : detected) {
       d.object.is_static = false;
-      detection.objects.push_back(std::move(d.object));
+      detection.scene.objects.push_back(std::move(d.object));
     }
-    detection.complete = false;
-    detection.truth = scene_.objects;
+    detection.scene.complete = false;
     return detection;
   }
-  Scene detection = scene_;
+  SceneFile detection{.scene = scene_};
   if (options_.detect_visible > 0 || options_.miss_rate > 0.0) {
     last_scan_ = SimulateScan(scene_, SensorByName("kinect"), DefaultSensorPose(), rng_());
     last_sensor_pose_ = DefaultSensorPose();
@@ -88,22 +86,22 @@ Scene SimulatedCell::Detect() {
   if (options_.detect_visible > 0) {
     const int visible = static_cast<int>(VisibleObjects(scene_, *last_scan_).size());
     if (visible > 0) {
-      detection = SelectDetection(scene_, *last_scan_, std::min(options_.detect_visible, visible), rng_());
-      detection.complete = static_cast<int>(detection.objects.size()) == static_cast<int>(scene_.objects.size());
+      detection = SelectDetection(detection, *last_scan_, std::min(options_.detect_visible, visible), rng_());
+      detection.scene.complete = detection.scene.objects.size() == scene_.objects.size();
     }
   }
   ApplyPoseNoise(&detection, options_.noise_t, options_.noise_r_deg, rng_());
   if (options_.miss_rate > 0.0) {
     std::bernoulli_distribution missed(options_.miss_rate);
     std::vector<SceneObject> kept;
-    for (auto& o : detection.objects) {
+    for (auto& o : detection.scene.objects) {
       if (!o.is_static && missed(rng_)) {
-        detection.complete = false;
+        detection.scene.complete = false;
       } else {
         kept.push_back(std::move(o));
       }
     }
-    detection.objects = std::move(kept);
+    detection.scene.objects = std::move(kept);
   }
   detection.truth = scene_.objects;
   return detection;

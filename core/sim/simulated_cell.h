@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "core/scene/scene_file.h"
 #include "core/sim/range_sensor.h"
 #include "core/sim/removal_oracle.h"
 
@@ -57,7 +58,7 @@ struct CellRemoval {
 /// the cell's sensors and arm, offline (`pilesafe unload`) and over DDS (`pilesafe cell`).
 class SimulatedCell {
  public:
-  /// @pre `pile` rests (a generated pile); its `truth`, if any, is ignored.
+  /// @pre `pile` rests (a generated pile).
   SimulatedCell(Scene pile, CellOptions options);
 
   /// The pile as it stands, true poses, complete.
@@ -70,7 +71,7 @@ class SimulatedCell {
   /// A detection of the pile: true poses with the configured noise, each movable object
   /// missed with the miss rate or drawn from the visible layer (`complete` false when any is
   /// left out), the true pile in `truth`.
-  Scene Detect();
+  SceneFile Detect();
   /// The Kinect scan (default mounting) of the last detection when detections can be
   /// incomplete (detect_visible > 0, miss_rate > 0 or a detector), or nullptr.
   const RangeScan* last_scan() const { return last_scan_ ? &*last_scan_ : nullptr; }

@@ -29,7 +29,7 @@ class SimSource final : public FrameSource {
             std::chrono::duration<double>(1.0 / config.rate_hz))),
         next_(std::chrono::steady_clock::now()) {
     if (!config.cell) {
-      scene_ = std::make_shared<const Scene>(ReadSceneFile(config.scene));
+      scene_ = std::make_shared<const Scene>(ReadScene(config.scene));
       return;
     }
     truth_ = node.Subscribe<pilesafe_msgs::msg::DetectedObjectsPubSubType>(

@@ -265,7 +265,7 @@ msg::RefinedObjects ToRefinedMsg(const msg::DetectedObjects& input, const Refine
   auto& r = out.result();
   r.algorithm(algorithm);
   r.success(result.result.success);
-  r.why(result.result.why);
+  r.why(std::string(RefineLimitText(result.result.stopped_by)));
   r.nodes(static_cast<uint32_t>(result.result.nodes));
   r.depth(static_cast<uint32_t>(result.result.depth));
   r.time_ms(result.result.time_ms);
@@ -286,7 +286,7 @@ msg::SupportGraph ToGraphMsg(const SupportGraph& graph, const std_msgs::msg::Hea
   out.header(header);
   out.scan_id(scan_id);
   out.status(ToStatus(graph.status, graph.reason));
-  out.mode(graph.mode);
+  out.mode(std::string(AnalysisModeName(graph.mode)));
   for (size_t i = 0; i < graph.ids.size(); ++i) {
     msg::GraphObject o;
     o.id(graph.ids[i]);
@@ -339,10 +339,9 @@ SupportGraph GraphFromMsg(const msg::SupportGraph& message) {
   SupportGraph graph;
   graph.status = FromStatus(message.status(), scan);
   graph.reason = message.status().reason();
-  graph.mode = message.mode();
-  if (graph.mode != "cso" && graph.mode != "icso") {
-    throw InputError(fmt::format("{}: unknown support mode \"{}\"", scan, graph.mode));
-  }
+  const std::optional<AnalysisMode> mode = ParseAnalysisMode(message.mode());
+  if (!mode) throw InputError(fmt::format("{}: unknown support mode \"{}\"", scan, message.mode()));
+  graph.mode = *mode;
   if (message.objects().size() > static_cast<size_t>(Scene::kMaxObjects)) {
     throw InputError(fmt::format("{}: {} objects, more than {}", scan, message.objects().size(), Scene::kMaxObjects));
   }
@@ -402,7 +401,7 @@ msg::Candidates ToCandidatesMsg(const CandidateRanking& ranking, const SupportGr
   out.header(header);
   out.scan_id(scan_id);
   out.status(ToStatus(ranking.status, ranking.reason));
-  out.mode(ranking.mode);
+  out.mode(std::string(AnalysisModeName(ranking.mode)));
   for (const auto& r : ranking.ranking) {
     msg::Candidate c;
     c.id(ids[r.object]);

@@ -235,7 +235,7 @@ ServiceConfig ParseServiceConfig(std::string_view json, std::string_view source,
   if (t.has_container()) {
     c.detector.container.clear();
     try {
-      for (auto& object : ReadSceneFile(resolve(t.container())).objects) {
+      for (auto& object : ReadScene(resolve(t.container())).objects) {
         if (object.is_static) c.detector.container.push_back(std::move(object));
       }
     } catch (const InputError& e) {

@@ -94,6 +94,8 @@ void DecisionService::Process(msg::SupportGraph&& message) {
         "this one on",
         scan, *admitted.clock_stepped_back_s);
   }
+  // What the answer echoes; an unknown mode is refused by GraphFromMsg below.
+  const AnalysisMode mode = ParseAnalysisMode(message.mode()).value_or(AnalysisMode::kCso);
   if (admitted.verdict != ScanGate::Verdict::kAccepted) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const bool superseded = admitted.verdict == ScanGate::Verdict::kSuperseded;
@@ -102,7 +104,7 @@ void DecisionService::Process(msg::SupportGraph&& message) {
     logger_->warn("{}: {}: {}{}", scan, StageStatusName(status), EscapeForLog(admitted.reason),
                   superseded ? " (not published)" : "");
     if (!superseded) {
-      CandidateRanking ranking{.status = status, .reason = admitted.reason, .mode = message.mode()};
+      CandidateRanking ranking{.status = status, .reason = admitted.reason, .mode = mode};
       Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
     }
     health_.Answered(message.scan_id(), ms, false, fmt::format("{}: {}", StageStatusName(status), admitted.reason));
@@ -115,12 +117,12 @@ void DecisionService::Process(msg::SupportGraph&& message) {
     ranking = stage_(graph, settings_);
   } catch (const InputError& e) {
     graph = {};
-    ranking = CandidateRanking{.status = StageStatus::kInvalid, .reason = e.what(), .mode = message.mode()};
+    ranking = CandidateRanking{.status = StageStatus::kInvalid, .reason = e.what(), .mode = mode};
   } catch (const std::exception& e) {
     graph = {};
     ranking = CandidateRanking{.status = StageStatus::kInternal,
                                .reason = scan + ": internal error in the decision: " + e.what(),
-                               .mode = message.mode()};
+                               .mode = mode};
     logger_->error("{}", EscapeForLog(ranking.reason));
   }
   Publish(ToCandidatesMsg(ranking, graph, message.header(), message.scan_id()));
@@ -178,7 +180,9 @@ void DecisionService::OnCellEvent(const msg::CellEvent& event) {
 }
 
 void DecisionService::Withdraw(const std::string& reason) {
-  msg::Candidates withdrawn = ToCandidatesMsg({.status = StageStatus::kStale, .reason = reason, .mode = last_->mode()},
+  msg::Candidates withdrawn = ToCandidatesMsg({.status = StageStatus::kStale,
+                                               .reason = reason,
+                                               .mode = ParseAnalysisMode(last_->mode()).value_or(AnalysisMode::kCso)},
                                               {}, last_->header(), last_->scan_id());
   withdrawn.decision_id(++decisions_);
   writer_.Publish(withdrawn);

@@ -44,8 +44,9 @@ void RefinerService::Process(msg::DetectedObjects&& input) {
   const bool ok = result.status == StageStatus::kOk;
   if (ok) {
     logger_->info("{}: {} objects refined with {}: {}, {} nodes, total depth {:.4f} → {:.4f} m, {:.1f} ms", scan,
-                  input.objects().size(), config_.algorithm, result.result.success ? "resolved" : result.result.why,
-                  result.result.nodes, result.result.initial_total_dop, result.result.final_total_dop, ms);
+                  input.objects().size(), config_.algorithm,
+                  result.result.success ? "resolved" : RefineLimitText(result.result.stopped_by), result.result.nodes,
+                  result.result.initial_total_dop, result.result.final_total_dop, ms);
   } else {
     logger_->warn("{}: {}: {}", scan, StageStatusName(result.status), EscapeForLog(result.reason));
   }

@@ -142,7 +142,7 @@ void SupportService::Process(Input&& input) {
       } else {
         auto cloud = CloudFor(FromTime(header.stamp()));
         if (const auto* missing = std::get_if<std::string>(&cloud)) {
-          graph.mode = "icso";
+          graph.mode = AnalysisMode::kIcso;
           graph.status = StageStatus::kInvalid;
           graph.reason = fmt::format("{}: incomplete detection: {}", scan, *missing);
         } else {
@@ -164,7 +164,7 @@ void SupportService::Process(Input&& input) {
   writer_.Publish(ToGraphMsg(graph, header, scan_id));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const bool ok = graph.status == StageStatus::kOk;
-  if (ok && graph.mode == "icso") {
+  if (ok && graph.mode == AnalysisMode::kIcso) {
     logger_->info("{}: incomplete detection, {} objects, {} support probabilities from the {} cloud, {:.1f} ms", scan,
                   graph.ids.size(), graph.supp.size(), reference_sensor_, ms);
   } else if (ok) {

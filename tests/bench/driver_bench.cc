@@ -71,7 +71,7 @@ void BM_KinectDriverToSubscriber(benchmark::State& state) {
     config.X_WS = DefaultSensorPose();
     config.rate_hz = 30.0;
     config.scene = scene_path;
-    const RangeScan scan = SimulateScan(ReadSceneFile(scene_path), kinect, config.X_WS, 1);
+    const RangeScan scan = SimulateScan(ReadScene(scene_path), kinect, config.X_WS, 1);
     const drivers::Frame frame{scan.width, scan.height, scan.points_S, scan.intensity, std::nullopt};
     const drivers::DeviceOpener fixed = [&](const drivers::DriverConfig&, const RangeSensor&) {
       return std::make_unique<FixedFrameSource>(frame);

@@ -29,7 +29,7 @@ const Pile& NoisyPile(int objects) {
   options.kind = "mix";
   options.objects = objects;
   options.seed = 101;
-  Scene scene = GeneratePile(options);
+  Scene scene = GeneratePile(options).scene;
   ApplyPoseNoise(&scene, 0.05, 5.0, options.seed);
   Pile pile;
   pile.polyhedra = BuildPolyhedra(scene.objects, "bench pile");

@@ -30,12 +30,12 @@ const Scene& CachedScene(int objects) {
   auto [it, added] = scenes.try_emplace(objects);
   if (added) {
     if (objects == 0) {
-      it->second = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "barrel_stack_100.json");
+      it->second = ReadScene(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "barrel_stack_100.json");
     } else {
       PileOptions options;
       options.kind = "barrel";
       options.objects = objects;
-      it->second = GeneratePile(options);
+      it->second = GeneratePile(options).scene;
     }
   }
   return it->second;

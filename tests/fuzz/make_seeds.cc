@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   for (const auto& file : scene_files) {
     Scene scene;
     try {
-      scene = ReadSceneFile(file);
+      scene = ReadScene(file);
     } catch (const std::exception&) {
       continue;  // the data folder also holds scenes that are wrong on purpose
     }

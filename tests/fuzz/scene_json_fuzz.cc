@@ -7,12 +7,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace pilesafe;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  Scene scene;
+  SceneFile file;
   try {
-    scene = ParseSceneJson(text, "fuzz.json");
+    file = ParseSceneFileJson(text, "fuzz.json");
   } catch (const InputError&) {
     return 0;
   }
-  fuzz::Require(ParseSceneJson(SceneToJson(scene), "written.json") == scene, "a scene written reads back equal");
+  fuzz::Require(ParseSceneFileJson(SceneToJson(file), "written.json") == file, "a scene written reads back equal");
   return 0;
 }

@@ -40,7 +40,7 @@ void RecordSome(int domain, const std::filesystem::path& file) {
       cell.CreateWriter<msg::CellEventPubSubType>(services::topics::kCellEvents, services::profiles::kObjects);
   ASSERT_TRUE(test::WaitMatched([&] { return detected.matched(); }));
   ASSERT_TRUE(test::WaitMatched([&] { return events.matched(); }));
-  const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json");
+  const Scene scene = ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json");
   for (std::uint64_t scan = 1; scan <= 3; ++scan) {
     ASSERT_TRUE(detected.Publish(services::ToDetectedMsg(scene, scan, Clock::now())));
     std::this_thread::sleep_for(std::chrono::milliseconds(30));

@@ -116,7 +116,7 @@ inline pilesafe_msgs::msg::CellEvent CellEventMsg(std::uint8_t kind, const std::
 }
 
 inline Scene ReadTestScene(const std::string& name) {
-  return ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/" + name);
+  return ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/" + name);
 }
 
 }  // namespace pilesafe::test

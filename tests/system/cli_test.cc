@@ -458,7 +458,7 @@ TEST(CliTest, DetectFindsTheCartonsOfAScanAndRefusesBadInputByName) {
   const auto json = nlohmann::json::parse(run.out);
   ASSERT_GE(json["objects"].size(), 1u) << run.out;
   EXPECT_LE(json["objects"].size(), 3u) << run.out;
-  const pilesafe::Scene scene = pilesafe::ReadSceneFile(detection);
+  const pilesafe::Scene scene = pilesafe::ReadScene(detection);
   EXPECT_FALSE(scene.complete);
   int detected = 0;
   for (const auto& object : scene.objects) {

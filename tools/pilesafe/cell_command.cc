@@ -61,7 +61,7 @@ class CandidatesInbox {
 
 int RunCell(const CellCommandOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
-  SimulatedCell cell(ReadSceneFile(options.unload.scene_path), options.unload.cell);
+  SimulatedCell cell(ReadScene(options.unload.scene_path), options.unload.cell);
   services::DdsNode node(config.dds, "pilesafe-cell");
   auto detected =
       node.CreateWriter<msg::DetectedObjectsPubSubType>(services::topics::kDetected, services::profiles::kObjects);

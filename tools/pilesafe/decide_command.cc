@@ -49,7 +49,7 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
                     std::chrono::steady_clock::time_point start) {
   const SupportClassifier classifier = LoadClassifierOrDefault(options.model);
   const IcsoDecision decision = DecideIcso(classifier, loaded.polyhedra, loaded.is_static, loaded.ids,
-                                           LoadSceneCloud(loaded), FloorHeight(loaded.scene));
+                                           LoadSceneCloud(loaded), FloorHeight(loaded.file.scene));
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& ids = loaded.ids;
   if (options.json) {
@@ -95,11 +95,11 @@ int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
 int RunDecide(const DecideOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const LoadedScene loaded = LoadScene(options.scene_path);
-  if (!loaded.scene.complete || !options.model.empty()) return RunIcsoDecision(loaded, options, start);
+  if (!loaded.file.scene.complete || !options.model.empty()) return RunIcsoDecision(loaded, options, start);
   // The services' support and decision stages: wall friction, unexplained objects, and pose
   // samples when the scene carries covariances (pilesafe refine first for a noisy detection).
   CsoSettings cso{.wall_friction = !options.no_wall_friction, .samples_min = options.samples_min};
-  const SupportGraph graph = RunSupportStage(loaded.scene, loaded.path, {}, cso);
+  const SupportGraph graph = RunSupportStage(loaded.file.scene, loaded.path, {}, cso);
   if (graph.status == StageStatus::kInconsistent || graph.status == StageStatus::kInvalid) {
     throw InputError(fmt::format("inconsistent scene: {}", graph.reason));
   }

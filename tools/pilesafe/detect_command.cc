@@ -38,7 +38,7 @@ std::vector<Shape> ReadCatalogue(const std::string& path) {
 std::vector<SceneObject> ReadContainer(const std::string& path) {
   if (path.empty()) return Container::Walls();
   std::vector<SceneObject> statics;
-  for (auto& object : ReadSceneFile(path).objects) {
+  for (auto& object : ReadScene(path).objects) {
     if (object.is_static) statics.push_back(std::move(object));
   }
   if (statics.empty()) throw InputError(fmt::format("{}: no static objects to take as the container", path));
@@ -57,11 +57,11 @@ int RunDetect(const DetectOptions& options) {
   const DetectionResult result = DetectObjects(cloud, container, settings);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  Scene scene;
+  SceneFile file{.points = options.cloud_path};
+  Scene& scene = file.scene;
   scene.name = fmt::format("detected in {}", std::filesystem::path(options.cloud_path).filename().string());
   scene.complete = false;  // only what is seen is detected
   scene.objects = container;
-  scene.points = options.cloud_path;
   nlohmann::ordered_json objects = nlohmann::ordered_json::array();
   for (size_t i = 0; i < result.objects.size(); ++i) {
     const DetectedObject& d = result.objects[i];
@@ -75,7 +75,7 @@ int RunDetect(const DetectOptions& options) {
                        {"faces", d.faces},
                        {"from_catalogue", d.from_catalogue}});
   }
-  WriteSceneFile(scene, options.output);
+  WriteSceneFile(file, options.output);
   nlohmann::ordered_json surfaces = nlohmann::ordered_json::array();
   for (const auto& f : result.found_surfaces) {
     const auto v = [](const Eigen::Vector3d& x) { return std::vector<double>{x.x(), x.y(), x.z()}; };
@@ -199,7 +199,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
         pile_options.kind = job.kind;
         pile_options.objects = o.objects;
         pile_options.seed = job.seed;
-        const Scene pile = GeneratePile(pile_options);
+        const Scene pile = GeneratePile(pile_options).scene;
         for (const auto& sensor : sensors) {
           DetectorSettings for_sensor = settings;
           UseSensorNoise(sensor, for_sensor);

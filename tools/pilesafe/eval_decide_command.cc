@@ -101,7 +101,7 @@ int RunEvalDecide(const EvalDecideOptions& options) {
         options.piles, options.jobs, [&](int k) { return fmt::format("{} test pile seed {}", kind, seed_of(k)); },
         [&](int k) {
           const auto [pile, scan] = GenerateScannedPile(kind, options.objects, seed_of(k));
-          const Scene detection = SelectDetection(pile, scan, options.detected, seed_of(k));
+          const Scene detection = SelectDetection(SceneFile{.scene = pile}, scan, options.detected, seed_of(k)).scene;
           const std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(pile.objects, pile.name);
           std::vector<bool> is_static;
           for (const auto& o : pile.objects) is_static.push_back(o.is_static);

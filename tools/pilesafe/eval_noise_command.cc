@@ -257,7 +257,7 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
           std::optional<Scene> pile;
           for (size_t s = 0; s < o.noise_t.size(); ++s) {
             if (unit++ % shards != shard) continue;
-            if (!pile) pile = GeneratePile({.kind = kind, .objects = n, .seed = seed});
+            if (!pile) pile = GeneratePile({.kind = kind, .objects = n, .seed = seed}).scene;
             for (const auto& policy : o.policies) {
               fmt::print(stderr, "eval noise: {} {} seed {} σ {} m / {}°: {}\n", n, kind, seed, o.noise_t[s],
                          o.noise_r_deg[s], policy);

@@ -90,12 +90,13 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
 }
 
 // Removes the container's static objects but the floor and the ground, from objects and truth.
-void DropWallsAndCeiling(Scene* scene) {
-  for (size_t i = scene->objects.size(); i-- > 0;) {
-    const SceneObject& o = scene->objects[i];
+void DropWallsAndCeiling(SceneFile* file) {
+  std::vector<SceneObject>& objects = file->scene.objects;
+  for (size_t i = objects.size(); i-- > 0;) {
+    const SceneObject& o = objects[i];
     if (!o.is_static || o.id == "floor" || o.id == "ground") continue;
-    scene->objects.erase(scene->objects.begin() + static_cast<std::ptrdiff_t>(i));
-    scene->truth.erase(scene->truth.begin() + static_cast<std::ptrdiff_t>(i));
+    objects.erase(objects.begin() + static_cast<std::ptrdiff_t>(i));
+    file->truth.erase(file->truth.begin() + static_cast<std::ptrdiff_t>(i));
   }
 }
 
@@ -111,7 +112,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
   }
   for (int n : options.sizes) {
     // The same noisy piles for both algorithms, generated on both cores.
-    std::vector<std::optional<Scene>> generated(static_cast<size_t>(options.piles));
+    std::vector<std::optional<SceneFile>> generated(static_cast<size_t>(options.piles));
     const auto failures = RunParallel(
         options.piles, 2, [&](int p) { return fmt::format("pile {} of {} objects", p + 1, n); },
         [&](int p) {
@@ -119,7 +120,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
           pile.kind = options.kind;
           pile.objects = n;
           pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-          Scene scene = GeneratePile(pile);
+          SceneFile scene = GeneratePile(pile);
           ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, pile.seed);
           if (options.floor_only) DropWallsAndCeiling(&scene);
           generated[p] = std::move(scene);
@@ -127,7 +128,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
     for (const auto& failure : failures) fmt::print(stderr, "eval refine: skipped {}\n", failure);
     // What both algorithms start from: each pile's polyhedra and initial overlaps.
     struct Pile {
-      Scene scene;
+      SceneFile file;
       std::vector<bool> is_static;
       std::vector<ConvexPolyhedron> polyhedra;
       double overlaps;
@@ -136,8 +137,8 @@ int RunEvalRefine(const EvalRefineOptions& options) {
     for (auto& scene : generated) {
       if (!scene) continue;
       Pile pile{std::move(*scene), {}, {}, 0.0};
-      for (const auto& o : pile.scene.objects) pile.is_static.push_back(o.is_static);
-      pile.polyhedra = BuildPolyhedra(pile.scene.objects, pile.scene.name);
+      for (const auto& o : pile.file.scene.objects) pile.is_static.push_back(o.is_static);
+      pile.polyhedra = BuildPolyhedra(pile.file.scene.objects, pile.file.scene.name);
       pile.overlaps = static_cast<double>(FindOverlappingPairs(pile.polyhedra, pile.is_static, 1e-6).size());
       piles.push_back(std::move(pile));
     }
@@ -147,7 +148,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
       std::vector<double> times, nodes, per;
       int successes = 0;
       for (const Pile& pile : piles) {
-        const Scene& scene = pile.scene;
+        const Scene& scene = pile.file.scene;
         RefineOptions refine;
         refine.algorithm =
             std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
@@ -163,7 +164,7 @@ int RunEvalRefine(const EvalRefineOptions& options) {
           if (pile.is_static[i]) continue;
           detected.push_back(scene.objects[i].pose.p_WB);
           refined.push_back(scene.objects[i].pose.p_WB + r.translations_W[i]);
-          truth.push_back(scene.truth[i].pose.p_WB);
+          truth.push_back(pile.file.truth[i].pose.p_WB);
         }
         const std::optional<double> reduction = metrics::PoseErrorReduction(detected, refined, truth);
         if (reduction) per.push_back(*reduction);

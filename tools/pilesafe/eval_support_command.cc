@@ -68,11 +68,11 @@ struct Score {
 // Describes a dangerous case on stderr: removing z was called safe, but `moved` moved. For
 // each moved object: how far it went and turned by 0.25, 0.5, 1, 2 and 4 s (a fall goes on,
 // a creep stays near the threshold), and the contacts it had in the analysis.
-void TraceDangerous(const Scene& scene, const SupportAnalyzer& analyzer, int z, const std::set<int>& moved,
-                    const OracleOptions& oracle) {
+void TraceDangerous(const Scene& scene, const GeneratorInfo& generator, const SupportAnalyzer& analyzer, int z,
+                    const std::set<int>& moved, const OracleOptions& oracle) {
   const auto& objects = scene.objects;
-  fmt::print(stderr, "dangerous: {} seed {}: remove {} ({}), moved:", scene.generator->kind, scene.generator->seed,
-             objects[z].id, ShapeKindName(objects[z].shape));
+  fmt::print(stderr, "dangerous: {} seed {}: remove {} ({}), moved:", generator.kind, generator.seed, objects[z].id,
+             ShapeKindName(objects[z].shape));
   for (int x : moved) fmt::print(stderr, " {}", objects[x].id);
   fmt::print(stderr, "\n");
   PhysicsWorld world(objects, oracle.physics);
@@ -105,8 +105,8 @@ void TraceDangerous(const Scene& scene, const SupportAnalyzer& analyzer, int z, 
 // The piles of one kind and size, seeds options.seed + 1000 p, generated on every core (each
 // in its own Bullet world; the same seed gives the same pile on any thread). A pile that
 // cannot be made is skipped with a message on stderr (and missing from the count of piles).
-std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects) {
-  std::vector<std::optional<Scene>> made(static_cast<size_t>(std::max(options.piles, 0)));
+std::vector<SceneFile> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects) {
+  std::vector<std::optional<SceneFile>> made(static_cast<size_t>(std::max(options.piles, 0)));
   std::vector<std::string> failures(made.size());
   ParallelFor(
       static_cast<int>(made.size()),
@@ -122,7 +122,7 @@ std::vector<Scene> GeneratePiles(const EvalSupportOptions& options, const std::s
         }
       },
       std::thread::hardware_concurrency());
-  std::vector<Scene> piles;
+  std::vector<SceneFile> piles;
   for (size_t p = 0; p < made.size(); ++p) {
     if (made[p])
       piles.push_back(std::move(*made[p]));
@@ -145,7 +145,8 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
       double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, thesis_supp = 0, disagree = 0, get_ms = 0,
              set_ms = 0;
       int piles = 0;
-      for (Scene& scene : GeneratePiles(options, kind, n)) {
+      for (SceneFile& file : GeneratePiles(options, kind, n)) {
+        Scene& scene = file.scene;
         ++piles;
         std::vector<bool> is_static;
         for (const auto& o : scene.objects) is_static.push_back(o.is_static);
@@ -217,7 +218,9 @@ int RunEvalSupport(const EvalSupportOptions& options) {
       const auto row_start = std::chrono::steady_clock::now();
       Score pilesafe, robust, accepted, alone, act_only, topmost, decided;
       int unstable = 0, fragile_objects = 0, piles = 0, refused = 0;
-      for (Scene& scene : GeneratePiles(options, kind, n)) {
+      for (SceneFile& file : GeneratePiles(options, kind, n)) {
+        Scene& scene = file.scene;
+        const GeneratorInfo& generator = *file.generator;
         ++piles;
         // Physics with every pair at friction_max, the statics' assumption.
         for (auto& o : scene.objects) o.friction.reset();
@@ -240,7 +243,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         if (inconsistency) {
           ++refused;
           if (options.trace) {
-            fmt::print(stderr, "refused: {} seed {}: {} {}\n", kind, scene.generator->seed,
+            fmt::print(stderr, "refused: {} seed {}: {} {}\n", kind, generator.seed,
                        scene.objects[inconsistency->object].id, inconsistency->reason);
           }
         }
@@ -251,7 +254,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         }
         std::vector<int> removals = movable;
         if (static_cast<int>(removals.size()) > options.max_removals) {
-          std::mt19937_64 rng(scene.generator->seed);
+          std::mt19937_64 rng(generator.seed);
           std::shuffle(removals.begin(), removals.end(), rng);
           removals.resize(options.max_removals);
         }
@@ -276,7 +279,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         // The jittered baselines (below) run beside the removals, so that no core idles
         // while the last of either finishes.
         auto jittered = std::async(std::launch::async, [&] {
-          return FragileObjects(scene.objects, kFragileJitter, kFragileRuns, scene.generator->seed, oracle);
+          return FragileObjects(scene.objects, kFragileJitter, kFragileRuns, generator.seed, oracle);
         });
         const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
         // Objects that move with nothing removed say nothing about support: left out. Nor,
@@ -303,7 +306,7 @@ int RunEvalSupport(const EvalSupportOptions& options) {
           if (z == choice) decided.Add(without(would_move, creeping), moved);
           if (k > removals.size()) continue;  // runs beyond the sample only served those two
           if (pilesafe.Add(without(would_move, creeping), moved) && options.trace) {
-            TraceDangerous(scene, analyzer, z, moved, oracle);
+            TraceDangerous(scene, generator, analyzer, z, moved, oracle);
           }
           robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
           if (!inconsistency) accepted.Add(without(would_move, creeping), moved);

@@ -24,17 +24,17 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
   pile.kind = options.kind;
   pile.objects = options.objects;
   pile.seed = options.seed;
-  Scene scene = GeneratePile(pile);
+  SceneFile file = GeneratePile(pile);
   if (options.noise_t != 0.0 || options.noise_r_deg != 0.0) {  // ApplyPoseNoise rejects bad values
-    ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, options.seed);
+    ApplyPoseNoise(&file, options.noise_t, options.noise_r_deg, options.seed);
   }
   std::string points;
   if (options.detect > 0) {
     // The thesis' incomplete detection: what a Kinect at the open end sees enough of.
     const RangeSensor kinect = SensorByName("kinect");
     const Pose X_WS = DefaultSensorPose();
-    const RangeScan scan = SimulateScan(scene, kinect, X_WS, options.seed);
-    scene = SelectDetection(scene, scan, options.detect, options.seed);
+    const RangeScan scan = SimulateScan(file.scene, kinect, X_WS, options.seed);
+    file = SelectDetection(file, scan, options.detect, options.seed);
     const std::filesystem::path pcd = std::filesystem::path(options.output).replace_extension(".pcd");
     WritePcdFile({static_cast<std::uint32_t>(scan.width),
                   static_cast<std::uint32_t>(scan.height),
@@ -43,12 +43,12 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
                   {scan.object.begin(), scan.object.end()},
                   X_WS},
                  pcd);
-    scene.points = pcd.filename().string();  // beside the scene file
+    file.points = pcd.filename().string();  // beside the scene file
     points = pcd.string();
   }
-  WriteSceneFile(scene, options.output);
+  WriteSceneFile(file, options.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const GeneratorInfo& g = *scene.generator;
+  const GeneratorInfo& g = *file.generator;
   if (quiet) return 0;
   if (options.json) {
     nlohmann::ordered_json out = {{"objects", g.objects},

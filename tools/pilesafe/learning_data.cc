@@ -106,7 +106,7 @@ ScannedPile GenerateScannedPile(const std::string& kind, int objects, std::uint6
   options.kind = kind;
   options.objects = objects;
   options.seed = seed;
-  ScannedPile out{GeneratePile(options), {}};
+  ScannedPile out{GeneratePile(options).scene, {}};
   out.scan = SimulateScan(out.pile, SensorByName("kinect"), DefaultSensorPose(), seed);
   return out;
 }

@@ -14,9 +14,9 @@ namespace pilesafe::cli {
 LoadedScene LoadScene(const std::string& path) {
   LoadedScene loaded;
   loaded.path = path;
-  loaded.scene = ReadSceneFile(path);
-  loaded.polyhedra = BuildPolyhedra(loaded.scene.objects, path);
-  for (const auto& object : loaded.scene.objects) {
+  loaded.file = ReadSceneFile(path);
+  loaded.polyhedra = BuildPolyhedra(loaded.file.scene.objects, path);
+  for (const auto& object : loaded.file.scene.objects) {
     loaded.is_static.push_back(object.is_static);
     loaded.ids.push_back(object.id);
   }
@@ -24,21 +24,21 @@ LoadedScene LoadScene(const std::string& path) {
 }
 
 std::vector<Eigen::Vector3f> LoadSceneCloud(const LoadedScene& loaded) {
-  if (loaded.scene.points.empty()) {
+  if (loaded.file.points.empty()) {
     throw InputError(
         fmt::format("{}: the scene names no point cloud (points); deciding over possible worlds needs the "
                     "scan the detection came from",
                     loaded.path));
   }
-  const std::filesystem::path cloud = std::filesystem::path(loaded.path).parent_path() / loaded.scene.points;
+  const std::filesystem::path cloud = std::filesystem::path(loaded.path).parent_path() / loaded.file.points;
   const PcdCloud pcd = ReadPcdFile(cloud);
   return ScanPointsInWorld(pcd.points, pcd.viewpoint);
 }
 
 SupportAnalyzer AnalyseConsistentScene(const LoadedScene& loaded) {
   SupportAnalyzer analyzer(loaded.polyhedra, loaded.is_static,
-                           {loaded.scene.contact_tolerance, loaded.scene.friction_max},
-                           ObjectMasses(loaded.scene.objects, loaded.polyhedra));
+                           {loaded.file.scene.contact_tolerance, loaded.file.scene.friction_max},
+                           ObjectMasses(loaded.file.scene.objects, loaded.polyhedra));
   if (const auto problem = analyzer.FindInconsistency()) {
     const std::string other =
         problem->other >= 0 ? fmt::format(" (\"{}\")", loaded.ids[problem->other]) : std::string();

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "core/geometry/convex_polyhedron.h"
-#include "core/scene/scene.h"
+#include "core/scene/scene_file.h"
 #include "core/support/support_analyzer.h"
 
 namespace pilesafe::cli {
@@ -14,7 +14,7 @@ namespace pilesafe::cli {
 /// A scene file read, validated and turned into polyhedra, as every command needs it.
 struct LoadedScene {
   std::string path;
-  Scene scene;
+  SceneFile file;
   std::vector<ConvexPolyhedron> polyhedra;
   std::vector<bool> is_static;
   std::vector<std::string> ids;

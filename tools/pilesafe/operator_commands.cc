@@ -211,7 +211,7 @@ struct PublishOptions {
 };
 
 int RunPublish(const PublishOptions& options) {
-  const Scene scene = ReadSceneFile(options.scene_path);
+  const Scene scene = ReadScene(options.scene_path);
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
   services::BlockShutdownSignals();
   services::DdsNode node(config.dds, "pilesafe-publish");

@@ -14,9 +14,9 @@ namespace pilesafe::cli {
 int RunOracle(const OracleCommandOptions& options) {
   const LoadedScene loaded = LoadScene(options.scene_path);
   // Ground truth when the scene has it (a generated, noisy or incomplete scene).
-  const std::vector<SceneObject>& objects = loaded.scene.truth.empty() ? loaded.scene.objects : loaded.scene.truth;
+  const std::vector<SceneObject>& objects = loaded.file.TrueObjects();
   OracleOptions oracle;
-  oracle.physics.friction = loaded.scene.friction_max;
+  oracle.physics.friction = loaded.file.scene.friction_max;
   oracle.seconds = options.seconds;
   std::vector<int> removals = {-1};
   for (int i = 0; i < static_cast<int>(objects.size()); ++i) {

@@ -16,7 +16,7 @@ int RunOverlaps(const OverlapsOptions& options) {
     throw InputError(fmt::format("--tolerance {} must be a non-negative number of metres", options.tolerance));
   }
   const LoadedScene loaded = LoadScene(options.scene_path);
-  const Scene& scene = loaded.scene;
+  const Scene& scene = loaded.file.scene;
   const auto pairs = FindOverlappingPairs(loaded.polyhedra, loaded.is_static, options.tolerance);
 
   if (options.json) {

@@ -30,11 +30,15 @@ int RunRefine(const RefineCommandOptions& options) {
   refine.heuristic_weight = options.heuristic_weight;
   RefineStageOptions stage{.search = refine};
   if (options.translations) stage.settle.reset();
-  const RefineStageResult refined = RunRefineStage(loaded.scene, stage, loaded.path);
+  const RefineStageResult refined = RunRefineStage(loaded.file.scene, stage, loaded.path);
   if (refined.status != StageStatus::kOk) throw InputError(refined.reason);
   const RefineResult& result = refined.result;
   const std::string method = refined.method == "settle" ? std::string("settle") : options.algorithm;
-  if (!options.output.empty()) WriteSceneFile(refined.scene, options.output);
+  if (!options.output.empty()) {
+    SceneFile out = loaded.file;  // the cloud, truth and generator stay beside the refined poses
+    out.scene = refined.scene;
+    WriteSceneFile(out, options.output);
+  }
   if (options.json) {
     nlohmann::ordered_json out = {{"success", result.success},
                                   {"algorithm", method},
@@ -44,7 +48,7 @@ int RunRefine(const RefineCommandOptions& options) {
                                   {"initial_total_dop", result.initial_total_dop},
                                   {"final_total_dop", result.final_total_dop},
                                   {"objects", nlohmann::ordered_json::array()}};
-    if (!result.success) out["why"] = result.why;
+    if (!result.success) out["why"] = RefineLimitText(result.stopped_by);
     for (size_t i = 0; i < loaded.ids.size(); ++i) {
       const Eigen::Vector3d& t = result.translations_W[i];
       out["objects"].push_back({{"id", loaded.ids[i]},
@@ -57,8 +61,9 @@ int RunRefine(const RefineCommandOptions& options) {
     std::cout << out.dump(2) << "\n";
   } else {
     fmt::print("{}: {} with {} ({} nodes, depth {}, {:.1f} ms); total depth of penetration {:.6f} -> {:.6f} m\n",
-               loaded.path, result.success ? "resolved" : "NOT resolved: " + result.why, method, result.nodes,
-               result.depth, result.time_ms, result.initial_total_dop, result.final_total_dop);
+               loaded.path,
+               result.success ? "resolved" : "NOT resolved: " + std::string(RefineLimitText(result.stopped_by)), method,
+               result.nodes, result.depth, result.time_ms, result.initial_total_dop, result.final_total_dop);
     for (size_t i = 0; i < loaded.ids.size(); ++i) {
       const Eigen::Vector3d& t = result.translations_W[i];
       const ObjectMove& move = refined.moves[i];

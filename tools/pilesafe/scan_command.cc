@@ -29,7 +29,7 @@ Pose SensorPose(const std::vector<double>& xyz_rpy_deg) {
 }
 
 int RunScan(const ScanOptions& options) {
-  const Scene scene = ReadSceneFile(options.scene_path);
+  const Scene scene = ReadScene(options.scene_path);
   const RangeSensor sensor = SensorByName(options.sensor);
   const Pose X_WS = SensorPose(options.pose);
   const auto start = std::chrono::steady_clock::now();

@@ -96,7 +96,7 @@ struct Interval {
 
 int RunSoak(const SoakOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
-  const Scene scene = options.scene.empty() ? Columns() : ReadSceneFile(options.scene);
+  const Scene scene = options.scene.empty() ? Columns() : ReadScene(options.scene);
   std::string pilesafed = options.pilesafed;
   if (pilesafed.empty()) {
     pilesafed = (std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path().parent_path() /

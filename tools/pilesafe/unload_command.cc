@@ -18,7 +18,7 @@ ScanDecision ToScanDecision(const CandidateRanking& ranking, const std::vector<s
   ScanDecision out;
   out.status = std::string(StageStatusName(ranking.status));
   out.reason = ranking.reason;
-  out.mode = ranking.mode;
+  out.mode = std::string(AnalysisModeName(ranking.mode));
   for (const auto& r : ranking.ranking) {
     ScanDecision::Candidate c{ids[r.object], r.expected_cost, {}, r.p_safe, r.samples};
     for (int w : r.would_move) c.would_move.push_back(ids[w]);
@@ -64,7 +64,7 @@ std::function<std::vector<CloudDetection>(const RangeScan&, const Pose&)> CloudD
 }
 
 int RunUnload(const UnloadCommandOptions& options) {
-  SimulatedCell cell(ReadSceneFile(options.scene_path), options.cell);
+  SimulatedCell cell(ReadScene(options.scene_path), options.cell);
   UnloadOptions loop = options.loop;
   loop.print = !options.json;
   CsoSettings cso = options.cso;

@@ -32,12 +32,12 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     const bool needs_ranking = options.policy == "pilesafe";
     std::optional<ScanDecision> decision;
     int detected = 0;
-    Scene detection;
+    SceneFile detection;
     for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
       detection = cell.Detect();
-      detected = static_cast<int>(std::count_if(detection.objects.begin(), detection.objects.end(),
+      detected = static_cast<int>(std::count_if(detection.scene.objects.begin(), detection.scene.objects.end(),
                                                 [](const SceneObject& o) { return !o.is_static; }));
-      decision = decide(detection, ++scan);
+      decision = decide(detection.scene, ++scan);
       if (!needs_ranking) {
         if (!decision) decision = ScanDecision{"NO ANSWER", "", "cso", {}, {}, 0.0};
         break;
@@ -73,7 +73,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       choice = decision->ranking.front().id;
     } else if (options.policy == "topmost") {
       // Of what is known: the whole pile, or what an incomplete detection saw.
-      const auto topmost = TopmostObject(detection.complete ? cell.scene() : detection);
+      const auto topmost = TopmostObject(detection.scene.complete ? cell.scene() : detection.scene);
       if (!topmost) {
         stopped = "the detection holds no object";
         break;

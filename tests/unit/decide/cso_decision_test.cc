@@ -25,7 +25,7 @@ struct Analysed {
   std::vector<std::string> ids;
 
   explicit Analysed(const std::string& file, std::optional<double> friction = std::nullopt)
-      : scene(ReadSceneFile(kData / file)),
+      : scene(ReadScene(kData / file)),
         analyzer(BuildPolyhedra(scene.objects, file), StaticFlags(scene),
                  {scene.contact_tolerance, friction.value_or(scene.friction_max)}) {
     for (const auto& o : scene.objects) ids.push_back(o.id);

@@ -21,7 +21,7 @@ std::string OneObject(const std::string& object_fields, const std::string& shape
 }
 
 TEST(SceneIoTest, ReadsEveryField) {
-  const Scene scene = ParseSceneJson(R"({
+  const SceneFile file = ParseSceneFileJson(R"({
     "name": "all", "friction_max": 0.5, "contact_tolerance": 0.001, "complete": false,
     "objects": [{"id": "A", "static": true, "shape": {"cylinder": {"radius": 0.2, "height": 0.5}},
                  "pose": {"position": [1, 2, 3], "orientation": [0, 0, 0, 1]},
@@ -31,7 +31,8 @@ TEST(SceneIoTest, ReadsEveryField) {
                            "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}]},
     "generator": {"seed": 7, "tries": 2, "max_penetration": 0.0004, "kind": "mix", "objects": 1}
   })",
-                                     "all.json");
+                                            "all.json");
+  const Scene& scene = file.scene;
   EXPECT_EQ(scene.name, "all");
   EXPECT_EQ(scene.friction_max, 0.5);
   EXPECT_EQ(scene.contact_tolerance, 0.001);
@@ -45,29 +46,33 @@ TEST(SceneIoTest, ReadsEveryField) {
   EXPECT_EQ(a.mass, 3.5);
   EXPECT_EQ(a.friction, 0.4);
   EXPECT_EQ(a.surface, "rubber");
-  EXPECT_EQ(scene.points, "cloud.pcd");
-  ASSERT_EQ(scene.truth.size(), 1u);
-  EXPECT_EQ(std::get<Convex>(scene.truth[0].shape).vertices_B.size(), 4u);
-  ASSERT_TRUE(scene.generator.has_value());
-  EXPECT_EQ(scene.generator->seed, 7u);
-  EXPECT_EQ(scene.generator->tries, 2);
-  EXPECT_EQ(scene.generator->kind, "mix");
+  EXPECT_EQ(file.points, "cloud.pcd");
+  ASSERT_EQ(file.truth.size(), 1u);
+  EXPECT_EQ(std::get<Convex>(file.truth[0].shape).vertices_B.size(), 4u);
+  ASSERT_TRUE(file.generator.has_value());
+  EXPECT_EQ(file.generator->seed, 7u);
+  EXPECT_EQ(file.generator->tries, 2);
+  EXPECT_EQ(file.generator->kind, "mix");
+  EXPECT_EQ(ParseSceneFileJson(SceneToJson(file), "again"), file) << "the file's extras are written back";
 }
 
 TEST(SceneIoTest, DefaultsApplyWhenFieldsAreAbsent) {
-  const Scene scene = ParseSceneJson(OneObject(""), "s.json");
+  const SceneFile file = ParseSceneFileJson(OneObject(""), "s.json");
+  const Scene& scene = file.scene;
   EXPECT_EQ(scene.friction_max, Scene::kDefaultFrictionMax);
   EXPECT_EQ(scene.contact_tolerance, Scene::kDefaultContactTolerance);
   EXPECT_TRUE(scene.complete);
   EXPECT_FALSE(scene.objects[0].mass.has_value());
-  EXPECT_FALSE(scene.generator.has_value());
+  EXPECT_FALSE(file.generator.has_value());
+  EXPECT_TRUE(file.truth.empty());
+  EXPECT_TRUE(file.points.empty());
 }
 
 TEST(SceneIoTest, RoundTripsTheBundledScenes) {
   for (const char* name : {"overlapping_boxes.json", "stack_of_three.json"}) {
-    const Scene scene = ReadSceneFile(kData / name);
+    const SceneFile scene = ReadSceneFile(kData / name);
     const std::string json = SceneToJson(scene);
-    const Scene again = ParseSceneJson(json, "again");
+    const SceneFile again = ParseSceneFileJson(json, "again");
     EXPECT_EQ(again, scene) << name;
     EXPECT_EQ(SceneToJson(again), json) << "printing is deterministic";
   }

@@ -19,7 +19,7 @@ Scene Pile(std::uint64_t seed) {
   options.kind = "box";
   options.objects = 10;
   options.seed = seed;
-  return GeneratePile(options);
+  return GeneratePile(options).scene;
 }
 
 // The labels are the cascade of the complete pile, both ordered pairs of each detection are
@@ -69,7 +69,7 @@ TEST(SupportDatasetTest, TheCellDetectsFromTheVisibleLayerAndKeepsTheScan) {
   CellOptions options;
   options.detect_visible = 3;
   SimulatedCell cell(Pile(2), options);
-  const Scene detection = cell.Detect();
+  const Scene detection = cell.Detect().scene;
   EXPECT_FALSE(detection.complete);
   const auto movable = std::count_if(detection.objects.begin(), detection.objects.end(),
                                      [](const SceneObject& o) { return !o.is_static; });

@@ -88,15 +88,15 @@ void ExpectRankedWithoutRefusal(const Scene& scene, const std::vector<std::strin
 }
 
 TEST(NoisyDetectionTest, AStackOfThreeIsRankedTopFirstAndTheBottomNeverSafe) {
-  ExpectRankedWithoutRefusal(ReadSceneFile(kData / "stack_of_three.json"), {"bottom", "middle"});
+  ExpectRankedWithoutRefusal(ReadScene(kData / "stack_of_three.json"), {"bottom", "middle"});
 }
 
 TEST(NoisyDetectionTest, ABridgeWithItsWeightOverTheGapIsNeverRemovedFromBelow) {
-  ExpectRankedWithoutRefusal(ReadSceneFile(kData / "plank_across_gap.json"), {"left", "right"});
+  ExpectRankedWithoutRefusal(ReadScene(kData / "plank_across_gap.json"), {"left", "right"});
 }
 
 TEST(NoisyDetectionTest, APlankLeaningOnABoxKeepsTheBoxUnsafe) {
-  ExpectRankedWithoutRefusal(ReadSceneFile(kData / "plank_on_tall_box.json"), {"tall"});
+  ExpectRankedWithoutRefusal(ReadScene(kData / "plank_on_tall_box.json"), {"tall"});
 }
 
 TEST(NoisyDetectionTest, AWallToWallRowTurnedByTheNoiseIsTurnedBackNotRefused) {
@@ -111,7 +111,7 @@ TEST(NoisyDetectionTest, AWallToWallRowTurnedByTheNoiseIsTurnedBackNotRefused) {
 TEST(NoisyDetectionTest, RefinementStaysWithinEachBoundOrNamesTheObject) {
   for (const char* file : {"stack_of_three.json", "plank_across_gap.json", "plank_on_tall_box.json"}) {
     for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      Scene scene = ReadSceneFile(kData / file);
+      Scene scene = ReadScene(kData / file);
       ApplyPoseNoise(&scene, kSigmaT, kSigmaRDeg, seed);
       const RefineStageResult refined = RunRefineStage(scene, {}, file);
       ASSERT_EQ(refined.moves.size(), scene.objects.size());
@@ -129,7 +129,7 @@ TEST(NoisyDetectionTest, RefinementStaysWithinEachBoundOrNamesTheObject) {
 }
 
 TEST(NoisyDetectionTest, TheSettleClosesTheGapNoiseOpenedUnderARestingBox) {
-  Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  Scene scene = ReadScene(kData / "stack_of_three.json");
   for (auto& o : scene.objects) {
     if (!o.is_static) o.pose_covariance = DiagonalPoseCovariance(kSigmaT, 0.01);
   }
@@ -144,7 +144,7 @@ TEST(NoisyDetectionTest, TheSettleClosesTheGapNoiseOpenedUnderARestingBox) {
 }
 
 TEST(NoisyDetectionTest, AnObjectFloatingFarBeyondItsBoundIsInconsistentByName) {
-  Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  Scene scene = ReadScene(kData / "stack_of_three.json");
   ApplyPoseNoise(&scene, kSigmaT, kSigmaRDeg, 1);
   scene.objects[3].pose.p_WB.z() += 0.30;  // 30 cm above everything: 30 σ
   const RefineStageResult refined = RunRefineStage(scene, {}, "scan 9");
@@ -157,8 +157,8 @@ TEST(NoisyDetectionTest, AnObjectFloatingFarBeyondItsBoundIsInconsistentByName) 
 }
 
 TEST(NoisyDetectionTest, TheSamePoseSamplesGiveTheSameAnswer) {
-  const Decided a = DecideNoisy(ReadSceneFile(kData / "plank_across_gap.json"), 3);
-  const Decided b = DecideNoisy(ReadSceneFile(kData / "plank_across_gap.json"), 3);
+  const Decided a = DecideNoisy(ReadScene(kData / "plank_across_gap.json"), 3);
+  const Decided b = DecideNoisy(ReadScene(kData / "plank_across_gap.json"), 3);
   ASSERT_EQ(a.ranking.ranking.size(), b.ranking.ranking.size());
   for (size_t i = 0; i < a.ranking.ranking.size(); ++i) {
     EXPECT_EQ(a.ranking.ranking[i].object, b.ranking.ranking[i].object);

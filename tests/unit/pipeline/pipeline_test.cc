@@ -15,7 +15,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-Scene Stack() { return ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
+Scene Stack() { return ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
 
 std::vector<std::string> Ranked(const CandidateRanking& r, const std::vector<std::string>& ids) {
   std::vector<std::string> out;
@@ -52,7 +52,7 @@ TEST(PipelineTest, TheTranslationSearchMovesASunkObjectOutAndKeepsItsOrientation
 TEST(PipelineTest, WallFrictionIsOnByDefaultAndWithoutItTheGrippedBoxIsUnexplained) {
   // A box gripped between two walls rests with friction on the walls (SupportAnalyzerTest has
   // the mechanism); under docs/design.md's strict statics it is held by nothing seen.
-  const Scene scene = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "box_gripped_between_walls.json");
+  const Scene scene = ReadScene(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "box_gripped_between_walls.json");
   const SupportGraph walls = RunSupportStage(scene, "gripped");
   ASSERT_EQ(walls.status, StageStatus::kOk) << walls.reason;
   EXPECT_TRUE(walls.unexplained.empty());
@@ -76,7 +76,7 @@ TEST(PipelineTest, InvalidAndIncompleteScenesGetTheirStatusAndReason) {
   incomplete.complete = false;
   const SupportGraph graph = RunSupportStage(incomplete, "scan 4");  // no classifier given
   EXPECT_EQ(graph.status, StageStatus::kInvalid);
-  EXPECT_EQ(graph.mode, "icso");
+  EXPECT_EQ(graph.mode, AnalysisMode::kIcso);
   EXPECT_NE(graph.reason.find("support classifier"), std::string::npos) << graph.reason;
   const CandidateRanking ranking = RunDecisionStage(graph);
   EXPECT_EQ(ranking.status, StageStatus::kInvalid);  // relayed
@@ -100,7 +100,7 @@ TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
   const SupportClassifier classifier = test::LowerSupportsHigherClassifier();
   const SupportGraph graph = IncompleteStackGraph();
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
-  EXPECT_EQ(graph.mode, "icso");
+  EXPECT_EQ(graph.mode, AnalysisMode::kIcso);
   EXPECT_EQ(graph.supp.size(), 6u);  // 3 movable objects, every ordered pair
   for (const auto& r : graph.supp) {
     EXPECT_GE(r.probability, 0.0);
@@ -108,7 +108,7 @@ TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
     EXPECT_FALSE(r.direct);
   }
   const CandidateRanking ranking = RunDecisionStage(graph, {.p_safe_min = 0.5});  // more likely safe than not
-  EXPECT_EQ(ranking.mode, "icso");
+  EXPECT_EQ(ranking.mode, AnalysisMode::kIcso);
   EXPECT_EQ(ranking.status, StageStatus::kOk) << ranking.reason;
   EXPECT_EQ(Ranked(ranking, graph.ids), (std::vector<std::string>{"top", "middle", "bottom"}));
   EXPECT_GT(ranking.ranking.front().p_safe, 0.5);
@@ -126,7 +126,7 @@ TEST(PipelineTest, IncompleteDetectionGoesThroughTheWorlds) {
 }
 
 TEST(PipelineTest, NothingSafeIsSaidSoWithTheRankingKept) {
-  const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
+  const Scene scene = ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
   const SupportGraph graph = RunSupportStage(scene, "planks");
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
   const CandidateRanking ranking = RunDecisionStage(graph);
@@ -136,7 +136,7 @@ TEST(PipelineTest, NothingSafeIsSaidSoWithTheRankingKept) {
 }
 
 TEST(PipelineTest, NothingSafeOffersTheTwoArmPairsOfTheGraph) {
-  const Scene scene = ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
+  const Scene scene = ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/two_planks_leaning.json");
   const SupportGraph graph = RunSupportStage(scene, "planks");
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
   // The CLI's decision computes its pairs from the same analysis.
@@ -187,7 +187,7 @@ TEST(PipelineTest, SafeMeansPSafeAtLeastTheThreshold) {
 // budget ends the estimate instead of blocking the decision service for tens of seconds.
 TEST(PipelineTest, TheTimeBudgetBoundsALargeIncompleteDecision) {
   SupportGraph graph;
-  graph.mode = "icso";
+  graph.mode = AnalysisMode::kIcso;
   constexpr int kObjects = 40;
   for (int i = 0; i < kObjects; ++i) {
     graph.ids.push_back("o" + std::to_string(i));
@@ -256,6 +256,15 @@ TEST(PipelineTest, AGraphWhoseRelationsNameNoObjectIsRefused) {
   graph.supp.pop_back();
   graph.centroids_W.pop_back();
   EXPECT_THROW(RunDecisionStage(graph), InputError);
+}
+
+TEST(PipelineTest, ModeNamesReadBackAndOthersAreRefused) {
+  for (const AnalysisMode mode : {AnalysisMode::kCso, AnalysisMode::kIcso}) {
+    EXPECT_EQ(ParseAnalysisMode(AnalysisModeName(mode)), mode);
+  }
+  EXPECT_EQ(AnalysisModeName(AnalysisMode::kIcso), "icso");
+  EXPECT_EQ(ParseAnalysisMode("CSO"), std::nullopt);
+  EXPECT_EQ(ParseAnalysisMode(""), std::nullopt);
 }
 
 TEST(ScanGateTest, AScanFromTheFutureIsRefusedAndNotAdopted) {

@@ -72,7 +72,7 @@ class RefinerTest : public ::testing::TestWithParam<RefineOptions> {};
 TEST_P(RefinerTest, CollisionFreeInputIsAGoalAtOnce) {
   const Case c({kFloor, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.2}}, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.6}}});
   const auto r = c.Run(GetParam());
-  EXPECT_TRUE(r.success) << r.why;
+  EXPECT_TRUE(r.success) << RefineLimitText(r.stopped_by);
   EXPECT_EQ(r.nodes, 0);
   EXPECT_EQ(r.depth, 0);
   EXPECT_EQ(r.initial_total_dop, 0.0);
@@ -82,7 +82,7 @@ TEST_P(RefinerTest, CollisionFreeInputIsAGoalAtOnce) {
 TEST_P(RefinerTest, BoxSunkIntoTheFloorIsPushedUpExactlyToIt) {
   const Case c({kFloor, {Box{{0.4, 0.4, 0.4}}, {0, 0, 0.17}}});
   const auto r = c.Run(GetParam());
-  ASSERT_TRUE(r.success) << r.why;
+  ASSERT_TRUE(r.success) << RefineLimitText(r.stopped_by);
   EXPECT_TRUE(VectorsNear(r.translations_W[1], Eigen::Vector3d(0, 0, 0.03), kTol));
   EXPECT_EQ(r.translations_W[0], Eigen::Vector3d::Zero()) << "the floor never moves";
   EXPECT_NEAR(r.initial_total_dop, 0.03, kTol);
@@ -97,7 +97,7 @@ TEST_P(RefinerTest, ThesisFigure4_2PushesBAndThenC) {
   const Case c(
       {{Box{{0.1, 1.0, 1.0}}, {-0.05, 0, 0}, true}, {slab, {0.25, 0, 0}}, {slab, {0.70, 0, 0}}, {slab, {1.20, 0, 0}}});
   const auto r = c.Run(GetParam());
-  ASSERT_TRUE(r.success) << r.why;
+  ASSERT_TRUE(r.success) << RefineLimitText(r.stopped_by);
   EXPECT_TRUE(VectorsNear(r.translations_W[1], Eigen::Vector3d::Zero(), kTol)) << "A stays";
   EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0.05, 0, 0), kTol)) << "B moves out of A";
   EXPECT_TRUE(VectorsNear(r.translations_W[3], Eigen::Vector3d(0.05, 0, 0), kTol)) << "then C out of B";
@@ -111,7 +111,7 @@ TEST_P(RefinerTest, TwoBoxesOverlappingInACorner) {
                 {Box{{0.4, 0.4, 0.4}}, {-0.29, -0.29, 0.19}},
                 {Box{{0.4, 0.4, 0.4}}, {0.05, -0.25, 0.2}}});
   const auto r = c.Run(GetParam());
-  ASSERT_TRUE(r.success) << r.why;
+  ASSERT_TRUE(r.success) << RefineLimitText(r.stopped_by);
   EXPECT_TRUE(c.Clean(r));
   for (int i : {0, 1, 2}) EXPECT_EQ(r.translations_W[i], Eigen::Vector3d::Zero());
 }
@@ -122,7 +122,7 @@ TEST_P(RefinerTest, ABoxSqueezedBetweenWallsNarrowerThanItHasNoSolution) {
                 {Box{{0.5, 0.5, 0.5}}, {0, 0, 0}}});
   const auto r = c.Run(GetParam(), 200);
   EXPECT_FALSE(r.success);
-  EXPECT_FALSE(r.why.empty());
+  EXPECT_NE(r.stopped_by, RefineLimit::kNone);
   EXPECT_GT(r.final_total_dop, 0.0) << "the best state found still penetrates";
   EXPECT_LE(r.final_total_dop, r.initial_total_dop + kTol);
 }
@@ -165,7 +165,7 @@ TEST_P(RefinerTest, ASpentTimeBudgetEndsTheSearchWithTheBestStateSoFar) {
   options.max_seconds = 1e-9;
   const RefineResult r = CrowdedBlock().Run(options);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.why, "time limit reached");
+  EXPECT_EQ(r.stopped_by, RefineLimit::kTime);
   EXPECT_LE(r.nodes, 1);
   EXPECT_EQ(r.translations_W.size(), 65u);
 }
@@ -175,22 +175,22 @@ TEST(RefinerBudgetTest, TheMemoryBudgetEndsTheAStarSearch) {
   options.max_state_bytes = 1 << 20;
   const RefineResult r = CrowdedBlock().Run(options);
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.why, "memory limit reached");
+  EXPECT_EQ(r.stopped_by, RefineLimit::kMemory);
   EXPECT_LT(r.final_total_dop, r.initial_total_dop) << "the best state found is the result";
   options.max_state_bytes = 0;  // unbounded: the node limit is what stops it
-  EXPECT_EQ(CrowdedBlock().Run(options, 50).why, "expanded-node limit reached");
+  EXPECT_EQ(CrowdedBlock().Run(options, 50).stopped_by, RefineLimit::kNodes);
 }
 
 TEST(RefinerEscapeTest, TheEscapeLiftsACubeWedgedInAGrooveToWhereItRests) {
   const Groove groove;
   const auto zigzag = groove.scene.Run(Search(Algorithm::kAStar, Actions::kDeepestPair));
-  ASSERT_TRUE(zigzag.success) << zigzag.why;
+  ASSERT_TRUE(zigzag.success) << RefineLimitText(zigzag.stopped_by);
   EXPECT_GT(zigzag.depth, 10) << "each pair move leaves the other slab half as deep";
   EXPECT_FALSE(VectorsNear(zigzag.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), 1e-7))
       << "the zig-zag stops within the goal tolerance, not at rest on both slabs";
   for (Algorithm algorithm : {Algorithm::kAStar, Algorithm::kDepthLimited}) {
     const auto r = groove.scene.Run(Search(algorithm, Actions::kDeepestPairAndEscapes));
-    ASSERT_TRUE(r.success) << r.why;
+    ASSERT_TRUE(r.success) << RefineLimitText(r.stopped_by);
     EXPECT_LT(r.depth, zigzag.depth);
     EXPECT_TRUE(VectorsNear(r.translations_W[2], Eigen::Vector3d(0, 0, Groove::kSunk), kTol))
         << "the escape touches both slabs";
@@ -205,7 +205,7 @@ TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
     PileOptions pile;
     pile.objects = 8;
     pile.seed = seed;
-    const Scene scene = GeneratePile(pile);
+    const Scene scene = GeneratePile(pile).scene;
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0.0, 0.02);
     std::vector<ConvexPolyhedron> polyhedra;
@@ -217,7 +217,7 @@ TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
       is_static.push_back(o.is_static);
     }
     const auto r = Refine(polyhedra, is_static, RefineOptions{});
-    ASSERT_TRUE(r.success) << "seed " << seed << ": " << r.why;
+    ASSERT_TRUE(r.success) << "seed " << seed << ": " << RefineLimitText(r.stopped_by);
     for (size_t i = 0; i < polyhedra.size(); ++i) {
       if (is_static[i]) {
         EXPECT_EQ(r.translations_W[i], Eigen::Vector3d::Zero());

@@ -15,7 +15,7 @@ namespace {
 namespace msg = pilesafe_msgs::msg;
 
 Scene NoisyStack() {
-  Scene scene = ReadSceneFile(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "stack_of_three.json");
+  Scene scene = ReadScene(std::filesystem::path(PILESAFE_TEST_DATA_DIR) / "stack_of_three.json");
   scene.name = "scan 7";
   for (auto& object : scene.objects) {
     if (!object.is_static) object.pose_covariance = DiagonalPoseCovariance(0.01, M_PI / 180.0);

@@ -25,19 +25,19 @@ Scene Row() {
 }
 
 TEST(DetectionTest, OnlyTheVisibleLayerIsDrawnAndTheTruthIsKept) {
-  const Scene pile = Row();
-  const RangeScan scan = SimulateScan(pile, SensorByName("kinect"), Pose{}, 1);
+  const SceneFile pile{.scene = Row()};
+  const RangeScan scan = SimulateScan(pile.scene, SensorByName("kinect"), Pose{}, 1);
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    const Scene d = SelectDetection(pile, scan, 1, seed);
-    EXPECT_FALSE(d.complete);
-    EXPECT_EQ(d.truth, pile.objects);
-    ASSERT_EQ(d.objects.size(), 2u);
-    EXPECT_TRUE(d.objects[0].id == "front" || d.objects[0].id == "side") << d.objects[0].id;
-    EXPECT_EQ(d.objects[1].id, "wall") << "static objects are kept";
+    const SceneFile d = SelectDetection(pile, scan, 1, seed);
+    EXPECT_FALSE(d.scene.complete);
+    EXPECT_EQ(d.truth, pile.scene.objects);
+    ASSERT_EQ(d.scene.objects.size(), 2u);
+    EXPECT_TRUE(d.scene.objects[0].id == "front" || d.scene.objects[0].id == "side") << d.scene.objects[0].id;
+    EXPECT_EQ(d.scene.objects[1].id, "wall") << "static objects are kept";
   }
-  const Scene both = SelectDetection(pile, scan, 2, 1);
-  EXPECT_EQ(both.objects[0].id, "front");
-  EXPECT_EQ(both.objects[1].id, "side");
+  const SceneFile both = SelectDetection(pile, scan, 2, 1);
+  EXPECT_EQ(both.scene.objects[0].id, "front");
+  EXPECT_EQ(both.scene.objects[1].id, "side");
   try {
     SelectDetection(pile, scan, 3, 1);
     FAIL() << "only two objects are visible";

@@ -22,8 +22,8 @@ PileOptions Options(const std::string& kind, int objects, std::uint64_t seed) {
 }
 
 TEST(PileGeneratorTest, SameSeedSameFileOtherSeedOtherPile) {
-  const Scene a = GeneratePile(Options("mix", 8, 5));
-  const Scene b = GeneratePile(Options("mix", 8, 5));
+  const SceneFile a = GeneratePile(Options("mix", 8, 5));
+  const SceneFile b = GeneratePile(Options("mix", 8, 5));
   EXPECT_EQ(SceneToJson(a), SceneToJson(b)) << "byte for byte";
   EXPECT_NE(SceneToJson(a), SceneToJson(GeneratePile(Options("mix", 8, 6))));
 }
@@ -32,9 +32,10 @@ TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating)
   for (const char* kind : {"box", "cylinder", "barrel", "mix"}) {
     for (std::uint64_t seed : {1u, 2u}) {
       SCOPED_TRACE(::testing::Message() << kind << " seed " << seed);
-      const Scene scene = GeneratePile(Options(kind, 10, seed));
-      ASSERT_TRUE(scene.generator.has_value());
-      EXPECT_GE(scene.generator->tries, 1);
+      const SceneFile file = GeneratePile(Options(kind, 10, seed));
+      ASSERT_TRUE(file.generator.has_value());
+      EXPECT_GE(file.generator->tries, 1);
+      const Scene& scene = file.scene;
       int movable = 0;
       std::vector<bool> is_static;
       for (const auto& o : scene.objects) {
@@ -55,7 +56,7 @@ TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating)
       for (const auto& pair : FindOverlappingPairs(polyhedra, is_static, 0.0))
         worst = std::max(worst, pair.penetration.depth);
       EXPECT_LT(worst, scene.contact_tolerance / 2);
-      EXPECT_DOUBLE_EQ(worst, scene.generator->max_penetration);
+      EXPECT_DOUBLE_EQ(worst, file.generator->max_penetration);
       // Every object rests on something: in contact within ε.
       std::vector<int> contacts(scene.objects.size(), 0);
       for (const auto& c : FindContacts(polyhedra, is_static, scene.contact_tolerance)) {

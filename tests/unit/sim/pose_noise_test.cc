@@ -25,10 +25,13 @@ Scene ManyBoxes(int n) {
 }
 
 TEST(PoseNoiseTest, StatisticsMatchSigmaAndTruthKeepsThePoses) {
-  Scene scene = ManyBoxes(4001);
-  const Scene original = scene;
-  ApplyPoseNoise(&scene, 0.05, 5.0, 42);
-  ASSERT_EQ(scene.truth, original.objects);
+  SceneFile file{.scene = ManyBoxes(4001), .generator = GeneratorInfo{.seed = 3}};
+  const Scene original = file.scene;
+  ApplyPoseNoise(&file, 0.05, 5.0, 42);
+  ASSERT_EQ(file.truth, original.objects);
+  EXPECT_EQ(file.generator->noise_t, 0.05);
+  EXPECT_EQ(file.generator->noise_r_deg, 5.0);
+  const Scene& scene = file.scene;
   EXPECT_EQ(scene.objects[0].pose, original.objects[0].pose) << "static objects keep their pose";
   double sum_t = 0, sum_t2 = 0, sum_r2 = 0;
   const int n = 4000;
@@ -52,6 +55,15 @@ TEST(PoseNoiseTest, SameSeedSameNoiseAndBadSigmaIsRejected) {
   EXPECT_EQ(a, b);
   EXPECT_THROW(ApplyPoseNoise(&a, -0.01, 5.0, 7), InputError);
   EXPECT_THROW(ApplyPoseNoise(&a, 0.01, NAN, 7), InputError);
+}
+
+TEST(PoseNoiseTest, NoiseOnNoiseKeepsTheFirstTruth) {
+  SceneFile file{.scene = ManyBoxes(10)};
+  const std::vector<SceneObject> truth = file.scene.objects;
+  ApplyPoseNoise(&file, 0.05, 5.0, 7);
+  ApplyPoseNoise(&file, 0.05, 5.0, 8);
+  EXPECT_EQ(file.truth, truth);
+  EXPECT_NE(file.scene.objects, truth);
 }
 
 }  // namespace

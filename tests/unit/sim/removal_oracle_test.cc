@@ -61,22 +61,22 @@ Moves PilesafeMoves(const Scene& scene, const SupportOptions& options) {
 }
 
 TEST(RemovalOracleTest, StackOfThree) {
-  const Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  const Scene scene = ReadScene(kData / "stack_of_three.json");
   EXPECT_EQ(OracleMoves(scene), (Moves{{"bottom", {"middle", "top"}}, {"middle", {"top"}}, {"top", {}}}));
 }
 
 TEST(RemovalOracleTest, PlankAcrossTwoSupports) {
-  EXPECT_EQ(OracleMoves(ReadSceneFile(kData / "plank_across_gap.json")),
+  EXPECT_EQ(OracleMoves(ReadScene(kData / "plank_across_gap.json")),
             (Moves{{"left", {"plank"}}, {"right", {"plank"}}, {"plank", {}}}))
       << "centre over the gap: either support brings it down";
-  EXPECT_EQ(OracleMoves(ReadSceneFile(kData / "plank_over_one_support.json")),
+  EXPECT_EQ(OracleMoves(ReadScene(kData / "plank_over_one_support.json")),
             (Moves{{"left", {"plank"}}, {"right", {}}, {"plank", {}}}))
       << "centre over the left support: the right one can go";
 }
 
 TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
   for (const char* file : kRestingScenes) {
-    const Scene scene = ReadSceneFile(kData / file);
+    const Scene scene = ReadScene(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
     EXPECT_TRUE(RunRemovalOracle(scene.objects, {-1}, options).front().moved.empty()) << file;
@@ -85,7 +85,7 @@ TEST(RemovalOracleTest, NothingMovesWhenNothingIsRemoved) {
 
 TEST(RemovalOracleTest, JitteredStartsTipABoxBalancedOnAnEdgeOnly) {
   // A cube stands on one edge with its centroid exactly above it, next to a cube lying flat.
-  const Scene scene = ReadSceneFile(kData / "box_balanced_on_edge.json");
+  const Scene scene = ReadScene(kData / "box_balanced_on_edge.json");
   OracleOptions options;
   options.physics.friction = scene.friction_max;
   const auto fragile = FragileObjects(scene.objects, 1e-4, 3, 1, options);
@@ -96,7 +96,7 @@ TEST(RemovalOracleTest, JitteredStartsTipABoxBalancedOnAnEdgeOnly) {
 
 TEST(RemovalOracleTest, HandBuiltScenesStandJittered) {
   for (const char* file : kRestingScenes) {
-    const Scene scene = ReadSceneFile(kData / file);
+    const Scene scene = ReadScene(kData / file);
     OracleOptions options;
     options.physics.friction = scene.friction_max;
     EXPECT_TRUE(FragileObjects(scene.objects, 1e-4, 3, 1, options).empty()) << file;
@@ -114,7 +114,7 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
         "two_planks_leaning.json", "slope_stopper_mu08.json", "slope_stopper_mu05.json",
         "board_on_braced_light_box.json", "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
         "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
-    const Scene scene = ReadSceneFile(kData / file);
+    const Scene scene = ReadScene(kData / file);
     const Moves physics = OracleMoves(scene);
     const std::string name = file;
     if (name != "plank_levered_by_heavy_stack.json") {
@@ -134,7 +134,7 @@ TEST(RemovalOracleTest, PilesafeCascadeMatchesPhysicsOnHandBuiltScenes) {
 TEST(RemovalOracleTest, LightWallsGiveWayUnderAWedgedBox) {
   // Without its support, the 20 kg box spreads the 1 kg walls (and the rows of boxes outside
   // them) by millimetres and drops; nothing else moves past the thresholds.
-  const Scene scene = ReadSceneFile(kData / "box_wedged_between_near_vertical_walls.json");
+  const Scene scene = ReadScene(kData / "box_wedged_between_near_vertical_walls.json");
   EXPECT_EQ(OracleMoves(scene).at("support"), std::vector<std::string>{"wedge"});
 }
 
@@ -142,7 +142,7 @@ TEST(RemovalOracleTest, HeavyStackLeversAPlankThatTheUnpressedRuleDrops) {
   // The plank on its pedestal, with its prop gone, is held by the 30 kg on its short end
   // (18 N·m/g against its own 3): Bullet keeps it. The unpressed rule (default) asks it
   // to rest without them, as it could before, and calls the prop a support.
-  const Scene scene = ReadSceneFile(kData / "plank_levered_by_heavy_stack.json");
+  const Scene scene = ReadScene(kData / "plank_levered_by_heavy_stack.json");
   EXPECT_EQ(OracleMoves(scene).at("prop"), std::vector<std::string>{});
   EXPECT_EQ(PilesafeMoves(scene, Defaults(scene)).at("prop"),
             (std::vector<std::string>{"plank", "low", "middle", "top"}));

@@ -8,7 +8,7 @@
 namespace pilesafe {
 namespace {
 
-Scene Stack() { return ReadSceneFile(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
+Scene Stack() { return ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/stack_of_three.json"); }
 
 TEST(SimulatedCellTest, RemovingTheBottomOfAStackMovesTheRest) {
   SimulatedCell cell(Stack(), {});
@@ -37,9 +37,9 @@ TEST(SimulatedCellTest, RemovingTheTopMovesNothingAndLeavesThePoses) {
 
 TEST(SimulatedCellTest, DetectionsCarryNoiseAndMissesWithTheTruthKept) {
   CellOptions options;
-  const Scene exact = SimulatedCell(Stack(), options).Detect();
-  EXPECT_TRUE(exact.complete);
-  EXPECT_EQ(exact.objects, Stack().objects);
+  const SceneFile exact = SimulatedCell(Stack(), options).Detect();
+  EXPECT_TRUE(exact.scene.complete);
+  EXPECT_EQ(exact.scene.objects, Stack().objects);
   EXPECT_EQ(exact.truth, Stack().objects);
 
   options.noise_t = 0.05;
@@ -47,11 +47,11 @@ TEST(SimulatedCellTest, DetectionsCarryNoiseAndMissesWithTheTruthKept) {
   SimulatedCell cell(Stack(), options);
   int missed = 0, complete = 0;
   for (int scan = 0; scan < 200; ++scan) {
-    const Scene d = cell.Detect();
-    missed += 4 - static_cast<int>(d.objects.size());
-    complete += d.complete ? 1 : 0;
-    EXPECT_TRUE(d.FindObject("floor")) << "static objects are never missed";
-    EXPECT_EQ(d.complete, d.objects.size() == 4);
+    const SceneFile d = cell.Detect();
+    missed += 4 - static_cast<int>(d.scene.objects.size());
+    complete += d.scene.complete ? 1 : 0;
+    EXPECT_TRUE(d.scene.FindObject("floor")) << "static objects are never missed";
+    EXPECT_EQ(d.scene.complete, d.scene.objects.size() == 4);
     EXPECT_EQ(d.truth.size(), 4u);
   }
   EXPECT_NEAR(missed / 600.0, 0.5, 0.08);      // 3 movable objects per scan

@@ -52,7 +52,7 @@ TEST(SupportAnalyzerTest, JointEquilibriumSeesALightBoxPushedOver) {
   // A 10 kg board leans on a 1 kg box, braced by a 50 kg one. Alone, each object rests
   // once the brace goes (the board on the held box, the box with nothing pushing it);
   // together the board pushes the light box over (Bullet agrees: removal_oracle_test).
-  const Scene scene = ReadSceneFile(kData / "board_on_braced_light_box.json");
+  const Scene scene = ReadScene(kData / "board_on_braced_light_box.json");
   EXPECT_EQ(Cascades(scene, Defaults(scene)),
             (Moves{{"board", {}}, {"light_box", {"board"}}, {"brace", {"board", "light_box"}}}));
   EXPECT_EQ(Cascades(scene, Thesis(scene))["brace"], std::vector<std::string>{})
@@ -61,7 +61,7 @@ TEST(SupportAnalyzerTest, JointEquilibriumSeesALightBoxPushedOver) {
 
 TEST(SupportAnalyzerTest, JointEquilibriumDependsOnTheMasses) {
   // The same scene with the light box as heavy as the brace: nothing tips.
-  Scene scene = ReadSceneFile(kData / "board_on_braced_light_box.json");
+  Scene scene = ReadScene(kData / "board_on_braced_light_box.json");
   scene.objects[Index(scene, "light_box")].mass = 50.0;
   EXPECT_EQ(Cascades(scene, Defaults(scene))["brace"], std::vector<std::string>{});
 }
@@ -70,7 +70,7 @@ TEST(SupportAnalyzerTest, FrictionMarginAppliesToContactsWithMovableObjects) {
   // A board leaning at 50° needs friction 0.6 at its foot, on a movable mat, once the
   // stopper at its foot goes. At μ = 0.8 it holds (as in Bullet); with the default margin the
   // cascade asks for 0.4 on movable contacts, since the board needed no more before.
-  const Scene scene = ReadSceneFile(kData / "board_on_mat_with_stopper.json");
+  const Scene scene = ReadScene(kData / "board_on_mat_with_stopper.json");
   const int stopper = Index(scene, "stopper"), board = Index(scene, "board");
   EXPECT_EQ(Analyse(scene, Defaults(scene)).WouldMove(stopper), std::vector<int>{board});
   SupportOptions no_margin = Defaults(scene);
@@ -85,7 +85,7 @@ TEST(SupportAnalyzerTest, SteepContactsCannotHangAnObjectByFriction) {
   // on those edges the slabs could hold the box up by a squeeze, so the direct relation
   // (and the cascade without the steep rule) says the block does not support it. Nothing
   // presses the box against the slabs, and Bullet drops it (removal_oracle_test).
-  const Scene scene = ReadSceneFile(kData / "box_hung_between_leaning_slabs.json");
+  const Scene scene = ReadScene(kData / "box_hung_between_leaning_slabs.json");
   const int block = Index(scene, "block"), box = Index(scene, "box");
   const SupportAnalyzer analyzer = Analyse(scene, Defaults(scene));
   EXPECT_EQ(analyzer.DirectSupport(), (std::vector<std::pair<int, int>>{}));
@@ -100,7 +100,7 @@ TEST(SupportAnalyzerTest, CascadesDoNotDependOnTheOrderOfTheObjects) {
        {"stack_of_three.json", "two_planks_leaning.json", "plank_on_tall_box.json", "board_on_braced_light_box.json",
         "board_on_mat_with_stopper.json", "box_hung_between_leaning_slabs.json", "plank_with_stack_on_short_end.json",
         "plank_levered_by_heavy_stack.json", "box_wedged_between_near_vertical_walls.json"}) {
-    Scene scene = ReadSceneFile(kData / file);
+    Scene scene = ReadScene(kData / file);
     SupportOptions pressed = Defaults(scene);
     pressed.unpressed_rest = false;
     const Moves forward = Cascades(scene, Defaults(scene)), forward_pressed = Cascades(scene, pressed);
@@ -119,7 +119,7 @@ TEST(SupportAnalyzerTest, NeitherUnpressedRestNorBoundedPushesLetAStackClampAPla
   // without the unpressed rule it can clamp the plank. The rule (default) asks the plank to
   // rest without the stack, as it could before; bounding the middle box's pushes by the
   // weight it carries (its own and the top box's) is the other way out.
-  const Scene scene = ReadSceneFile(kData / "plank_with_stack_on_short_end.json");
+  const Scene scene = ReadScene(kData / "plank_with_stack_on_short_end.json");
   const std::vector<std::string> all = {"low", "middle", "plank", "top"};
   SupportOptions pressed = Defaults(scene);
   pressed.unpressed_rest = false;
@@ -133,7 +133,7 @@ TEST(SupportAnalyzerTest, NeitherUnpressedRestNorBoundedPushesLetAStackClampAPla
     EXPECT_EQ(moves.at("top"), std::vector<std::string>{});
   }
   // Objects that rest on what is below them are untouched by the unpressed rule.
-  const Scene stack = ReadSceneFile(kData / "stack_of_three.json");
+  const Scene stack = ReadScene(kData / "stack_of_three.json");
   SupportOptions stack_pressed = Defaults(stack);
   stack_pressed.unpressed_rest = false;
   EXPECT_EQ(Cascades(stack, Defaults(stack)), Cascades(stack, stack_pressed));
@@ -148,7 +148,7 @@ TEST(SupportAnalyzerTest, LevelSteepPushesLetNoWedgeHangOnNearVerticalWalls) {
   // walls can press 10 times the box's weight and hang it. Levelled (default), the walls
   // carry none of it: the box falls, as in Bullet (removal_oracle_test), where the light
   // walls and boxes give way.
-  const Scene scene = ReadSceneFile(kData / "box_wedged_between_near_vertical_walls.json");
+  const Scene scene = ReadScene(kData / "box_wedged_between_near_vertical_walls.json");
   SupportOptions sloped = Defaults(scene);
   sloped.level_steep_pushes = false;
   EXPECT_EQ(Cascades(scene, sloped).at("support"), std::vector<std::string>{}) << "the wedge hangs";
@@ -165,7 +165,7 @@ TEST(SupportAnalyzerTest, SinglePointOfActionCannotHoldAnOffsetBox) {
   // The top box (0.4 m) of the stack shifted by 0.1 m on the middle one (0.5 m): its weight
   // acts at x = 0.1, inside the contact rectangle x ∈ [−0.1, 0.25] but not over its centre
   // (0.075), where the thesis puts the one force.
-  Scene scene = ReadSceneFile(kData / "stack_of_three.json");
+  Scene scene = ReadScene(kData / "stack_of_three.json");
   const int top = Index(scene, "top");
   scene.objects[top].pose.p_WB.x() += 0.1;
   const std::vector<bool> none(scene.objects.size(), false);
@@ -179,7 +179,7 @@ TEST(SupportAnalyzerTest, WallFrictionHoldsABoxGrippedBetweenTwoWalls) {
   // A box touching two fixed vertical walls, nothing under it. docs/design.md's statics gives
   // vertical planes normal force only, so without wall friction it cannot rest there: it is
   // unexplained. With friction on the walls' planes (wall_friction), their squeeze holds it.
-  const Scene scene = ReadSceneFile(kData / "box_gripped_between_walls.json");
+  const Scene scene = ReadScene(kData / "box_gripped_between_walls.json");
   SupportOptions strict = Defaults(scene);
   strict.wall_friction = false;
   EXPECT_EQ(Analyse(scene, strict).Unexplained(), std::vector<int>{Index(scene, "box")});
@@ -199,7 +199,7 @@ TEST(SupportAnalyzerTest, ABoxLeaningOnTheSidesOfMovableBoardsRestsByFrictionThe
   // (CheckObject). As the last explanation of a rest that was observed, friction on those
   // sides holds it: it is not unexplained, it is safe to take, and taking either board
   // takes its grip.
-  const Scene scene = ReadSceneFile(kData / "box_gripped_between_boards.json");
+  const Scene scene = ReadScene(kData / "box_gripped_between_boards.json");
   const SupportAnalyzer analyzer = Analyse(scene, Defaults(scene));
   const int box = Index(scene, "box"), left = Index(scene, "left"), right = Index(scene, "right");
   const std::vector<bool> none(scene.objects.size(), false);
