@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/collision/sat.h"
+#include "core/geometry/bodies.h"
 #include "core/geometry/convex_polyhedron.h"
 
 namespace pilesafe {
@@ -16,8 +17,7 @@ struct OverlappingPair {
 
 /// Every pair of `polyhedra` penetrating by more than `tolerance` metres (exact SAT after a
 /// sweep-and-prune broad phase), sorted by (a, b). Pairs of two static objects are left out.
-/// @pre is_static.size() == polyhedra.size(), tolerance ≥ 0.
-std::vector<OverlappingPair> FindOverlappingPairs(const std::vector<ConvexPolyhedron>& polyhedra,
-                                                  const std::vector<bool>& is_static, double tolerance);
+/// @pre tolerance ≥ 0.
+std::vector<OverlappingPair> FindOverlappingPairs(const Bodies& bodies, double tolerance);
 
 }  // namespace pilesafe

@@ -258,9 +258,9 @@ std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhe
   return contact;
 }
 
-std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
-                                  double tolerance) {
-  PILESAFE_DEMAND(is_static.size() == polyhedra.size(), "one is_static flag per polyhedron");
+std::vector<Contact> FindContacts(const Bodies& bodies, double tolerance) {
+  const std::vector<ConvexPolyhedron>& polyhedra = bodies.polyhedra();
+  const std::vector<bool>& is_static = bodies.is_static();
   std::vector<Contact> contacts;
   for (const auto& [i, j] : FindNearbyPairs(polyhedra, tolerance / 2.0)) {
     if (is_static[i] && is_static[j]) continue;

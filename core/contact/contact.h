@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/bodies.h"
 #include "core/geometry/convex_polyhedron.h"
 
 namespace pilesafe {
@@ -41,9 +42,8 @@ struct Contact {
 std::optional<Contact> FindContact(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tolerance);
 
 /// Every contact of a scene (the contact point-set network), with a sweep-and-prune broad
-/// phase; a and b index `polyhedra` (a < b). Pairs of two static objects are left out.
-/// @pre is_static.size() == polyhedra.size(), tolerance > 0.
-std::vector<Contact> FindContacts(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
-                                  double tolerance);
+/// phase; a and b index `bodies` (a < b). Pairs of two static objects are left out.
+/// @pre tolerance > 0.
+std::vector<Contact> FindContacts(const Bodies& bodies, double tolerance);
 
 }  // namespace pilesafe

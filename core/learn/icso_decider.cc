@@ -38,29 +38,27 @@ Eigen::MatrixXd PredictSupport(const SupportClassifier& classifier, const std::v
   return out;
 }
 
-MovableSupport PredictMovableSupport(const SupportClassifier& classifier,
-                                     const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+MovableSupport PredictMovableSupport(const SupportClassifier& classifier, const Bodies& bodies,
                                      const std::vector<Eigen::Vector3f>& cloud_W, double floor_z) {
   MovableSupport out;
   std::vector<ConvexPolyhedron> movable;
-  for (size_t i = 0; i < polyhedra.size(); ++i) {
-    if (is_static[i]) continue;
-    out.objects.push_back(static_cast<int>(i));
-    movable.push_back(polyhedra[i]);
+  for (int i = 0; i < bodies.size(); ++i) {
+    if (bodies.is_static()[i]) continue;
+    out.objects.push_back(i);
+    movable.push_back(bodies.polyhedra()[i]);
   }
   out.probabilities = PredictSupport(classifier, movable, cloud_W, floor_z);
   return out;
 }
 
-IcsoDecision DecideIcso(const SupportClassifier& classifier, const std::vector<ConvexPolyhedron>& polyhedra,
-                        const std::vector<bool>& is_static, const std::vector<std::string>& ids,
+IcsoDecision DecideIcso(const SupportClassifier& classifier, const Bodies& bodies, const std::vector<std::string>& ids,
                         const std::vector<Eigen::Vector3f>& cloud_W, double floor_z) {
   IcsoDecision out;
-  MovableSupport support = PredictMovableSupport(classifier, polyhedra, is_static, cloud_W, floor_z);
+  MovableSupport support = PredictMovableSupport(classifier, bodies, cloud_W, floor_z);
   out.objects = std::move(support.objects);
   out.probabilities = std::move(support.probabilities);
   std::vector<double> heights;
-  for (const auto& p : polyhedra) heights.push_back(p.centroid().z());
+  for (const auto& p : bodies.polyhedra()) heights.push_back(p.centroid().z());
   out.worlds = SummariseWorlds(out.probabilities);
   out.ranking = RankByWorlds(out.worlds, out.objects, heights, ids);
   return out;

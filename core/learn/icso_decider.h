@@ -25,14 +25,13 @@ SupportClassifier LoadClassifierOrDefault(const std::string& path);
 Eigen::MatrixXd PredictSupport(const SupportClassifier& classifier, const std::vector<ConvexPolyhedron>& objects,
                                const std::vector<Eigen::Vector3f>& cloud_W, double floor_z);
 
-/// P(SUPP) between the movable objects of a detection (`polyhedra`, `is_static`, world
-/// frame), from its cloud: `objects` are their indices, `probabilities` in that order.
+/// P(SUPP) between the movable objects of a detection (`bodies`, world frame), from its
+/// cloud: `objects` are their indices, `probabilities` in that order.
 struct MovableSupport {
   std::vector<int> objects;
   Eigen::MatrixXd probabilities;
 };
-MovableSupport PredictMovableSupport(const SupportClassifier& classifier,
-                                     const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
+MovableSupport PredictMovableSupport(const SupportClassifier& classifier, const Bodies& bodies,
                                      const std::vector<Eigen::Vector3f>& cloud_W, double floor_z);
 
 struct IcsoDecision {
@@ -44,11 +43,10 @@ struct IcsoDecision {
 
 /// The decision under incomplete detection (thesis §5.4): the classifier's probabilities
 /// between the detected movable objects, the consistent worlds (exact up to
-/// kMaxExactObjects, estimated beyond), and the ranking by expected cost. `polyhedra`,
-/// `is_static` and `ids` describe the whole detection; static objects are not decided.
+/// kMaxExactObjects, estimated beyond), and the ranking by expected cost. `bodies` and
+/// `ids` describe the whole detection; static objects are not decided.
 /// `cloud_W` is the scene's point cloud in the world frame, `floor_z` the floor's top.
-IcsoDecision DecideIcso(const SupportClassifier& classifier, const std::vector<ConvexPolyhedron>& polyhedra,
-                        const std::vector<bool>& is_static, const std::vector<std::string>& ids,
+IcsoDecision DecideIcso(const SupportClassifier& classifier, const Bodies& bodies, const std::vector<std::string>& ids,
                         const std::vector<Eigen::Vector3f>& cloud_W, double floor_z);
 
 }  // namespace pilesafe

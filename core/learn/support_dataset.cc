@@ -14,11 +14,12 @@ namespace pilesafe {
 
 std::vector<PileSample> LabelPile(const Scene& pile, const RangeScan& scan, const Pose& X_WS,
                                   const PairDatasetOptions& options, std::uint64_t seed) {
-  std::vector<bool> is_static;
-  for (const auto& o : pile.objects) is_static.push_back(o.is_static);
-  std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(pile.objects, pile.name);
-  const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max},
-                                 ObjectMasses(pile.objects, polyhedra));
+  Bodies bodies = BuildBodies(pile.objects, pile.name);
+  std::vector<double> masses = ObjectMasses(pile.objects, bodies.polyhedra());
+  const SupportAnalyzer analyzer(std::move(bodies),
+                                 {.contact_tolerance = pile.contact_tolerance, .friction_max = pile.friction_max},
+                                 std::move(masses));
+  const std::vector<ConvexPolyhedron>& polyhedra = analyzer.polyhedra();
   if (const auto bad = analyzer.FindInconsistency()) {
     throw InputError(
         fmt::format("{}: pile is inconsistent at {}: {}", pile.name, pile.objects[bad->object].id, bad->reason));

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/common/model_defaults.h"
 #include "core/scene/scene.h"
 
 namespace pilesafe {
@@ -21,7 +22,7 @@ struct PhysicsOptions {
   /// Coulomb coefficient of every body when the scene gives none. Bullet multiplies the two
   /// bodies' values, so each gets √μ to make every pair's combined coefficient μ. Bullet's
   /// friction is not the exact cone: see two_friction_directions.
-  double friction = 0.8;
+  double friction = kDefaultFrictionMax;
   /// Bullet's solver resists sliding at each contact point along one tangent direction only
   /// (that of the sliding velocity; its default). With two (SOLVER_USE_2_FRICTION_DIRECTIONS)
   /// each point's friction is a pyramid, and a loaded pile no longer creeps: see

@@ -40,12 +40,12 @@ std::optional<AnalysisMode> ParseAnalysisMode(std::string_view name) {
 
 namespace {
 
-// The scene's polyhedra when it keeps the scene rules; otherwise kInvalid and the reason.
-std::optional<std::vector<ConvexPolyhedron>> ValidPolyhedra(const Scene& scene, std::string_view source,
-                                                            StageStatus* status, std::string* reason) {
+// The scene's bodies when it keeps the scene rules; otherwise kInvalid and the reason.
+std::optional<Bodies> ValidBodies(const Scene& scene, std::string_view source, StageStatus* status,
+                                  std::string* reason) {
   try {
     ValidateScene(scene, source);
-    return BuildPolyhedra(scene.objects, source);
+    return BuildBodies(scene.objects, source);
   } catch (const InputError& e) {
     *status = StageStatus::kInvalid;
     *reason = e.what();
@@ -65,8 +65,8 @@ bool AnyUncertainPose(const Scene& scene) {
 RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions& options, std::string_view source) {
   RefineStageResult out;
   out.scene = detected;
-  const auto polyhedra = ValidPolyhedra(detected, source, &out.status, &out.reason);
-  if (!polyhedra) return out;
+  const auto bodies = ValidBodies(detected, source, &out.status, &out.reason);
+  if (!bodies) return out;
   std::vector<Pose> anchors;
   for (const auto& object : detected.objects) anchors.push_back(object.pose);
   // A detection without any covariance is exact: the settle would hold every object, so the
@@ -78,9 +78,7 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions
     for (size_t i = 0; i < out.scene.objects.size(); ++i) out.scene.objects[i].pose = settle.poses[i];
     // Bullet leaves its contacts a little inside each other, more under load; where that is
     // beyond ε, the exact search finishes the job from the settled poses (millimetres).
-    std::vector<bool> is_static;
-    for (const auto& object : detected.objects) is_static.push_back(object.is_static);
-    out.result = Refine(BuildPolyhedra(out.scene.objects, source), is_static, options.search);
+    out.result = Refine(BuildBodies(out.scene.objects, source), options.search);
     out.result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     for (size_t i = 0; i < out.scene.objects.size(); ++i) {
       out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
@@ -90,9 +88,7 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions
     out.method = "settle";
     for (int i : settle.held_at_bound) out.left_bound.push_back(detected.objects[i].id);
   } else {
-    std::vector<bool> is_static;
-    for (const auto& object : detected.objects) is_static.push_back(object.is_static);
-    out.result = Refine(*polyhedra, is_static, options.search);
+    out.result = Refine(*bodies, options.search);
     out.method = "translations";
     for (size_t i = 0; i < out.scene.objects.size(); ++i)
       out.scene.objects[i].pose.p_WB += out.result.translations_W[i];
@@ -114,9 +110,9 @@ RefineStageResult RunRefineStage(const Scene& detected, const RefineStageOptions
 namespace {
 
 SupportOptions CsoOptions(const Scene& scene, const CsoSettings& cso) {
-  SupportOptions options{scene.contact_tolerance, scene.friction_max};
-  options.wall_friction = cso.wall_friction;
-  return options;
+  return {.contact_tolerance = scene.contact_tolerance,
+          .friction_max = scene.friction_max,
+          .wall_friction = cso.wall_friction};
 }
 
 // What one pose sample of a scene says: the objects that cannot rest, and would_move of each.
@@ -140,11 +136,9 @@ std::optional<SampleOutcome> AnalyseSample(const Scene& scene, std::string_view 
   }
   const RefineStageResult refined = RunRefineStage(draw, cso.refine, source);
   if (refined.status != StageStatus::kOk) return std::nullopt;
-  std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(refined.scene.objects, source);
-  std::vector<double> masses = ObjectMasses(refined.scene.objects, polyhedra);
-  std::vector<bool> is_static;
-  for (const auto& object : refined.scene.objects) is_static.push_back(object.is_static);
-  const SupportAnalyzer analyzer(std::move(polyhedra), std::move(is_static), options, std::move(masses));
+  Bodies bodies = BuildBodies(refined.scene.objects, source);
+  std::vector<double> masses = ObjectMasses(refined.scene.objects, bodies.polyhedra());
+  const SupportAnalyzer analyzer(std::move(bodies), options, std::move(masses));
   if (analyzer.FindInconsistency()) return std::nullopt;
   return SampleOutcome{analyzer.Unexplained(), analyzer.WouldMoveAll()};
 }
@@ -198,13 +192,13 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
                              const CsoSettings& cso) {
   const auto start = std::chrono::steady_clock::now();
   SupportGraph graph;
-  auto polyhedra = ValidPolyhedra(scene, source, &graph.status, &graph.reason);
-  if (!polyhedra) return graph;
+  auto bodies = ValidBodies(scene, source, &graph.status, &graph.reason);
+  if (!bodies) return graph;
   graph.objects = scene.objects;
+  graph.is_static = bodies->is_static();
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     graph.ids.push_back(scene.objects[i].id);
-    graph.is_static.push_back(scene.objects[i].is_static);
-    graph.centroids_W.push_back((*polyhedra)[i].centroid());
+    graph.centroids_W.push_back(bodies->polyhedra()[i].centroid());
   }
   if (!scene.complete) {
     graph.mode = AnalysisMode::kIcso;
@@ -216,8 +210,7 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
                                                  : "the scan's point cloud, none has arrived");
       return graph;
     }
-    const MovableSupport support =
-        PredictMovableSupport(*icso.classifier, *polyhedra, graph.is_static, *icso.cloud_W, FloorHeight(scene));
+    const MovableSupport support = PredictMovableSupport(*icso.classifier, *bodies, *icso.cloud_W, FloorHeight(scene));
     const auto& movable = support.objects;
     for (size_t i = 0; i < movable.size(); ++i)
       for (size_t j = 0; j < movable.size(); ++j)
@@ -226,8 +219,8 @@ SupportGraph RunSupportStage(const Scene& scene, std::string_view source, const 
     return graph;
   }
   const SupportOptions options = CsoOptions(scene, cso);
-  std::vector<double> masses = ObjectMasses(scene.objects, *polyhedra);
-  SupportAnalyzer analyzer(std::move(*polyhedra), graph.is_static, options, std::move(masses));
+  std::vector<double> masses = ObjectMasses(scene.objects, bodies->polyhedra());
+  SupportAnalyzer analyzer(std::move(*bodies), options, std::move(masses));
   graph.contacts = analyzer.contacts();
   if (const auto problem = analyzer.FindInconsistency()) {
     graph.status = StageStatus::kInconsistent;

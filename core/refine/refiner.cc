@@ -87,15 +87,14 @@ std::optional<Eigen::Vector3d> ShortestTranslation(const std::vector<HalfSpace>&
 
 class Search {
  public:
-  Search(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
-         const RefineOptions& options)
-      : base_(polyhedra), is_static_(is_static), options_(options) {}
+  Search(const Bodies& bodies, const RefineOptions& options)
+      : bodies_(bodies), base_(bodies.polyhedra()), is_static_(bodies.is_static()), options_(options) {}
 
   State Initial() const {
     State s;
     s.t_W.assign(base_.size(), Eigen::Vector3d::Zero());
     s.moves.assign(base_.size(), 0);
-    for (const auto& pair : FindOverlappingPairs(base_, is_static_, options_.goal_tolerance)) {
+    for (const auto& pair : FindOverlappingPairs(bodies_, options_.goal_tolerance)) {
       s.pairs.emplace(PairKey(pair.a, pair.b), pair.penetration);
     }
     s.total_dop = TotalDop(s);
@@ -217,7 +216,8 @@ class Search {
     return work_[j];
   }
 
-  std::vector<ConvexPolyhedron> base_;
+  const Bodies& bodies_;
+  const std::vector<ConvexPolyhedron>& base_;
   mutable std::vector<ConvexPolyhedron> work_ = base_;
   mutable std::vector<Eigen::Vector3d> placed_at_ = std::vector<Eigen::Vector3d>(base_.size(), Eigen::Vector3d::Zero());
   const std::vector<bool>& is_static_;
@@ -368,10 +368,9 @@ std::optional<RefineOptions::Actions> ParseRefineActions(std::string_view name) 
   return std::nullopt;
 }
 
-RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
-                    const RefineOptions& options) {
+RefineResult Refine(const Bodies& bodies, const RefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const Search search(polyhedra, is_static, options);
+  const Search search(bodies, options);
   const State initial = search.Initial();
   const Outcome outcome = options.algorithm == RefineOptions::Algorithm::kAStar
                               ? RunAStar(search, initial, options)

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/bodies.h"
 #include "core/geometry/convex_polyhedron.h"
 
 namespace pilesafe {
@@ -96,8 +97,6 @@ struct RefineResult {
 /// Depth-limited search (Algorithm 4.3) goes depth first, children in order of their
 /// total depth, never revisiting a state on its current path.
 /// Both recompute only the pairs of the moved object after each action.
-/// @pre is_static.size() == polyhedra.size().
-RefineResult Refine(const std::vector<ConvexPolyhedron>& polyhedra, const std::vector<bool>& is_static,
-                    const RefineOptions& options);
+RefineResult Refine(const Bodies& bodies, const RefineOptions& options);
 
 }  // namespace pilesafe

@@ -118,6 +118,13 @@ std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& obj
   return polyhedra;
 }
 
+Bodies BuildBodies(const std::vector<SceneObject>& objects, std::string_view source) {
+  std::vector<bool> is_static;
+  is_static.reserve(objects.size());
+  for (const auto& object : objects) is_static.push_back(object.is_static);
+  return Bodies(BuildPolyhedra(objects, source), std::move(is_static));
+}
+
 std::vector<double> ObjectMasses(const std::vector<SceneObject>& objects,
                                  const std::vector<ConvexPolyhedron>& polyhedra) {
   double given_mass = 0.0, given_volume = 0.0;

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/model_defaults.h"
+#include "core/geometry/bodies.h"
 #include "core/geometry/convex_polyhedron.h"
 #include "core/geometry/pose.h"
 #include "core/geometry/shape.h"
@@ -36,8 +38,8 @@ struct SceneObject {
 };
 
 struct Scene {
-  static constexpr double kDefaultFrictionMax = 0.8;
-  static constexpr double kDefaultContactTolerance = 0.002;  // metres
+  static constexpr double kDefaultFrictionMax = pilesafe::kDefaultFrictionMax;
+  static constexpr double kDefaultContactTolerance = pilesafe::kDefaultContactTolerance;  // metres
   static constexpr int kMaxObjects = 10000;
 
   std::string name;
@@ -70,6 +72,10 @@ void ValidateObjects(const std::vector<SceneObject>& objects, std::string_view s
 /// The objects' polyhedra in the world frame, in the order of `objects`.
 /// @throws InputError naming the object whose shape is degenerate.
 std::vector<ConvexPolyhedron> BuildPolyhedra(const std::vector<SceneObject>& objects, std::string_view source);
+
+/// BuildPolyhedra's polyhedra with each object's `is_static`.
+/// @throws InputError naming the object whose shape is degenerate.
+Bodies BuildBodies(const std::vector<SceneObject>& objects, std::string_view source);
 
 /// Each object's mass, kg: its `mass` where given, else its volume (from `polyhedra`, in
 /// the same order) times the mean density of the objects whose mass is given, or times

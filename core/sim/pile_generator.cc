@@ -251,10 +251,8 @@ std::variant<SceneFile, std::string> TryPile(const PileOptions& options, std::ui
 }  // namespace
 
 double MaxPenetration(const std::vector<SceneObject>& objects) {
-  std::vector<bool> is_static;
-  for (const auto& o : objects) is_static.push_back(o.is_static);
   double worst = 0.0;
-  for (const auto& pair : FindOverlappingPairs(BuildPolyhedra(objects, "pile"), is_static, 0.0)) {
+  for (const auto& pair : FindOverlappingPairs(BuildBodies(objects, "pile"), 0.0)) {
     worst = std::max(worst, pair.penetration.depth);
   }
   return worst;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/common/model_defaults.h"
 #include "core/physics/physics_world.h"
 #include "core/scene/scene.h"
 #include "core/scene/scene_file.h"
@@ -23,8 +24,8 @@ struct PileOptions {
   std::string kind = "mix";  ///< box, cylinder, barrel, carton, tire or mix (box, cylinder, barrel equally likely)
   int objects = 10;          ///< 1 to 100
   std::uint64_t seed = 1;
-  double friction_max = 0.8;
-  double contact_tolerance = 0.002;  ///< ε; the settled pile must penetrate by less than ε/2
+  double friction_max = kDefaultFrictionMax;
+  double contact_tolerance = kDefaultContactTolerance;  ///< ε; the settled pile must penetrate by less than ε/2
   /// A try is redone when objects still roll out of the open end or stand above the ceiling
   /// after 6 rounds of dropping them again, when its pile still moves with every body awake
   /// (> 2 cm or 5° in 2 s with the oracle's physics) in 8 checks in a row, or when it

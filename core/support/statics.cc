@@ -385,9 +385,7 @@ bool TryCertificate(const std::vector<Body>& bodies, const std::vector<ContactPo
   opt.set_min_objective(DualObjective, &problem);
   opt.add_inequality_mconstraint(DualConstraints, &problem, std::vector<double>(points.size() + 1, 1e-14));
   opt.set_xtol_abs(1e-14);
-  // Where SLSQP finds a certificate it took 24–33 evaluations (slopes just past the friction
-  // limit); on generated piles its runs that found none mostly ran to the former cap of 500
-  // and were half the analysis of some piles.
+  // Three times the most a found certificate took (docs/decisions/0004-certificate-search-evaluation-cap.md).
   opt.set_maxeval(100);
   Eigen::VectorXd start = -problem.lift;
   start.tail(static_cast<Eigen::Index>(bounds.size())).setZero();

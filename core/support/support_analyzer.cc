@@ -22,19 +22,14 @@ bool AnyOf(const std::vector<int>& objects, const std::vector<bool>& flag) {
 
 }  // namespace
 
-SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static,
-                                 SupportOptions options, std::vector<double> masses)
-    : polyhedra_(std::move(polyhedra)),
-      is_static_(std::move(is_static)),
-      options_(options),
-      masses_(std::move(masses)) {
-  PILESAFE_DEMAND(is_static_.size() == polyhedra_.size(), "one is_static flag per polyhedron");
-  PILESAFE_DEMAND(masses_.empty() || masses_.size() == polyhedra_.size(), "no masses, or one per polyhedron");
+SupportAnalyzer::SupportAnalyzer(Bodies bodies, SupportOptions options, std::vector<double> masses)
+    : bodies_(std::move(bodies)), options_(options), masses_(std::move(masses)) {
+  PILESAFE_DEMAND(masses_.empty() || masses_.size() == polyhedra().size(), "no masses, or one per polyhedron");
   if (masses_.empty()) {
-    for (const auto& body : polyhedra_) masses_.push_back(body.volume());
+    for (const auto& body : polyhedra()) masses_.push_back(body.volume());
   }
-  contacts_ = FindContacts(polyhedra_, is_static_, options_.contact_tolerance);
-  contacts_of_.resize(polyhedra_.size());
+  contacts_ = FindContacts(bodies_, options_.contact_tolerance);
+  contacts_of_.resize(polyhedra().size());
   for (size_t k = 0; k < contacts_.size(); ++k) {
     contacts_of_[contacts_[k].a].push_back(static_cast<int>(k));
     contacts_of_[contacts_[k].b].push_back(static_cast<int>(k));
@@ -43,14 +38,14 @@ SupportAnalyzer::SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::v
   // own weight and that of the movable objects above it.
   if (options_.bound_outside_pushes) {
     const auto act = FindActRelations(contacts_);
-    for (size_t x = 0; x < polyhedra_.size(); ++x) {
+    for (size_t x = 0; x < polyhedra().size(); ++x) {
       double carried = masses_[x];
-      for (int upper : ObjectsAbove(static_cast<int>(x), act, is_static_)) carried += masses_[upper];
+      for (int upper : ObjectsAbove(static_cast<int>(x), act, is_static())) carried += masses_[upper];
       carried_.push_back(carried);
     }
   }
-  neighbours_.resize(polyhedra_.size());
-  for (size_t x = 0; x < polyhedra_.size(); ++x) {
+  neighbours_.resize(polyhedra().size());
+  for (size_t x = 0; x < polyhedra().size(); ++x) {
     auto& out = neighbours_[x];
     for (int k : contacts_of_[x])
       out.push_back(contacts_[k].a == static_cast<int>(x) ? contacts_[k].b : contacts_[k].a);
@@ -82,12 +77,12 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
   std::call_once(strictness.found, [&] {
     // What each object needs with nothing removed: the model its cascade checks use.
     const std::vector<Strictness> models = CascadeModels(false), alone_models = CascadeModels(true);
-    strictness.alone.assign(polyhedra_.size(), alone_models.back());
-    strictness.jointly.assign(polyhedra_.size(), std::nullopt);
-    strictness.joint_loaded.assign(polyhedra_.size(), {});
-    const std::vector<bool> none(polyhedra_.size(), false);
-    for (int x = 0; x < static_cast<int>(polyhedra_.size()); ++x) {
-      if (is_static_[x]) continue;
+    strictness.alone.assign(polyhedra().size(), alone_models.back());
+    strictness.jointly.assign(polyhedra().size(), std::nullopt);
+    strictness.joint_loaded.assign(polyhedra().size(), {});
+    const std::vector<bool> none(polyhedra().size(), false);
+    for (int x = 0; x < static_cast<int>(polyhedra().size()); ++x) {
+      if (is_static()[x]) continue;
       bool rests = false, marginal = false;
       for (const Strictness& model : alone_models) {
         const EquilibriumResult rest = Alone(x, none, model);
@@ -108,9 +103,9 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
         strictness.alone[x] = leaning;
       }
       if (options_.joint_hops == 0) continue;
-      const std::vector<int> members = NeighbourhoodOf(x, none, is_static_);
+      const std::vector<int> members = NeighbourhoodOf(x, none, is_static());
       for (const Strictness& model : models) {
-        if (Jointly(members, none, is_static_, model, &strictness.joint_loaded[x]).at_rest) {
+        if (Jointly(members, none, is_static(), model, &strictness.joint_loaded[x]).at_rest) {
           strictness.jointly[x] = model;
           break;
         }
@@ -123,7 +118,7 @@ const SupportAnalyzer::CascadeStrictness& SupportAnalyzer::FindCascadeStrictness
 bool SupportAnalyzer::NormalOnly(const Contact& contact, const Strictness& strictness) const {
   if (!strictness.NormalOnly(contact.n_W)) return false;
   // A wall's friction, but not where the steep rule makes the contact normal-only.
-  const bool wall = is_static_[contact.a] || is_static_[contact.b];
+  const bool wall = is_static()[contact.a] || is_static()[contact.b];
   if (strictness.vertical_friction && !wall) return false;
   return !(options_.wall_friction && wall && strictness.vertical_bound <= kVerticalPlaneBound);
 }
@@ -138,7 +133,7 @@ std::vector<Eigen::Vector3d> SupportAnalyzer::PointsOfAction(const Contact& cont
 std::vector<std::pair<int, int>> SupportAnalyzer::Act() const { return FindActRelations(contacts_); }
 
 std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
-  const auto overlaps = FindOverlappingPairs(polyhedra_, is_static_, options_.contact_tolerance);
+  const auto overlaps = FindOverlappingPairs(bodies_, options_.contact_tolerance);
   if (!overlaps.empty()) {
     const auto& pair = overlaps.front();
     return Inconsistency{pair.a, pair.b,
@@ -146,8 +141,8 @@ std::optional<Inconsistency> SupportAnalyzer::FindInconsistency() const {
                                      "tolerance of {} m (refine the poses first)",
                                      pair.penetration.depth, options_.contact_tolerance)};
   }
-  for (size_t x = 0; x < polyhedra_.size(); ++x) {
-    if (!is_static_[x] && contacts_of_[x].empty()) {
+  for (size_t x = 0; x < polyhedra().size(); ++x) {
+    if (!is_static()[x] && contacts_of_[x].empty()) {
       return Inconsistency{static_cast<int>(x), -1,
                            fmt::format("touches nothing: no object within the contact tolerance of {} m holds it",
                                        options_.contact_tolerance)};
@@ -168,17 +163,17 @@ EquilibriumResult SupportAnalyzer::Alone(int x, const std::vector<bool>& gone, c
     const Contact& contact = contacts_[k];
     const int other = contact.a == x ? contact.b : contact.a;
     if (gone[other]) continue;
-    if (!strictness.pressed_from_above && !is_static_[other]) {
+    if (!strictness.pressed_from_above && !is_static()[other]) {
       const auto act = ActOf(contact);
       if (act && act->first == other) continue;
     }
     // n points from a to b: the other object pushes x away from itself.
     const Eigen::Vector3d push = strictness.Push(contact.a == x ? Eigen::Vector3d(-contact.n_W) : contact.n_W);
     const bool normal_only = NormalOnly(contact, strictness);
-    const double scale = is_static_[other] ? 1.0 : strictness.movable_friction;
+    const double scale = is_static()[other] ? 1.0 : strictness.movable_friction;
     for (const auto& p : PointsOfAction(contact)) points.push_back({p, push, normal_only, 0, -1, scale});
   }
-  return CheckEquilibrium(polyhedra_[x].centroid(), LengthScale(polyhedra_[x]), points, options_.friction_max);
+  return CheckEquilibrium(polyhedra()[x].centroid(), LengthScale(polyhedra()[x]), points, options_.friction_max);
 }
 
 std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>& gone,
@@ -201,17 +196,17 @@ std::vector<int> SupportAnalyzer::NeighbourhoodOf(int x, const std::vector<bool>
 EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, const std::vector<bool>& gone,
                                            const std::vector<bool>& fixed, const Strictness& strictness,
                                            std::vector<int>* loaded) const {
-  std::vector<int> body_of(polyhedra_.size(), -1);
+  std::vector<int> body_of(polyhedra().size(), -1);
   std::vector<Body> bodies;
   for (int m : members) {
     body_of[m] = static_cast<int>(bodies.size());
-    bodies.push_back({polyhedra_[m].centroid(), LengthScale(polyhedra_[m]), masses_[m]});
+    bodies.push_back({polyhedra()[m].centroid(), LengthScale(polyhedra()[m]), masses_[m]});
   }
   std::vector<ContactPoint> points;
   std::vector<int> contact_of_point;
   std::vector<bool> seen(contacts_.size(), false);
   // One bound per movable outside object, on all its pushes (bound_outside_pushes).
-  std::vector<int> bound_of(polyhedra_.size(), -1);
+  std::vector<int> bound_of(polyhedra().size(), -1);
   std::vector<double> bounds;
   const auto bound = [&](int outside) {
     if (!options_.bound_outside_pushes || fixed[outside]) return -1;
@@ -230,7 +225,7 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
       const bool normal_only = NormalOnly(contact, strictness);
       const Eigen::Vector3d push = strictness.Push(contact.n_W);
       const int on_b = body_of[contact.b], on_a = body_of[contact.a];
-      const double scale = is_static_[contact.a] || is_static_[contact.b] ? 1.0 : strictness.movable_friction;
+      const double scale = is_static()[contact.a] || is_static()[contact.b] ? 1.0 : strictness.movable_friction;
       for (const auto& p : PointsOfAction(contact)) {
         if (on_b >= 0) {
           points.push_back({p, push, normal_only, on_b, on_a, scale, on_a >= 0 ? -1 : bound(contact.a)});
@@ -253,14 +248,14 @@ EquilibriumResult SupportAnalyzer::Jointly(const std::vector<int>& members, cons
 }
 
 std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
-  const int n = static_cast<int>(polyhedra_.size());
+  const int n = static_cast<int>(polyhedra().size());
   // Each target X is independent: split the targets over the cores.
   std::vector<std::vector<std::pair<int, int>>> found(ParallelWorkers(n));
   ParallelFor(n, [&](unsigned worker, int x) {
-    if (is_static_[x]) return;
+    if (is_static()[x]) return;
     std::vector<bool> gone(n, false);
     for (int z : Neighbours(x)) {
-      if (is_static_[z]) continue;  // a static object cannot be removed
+      if (is_static()[z]) continue;  // a static object cannot be removed
       gone[z] = true;
       if (!CheckObject(x, gone).at_rest) found[worker].emplace_back(z, x);
       gone[z] = false;
@@ -275,17 +270,17 @@ std::vector<std::pair<int, int>> SupportAnalyzer::DirectSupport() const {
 
 std::vector<std::vector<int>> SupportAnalyzer::WouldMoveAll() const {
   FindCascadeStrictness();  // once, before the threads share it
-  std::vector<std::vector<int>> would_move(polyhedra_.size());
-  ParallelFor(static_cast<int>(polyhedra_.size()), [&](unsigned, int z) {
-    if (!is_static_[z]) would_move[z] = WouldMove(z);
+  std::vector<std::vector<int>> would_move(polyhedra().size());
+  ParallelFor(static_cast<int>(polyhedra().size()), [&](unsigned, int z) {
+    if (!is_static()[z]) would_move[z] = WouldMove(z);
   });
   return would_move;
 }
 
 std::vector<int> SupportAnalyzer::WouldMove(int z, const std::vector<int>& held) const {
   const CascadeStrictness& strictness = FindCascadeStrictness();
-  const int n = static_cast<int>(polyhedra_.size());
-  std::vector<bool> gone(n, false), fixed(is_static_), unexplained(n, false);
+  const int n = static_cast<int>(polyhedra().size());
+  std::vector<bool> gone(n, false), fixed(is_static()), unexplained(n, false);
   for (int h : held) fixed[h] = true;
   for (int u : strictness.unexplained) {
     if (!fixed[u]) unexplained[u] = fixed[u] = true;  // held by the unseen until a neighbour moves

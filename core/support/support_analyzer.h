@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/common/model_defaults.h"
 #include "core/contact/contact.h"
+#include "core/geometry/bodies.h"
 #include "core/geometry/convex_polyhedron.h"
 #include "core/support/act.h"
 #include "core/support/statics.h"
@@ -16,8 +18,8 @@
 namespace pilesafe {
 
 struct SupportOptions {
-  double contact_tolerance = 0.002;  ///< ε of docs/design.md, metres
-  double friction_max = 0.8;         ///< μ of every contact's Coulomb cone
+  double contact_tolerance = kDefaultContactTolerance;  ///< ε of docs/design.md, metres
+  double friction_max = kDefaultFrictionMax;            ///< μ of every contact's Coulomb cone
   /// How far the cascade looks for joint equilibrium. 0: each object alone, every other
   /// object held where it is with unbounded forces (thesis Algorithm 5.2). k ≥ 1: an object
   /// that can rest alone must also rest jointly with its movable neighbours up to k
@@ -75,7 +77,13 @@ struct SupportOptions {
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no
   /// friction margin.
   static SupportOptions Thesis(double contact_tolerance, double friction_max) {
-    return {contact_tolerance, friction_max, 0, 1.0, 0.0, false, false, false, false, false};
+    return {.contact_tolerance = contact_tolerance,
+            .friction_max = friction_max,
+            .joint_hops = 0,
+            .friction_margin = 1.0,
+            .steep_normal_only = 0.0,
+            .unpressed_rest = false,
+            .level_steep_pushes = false};
   }
 };
 
@@ -100,12 +108,12 @@ class SupportAnalyzer {
  public:
   /// Finds the contact network. `masses` (kg, one per object) weigh the objects in joint
   /// equilibria; empty: uniform density, mass proportional to volume.
-  /// @pre is_static.size() == polyhedra.size(), masses empty or of the same size and > 0.
-  SupportAnalyzer(std::vector<ConvexPolyhedron> polyhedra, std::vector<bool> is_static, SupportOptions options,
-                  std::vector<double> masses = {});
+  /// @pre masses empty or one per object, each > 0.
+  SupportAnalyzer(Bodies bodies, SupportOptions options, std::vector<double> masses = {});
 
-  const std::vector<ConvexPolyhedron>& polyhedra() const { return polyhedra_; }
-  const std::vector<bool>& is_static() const { return is_static_; }
+  const Bodies& bodies() const { return bodies_; }
+  const std::vector<ConvexPolyhedron>& polyhedra() const { return bodies_.polyhedra(); }
+  const std::vector<bool>& is_static() const { return bodies_.is_static(); }
   const std::vector<Contact>& contacts() const { return contacts_; }
 
   /// The objects in contact with x, sorted, each once.
@@ -193,8 +201,7 @@ class SupportAnalyzer {
   // x and its movable neighbours up to options_.joint_hops contacts away, x first.
   std::vector<int> NeighbourhoodOf(int x, const std::vector<bool>& gone, const std::vector<bool>& fixed) const;
 
-  std::vector<ConvexPolyhedron> polyhedra_;
-  std::vector<bool> is_static_;
+  Bodies bodies_;
   SupportOptions options_;
   std::vector<double> masses_;
   // Each object's mass and that of every object above it (ACT, transitively); found only

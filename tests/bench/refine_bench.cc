@@ -17,8 +17,7 @@ namespace pilesafe {
 namespace {
 
 struct Pile {
-  std::vector<ConvexPolyhedron> polyhedra;
-  std::vector<bool> is_static;
+  Bodies bodies;
 };
 
 const Pile& NoisyPile(int objects) {
@@ -32,8 +31,7 @@ const Pile& NoisyPile(int objects) {
   Scene scene = GeneratePile(options).scene;
   ApplyPoseNoise(&scene, 0.05, 5.0, options.seed);
   Pile pile;
-  pile.polyhedra = BuildPolyhedra(scene.objects, "bench pile");
-  for (const auto& o : scene.objects) pile.is_static.push_back(o.is_static);
+  pile.bodies = BuildBodies(scene.objects, "bench pile");
   return piles.emplace(objects, std::move(pile)).first->second;
 }
 
@@ -47,7 +45,7 @@ void BM_Refine(benchmark::State& state) {
   }
   if (state.range(1) == 2) options.algorithm = RefineOptions::Algorithm::kDepthLimited;
   RefineResult result;
-  for (auto _ : state) result = Refine(pile.polyhedra, pile.is_static, options);
+  for (auto _ : state) result = Refine(pile.bodies, options);
   state.counters["success"] = result.success;
   state.counters["nodes"] = result.nodes;
   state.counters["depth"] = result.depth;

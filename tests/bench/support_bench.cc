@@ -43,19 +43,16 @@ const Scene& CachedScene(int objects) {
 
 void FullAnalysis(benchmark::State& state, bool thesis) {
   const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
-  std::vector<bool> is_static;
   std::vector<std::string> ids;
-  for (const auto& o : scene.objects) {
-    is_static.push_back(o.is_static);
-    ids.push_back(o.id);
-  }
-  const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-  const auto masses = ObjectMasses(scene.objects, polyhedra);
-  const SupportOptions options = thesis ? SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max)
-                                        : SupportOptions{scene.contact_tolerance, scene.friction_max};
+  for (const auto& o : scene.objects) ids.push_back(o.id);
+  const Bodies bodies = BuildBodies(scene.objects, scene.name);
+  const auto masses = ObjectMasses(scene.objects, bodies.polyhedra());
+  const SupportOptions options =
+      thesis ? SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max)
+             : SupportOptions{.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max};
   size_t contacts = 0, supp = 0, unsafe = 0;
   for (auto _ : state) {
-    const SupportAnalyzer analyzer(polyhedra, is_static, options, masses);
+    const SupportAnalyzer analyzer(bodies, options, masses);
     benchmark::DoNotOptimize(analyzer.Act());
     supp = analyzer.DirectSupport().size();
     const Decision decision = DecideCso(analyzer, ids);

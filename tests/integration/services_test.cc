@@ -101,14 +101,10 @@ std::vector<std::string> RankedIds(const msg::Candidates& candidates) {
 
 // The ranking the offline `pilesafe decide` computes on the same file, as the reference.
 std::vector<std::string> OfflineRanking(const Scene& scene) {
-  std::vector<bool> is_static;
   std::vector<std::string> ids;
-  for (const auto& o : scene.objects) {
-    is_static.push_back(o.is_static);
-    ids.push_back(o.id);
-  }
-  SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "test"), is_static,
-                           {scene.contact_tolerance, scene.friction_max});
+  for (const auto& o : scene.objects) ids.push_back(o.id);
+  SupportAnalyzer analyzer(BuildBodies(scene.objects, "test"),
+                           {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max});
   std::vector<std::string> out;
   for (const auto& r : DecideCso(analyzer, ids).ranking) out.push_back(ids[r.object]);
   return out;
@@ -395,14 +391,10 @@ TEST(ServicesTest, NothingSafeOffersTheTwoArmPairsOverDds) {
   const auto candidates = pipeline.CandidatesFor(1);
   ASSERT_TRUE(candidates);
   ASSERT_EQ(candidates->status().code(), msg::Status_Constants::NO_SAFE_OBJECT) << candidates->status().reason();
-  std::vector<bool> is_static;
   std::vector<std::string> ids;
-  for (const auto& o : scene.objects) {
-    is_static.push_back(o.is_static);
-    ids.push_back(o.id);
-  }
-  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "test"), is_static,
-                                 {scene.contact_tolerance, scene.friction_max});
+  for (const auto& o : scene.objects) ids.push_back(o.id);
+  const SupportAnalyzer analyzer(BuildBodies(scene.objects, "test"),
+                                 {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max});
   std::vector<std::string> expected, received;
   for (const auto& pair : DecideCso(analyzer, ids).two_arm) expected.push_back(ids[pair.remove] + "/" + ids[pair.hold]);
   for (const auto& pair : candidates->two_arm()) received.push_back(pair.remove() + "/" + pair.hold());

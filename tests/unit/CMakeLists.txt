@@ -10,6 +10,7 @@ endfunction()
 
 pilesafe_unit_test(shape_test geometry/shape_test.cc LINKS pilesafe::geometry)
 pilesafe_unit_test(convex_polyhedron_test geometry/convex_polyhedron_test.cc LINKS pilesafe::geometry)
+pilesafe_unit_test(bodies_test geometry/bodies_test.cc LINKS pilesafe::geometry)
 pilesafe_unit_test(sat_test collision/sat_test.cc LINKS pilesafe::collision)
 pilesafe_unit_test(broad_phase_test collision/broad_phase_test.cc LINKS pilesafe::collision)
 pilesafe_unit_test(scene_io_test io/scene_io_test.cc LINKS pilesafe::io)

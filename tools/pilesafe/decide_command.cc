@@ -48,8 +48,8 @@ bool AnySafe(const std::vector<RankedObject>& ranking, double p_safe_min) {
 int RunIcsoDecision(const LoadedScene& loaded, const DecideOptions& options,
                     std::chrono::steady_clock::time_point start) {
   const SupportClassifier classifier = LoadClassifierOrDefault(options.model);
-  const IcsoDecision decision = DecideIcso(classifier, loaded.polyhedra, loaded.is_static, loaded.ids,
-                                           LoadSceneCloud(loaded), FloorHeight(loaded.file.scene));
+  const IcsoDecision decision =
+      DecideIcso(classifier, loaded.bodies, loaded.ids, LoadSceneCloud(loaded), FloorHeight(loaded.file.scene));
   const double time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const auto& ids = loaded.ids;
   if (options.json) {

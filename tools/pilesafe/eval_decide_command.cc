@@ -102,11 +102,11 @@ int RunEvalDecide(const EvalDecideOptions& options) {
         [&](int k) {
           const auto [pile, scan] = GenerateScannedPile(kind, options.objects, seed_of(k));
           const Scene detection = SelectDetection(SceneFile{.scene = pile}, scan, options.detected, seed_of(k)).scene;
-          const std::vector<ConvexPolyhedron> polyhedra = BuildPolyhedra(pile.objects, pile.name);
-          std::vector<bool> is_static;
-          for (const auto& o : pile.objects) is_static.push_back(o.is_static);
-          const SupportAnalyzer analyzer(polyhedra, is_static, {pile.contact_tolerance, pile.friction_max},
-                                         ObjectMasses(pile.objects, polyhedra));
+          Bodies bodies = BuildBodies(pile.objects, pile.name);
+          std::vector<double> masses = ObjectMasses(pile.objects, bodies.polyhedra());
+          const SupportAnalyzer analyzer(
+              std::move(bodies), {.contact_tolerance = pile.contact_tolerance, .friction_max = pile.friction_max},
+              std::move(masses));
           if (const auto bad = analyzer.FindInconsistency()) {
             throw InputError(fmt::format("inconsistent pile at {}: {}", pile.objects[bad->object].id, bad->reason));
           }
@@ -125,18 +125,17 @@ int RunEvalDecide(const EvalDecideOptions& options) {
           // The detection as a decider sees it: detected objects only, the whole scan.
           const std::vector<Eigen::Vector3f> cloud_W = ScanPointsInWorld(scan.points_S, X_WS);
           const double floor_z = FloorHeight(pile);
-          std::vector<ConvexPolyhedron> seen_polyhedra;
-          std::vector<bool> seen_static(m, false);
+          Bodies seen_bodies;
           std::vector<std::string> seen_ids;
           for (int s : seen) {
-            seen_polyhedra.push_back(polyhedra[s]);
+            seen_bodies.Add(analyzer.polyhedra()[s], false);
             seen_ids.push_back(pile.objects[s].id);
           }
           for (int c = 0; c < learned; ++c) {
             IcsoDecision decision;
             {
               std::lock_guard lock(predict_mutex);
-              decision = DecideIcso(classifiers[c], seen_polyhedra, seen_static, seen_ids, cloud_W, floor_z);
+              decision = DecideIcso(classifiers[c], seen_bodies, seen_ids, cloud_W, floor_z);
             }
             out.chosen.push_back(decision.ranking.front().object);
             BinaryScore score;

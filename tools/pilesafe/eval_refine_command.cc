@@ -129,17 +129,15 @@ int RunEvalRefine(const EvalRefineOptions& options) {
     // What both algorithms start from: each pile's polyhedra and initial overlaps.
     struct Pile {
       SceneFile file;
-      std::vector<bool> is_static;
-      std::vector<ConvexPolyhedron> polyhedra;
+      Bodies bodies;
       double overlaps;
     };
     std::vector<Pile> piles;
     for (auto& scene : generated) {
       if (!scene) continue;
-      Pile pile{std::move(*scene), {}, {}, 0.0};
-      for (const auto& o : pile.file.scene.objects) pile.is_static.push_back(o.is_static);
-      pile.polyhedra = BuildPolyhedra(pile.file.scene.objects, pile.file.scene.name);
-      pile.overlaps = static_cast<double>(FindOverlappingPairs(pile.polyhedra, pile.is_static, 1e-6).size());
+      Pile pile{std::move(*scene), {}, 0.0};
+      pile.bodies = BuildBodies(pile.file.scene.objects, pile.file.scene.name);
+      pile.overlaps = static_cast<double>(FindOverlappingPairs(pile.bodies, 1e-6).size());
       piles.push_back(std::move(pile));
     }
     std::vector<double> overlaps;
@@ -154,14 +152,14 @@ int RunEvalRefine(const EvalRefineOptions& options) {
             std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
         refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
         refine.heuristic_weight = options.heuristic_weight;
-        const RefineResult r = Refine(pile.polyhedra, pile.is_static, refine);
+        const RefineResult r = Refine(pile.bodies, refine);
         successes += r.success;
         times.push_back(r.time_ms);
         nodes.push_back(r.nodes);
         // Pose error reduction against truth (thesis Eqs. 4.3–4.5).
         std::vector<Eigen::Vector3d> detected, refined, truth;
         for (size_t i = 0; i < scene.objects.size(); ++i) {
-          if (pile.is_static[i]) continue;
+          if (pile.bodies.is_static()[i]) continue;
           detected.push_back(scene.objects[i].pose.p_WB);
           refined.push_back(scene.objects[i].pose.p_WB + r.translations_W[i]);
           truth.push_back(pile.file.truth[i].pose.p_WB);

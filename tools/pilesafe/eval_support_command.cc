@@ -148,20 +148,19 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
       for (SceneFile& file : GeneratePiles(options, kind, n)) {
         Scene& scene = file.scene;
         ++piles;
-        std::vector<bool> is_static;
-        for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-        const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
+        const Bodies bodies = BuildBodies(scene.objects, scene.name);
+        const SupportOptions ours{.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max};
         const auto t0 = std::chrono::steady_clock::now();
-        const SupportAnalyzer analyzer(polyhedra, is_static, {scene.contact_tolerance, scene.friction_max});
+        const SupportAnalyzer analyzer(bodies, ours);
         act += static_cast<double>(analyzer.Act().size());
         const auto t1 = std::chrono::steady_clock::now();
         const auto direct = analyzer.DirectSupport();
         const auto t2 = std::chrono::steady_clock::now();
         supp += static_cast<double>(direct.size());
         // The thesis' model: one point of action per contact.
-        SupportOptions thesis{scene.contact_tolerance, scene.friction_max};
+        SupportOptions thesis = ours;
         thesis.single_point_of_action = true;
-        const auto by_thesis = SupportAnalyzer(polyhedra, is_static, thesis).DirectSupport();
+        const auto by_thesis = SupportAnalyzer(bodies, thesis).DirectSupport();
         thesis_supp += static_cast<double>(by_thesis.size());
         std::vector<std::pair<int, int>> differ;
         std::set_symmetric_difference(direct.begin(), direct.end(), by_thesis.begin(), by_thesis.end(),
@@ -224,19 +223,23 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         ++piles;
         // Physics with every pair at friction_max, the statics' assumption.
         for (auto& o : scene.objects) o.friction.reset();
-        std::vector<bool> is_static;
-        for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-        const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-        const auto masses = ObjectMasses(scene.objects, polyhedra);
-        const SupportAnalyzer analyzer(
-            polyhedra, is_static,
-            {scene.contact_tolerance, scene.friction_max, options.joint_hops, options.friction_margin,
-             options.steep_normal_only, false, options.bound_outside_pushes, options.unpressed_rest,
-             options.level_steep_pushes, options.wall_friction},
-            masses);
+        const Bodies bodies = BuildBodies(scene.objects, scene.name);
+        const std::vector<bool>& is_static = bodies.is_static();
+        const auto masses = ObjectMasses(scene.objects, bodies.polyhedra());
+        const SupportAnalyzer analyzer(bodies,
+                                       {.contact_tolerance = scene.contact_tolerance,
+                                        .friction_max = scene.friction_max,
+                                        .joint_hops = options.joint_hops,
+                                        .friction_margin = options.friction_margin,
+                                        .steep_normal_only = options.steep_normal_only,
+                                        .bound_outside_pushes = options.bound_outside_pushes,
+                                        .unpressed_rest = options.unpressed_rest,
+                                        .level_steep_pushes = options.level_steep_pushes,
+                                        .wall_friction = options.wall_friction},
+                                       masses);
         // The thesis' statics: each object alone, its neighbours held with unbounded forces.
         const SupportAnalyzer analyzer_alone(
-            polyhedra, is_static, SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
+            bodies, SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
         // pilesafe decide refuses a scene with an object that our statics cannot hold even
         // with nothing removed (inconsistent input): it calls nothing safe there.
         const auto inconsistency = analyzer.FindInconsistency();

@@ -15,11 +15,8 @@ LoadedScene LoadScene(const std::string& path) {
   LoadedScene loaded;
   loaded.path = path;
   loaded.file = ReadSceneFile(path);
-  loaded.polyhedra = BuildPolyhedra(loaded.file.scene.objects, path);
-  for (const auto& object : loaded.file.scene.objects) {
-    loaded.is_static.push_back(object.is_static);
-    loaded.ids.push_back(object.id);
-  }
+  loaded.bodies = BuildBodies(loaded.file.scene.objects, path);
+  for (const auto& object : loaded.file.scene.objects) loaded.ids.push_back(object.id);
   return loaded;
 }
 
@@ -36,9 +33,10 @@ std::vector<Eigen::Vector3f> LoadSceneCloud(const LoadedScene& loaded) {
 }
 
 SupportAnalyzer AnalyseConsistentScene(const LoadedScene& loaded) {
-  SupportAnalyzer analyzer(loaded.polyhedra, loaded.is_static,
-                           {loaded.file.scene.contact_tolerance, loaded.file.scene.friction_max},
-                           ObjectMasses(loaded.file.scene.objects, loaded.polyhedra));
+  const Scene& scene = loaded.file.scene;
+  SupportAnalyzer analyzer(loaded.bodies,
+                           {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max},
+                           ObjectMasses(scene.objects, loaded.bodies.polyhedra()));
   if (const auto problem = analyzer.FindInconsistency()) {
     const std::string other =
         problem->other >= 0 ? fmt::format(" (\"{}\")", loaded.ids[problem->other]) : std::string();

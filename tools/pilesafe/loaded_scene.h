@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "core/geometry/convex_polyhedron.h"
+#include "core/geometry/bodies.h"
 #include "core/scene/scene_file.h"
 #include "core/support/support_analyzer.h"
 
@@ -15,8 +15,7 @@ namespace pilesafe::cli {
 struct LoadedScene {
   std::string path;
   SceneFile file;
-  std::vector<ConvexPolyhedron> polyhedra;
-  std::vector<bool> is_static;
+  Bodies bodies;
   std::vector<std::string> ids;
 };
 

@@ -17,7 +17,7 @@ int RunOverlaps(const OverlapsOptions& options) {
   }
   const LoadedScene loaded = LoadScene(options.scene_path);
   const Scene& scene = loaded.file.scene;
-  const auto pairs = FindOverlappingPairs(loaded.polyhedra, loaded.is_static, options.tolerance);
+  const auto pairs = FindOverlappingPairs(loaded.bodies, options.tolerance);
 
   if (options.json) {
     nlohmann::ordered_json out = {

@@ -190,7 +190,7 @@ TEST(ContactTest, NetworkOfAStackOfThree) {
   std::vector<ConvexPolyhedron> scene = {
       kFloor, Make(Box{{0.6, 0.6, 0.4}}, {0, 0, 0.2}), Make(Box{{0.5, 0.5, 0.3}}, {0, 0, 0.55}),
       Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.8}), Make(Box{{0.4, 0.4, 0.2}}, {1.5, 1.5, 0.5})};  // floating
-  const auto contacts = FindContacts(scene, {true, false, false, false, false}, kEpsilon);
+  const auto contacts = FindContacts(Bodies(scene, {true, false, false, false, false}), kEpsilon);
   ASSERT_EQ(contacts.size(), 3u);
   EXPECT_EQ(std::make_pair(contacts[0].a, contacts[0].b), std::make_pair(0, 1));
   EXPECT_EQ(std::make_pair(contacts[1].a, contacts[1].b), std::make_pair(1, 2));

@@ -26,14 +26,9 @@ struct Analysed {
 
   explicit Analysed(const std::string& file, std::optional<double> friction = std::nullopt)
       : scene(ReadScene(kData / file)),
-        analyzer(BuildPolyhedra(scene.objects, file), StaticFlags(scene),
-                 {scene.contact_tolerance, friction.value_or(scene.friction_max)}) {
+        analyzer(BuildBodies(scene.objects, file), {.contact_tolerance = scene.contact_tolerance,
+                                                    .friction_max = friction.value_or(scene.friction_max)}) {
     for (const auto& o : scene.objects) ids.push_back(o.id);
-  }
-  static std::vector<bool> StaticFlags(const Scene& scene) {
-    std::vector<bool> flags;
-    for (const auto& o : scene.objects) flags.push_back(o.is_static);
-    return flags;
   }
   int Index(const std::string& id) const { return *scene.FindObject(id); }
   Names Supp() const {
@@ -141,8 +136,8 @@ TEST(CsoDecisionTest, AnObjectThatCannotRestIsUnexplainedNotInconsistent) {
 TEST(CsoDecisionTest, AnObjectTouchingNothingIsInconsistentByName) {
   Analysed s("stack_of_three.json");
   s.scene.objects[s.Index("top")].pose.p_WB.z() += 0.30;
-  const SupportAnalyzer lifted(BuildPolyhedra(s.scene.objects, "lifted"), Analysed::StaticFlags(s.scene),
-                               {s.scene.contact_tolerance, s.scene.friction_max});
+  const SupportAnalyzer lifted(BuildBodies(s.scene.objects, "lifted"),
+                               {.contact_tolerance = s.scene.contact_tolerance, .friction_max = s.scene.friction_max});
   const auto problem = lifted.FindInconsistency();
   ASSERT_TRUE(problem.has_value());
   EXPECT_EQ(s.ids[problem->object], "top");
@@ -156,8 +151,9 @@ TEST(CsoDecisionTest, AnUnexplainedObjectMovesWhenAnythingItTouchesIsRemoved) {
   Analysed s("stack_of_three.json");
   const auto& top = std::get<Box>(s.scene.objects[s.Index("top")].shape);
   s.scene.objects[s.Index("top")].pose.p_WB.x() += 0.75 * top.size.x();
-  const SupportAnalyzer overhang(BuildPolyhedra(s.scene.objects, "overhang"), Analysed::StaticFlags(s.scene),
-                                 {s.scene.contact_tolerance, s.scene.friction_max});
+  const SupportAnalyzer overhang(
+      BuildBodies(s.scene.objects, "overhang"),
+      {.contact_tolerance = s.scene.contact_tolerance, .friction_max = s.scene.friction_max});
   ASSERT_FALSE(overhang.FindInconsistency().has_value());
   ASSERT_EQ(overhang.Unexplained(), std::vector<int>{s.Index("top")});
   EXPECT_EQ(overhang.WouldMove(s.Index("middle")), std::vector<int>{s.Index("top")});

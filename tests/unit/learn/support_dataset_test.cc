@@ -36,8 +36,8 @@ TEST(SupportDatasetTest, PairsAreLabelledWithTheCascadeOfTheCompletePile) {
 
   std::vector<bool> is_static;
   for (const auto& o : pile.objects) is_static.push_back(o.is_static);
-  const SupportAnalyzer analyzer(BuildPolyhedra(pile.objects, "pile"), is_static,
-                                 {pile.contact_tolerance, pile.friction_max});
+  const SupportAnalyzer analyzer(BuildBodies(pile.objects, "pile"),
+                                 {.contact_tolerance = pile.contact_tolerance, .friction_max = pile.friction_max});
   std::set<std::tuple<int, int, int>> seen;
   for (const auto& s : samples) {
     EXPECT_FALSE(is_static[s.x]);

@@ -140,8 +140,8 @@ TEST(PipelineTest, NothingSafeOffersTheTwoArmPairsOfTheGraph) {
   const SupportGraph graph = RunSupportStage(scene, "planks");
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
   // The CLI's decision computes its pairs from the same analysis.
-  const SupportAnalyzer analyzer(BuildPolyhedra(scene.objects, "planks"), graph.is_static,
-                                 {scene.contact_tolerance, scene.friction_max});
+  const SupportAnalyzer analyzer(BuildBodies(scene.objects, "planks"),
+                                 {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max});
   const Decision cli = DecideCso(analyzer, graph.ids);
   ASSERT_FALSE(cli.two_arm.empty());
   ASSERT_EQ(graph.two_arm.size(), cli.two_arm.size());

@@ -25,23 +25,19 @@ struct Body {
 };
 
 struct Case {
-  std::vector<ConvexPolyhedron> polyhedra;
-  std::vector<bool> is_static;
-  explicit Case(const std::vector<Body>& bodies) {
-    for (const auto& b : bodies) {
-      polyhedra.push_back(ConvexPolyhedron::FromShape(b.shape, Pose{b.p, b.q}));
-      is_static.push_back(b.is_static);
-    }
+  Bodies bodies;
+  explicit Case(const std::vector<Body>& list) {
+    for (const auto& b : list) bodies.Add(ConvexPolyhedron::FromShape(b.shape, Pose{b.p, b.q}), b.is_static);
   }
   RefineResult Run(RefineOptions options, int max_nodes = 5000) const {
     options.max_nodes = max_nodes;
-    return Refine(polyhedra, is_static, options);
+    return Refine(bodies, options);
   }
   // The refined configuration penetrates nowhere by more than 1 µm.
   bool Clean(const RefineResult& r) const {
-    auto moved = polyhedra;
-    for (size_t i = 0; i < moved.size(); ++i) moved[i].Translate(r.translations_W[i]);
-    return FindOverlappingPairs(moved, is_static, 1e-6).empty();
+    Bodies moved = bodies;
+    for (int i = 0; i < moved.size(); ++i) moved.Translate(i, r.translations_W[i]);
+    return FindOverlappingPairs(moved, 1e-6).empty();
   }
 };
 
@@ -208,23 +204,21 @@ TEST(RefinerDefaultTest, NoisyGeneratedPilesComeOutClean) {
     const Scene scene = GeneratePile(pile).scene;
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0.0, 0.02);
-    std::vector<ConvexPolyhedron> polyhedra;
-    std::vector<bool> is_static;
+    Bodies bodies;
     for (const auto& o : scene.objects) {
       Pose pose = o.pose;
       if (!o.is_static) pose.p_WB += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-      polyhedra.push_back(ConvexPolyhedron::FromShape(o.shape, pose));
-      is_static.push_back(o.is_static);
+      bodies.Add(ConvexPolyhedron::FromShape(o.shape, pose), o.is_static);
     }
-    const auto r = Refine(polyhedra, is_static, RefineOptions{});
+    const auto r = Refine(bodies, RefineOptions{});
     ASSERT_TRUE(r.success) << "seed " << seed << ": " << RefineLimitText(r.stopped_by);
-    for (size_t i = 0; i < polyhedra.size(); ++i) {
-      if (is_static[i]) {
+    for (int i = 0; i < bodies.size(); ++i) {
+      if (bodies.is_static()[i]) {
         EXPECT_EQ(r.translations_W[i], Eigen::Vector3d::Zero());
       }
-      polyhedra[i].Translate(r.translations_W[i]);
+      bodies.Translate(i, r.translations_W[i]);
     }
-    EXPECT_TRUE(FindOverlappingPairs(polyhedra, is_static, 1e-6).empty()) << "seed " << seed;
+    EXPECT_TRUE(FindOverlappingPairs(bodies, 1e-6).empty()) << "seed " << seed;
   }
 }
 

@@ -50,16 +50,15 @@ TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating)
         }
       }
       EXPECT_EQ(movable, 10);
-      const auto polyhedra = BuildPolyhedra(scene.objects, "pile");
+      const Bodies bodies(BuildPolyhedra(scene.objects, "pile"), is_static);
       // Penetrations below ε/2 (exact SAT), recorded in the file.
       double worst = 0.0;
-      for (const auto& pair : FindOverlappingPairs(polyhedra, is_static, 0.0))
-        worst = std::max(worst, pair.penetration.depth);
+      for (const auto& pair : FindOverlappingPairs(bodies, 0.0)) worst = std::max(worst, pair.penetration.depth);
       EXPECT_LT(worst, scene.contact_tolerance / 2);
       EXPECT_DOUBLE_EQ(worst, file.generator->max_penetration);
       // Every object rests on something: in contact within ε.
       std::vector<int> contacts(scene.objects.size(), 0);
-      for (const auto& c : FindContacts(polyhedra, is_static, scene.contact_tolerance)) {
+      for (const auto& c : FindContacts(bodies, scene.contact_tolerance)) {
         ++contacts[c.a];
         ++contacts[c.b];
       }

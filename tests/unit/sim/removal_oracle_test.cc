@@ -44,13 +44,15 @@ Moves OracleMoves(const Scene& scene) {
   return out;
 }
 
-SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
+SupportOptions Defaults(const Scene& scene) {
+  return {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max};
+}
 
 Moves PilesafeMoves(const Scene& scene, const SupportOptions& options) {
-  std::vector<bool> is_static;
-  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-  const auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-  const SupportAnalyzer analyzer(polyhedra, is_static, options, ObjectMasses(scene.objects, polyhedra));
+  Bodies bodies = BuildBodies(scene.objects, scene.name);
+  std::vector<double> masses = ObjectMasses(scene.objects, bodies.polyhedra());
+  const SupportAnalyzer analyzer(std::move(bodies), options, std::move(masses));
+  const std::vector<bool>& is_static = analyzer.is_static();
   Moves out;
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
     if (is_static[i]) continue;

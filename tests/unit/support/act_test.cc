@@ -18,9 +18,9 @@ TEST(ActTest, UpperObjectActsOnLowerWhicheverWayThePairIsGiven) {
   const auto floor = Make(Box{{4, 4, 0.2}}, {0, 0, -0.1});
   const auto box = Make(Box{{0.4, 0.4, 0.2}}, {0, 0, 0.1});
   const std::vector<ConvexPolyhedron> forward = {floor, box}, backward = {box, floor};
-  EXPECT_EQ(FindActRelations(FindContacts(forward, {true, false}, kEpsilon)),
+  EXPECT_EQ(FindActRelations(FindContacts(Bodies(forward, {true, false}), kEpsilon)),
             (std::vector<std::pair<int, int>>{{1, 0}}));
-  EXPECT_EQ(FindActRelations(FindContacts(backward, {false, true}, kEpsilon)),
+  EXPECT_EQ(FindActRelations(FindContacts(Bodies(backward, {false, true}), kEpsilon)),
             (std::vector<std::pair<int, int>>{{0, 1}}));
 }
 
@@ -58,7 +58,7 @@ TEST(ActTest, ObjectsAboveWalksUpToMovableObjectsOnly) {
       Make(Box{{0.4, 0.4, 0.2}}, {1.5, 0, 0.1}),  // 5 beside
   };
   const std::vector<bool> is_static = {true, false, false, false, true, false};
-  const auto act = FindActRelations(FindContacts(scene, is_static, kEpsilon));
+  const auto act = FindActRelations(FindContacts(Bodies(scene, is_static), kEpsilon));
   EXPECT_EQ(ObjectsAbove(1, act, is_static), (std::vector<int>{2, 3}));
   EXPECT_EQ(ObjectsAbove(3, act, is_static), std::vector<int>{});
   EXPECT_EQ(ObjectsAbove(5, act, is_static), std::vector<int>{});

@@ -19,14 +19,14 @@ const std::filesystem::path kData = PILESAFE_TEST_DATA_DIR;
 using Moves = std::map<std::string, std::vector<std::string>>;
 
 SupportAnalyzer Analyse(const Scene& scene, SupportOptions options) {
-  std::vector<bool> is_static;
-  for (const auto& o : scene.objects) is_static.push_back(o.is_static);
-  auto polyhedra = BuildPolyhedra(scene.objects, scene.name);
-  auto masses = ObjectMasses(scene.objects, polyhedra);
-  return SupportAnalyzer(std::move(polyhedra), is_static, options, std::move(masses));
+  Bodies bodies = BuildBodies(scene.objects, scene.name);
+  std::vector<double> masses = ObjectMasses(scene.objects, bodies.polyhedra());
+  return SupportAnalyzer(std::move(bodies), options, std::move(masses));
 }
 
-SupportOptions Defaults(const Scene& scene) { return {scene.contact_tolerance, scene.friction_max}; }
+SupportOptions Defaults(const Scene& scene) {
+  return {.contact_tolerance = scene.contact_tolerance, .friction_max = scene.friction_max};
+}
 
 // The thesis' statics: each object alone, its neighbours held, no margin.
 SupportOptions Thesis(const Scene& scene) {
