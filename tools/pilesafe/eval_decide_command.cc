@@ -152,6 +152,7 @@ int RunEvalDecide(const EvalDecideOptions& options) {
           std::mt19937_64 rng(seed_of(k));
           out.chosen.push_back(std::uniform_int_distribution<int>(0, m - 1)(rng));
           int highest = 0;
+          const auto& seen_polyhedra = seen_bodies.polyhedra();
           for (int a = 1; a < m; ++a) {
             if (seen_polyhedra[a].centroid().z() > seen_polyhedra[highest].centroid().z()) highest = a;
           }
