@@ -11,7 +11,9 @@ protobuf_generate(TARGET pilesafe_proto LANGUAGE cpp)
 # copied out, so that parallel generations never rewrite a header another compile reads.
 set(PILESAFE_IDL_FILES
   builtin_interfaces/msg/Time.idl
+  builtin_interfaces/msg/Duration.idl
   std_msgs/msg/Header.idl
+  std_msgs/msg/ColorRGBA.idl
   geometry_msgs/msg/Point.idl
   geometry_msgs/msg/Vector3.idl
   geometry_msgs/msg/Quaternion.idl
@@ -20,6 +22,11 @@ set(PILESAFE_IDL_FILES
   geometry_msgs/msg/PoseWithCovariance.idl
   sensor_msgs/msg/PointField.idl
   sensor_msgs/msg/PointCloud2.idl
+  sensor_msgs/msg/CompressedImage.idl
+  visualization_msgs/msg/UVCoordinate.idl
+  visualization_msgs/msg/MeshFile.idl
+  visualization_msgs/msg/Marker.idl
+  visualization_msgs/msg/MarkerArray.idl
   pilesafe_msgs/msg/Status.idl
   pilesafe_msgs/msg/Shape.idl
   pilesafe_msgs/msg/DetectedObject.idl

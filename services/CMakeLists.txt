@@ -3,7 +3,7 @@
 # What every service shares: the DDS node, message conversions, config, health, process setup.
 add_library(pilesafe_service_common STATIC
   common/dds_node.cc common/convert.cc common/point_cloud.cc common/service_config.cc common/health_reporter.cc
-  common/process.cc common/systemd_notify.cc)
+  common/process.cc common/systemd_notify.cc common/markers.cc)
 add_library(pilesafe::service_common ALIAS pilesafe_service_common)
 pilesafe_target_defaults(pilesafe_service_common)
 target_link_libraries(pilesafe_service_common

@@ -90,6 +90,8 @@ inline constexpr const char* kDetected = "rt/pilesafe/objects/detected";
 inline constexpr const char* kRefined = "rt/pilesafe/objects/refined";
 inline constexpr const char* kGraph = "rt/pilesafe/support/graph";
 inline constexpr const char* kCandidates = "rt/pilesafe/decision/candidates";
+/// Each decision drawn (visualization_msgs/MarkerArray, latched), for RViz2 and Foxglove.
+inline constexpr const char* kMarkers = "rt/pilesafe/decision/markers";
 inline constexpr const char* kCellEvents = "rt/pilesafe/cell/events";
 /// The simulated cell's true scene (DetectedObjects, latched), for simulated sensors looking at
 /// the live cell. Ground truth: never an input of the decision.

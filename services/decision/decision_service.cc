@@ -7,6 +7,7 @@
 
 #include "core/common/input_error.h"
 #include "services/common/convert.h"
+#include "services/common/markers.h"
 
 namespace pilesafe::services {
 
@@ -17,6 +18,7 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
     : logger_(logger->clone(logger->name() + "/decision")),
       health_(node, "decision", std::chrono::duration<double>(config.health_period_s)),
       writer_(node.CreateWriter<msg::CandidatesPubSubType>(topics::kCandidates, profiles::kCandidates)),
+      markers_(node.CreateWriter<visualization_msgs::msg::MarkerArrayPubSubType>(topics::kMarkers, profiles::kLatched)),
       gate_(std::chrono::duration<double>(config.decision.max_age_s),
             std::chrono::duration<double>(config.decision.max_future_s)),
       max_age_(config.decision.max_age_s),
@@ -37,10 +39,12 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
   health_.Ready();
 }
 
-void DecisionService::Publish(msg::Candidates&& candidates) {
+void DecisionService::Publish(msg::Candidates&& candidates, const SupportGraph& graph,
+                              const CandidateRanking& ranking) {
   std::lock_guard lock(mutex_);
   candidates.decision_id(++decisions_);
   writer_.Publish(candidates);
+  markers_.Publish(ToMarkersMsg(graph, ranking, candidates.header()));
   expires_.reset();
   if (candidates.status().code() <= msg::Status_Constants::NO_SAFE_OBJECT) {
     const auto age = Clock::now() - FromTime(candidates.header().stamp());
@@ -105,7 +109,7 @@ void DecisionService::Process(msg::SupportGraph&& message) {
                   superseded ? " (not published)" : "");
     if (!superseded) {
       CandidateRanking ranking{.status = status, .reason = admitted.reason, .mode = mode};
-      Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()));
+      Publish(ToCandidatesMsg(ranking, {}, message.header(), message.scan_id()), {}, ranking);
     }
     health_.Answered(message.scan_id(), ms, false, fmt::format("{}: {}", StageStatusName(status), admitted.reason));
     return;
@@ -125,7 +129,7 @@ void DecisionService::Process(msg::SupportGraph&& message) {
                                .mode = mode};
     logger_->error("{}", EscapeForLog(ranking.reason));
   }
-  Publish(ToCandidatesMsg(ranking, graph, message.header(), message.scan_id()));
+  Publish(ToCandidatesMsg(ranking, graph, message.header(), message.scan_id()), graph, ranking);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const bool ok = ranking.status == StageStatus::kOk || ranking.status == StageStatus::kNoSafeObject;
   if (ok && !ranking.ranking.empty()) {
@@ -180,12 +184,13 @@ void DecisionService::OnCellEvent(const msg::CellEvent& event) {
 }
 
 void DecisionService::Withdraw(const std::string& reason) {
-  msg::Candidates withdrawn = ToCandidatesMsg({.status = StageStatus::kStale,
-                                               .reason = reason,
-                                               .mode = ParseAnalysisMode(last_->mode()).value_or(AnalysisMode::kCso)},
-                                              {}, last_->header(), last_->scan_id());
+  const CandidateRanking stale{.status = StageStatus::kStale,
+                               .reason = reason,
+                               .mode = ParseAnalysisMode(last_->mode()).value_or(AnalysisMode::kCso)};
+  msg::Candidates withdrawn = ToCandidatesMsg(stale, {}, last_->header(), last_->scan_id());
   withdrawn.decision_id(++decisions_);
   writer_.Publish(withdrawn);
+  markers_.Publish(ToMarkersMsg({}, stale, withdrawn.header()));
   last_ = std::move(withdrawn);
   expires_.reset();
   expiry_changed_.notify_all();

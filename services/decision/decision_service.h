@@ -20,11 +20,13 @@
 #include "services/common/health_reporter.h"
 #include "services/common/latest_input_worker.h"
 #include "services/common/service_config.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace pilesafe::services {
 
 /// support/graph → decision/candidates (reliable, transient-local, keep-last 1): the movable
 /// objects ranked by expected cost, best first, for the scan the graph was computed from.
+/// Each answer is also drawn on decision/markers (ToMarkersMsg, latched), in the same order.
 ///
 /// Safety rules (docs/design.md, "DDS"):
 /// - a graph whose scan is older than decision.max_age_s gives STALE_INPUT, one stamped more
@@ -64,7 +66,8 @@ class DecisionService {
  private:
   void Process(pilesafe_msgs::msg::SupportGraph&& graph);
   void OnCellEvent(const pilesafe_msgs::msg::CellEvent& event);
-  void Publish(pilesafe_msgs::msg::Candidates&& candidates);
+  /// Publishes the answer and its drawing (ToMarkersMsg of `graph` and `ranking`).
+  void Publish(pilesafe_msgs::msg::Candidates&& candidates, const SupportGraph& graph, const CandidateRanking& ranking);
   /// Replaces the latest ranking with STALE_INPUT and `reason`. @pre mutex_ held, last_ set.
   void Withdraw(const std::string& reason);
   /// The expiry thread: withdraws the ranking in force when its scan is older than max_age_.
@@ -73,6 +76,7 @@ class DecisionService {
   std::shared_ptr<spdlog::logger> logger_;
   HealthReporter health_;
   Writer<pilesafe_msgs::msg::CandidatesPubSubType> writer_;
+  Writer<visualization_msgs::msg::MarkerArrayPubSubType> markers_;
   std::mutex mutex_;  // gate_, last_, decisions_, unmatched_events_, expiry: held briefly, never during a decision
   ScanGate gate_;
   std::chrono::duration<double> max_age_;

@@ -26,6 +26,7 @@
 #include "tests/common/learn_helpers.h"
 #include "tests/common/test_helpers.h"
 #include "tests/integration/dds_test_helpers.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace pilesafe::test {
 namespace {
@@ -475,6 +476,30 @@ TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
   EXPECT_TRUE(withdrawn->ranking().empty());
   EXPECT_GT(withdrawn->decision_id(), first->decision_id());
   EXPECT_NE(withdrawn->status().reason().find("removed \"top\""), std::string::npos);
+}
+
+TEST(ServicesTest, EachAnswerIsDrawnOnTheMarkersTopicAndAWithdrawalClearsIt) {
+  Pipeline pipeline(20);
+  Inbox<visualization_msgs::msg::MarkerArrayPubSubType> markers(pipeline.cell_node(), services::topics::kMarkers,
+                                                                services::profiles::kLatched);
+  const auto text_is = [](const std::string& text) {
+    return [text](const visualization_msgs::msg::MarkerArray& a) {
+      return std::any_of(a.markers().begin(), a.markers().end(), [&](const auto& m) { return m.text() == text; });
+    };
+  };
+  pipeline.Publish(ReadTestScene("stack_of_three.json"), 3);
+  ASSERT_TRUE(pipeline.CandidatesFor(3));
+  const auto drawn = markers.WaitFor(text_is("remove top"));
+  ASSERT_TRUE(drawn) << "the ranking of scan 3 is drawn";
+  EXPECT_EQ(drawn->markers().front().action(), visualization_msgs::msg::Marker_Constants::DELETEALL);
+  EXPECT_EQ(drawn->markers().front().header().stamp().sec(), pipeline.CandidatesFor(3)->header().stamp().sec());
+
+  pipeline.PublishEvent(msg::CellEvent_Constants::OBJECT_REMOVED, "top", 3);
+  const auto cleared = markers.WaitFor([](const visualization_msgs::msg::MarkerArray& a) {
+    return a.markers().size() == 2 && a.markers()[1].text().rfind("STALE_INPUT", 0) == 0;
+  });
+  ASSERT_TRUE(cleared) << "the withdrawal leaves no candidate drawn";
+  EXPECT_EQ(cleared->markers()[0].action(), visualization_msgs::msg::Marker_Constants::DELETEALL);
 }
 
 TEST(ServicesTest, EveryServiceReportsItsHealth) {

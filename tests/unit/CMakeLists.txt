@@ -43,5 +43,6 @@ pilesafe_unit_test(depth_to_points_test drivers/depth_to_points_test.cc LINKS pi
 pilesafe_unit_test(tilt_assembly_test drivers/tilt_assembly_test.cc LINKS pilesafe::lms200)
 pilesafe_unit_test(tof_frame_test drivers/tof_frame_test.cc LINKS pilesafe::depth)
 pilesafe_unit_test(convert_test services/convert_test.cc LINKS pilesafe::service_common pilesafe::io)
+pilesafe_unit_test(markers_test services/markers_test.cc LINKS pilesafe::service_common pilesafe::io)
 pilesafe_unit_test(service_config_test services/service_config_test.cc LINKS pilesafe::service_common)
 pilesafe_unit_test(detector_test detect/detector_test.cc LINKS pilesafe::detect pilesafe::sim)

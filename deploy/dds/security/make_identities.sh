@@ -38,7 +38,7 @@ command -v openssl > /dev/null || { echo "make_identities.sh: openssl is not ins
 # The topics each identity may publish and subscribe to (patterns as fnmatch; docs/interfaces.md).
 publishes() {
   case "$1" in
-    pilesafed) echo "rt/pilesafe/objects/* rt/pilesafe/support/graph rt/pilesafe/decision/candidates rt/pilesafe/health" ;;
+    pilesafed) echo "rt/pilesafe/objects/* rt/pilesafe/support/graph rt/pilesafe/decision/candidates rt/pilesafe/decision/markers rt/pilesafe/health" ;;
     arm) echo "rt/pilesafe/cell/events" ;;
     operator) echo "rt/pilesafe/*" ;;
     driver_*) echo "rt/pilesafe/${1#driver_}/points rt/pilesafe/${1#driver_}/mounting rt/pilesafe/health" ;;
