@@ -34,7 +34,7 @@ install(FILES deploy/dds/pilesafe_qos.xml DESTINATION ${PILESAFE_DATADIR}/dds)
 install(FILES deploy/dds/security/governance.xml DESTINATION ${PILESAFE_DATADIR}/dds/security)
 install(PROGRAMS deploy/dds/security/make_identities.sh DESTINATION ${PILESAFE_DATADIR}/dds/security)
 install(FILES deploy/models/support_random_forest.json DESTINATION ${PILESAFE_DATADIR}/models)
-install(DIRECTORY idl/ DESTINATION ${PILESAFE_DATADIR}/idl FILES_MATCHING PATTERN "*.idl")
+install(DIRECTORY idl/ DESTINATION ${PILESAFE_DATADIR}/idl FILES_MATCHING PATTERN "*.idl" PATTERN "*.msg")
 install(DIRECTORY deploy/examples/ DESTINATION ${PILESAFE_DATADIR}/examples)
 # pilesafe_msgs as a ROS 2 package, for a colcon workspace (docs/interfaces.md, "ROS 2").
 install(FILES idl/pilesafe_msgs/package.xml idl/pilesafe_msgs/CMakeLists.txt

@@ -41,6 +41,20 @@ install_deps() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# The independent readers some tests check pilesafe's files with (tests/node/package.json,
+# pinned by its package-lock.json). Node.js from Debian when the machine has no npm.
+install_node_packages() {
+  if ! command -v npm > /dev/null; then
+    local sudo=()
+    ((EUID == 0)) || sudo=(sudo)
+    log "installing: nodejs npm"
+    "${sudo[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  log "installing tests/node's packages"
+  npm ci --prefix tests/node --no-audit --no-fund --loglevel=error
+}
+
 build() {
   install_deps
   cmake --preset release
@@ -87,6 +101,7 @@ case "${1:-}" in
     ;;
   test)
     build
+    install_node_packages
     ctest --preset release
     tools/fuzz.sh --time 10 --jobs 2 --seed 1  # smoke runs (docs/testing.md, "Fuzzing")
     ;;

@@ -18,10 +18,10 @@ pilesafe_target_defaults(pilesafe_services)
 target_link_libraries(pilesafe_services PUBLIC pilesafe::service_common PRIVATE fmt::fmt)
 
 # Capture and replay of topics as raw bytes (pilesafe record / replay / capture info).
-add_library(pilesafe_capture STATIC capture/capture.cc)
+add_library(pilesafe_capture STATIC capture/capture.cc capture/mcap_export.cc)
 add_library(pilesafe::capture ALIAS pilesafe_capture)
 pilesafe_target_defaults(pilesafe_capture)
-target_link_libraries(pilesafe_capture PUBLIC pilesafe::service_common PRIVATE pilesafe::proto pilesafe::data_dir fmt::fmt)
+target_link_libraries(pilesafe_capture PUBLIC pilesafe::service_common PRIVATE pilesafe::proto pilesafe::io pilesafe::data_dir fmt::fmt)
 
 foreach(service refiner support decision detector)
   add_executable(pilesafe-${service} ${service}/main.cc)

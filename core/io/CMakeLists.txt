@@ -1,5 +1,5 @@
 pilesafe_module(io
-  SOURCES scene_io.cc json_structure.cc
+  SOURCES scene_io.cc json_structure.cc mcap_writer.cc
   PUBLIC_LINKS pilesafe::scene
   PRIVATE_LINKS pilesafe::proto fmt::fmt nlohmann_json::nlohmann_json)
 

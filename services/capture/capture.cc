@@ -32,6 +32,7 @@
 #include "pilesafe_msgs/msg/SupportGraphPubSubTypes.h"
 #include "proto/capture.pb.h"
 #include "sensor_msgs/msg/PointCloud2PubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace pilesafe::services {
 namespace {
@@ -87,6 +88,9 @@ const std::map<std::string, TopicEntry>& Table() {
     add(topics::kCellTruth, Bind<msg::DetectedObjectsPubSubType>("pilesafe_msgs/msg/DetectedObjects.idl"),
         profiles::kLatched);
     add(topics::kHealth, Bind<msg::HealthPubSubType>("pilesafe_msgs/msg/Health.idl"), profiles::kHealth);
+    add(topics::kMarkers,
+        Bind<visualization_msgs::msg::MarkerArrayPubSubType>("visualization_msgs/msg/MarkerArray.idl"),
+        profiles::kLatched);
     for (const char* sensor : {"kinect", "sr4000", "fotonic", "sick_lms200"}) {
       add(topics::Points(sensor), Bind<sensor_msgs::msg::PointCloud2PubSubType>("sensor_msgs/msg/PointCloud2.idl"),
           profiles::kSensorData);

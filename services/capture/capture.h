@@ -28,7 +28,7 @@ struct CaptureTopic {
   std::string profile;  ///< endpoint profile of deploy/dds/pilesafe_qos.xml
 };
 
-/// Every pilesafe topic of docs/design.md: objects, graph, candidates, cell events, health, and
+/// Every pilesafe topic of docs/design.md: objects, graph, candidates, markers, cell events, health, and
 /// each sensor's points and mounting.
 std::vector<CaptureTopic> KnownTopics();
 

@@ -14,7 +14,8 @@ pilesafe_integration_test(process_test process_test.cc LINKS pilesafe::services 
 add_dependencies(process_test pilesafe pilesafed pilesafe-refiner pilesafe-support pilesafe-decision pilesafe-detector
   pilesafe-driver-kinect pilesafe-driver-sr4000 pilesafe-driver-fotonic pilesafe-driver-sick-lms200 pilesafe-arm-client)
 pilesafe_integration_test(large_cloud_test large_cloud_test.cc LINKS pilesafe::services)
-pilesafe_integration_test(capture_test capture_test.cc LINKS pilesafe::capture pilesafe::io pilesafe::proto)
+pilesafe_integration_test(capture_test capture_test.cc LINKS pilesafe::capture pilesafe::io pilesafe::proto nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(capture_test PRIVATE PILESAFE_NODE_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests/node")
 pilesafe_integration_test(lms200_link_test lms200_link_test.cc LINKS pilesafe::lms200)
 pilesafe_integration_test(lms200_driver_test lms200_driver_test.cc LINKS pilesafe::driver pilesafe::lms200)
 target_sources(lms200_driver_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sick_lms200/lms200_source.cc)

@@ -7,14 +7,19 @@
 #include <limits>
 #include <thread>
 
+#include <cstdio>
+
+#include <fmt/format.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/delimited_message_util.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/io/scene_io.h"
 #include "pilesafe_msgs/msg/CellEventPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
 #include "proto/capture.pb.h"
+#include "services/capture/mcap_export.h"
 #include "services/common/convert.h"
 #include "tests/integration/dds_test_helpers.h"
 
@@ -168,7 +173,7 @@ TEST(CaptureTest, UnknownTopicsAreRefusedByName) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("rt/elsewhere"), std::string::npos);
   }
-  EXPECT_EQ(services::KnownTopics().size(), 15u);
+  EXPECT_EQ(services::KnownTopics().size(), 16u);  // 8 of the pipeline and the cell, 2 per sensor
 }
 
 // A replay started paused publishes nothing until told; a step publishes exactly one sample,
@@ -198,6 +203,88 @@ TEST(CaptureTest, APausedReplayWaitsStepsOneSampleAndResumes) {
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(again.samples[i].sample.bytes, original.samples[i].sample.bytes) << i;
   std::filesystem::remove(file);
   std::filesystem::remove(again_file);
+}
+
+// What an independent reader finds in an MCAP file: tests/node/mcap_read.cjs, the MCAP
+// project's reader and Foxglove's ROS 2 decoders (installed by cmake/setup.sh).
+nlohmann::json ReadMcapWithFoxglovesReaders(const std::filesystem::path& file) {
+  const std::string command = "node " PILESAFE_NODE_TESTS_DIR "/mcap_read.cjs " + file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {};
+  std::string text;
+  char buffer[65536];
+  for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(status, 0) << command << " failed (are tests/node's packages installed? cmake/setup.sh test does it)";
+  return status == 0 ? nlohmann::json::parse(text) : nlohmann::json{};
+}
+
+std::string Hex(const std::vector<std::uint8_t>& bytes) {
+  std::string out;
+  for (const std::uint8_t b : bytes) out += fmt::format("{:02x}", b);
+  return out;
+}
+
+TEST(CaptureTest, AnMcapExportIsReadAndDecodedByFoxglovesOwnReaders) {
+  const auto file = Temp("mcap_source");
+  const std::filesystem::path mcap = Temp("export").replace_extension(".mcap");
+  RecordSome(97, file);
+  const services::Capture capture = services::ReadCapture(file);
+  const services::McapExportResult exported = services::ExportMcap(file, mcap);
+  EXPECT_EQ(exported.messages, capture.samples.size());
+
+  const nlohmann::json read = ReadMcapWithFoxglovesReaders(mcap);
+  ASSERT_FALSE(read.is_null());
+  EXPECT_TRUE(read["done"]) << "a complete file: footer and closing magic";
+  EXPECT_TRUE(read["dataEnd"]);
+  EXPECT_EQ(read["header"]["profile"], "ros2");
+  std::map<std::string, nlohmann::json> channels;  // by topic
+  for (const auto& c : read["channels"]) channels[c["topic"]] = c;
+  ASSERT_EQ(channels.size(), 2u);
+  const auto& detected = channels.at("/pilesafe/objects/detected");
+  EXPECT_EQ(detected["schema"], "pilesafe_msgs/msg/DetectedObjects");
+  EXPECT_EQ(detected["messageEncoding"], "cdr");
+  EXPECT_NE(detected["metadata"]["offered_qos_profiles"].get<std::string>().find("reliability: 1"), std::string::npos);
+  EXPECT_EQ(channels.at("/pilesafe/cell/events")["schema"], "pilesafe_msgs/msg/CellEvent");
+  for (const auto& schema : read["schemas"]) EXPECT_EQ(schema["encoding"], "ros2msg");
+
+  // Every sample, in order, byte for byte, at its receive time, and decoded by its schema.
+  ASSERT_EQ(read["messages"].size(), capture.samples.size());
+  std::vector<std::uint64_t> scans;
+  for (size_t i = 0; i < capture.samples.size(); ++i) {
+    const auto& m = read["messages"][i];
+    EXPECT_EQ(m["hex"], Hex(capture.samples[i].sample.bytes)) << "message " << i;
+    EXPECT_EQ(m["logTime"], std::to_string(capture.samples[i].receive_time_ns));
+    const auto& decoded = m["decoded"];
+    if (decoded.contains("objects")) {
+      scans.push_back(std::stoull(decoded["scan_id"].get<std::string>()));
+      ASSERT_EQ(decoded["objects"].size(), 4u);
+      EXPECT_EQ(decoded["objects"][3]["id"], "top");
+      EXPECT_EQ(decoded["objects"][3]["pose"]["position"]["z"], 0.8);
+      EXPECT_EQ(decoded["objects"][3]["pose_covariance"].size(), 36u);
+    } else {
+      EXPECT_EQ(decoded["object_id"], "top");
+      EXPECT_EQ(decoded["kind"], msg::CellEvent_Constants::OBJECT_REMOVED);
+    }
+  }
+  EXPECT_EQ(scans, (std::vector<std::uint64_t>{1, 2, 3}));
+  std::filesystem::remove(file);
+  std::filesystem::remove(mcap);
+}
+
+TEST(CaptureTest, TheRos2MsgSchemaOfATypeCarriesEveryTypeItUsesOnce) {
+  EXPECT_EQ(services::Ros2TypeName("pilesafe_msgs::msg::dds_::Candidates_"), "pilesafe_msgs/msg/Candidates");
+  EXPECT_THROW(services::Ros2TypeName("Candidates"), InputError);
+  const std::string schema = services::Ros2MsgSchema("visualization_msgs/msg/MarkerArray");
+  for (const char* dependency : {"visualization_msgs/Marker", "std_msgs/Header", "builtin_interfaces/Time",
+                                 "geometry_msgs/Pose", "geometry_msgs/Point", "sensor_msgs/CompressedImage",
+                                 "visualization_msgs/MeshFile", "builtin_interfaces/Duration"}) {
+    const std::string delimiter = std::string(80, '=') + "\nMSG: " + dependency + "\n";
+    const auto at = schema.find(delimiter);
+    EXPECT_NE(at, std::string::npos) << dependency;
+    EXPECT_EQ(schema.find(delimiter, at + 1), std::string::npos) << dependency << " once";
+  }
+  EXPECT_THROW(services::Ros2MsgSchema("pilesafe_msgs/msg/NoSuchType"), InputError);
 }
 
 }  // namespace

@@ -479,7 +479,7 @@ TEST(ServicesTest, RemovingAnObjectWithdrawsTheRankingOfThatScan) {
 }
 
 TEST(ServicesTest, EachAnswerIsDrawnOnTheMarkersTopicAndAWithdrawalClearsIt) {
-  Pipeline pipeline(20);
+  Pipeline pipeline(96);
   Inbox<visualization_msgs::msg::MarkerArrayPubSubType> markers(pipeline.cell_node(), services::topics::kMarkers,
                                                                 services::profiles::kLatched);
   const auto text_is = [](const std::string& text) {

@@ -384,7 +384,7 @@ TEST(CliTest, RecordThenCaptureInfo) {
   run = Pilesafe("capture info --json " + capture);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto info = nlohmann::json::parse(run.out);
-  EXPECT_EQ(info["topics"].size(), 15u);
+  EXPECT_EQ(info["topics"].size(), 16u);
   EXPECT_EQ(info["samples"], 0);
   run = Pilesafe("record --seconds 0.1 --config " + config + " -o " + capture + " rt/pilesafe/nowhere");
   EXPECT_EQ(run.exit_code, 2);

@@ -16,6 +16,7 @@
 
 #include "core/common/input_error.h"
 #include "services/capture/capture.h"
+#include "services/capture/mcap_export.h"
 #include "services/common/process.h"
 #include "services/common/service_config.h"
 #include "tools/pilesafe/commands.h"
@@ -143,6 +144,21 @@ int RunReplay(const ReplayCommandOptions& options) {
   return 0;
 }
 
+int RunCaptureExport(const CaptureExportOptions& options) {
+  if (!options.mcap) throw InputError("capture export: say the format (--mcap, the only one)");
+  const services::McapExportResult result = services::ExportMcap(options.input, options.output, options.salvage);
+  if (options.json) {
+    const nlohmann::ordered_json out = {{"file", options.output},  {"format", "mcap"},
+                                        {"profile", "ros2"},       {"messages", result.messages},
+                                        {"topics", result.topics}, {"damage", result.damage}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("{}: {} messages on {} topics (MCAP, ros2 profile){}\n", options.output, result.messages,
+             result.topics.size(), result.damage.empty() ? "" : " (salvaged: " + result.damage + ")");
+  return 0;
+}
+
 int RunCaptureInfo(const CaptureInfoOptions& options) {
   services::CaptureReader reader(options.input, options.salvage);
   struct Count {
@@ -249,6 +265,24 @@ Command CaptureInfoCommand() {
             args.Flag("--json", &o->json, kJsonHelp);
           },
           [o] { return RunCaptureInfo(*o); }};
+}
+
+Command CaptureExportCommand() {
+  auto o = std::make_shared<CaptureExportOptions>();
+  return {"capture export",
+          "A capture as an MCAP file (ros2 profile: ros2msg schemas, CDR messages) that Foxglove and rosbag2 open.",
+          [o](Arguments& args) {
+            args.Add({.names = "capture",
+                      .target = &o->input,
+                      .help = "Capture file (pilesafe record)",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "MCAP file to write", .required = true});
+            args.Flag("--mcap", &o->mcap, "Write MCAP (the only format; required)");
+            args.Flag("--salvage", &o->salvage, "Export what precedes a corrupt or truncated record");
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunCaptureExport(*o); }};
 }
 
 }  // namespace pilesafe::cli

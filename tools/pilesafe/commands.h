@@ -33,6 +33,7 @@ Command RecordCommand();
 Command SoakCommand();
 Command ReplayCommand();
 Command CaptureInfoCommand();
+Command CaptureExportCommand();
 Command HealthCommand();
 Command WatchCommand();
 Command PublishCommand();
@@ -311,5 +312,15 @@ struct CaptureInfoOptions {
 };
 /// Topics, counts, duration and types of a capture.
 int RunCaptureInfo(const CaptureInfoOptions& options);
+
+struct CaptureExportOptions {
+  std::string input;
+  std::string output;
+  bool mcap = false;
+  bool salvage = false;
+  bool json = false;
+};
+/// A capture as an MCAP file of the ros2 profile (Foxglove, rosbag2).
+int RunCaptureExport(const CaptureExportOptions& options);
 
 }  // namespace pilesafe::cli

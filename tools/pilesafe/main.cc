@@ -33,11 +33,11 @@ const std::map<std::string, std::string> kGroups = {
 
 std::vector<Command> Commands() {
   using namespace pilesafe::cli;
-  return {OverlapsCommand(),   SupportCommand(),    DecideCommand(),    OracleCommand(),      UnloadCommand(),
-          CellCommand(),       ScanCommand(),       RefineCommand(),    GenerateCommand(),    DatasetCommand(),
-          TrainCommand(),      RecordCommand(),     ReplayCommand(),    CaptureInfoCommand(), EvalSupportCommand(),
-          EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(), DetectCommand(),      EvalDetectCommand(),
-          SoakCommand(),       HealthCommand(),     WatchCommand(),     PublishCommand()};
+  return {OverlapsCommand(),    SupportCommand(),    DecideCommand(),     OracleCommand(),      UnloadCommand(),
+          CellCommand(),        ScanCommand(),       RefineCommand(),     GenerateCommand(),    DatasetCommand(),
+          TrainCommand(),       RecordCommand(),     ReplayCommand(),     CaptureInfoCommand(), CaptureExportCommand(),
+          EvalSupportCommand(), EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(),   DetectCommand(),
+          EvalDetectCommand(),  SoakCommand(),       HealthCommand(),     WatchCommand(),       PublishCommand()};
 }
 
 // Arguments over one CLI11 subcommand.

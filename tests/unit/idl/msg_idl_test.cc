@@ -31,8 +31,8 @@ struct Definition {
 // ROS 2 field type → IDL type.
 std::string IdlType(std::string type) {
   static const std::map<std::string, std::string> kPrimitives = {
-      {"float64", "double"}, {"bool", "boolean"},  {"string", "string"}, {"uint8", "uint8"},
-      {"uint32", "uint32"},  {"uint64", "uint64"}, {"int32", "int32"},   {"uint16", "uint16"}};
+      {"float64", "double"}, {"bool", "boolean"}, {"string", "string"}, {"uint8", "uint8"},  {"uint32", "uint32"},
+      {"uint64", "uint64"},  {"int32", "int32"},  {"uint16", "uint16"}, {"float32", "float"}};
   const bool sequence = type.ends_with("[]");
   if (sequence) type.resize(type.size() - 2);
   std::string array;  // "[36]": a fixed-size array
@@ -105,6 +105,28 @@ TEST(MsgIdlTest, EveryMsgMatchesItsIdl) {
     ++checked;
   }
   EXPECT_EQ(checked, 15);
+}
+
+// The ROS 2 types pilesafe copies (std_msgs, geometry_msgs, ...) have .msg twins too, which
+// MCAP exports give as the ros2msg schemas of their channels.
+TEST(MsgIdlTest, EveryCopiedRos2TypeHasAMatchingMsgTwin) {
+  int checked = 0;
+  for (const auto& package : fs::directory_iterator(PILESAFE_IDL_DIR)) {
+    if (!fs::is_directory(package.path() / "msg") || package.path().filename() == "pilesafe_msgs") continue;
+    for (const auto& entry : fs::directory_iterator(package.path() / "msg")) {
+      if (entry.path().extension() != ".idl") continue;
+      const std::string name = entry.path().stem();
+      SCOPED_TRACE(package.path().filename().string() + "/" + name);
+      const fs::path msg = entry.path().parent_path() / (name + ".msg");
+      ASSERT_TRUE(fs::exists(msg)) << "no " << msg;
+      const Definition from_idl = ParseIdl(entry.path(), name);
+      EXPECT_FALSE(from_idl.fields.empty());
+      EXPECT_EQ(ParseMsg(msg).fields, from_idl.fields);
+      EXPECT_EQ(ParseMsg(msg).constants, from_idl.constants);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 17);
 }
 
 // Changing the types (docs/interfaces.md): fields are appended, never removed, reordered or
