@@ -27,9 +27,9 @@ std::string ReadMsg(const std::string& package, const std::string& name) {
 
 // The types a .msg text's fields name ("pkg/Type"; a bare "Type" is of `package`).
 std::vector<std::string> FieldTypes(const std::string& text, const std::string& package) {
-  static const std::set<std::string> kPrimitives = {"bool",   "byte",   "char",   "float32", "float64", "int8",
-                                                    "uint8",  "int16",  "uint16", "int32",   "uint32",  "int64",
-                                                    "uint64", "string", "wstring"};
+  static const std::set<std::string> kPrimitives = {"bool",   "byte",  "char",   "float32", "float64",
+                                                    "int8",   "uint8", "int16",  "uint16",  "int32",
+                                                    "uint32", "int64", "uint64", "string",  "wstring"};
   std::vector<std::string> out;
   std::istringstream lines(text);
   std::string line;
@@ -37,7 +37,7 @@ std::vector<std::string> FieldTypes(const std::string& text, const std::string& 
     std::istringstream words(line.substr(0, line.find('#')));
     std::string type, name;
     if (!(words >> type >> name) || name.find('=') != std::string::npos) continue;  // blank, or a constant
-    type = type.substr(0, type.find_first_of("[<"));                                  // arrays, bounded strings
+    type = type.substr(0, type.find_first_of("[<"));                                // arrays, bounded strings
     if (kPrimitives.contains(type)) continue;
     out.push_back(type.find('/') == std::string::npos ? package + "/" + type : type);
   }
@@ -51,8 +51,10 @@ std::string OfferedQos(const std::string& profile) {
   struct Qos {
     int depth, reliability, durability;
   };
-  static const std::map<std::string, Qos> kProfiles = {{"sensor_data", {2, 2, 2}}, {"latched", {1, 1, 1}},
-                                                       {"objects", {10, 1, 2}},    {"candidates", {1, 1, 1}},
+  static const std::map<std::string, Qos> kProfiles = {{"sensor_data", {2, 2, 2}},
+                                                       {"latched", {1, 1, 1}},
+                                                       {"objects", {10, 1, 2}},
+                                                       {"candidates", {1, 1, 1}},
                                                        {"health", {1, 2, 2}}};
   const auto it = kProfiles.find(profile);
   const Qos q = it != kProfiles.end() ? it->second : Qos{10, 1, 2};
@@ -83,7 +85,7 @@ std::string Ros2MsgSchema(std::string_view type) {
   std::string out = top;
   std::set<std::string> written = {package + "/" + name};
   const std::function<void(const std::string&, const std::string&)> add = [&](const std::string& text,
-                                                                            const std::string& in_package) {
+                                                                              const std::string& in_package) {
     for (const std::string& dependency : FieldTypes(text, in_package)) {
       if (!written.insert(dependency).second) continue;
       const auto cut = dependency.find('/');
@@ -98,8 +100,7 @@ std::string Ros2MsgSchema(std::string_view type) {
   return out;
 }
 
-McapExportResult ExportMcap(const std::filesystem::path& capture, const std::filesystem::path& output,
-                            bool salvage) {
+McapExportResult ExportMcap(const std::filesystem::path& capture, const std::filesystem::path& output, bool salvage) {
   CaptureReader reader(capture, salvage);
   std::ofstream out(output, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write the MCAP file", output.string()));
@@ -113,7 +114,8 @@ McapExportResult ExportMcap(const std::filesystem::path& capture, const std::fil
     auto [it, added] = schemas.try_emplace(type, 0);
     if (added) it->second = writer.AddSchema(type, "ros2msg", Ros2MsgSchema(type));
     const std::string name = topic.name.starts_with("rt/") ? topic.name.substr(2) : "/" + topic.name;
-    channels.push_back(writer.AddChannel(it->second, name, "cdr", {{"offered_qos_profiles", OfferedQos(topic.profile)}}));
+    channels.push_back(
+        writer.AddChannel(it->second, name, "cdr", {{"offered_qos_profiles", OfferedQos(topic.profile)}}));
     sequence.push_back(0);
     result.topics.push_back(name);
   }

@@ -386,6 +386,23 @@ TEST(CliTest, RecordThenCaptureInfo) {
   const auto info = nlohmann::json::parse(run.out);
   EXPECT_EQ(info["topics"].size(), 16u);
   EXPECT_EQ(info["samples"], 0);
+  const std::string mcap = capture + ".mcap";
+  run = Pilesafe("capture export --json --mcap -o " + mcap + " " + capture);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["topics"].size(), 16u) << "a channel per recorded topic";
+  run = Pilesafe("capture export -o " + mcap + " " + capture);
+  EXPECT_EQ(run.exit_code, 2) << "no format named";
+  EXPECT_NE(run.err.find("--mcap"), std::string::npos) << run.err;
+  // Recorded as MCAP: the capture beside it is exported when recording ends, then removed.
+  std::filesystem::remove(mcap);
+  run = Pilesafe("record --format mcap --seconds 0.3 --config " + config + " -o " + mcap);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream in(mcap, std::ios::binary);
+  std::string magic(8, '\0');
+  in.read(magic.data(), 8);
+  EXPECT_EQ(magic, std::string("\x89MCAP0\r\n", 8));
+  EXPECT_FALSE(std::filesystem::exists(mcap + ".capture"));
+  std::filesystem::remove(mcap);
   run = Pilesafe("record --seconds 0.1 --config " + config + " -o " + capture + " rt/pilesafe/nowhere");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("rt/pilesafe/nowhere"), std::string::npos) << run.err;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <thread>
@@ -30,7 +31,11 @@ int RunRecord(const RecordOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
   services::BlockShutdownSignals();  // before DDS starts its threads
   services::DdsNode node(config.dds, "pilesafe-record");
-  services::CaptureRecorder recorder(node, options.output, topics);
+  // MCAP has no record that stays readable when the writer dies mid-file, so an MCAP recording
+  // is a capture (flushed record by record) beside the output, exported when recording ends.
+  const bool mcap = options.format == "mcap";
+  const std::string capture_path = mcap ? options.output + ".capture" : options.output;
+  services::CaptureRecorder recorder(node, capture_path, topics);
   fmt::print(stderr, "pilesafe record: {} topics on DDS domain {} into {}; {}\n", topics.size(), config.dds.domain_id,
              options.output,
              options.seconds > 0.0 ? fmt::format("for {} s", options.seconds) : std::string("Ctrl-C stops"));
@@ -42,6 +47,10 @@ int RunRecord(const RecordOptions& options) {
     if (left <= 0.0 || services::WaitForShutdownSignal(std::min(left, 0.2)) != 0) break;
   }
   recorder.Stop();
+  if (mcap && recorder.error().empty()) {
+    services::ExportMcap(capture_path, options.output);
+    std::filesystem::remove(capture_path);
+  }
   const auto samples = recorder.samples();
   const auto bytes = recorder.bytes();
   const auto dropped = recorder.dropped();
@@ -57,7 +66,8 @@ int RunRecord(const RecordOptions& options) {
                        : std::string());
   }
   if (const std::string error = recorder.error(); !error.empty()) {
-    fmt::print(stderr, "pilesafe record: {}\n", error);
+    fmt::print(stderr, "pilesafe record: {}{}\n", error,
+               mcap ? "; not exported to MCAP (pilesafe capture export --mcap --salvage " + capture_path + ")" : "");
     return 1;
   }
   return 0;
@@ -216,6 +226,10 @@ Command RecordCommand() {
                   .help = "Stop after this many seconds (0: at Ctrl-C)",
                   .check = {.min = 0.0}});
         args.Add({.names = "-o,--output", .target = &o->output, .help = "Capture file to write", .required = true});
+        args.Add({.names = "--format",
+                  .target = &o->format,
+                  .help = "capture, or mcap (recorded as a capture beside the output, exported when recording ends)",
+                  .check = {.choices = {"capture", "mcap"}}});
         args.Flag("--json", &o->json, kJsonHelp);
       },
       [o] { return RunRecord(*o); }};

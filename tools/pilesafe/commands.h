@@ -278,9 +278,10 @@ struct RecordOptions {
   std::string config_path;          ///< service config naming the DDS domain and profile
   double seconds = 0.0;             ///< > 0: stop after this long; else at SIGINT/SIGTERM
   std::string output;
+  std::string format = "capture";  ///< "capture", or "mcap": a capture beside it, exported when recording ends
   bool json = false;
 };
-/// Records topics as raw bytes into a capture file.
+/// Records topics as raw bytes into a capture file (or an MCAP file).
 int RunRecord(const RecordOptions& options);
 
 struct SoakOptions {
