@@ -8,3 +8,6 @@ add_test(NAME faults.short_soak
 add_test(NAME faults.network_partition
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/partition_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults.network_partition PROPERTIES TIMEOUT 180)
+add_test(NAME faults.two_hosts_discovery_server
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults.two_hosts_discovery_server PROPERTIES TIMEOUT 120)
