@@ -22,8 +22,22 @@ Message ToXyz(const Eigen::Vector3d& v) {
   return m;
 }
 
-geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& v) { return ToXyz<geometry_msgs::msg::Point>(v); }
+}  // namespace
+
+geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& p) { return ToXyz<geometry_msgs::msg::Point>(p); }
 geometry_msgs::msg::Vector3 ToVector3(const Eigen::Vector3d& v) { return ToXyz<geometry_msgs::msg::Vector3>(v); }
+
+geometry_msgs::msg::Pose ToPoseMsg(const Pose& X_WB) {
+  geometry_msgs::msg::Pose out;
+  out.position(ToPoint(X_WB.p_WB));
+  out.orientation().x(X_WB.q_WB.x());
+  out.orientation().y(X_WB.q_WB.y());
+  out.orientation().z(X_WB.q_WB.z());
+  out.orientation().w(X_WB.q_WB.w());
+  return out;
+}
+
+namespace {
 
 template <class V>
 Eigen::Vector3d FromXyz(const V& v) {
@@ -85,16 +99,6 @@ Shape FromShapeMsg(const msg::Shape& shape, const std::string& where) {
     default: break;
   }
   throw InputError(fmt::format("{}: unknown shape kind {}", where, static_cast<int>(shape.kind())));
-}
-
-geometry_msgs::msg::Pose ToPoseMsg(const Pose& X_WB) {
-  geometry_msgs::msg::Pose out;
-  out.position(ToPoint(X_WB.p_WB));
-  out.orientation().x(X_WB.q_WB.x());
-  out.orientation().y(X_WB.q_WB.y());
-  out.orientation().z(X_WB.q_WB.z());
-  out.orientation().w(X_WB.q_WB.w());
-  return out;
 }
 
 // A pose as sent. Within ValidateScene's slack the quaternion is normalised, as the scene

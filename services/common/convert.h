@@ -22,6 +22,11 @@ using Clock = std::chrono::system_clock;
 builtin_interfaces::msg::Time ToTime(Clock::time_point t);
 Clock::time_point FromTime(const builtin_interfaces::msg::Time& t);
 
+/// geometry_msgs of a vector (metres) and of a pose X_WB (position, quaternion x y z w).
+geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& p);
+geometry_msgs::msg::Vector3 ToVector3(const Eigen::Vector3d& v);
+geometry_msgs::msg::Pose ToPoseMsg(const Pose& X_WB);
+
 /// A pose in `frame_id` (a sensor's mounting in "world"), and back.
 /// FromPoseStamped @throws InputError when it is not finite or its quaternion is not unit.
 geometry_msgs::msg::PoseStamped ToPoseStamped(const Pose& X_FB, const std::string& frame_id, Clock::time_point stamp);

@@ -7,6 +7,7 @@
 
 #include "core/common/demand.h"
 #include "core/geometry/convex_polyhedron.h"
+#include "services/common/convert.h"
 
 namespace pilesafe::services {
 namespace {
@@ -23,32 +24,6 @@ std_msgs::msg::ColorRGBA Color(double r, double g, double b, double a) {
   return c;
 }
 
-geometry_msgs::msg::Point ToPoint(const Eigen::Vector3d& p) {
-  geometry_msgs::msg::Point m;
-  m.x(p.x());
-  m.y(p.y());
-  m.z(p.z());
-  return m;
-}
-
-geometry_msgs::msg::Vector3 ToVector(const Eigen::Vector3d& v) {
-  geometry_msgs::msg::Vector3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-
-geometry_msgs::msg::Pose ToPoseMsg(const Pose& X_WB) {
-  geometry_msgs::msg::Pose m;
-  m.position(ToPoint(X_WB.p_WB));
-  m.orientation().w(X_WB.q_WB.w());
-  m.orientation().x(X_WB.q_WB.x());
-  m.orientation().y(X_WB.q_WB.y());
-  m.orientation().z(X_WB.q_WB.z());
-  return m;
-}
-
 // A marker of `ns` and `id` in the header's frame, identity pose, drawn until replaced.
 Marker Make(const std_msgs::msg::Header& header, const char* ns, int id, int type) {
   Marker m;
@@ -58,7 +33,7 @@ Marker Make(const std_msgs::msg::Header& header, const char* ns, int id, int typ
   m.type(type);
   m.action(kind::ADD);
   m.pose().orientation().w(1.0);
-  m.scale(ToVector(Eigen::Vector3d::Ones()));
+  m.scale(ToVector3(Eigen::Vector3d::Ones()));
   return m;
 }
 
@@ -67,15 +42,15 @@ void SetShape(const SceneObject& object, Marker* m) {
   if (const auto* box = std::get_if<Box>(&object.shape)) {
     m->type(kind::CUBE);
     m->pose(ToPoseMsg(object.pose));
-    m->scale(ToVector(box->size));
+    m->scale(ToVector3(box->size));
   } else if (const auto* cylinder = std::get_if<Cylinder>(&object.shape)) {
     m->type(kind::CYLINDER);
     m->pose(ToPoseMsg(object.pose));
-    m->scale(ToVector({2 * cylinder->radius, 2 * cylinder->radius, cylinder->height}));
+    m->scale(ToVector3({2 * cylinder->radius, 2 * cylinder->radius, cylinder->height}));
   } else if (const auto* barrel = std::get_if<Barrel>(&object.shape)) {
     m->type(kind::CYLINDER);
     m->pose(ToPoseMsg(object.pose));
-    m->scale(ToVector({2 * barrel->mid_radius, 2 * barrel->mid_radius, barrel->height}));
+    m->scale(ToVector3({2 * barrel->mid_radius, 2 * barrel->mid_radius, barrel->height}));
   } else {
     m->type(kind::TRIANGLE_LIST);  // world-frame points, identity pose
     const ConvexPolyhedron hull = ConvexPolyhedron::FromShape(object.shape, object.pose);
@@ -133,7 +108,7 @@ visualization_msgs::msg::MarkerArray ToMarkersMsg(const SupportGraph& graph, con
     if (object.is_static) continue;
     Marker label = Make(header, kLabelsNs, i, kind::TEXT_VIEW_FACING);
     label.pose().position(ToPoint(object.pose.p_WB + Eigen::Vector3d(0, 0, half + 0.08)));
-    label.scale(ToVector({0.08, 0.08, 0.08}));  // text height, metres
+    label.scale(ToVector3({0.08, 0.08, 0.08}));  // text height, metres
     label.color(Color(1, 1, 1, 1));
     label.text(!ranked          ? object.id
                : unexplained(i) ? fmt::format("{} unexplained", object.id)
@@ -146,7 +121,7 @@ visualization_msgs::msg::MarkerArray ToMarkersMsg(const SupportGraph& graph, con
     Marker m = Make(header, kSupportNs, arrow++, kind::ARROW);
     m.points().push_back(ToPoint(graph.objects[static_cast<size_t>(relation.a)].pose.p_WB));
     m.points().push_back(ToPoint(graph.objects[static_cast<size_t>(relation.b)].pose.p_WB));
-    m.scale(ToVector({0.02, 0.05, 0.06}));  // shaft diameter, head diameter, head length
+    m.scale(ToVector3({0.02, 0.05, 0.06}));  // shaft diameter, head diameter, head length
     m.color(Color(0.2, 0.5, 1.0, std::clamp(relation.probability, 0.2, 1.0)));
     markers.push_back(m);
   }
@@ -156,19 +131,19 @@ visualization_msgs::msg::MarkerArray ToMarkersMsg(const SupportGraph& graph, con
     Marker m = Make(header, kChosenNs, 0, kind::ARROW);
     m.points().push_back(ToPoint(above + Eigen::Vector3d(0, 0, 0.5)));
     m.points().push_back(ToPoint(above + Eigen::Vector3d(0, 0, 0.05)));
-    m.scale(ToVector({0.04, 0.1, 0.12}));
+    m.scale(ToVector3({0.04, 0.1, 0.12}));
     m.color(Color(1.0, 0.85, 0.0, 1.0));
     markers.push_back(m);
     Marker name = Make(header, kChosenNs, 1, kind::TEXT_VIEW_FACING);
     name.pose().position(ToPoint(above + Eigen::Vector3d(0, 0, 0.6)));
-    name.scale(ToVector({0.12, 0.12, 0.12}));
+    name.scale(ToVector3({0.12, 0.12, 0.12}));
     name.color(Color(1.0, 0.85, 0.0, 1.0));
     name.text("remove " + chosen.id);
     markers.push_back(name);
   }
   Marker status = Make(header, kStatusNs, 0, kind::TEXT_VIEW_FACING);
   status.pose().position(ToPoint(top + Eigen::Vector3d(0, 0, 1.0)));
-  status.scale(ToVector({0.12, 0.12, 0.12}));
+  status.scale(ToVector3({0.12, 0.12, 0.12}));
   status.color(Color(1, 1, 1, 1));
   status.text(ranking.reason.empty() ? std::string(StageStatusName(ranking.status))
                                      : fmt::format("{}: {}", StageStatusName(ranking.status), ranking.reason));
