@@ -52,7 +52,12 @@ install_node_packages() {
     DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends nodejs npm
   fi
   log "installing tests/node's packages"
-  npm ci --prefix tests/node --no-audit --no-fund --loglevel=error
+  for attempt in 1 2 3; do
+    npm ci --prefix tests/node --no-audit --no-fund --loglevel=error && return
+    log "npm ci failed (attempt $attempt of 3)"
+    sleep 5
+  done
+  return 1
 }
 
 build() {
