@@ -3,8 +3,8 @@
 # "Faults"; docs/operations.md, "Two hosts"). Two network namespaces made for the test, each with
 # its own mounts, are joined by a veth pair (192.168.78.1 and .2, which exist only inside them),
 # over the pilesafe_cell_udp profile. Neither namespace routes multicast, so the hosts can only
-# find each other through the server (fast-discovery-server on the cell host; every process a
-# client through ROS_DISCOVERY_SERVER).
+# find each other through the server (fast-discovery-server on the cell host, on the link's
+# address; every process a client through ROS_DISCOVERY_SERVER).
 #   one host:   pilesafed, `pilesafe publish` (a detection every 0.25 s) and `pilesafe watch`
 #               (an arm), all on the cell host, for 12 s;
 #   two hosts:  publish and watch on the sensor host instead, for 12 s.
@@ -62,9 +62,12 @@ until [[ "\$(readlink /proc/\$sensor/ns/net)" != "\$(readlink /proc/self/ns/net)
 ip link add c0 type veth peer name s0 netns "\$sensor"
 ip addr add 192.168.78.1/24 dev c0
 ip link set c0 up
-fast-discovery-server -i 0 -p 11811 > "$work/server.log" 2>&1 &
+# On the link's address: with the default (any address) the server sometimes cannot open its port.
+fast-discovery-server -i 0 -l 192.168.78.1 -p 11811 > "$work/server.log" 2>&1 &
 server=\$!
-export ROS_DISCOVERY_SERVER=127.0.0.1:11811
+for _ in \$(seq 100); do grep -q "Server is running" "$work/server.log" && break; sleep 0.05; done
+grep -q "Server is running" "$work/server.log"
+export ROS_DISCOVERY_SERVER=192.168.78.1:11811
 "$build/services/pilesafed" --config "$work/config.json" 2> "$work/pilesafed.log" &
 pilesafed=\$!
 bash "$work/arm_and_detector.sh" one_host
