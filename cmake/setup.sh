@@ -19,7 +19,7 @@ PACKAGES=(
   libbullet-dev libpcl-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
   libxgboost-dev libsvm-dev libfreenect-dev libsystemd-dev systemd dpkg-dev iproute2 python3 openssl
-  libgtest-dev libgmock-dev libbenchmark-dev libfaketime fastdds-tools
+  libgtest-dev libgmock-dev libbenchmark-dev libfaketime fastdds-tools chromium
 )
 
 log() { printf '[setup] %s\n' "$*" >&2; }

@@ -7,3 +7,7 @@ target_compile_definitions(cli_test PRIVATE
   PILESAFE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 add_dependencies(cli_test pilesafe)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60)
+# pilesafe web in headless Chromium (tests/node/web_page.cjs); its screenshot: web_page.png.
+add_test(NAME system.web_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_page_test.sh ${PROJECT_BINARY_DIR}
+                                      ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.web_page PROPERTIES TIMEOUT 120)

@@ -37,6 +37,7 @@ Command CaptureExportCommand();
 Command HealthCommand();
 Command WatchCommand();
 Command PublishCommand();
+Command WebCommand();
 Command EvalSupportCommand();
 Command EvalDecideCommand();
 Command EvalRefineCommand();

@@ -37,7 +37,8 @@ std::vector<Command> Commands() {
           CellCommand(),        ScanCommand(),       RefineCommand(),     GenerateCommand(),    DatasetCommand(),
           TrainCommand(),       RecordCommand(),     ReplayCommand(),     CaptureInfoCommand(), CaptureExportCommand(),
           EvalSupportCommand(), EvalDecideCommand(), EvalRefineCommand(), EvalNoiseCommand(),   DetectCommand(),
-          EvalDetectCommand(),  SoakCommand(),       HealthCommand(),     WatchCommand(),       PublishCommand()};
+          EvalDetectCommand(),  SoakCommand(),       HealthCommand(),     WatchCommand(),       PublishCommand(),
+          WebCommand()};
 }
 
 // Arguments over one CLI11 subcommand.

@@ -1,17 +1,28 @@
 // The operator's commands: health, a live table of every service and driver; watch, every
 // ranking as the arm receives it and the decision service's liveliness (docs/interfaces.md);
-// publish, a scene file fed to the cell as freshly stamped detections, as a detector would.
+// publish, a scene file fed to the cell as freshly stamped detections, as a detector would;
+// web, a live page of the cell over HTTP.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/common/input_error.h"
 #include "core/io/scene_io.h"
 #include "pilesafe_msgs/msg/CandidatesPubSubTypes.h"
 #include "pilesafe_msgs/msg/DetectedObjectsPubSubTypes.h"
@@ -20,6 +31,8 @@
 #include "services/common/process.h"
 #include "services/common/service_config.h"
 #include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/web_page.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace pilesafe::cli {
 namespace {
@@ -234,7 +247,190 @@ int RunPublish(const PublishOptions& options) {
   return 0;
 }
 
+struct WebOptions {
+  std::string config_path;
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  double seconds = 0.0;
+};
+
+// What the page shows, as the subscriptions last saw it (kWebPage reads it from /state.json).
+class WebState {
+ public:
+  void Candidates(const msg::Candidates& c) {
+    nlohmann::ordered_json ranking = nlohmann::ordered_json::array();
+    for (const auto& r : c.ranking()) {
+      ranking.push_back({{"id", r.id()},
+                         {"object_class", r.object_class()},
+                         {"p_safe", r.p_safe()},
+                         {"expected_cost", r.expected_cost()},
+                         {"would_move", r.would_move()}});
+    }
+    nlohmann::ordered_json out{{"decision_id", c.decision_id()},
+                               {"scan_id", c.scan_id()},
+                               {"status", CodeName(c.status().code())},
+                               {"reason", c.status().reason()},
+                               {"scan_age_s", Seconds(Clock::now()) - Seconds(services::FromTime(c.header().stamp()))},
+                               {"ranking", std::move(ranking)},
+                               {"unexplained", c.unexplained()}};
+    std::lock_guard lock(mutex_);
+    candidates_ = std::move(out);
+  }
+  void Markers(const visualization_msgs::msg::MarkerArray& array) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const auto& m : array.markers()) {
+      if (m.action() == visualization_msgs::msg::Marker_Constants::DELETEALL) {
+        out.clear();
+        continue;
+      }
+      nlohmann::ordered_json points = nlohmann::ordered_json::array();
+      for (const auto& p : m.points()) points.push_back({p.x(), p.y(), p.z()});
+      const auto& q = m.pose().orientation();
+      out.push_back({{"ns", m.ns()},
+                     {"id", m.id()},
+                     {"type", m.type()},
+                     {"p", {m.pose().position().x(), m.pose().position().y(), m.pose().position().z()}},
+                     {"q", {q.w(), q.x(), q.y(), q.z()}},
+                     {"scale", {m.scale().x(), m.scale().y(), m.scale().z()}},
+                     {"color", {m.color().r(), m.color().g(), m.color().b(), m.color().a()}},
+                     {"points", std::move(points)},
+                     {"text", m.text()}});
+    }
+    std::lock_guard lock(mutex_);
+    markers_ = std::move(out);
+  }
+  void Health(const msg::Health& h) {
+    std::lock_guard lock(mutex_);
+    health_[h.service()] = {{"service", h.service()},
+                            {"state", StateName(h.state())},
+                            {"last_scan_id", h.last_scan_id()},
+                            {"processing_time_ms", h.processing_time_ms()},
+                            {"detail", h.detail()},
+                            {"heard_s", Seconds(Clock::now())}};
+  }
+  std::string Json() const {
+    const double now = Seconds(Clock::now());
+    std::lock_guard lock(mutex_);
+    nlohmann::ordered_json health = nlohmann::ordered_json::array();
+    for (auto [name, h] : health_) {
+      h["age_s"] = now - h["heard_s"].get<double>();
+      health.push_back(std::move(h));
+    }
+    return nlohmann::ordered_json{
+        {"time_s", now}, {"candidates", candidates_}, {"markers", markers_}, {"health", health}}
+        .dump();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  nlohmann::ordered_json candidates_;  // null until the first decision
+  nlohmann::ordered_json markers_ = nlohmann::ordered_json::array();
+  std::map<std::string, nlohmann::ordered_json> health_;
+};
+
+// Answers one HTTP/1.1 request on `client` and closes it: GET / (the page), GET /state.json.
+void Answer(int client, const WebState& state) {
+  std::string request;
+  char buffer[4096];
+  while (request.find("\r\n\r\n") == std::string::npos && request.size() < 16384) {
+    pollfd ready{client, POLLIN, 0};
+    if (poll(&ready, 1, 2000) <= 0) break;
+    const ssize_t n = read(client, buffer, sizeof buffer);
+    if (n <= 0) break;
+    request.append(buffer, static_cast<size_t>(n));
+  }
+  const auto line_end = request.find("\r\n");
+  std::istringstream line(request.substr(0, line_end));
+  std::string method, path;
+  line >> method >> path;
+  std::string status = "200 OK", type = "text/html; charset=utf-8", body;
+  if (method != "GET") {
+    status = "405 Method Not Allowed", type = "text/plain", body = "GET only\n";
+  } else if (path == "/" || path == "/index.html") {
+    body = kWebPage;
+  } else if (path == "/state.json") {
+    type = "application/json", body = state.Json();
+  } else {
+    status = "404 Not Found", type = "text/plain", body = "not found: " + path + "\n";
+  }
+  const std::string response = fmt::format(
+      "HTTP/1.1 {}\r\nContent-Type: {}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n{}",
+      status, type, body.size(), body);
+  for (size_t sent = 0; sent < response.size();) {
+    const ssize_t n = send(client, response.data() + sent, response.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<size_t>(n);
+  }
+  close(client);
+}
+
+int RunWeb(const WebOptions& options) {
+  const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(options.port));
+  if (inet_pton(AF_INET, options.bind.c_str(), &address.sin_addr) != 1) {
+    throw InputError(fmt::format("--bind {}: not an IPv4 address", options.bind));
+  }
+  const int listener = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const int yes = 1;
+  setsockopt(listener, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  if (listener < 0 || bind(listener, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 ||
+      listen(listener, 16) != 0) {
+    const std::string why = std::strerror(errno);
+    if (listener >= 0) close(listener);
+    throw InputError(fmt::format("cannot listen on {}:{}: {}", options.bind, options.port, why));
+  }
+  services::BlockShutdownSignals();  // before DDS starts its threads
+  services::DdsNode node(config.dds, "pilesafe-web");
+  WebState state;
+  auto candidates =
+      node.Subscribe<msg::CandidatesPubSubType>(services::topics::kCandidates, services::profiles::kCandidates,
+                                                [&](msg::Candidates&& c) { state.Candidates(c); });
+  auto markers = node.Subscribe<visualization_msgs::msg::MarkerArrayPubSubType>(
+      services::topics::kMarkers, services::profiles::kLatched,
+      [&](visualization_msgs::msg::MarkerArray&& m) { state.Markers(m); });
+  auto health = node.Subscribe<msg::HealthPubSubType>(services::topics::kHealth, services::profiles::kHealth,
+                                                      [&](msg::Health&& h) { state.Health(h); });
+  std::jthread server([&](std::stop_token stop) {
+    while (!stop.stop_requested()) {
+      pollfd ready{listener, POLLIN, 0};
+      if (poll(&ready, 1, 100) <= 0) continue;
+      if (const int client = accept4(listener, nullptr, nullptr, SOCK_CLOEXEC); client >= 0) Answer(client, state);
+    }
+  });
+  fmt::print(stderr, "pilesafe web: http://{}:{}/ for DDS domain {}; {}\n", options.bind, options.port,
+             config.dds.domain_id,
+             options.seconds > 0.0 ? fmt::format("for {} s", options.seconds) : std::string("Ctrl-C stops"));
+  RunFor(options.seconds, [] {});
+  server.request_stop();
+  server.join();
+  close(listener);
+  return 0;
+}
+
 }  // namespace
+
+Command WebCommand() {
+  auto o = std::make_shared<WebOptions>();
+  return {"web",
+          "Serve a live web page of the cell: the pile in 3D as the decision's markers draw it, the ranking, the "
+          "unexplained objects and every service's health (GET / and /state.json); Ctrl-C stops.",
+          [o](Arguments& args) {
+            args.Add({.names = "--config",
+                      .target = &o->config_path,
+                      .help = "Service config naming the DDS domain and profile",
+                      .required = true,
+                      .check = {.existing_file = true}});
+            args.Add({.names = "--bind", .target = &o->bind, .help = "IPv4 address to listen on (0.0.0.0: every one)"});
+            args.Add({.names = "--port", .target = &o->port, .help = "TCP port", .check = {.min = 1, .max = 65535}});
+            args.Add({.names = "--seconds",
+                      .target = &o->seconds,
+                      .help = "Stop after this many seconds (0: at Ctrl-C)",
+                      .check = {.min = 0.0}});
+          },
+          [o] { return RunWeb(*o); }};
+}
 
 Command HealthCommand() {
   auto o = std::make_shared<HealthOptions>();
