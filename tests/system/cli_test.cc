@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -599,6 +600,44 @@ TEST(CliTest, GenerateCountMakesTheSamePilesOnTwoThreadsAsOneByOne) {
         0);
     EXPECT_EQ(Slurp(dir / ("box_4_" + std::to_string(seed) + ".json")), Slurp(single)) << seed;
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Two shards into one folder make the piles one unsharded run makes, each once.
+TEST(CliTest, GenerateAndDatasetShardsTogetherDoWhatOneRunDoes) {
+  const auto dir = std::filesystem::temp_directory_path() / ("shards_" + std::to_string(getpid()));
+  for (const char* shard : {"0/2", "1/2"}) {
+    const RunResult run = Pilesafe(std::string("generate --json --kind box --objects 4 --seed 30 --count 3 --shard ") +
+                                   shard + " -o " + (dir / "piles").string());
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_EQ(nlohmann::json::parse(run.out)["piles"], std::string(shard) == "0/2" ? 2 : 1) << shard;
+  }
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "piles")) files += entry.is_regular_file();
+  EXPECT_EQ(files, 3);
+  for (int seed = 30; seed < 33; ++seed) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "piles" / ("box_4_" + std::to_string(seed) + ".json"))) << seed;
+  }
+  EXPECT_EQ(Pilesafe("generate --kind box --objects 4 --count 3 --shard 2/2 -o " + dir.string()).exit_code, 2);
+
+  // The pair rows of the shards are the rows of one run, each once.
+  const auto rows = [](const std::filesystem::path& csv) {  // after the two header lines
+    std::multiset<std::string> out;
+    std::istringstream lines(Slurp(csv));
+    int n = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (++n > 2) out.insert(line);
+    }
+    return out;
+  };
+  const std::string dataset = "dataset --kinds box --piles 3 --objects 6 --detect 3 --subsets 2 --seed 40 ";
+  ASSERT_EQ(Pilesafe(dataset + "-o " + (dir / "all").string()).exit_code, 0);
+  ASSERT_EQ(Pilesafe(dataset + "--shard 0/2 -o " + (dir / "s0").string()).exit_code, 0);
+  ASSERT_EQ(Pilesafe(dataset + "--shard 1/2 -o " + (dir / "s1").string()).exit_code, 0);
+  std::multiset<std::string> both = rows(dir / "s0" / "box.csv");
+  both.merge(rows(dir / "s1" / "box.csv"));
+  EXPECT_EQ(both, rows(dir / "all" / "box.csv"));
+  EXPECT_GT(both.size(), 1u);
   std::filesystem::remove_all(dir);
 }
 

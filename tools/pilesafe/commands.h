@@ -101,11 +101,12 @@ struct GenerateOptions {
   std::string kind = "mix";
   int objects = 10;
   std::uint64_t seed = 1;
-  double noise_t = 0.0;      // metres
-  double noise_r_deg = 0.0;  // degrees
-  int detect = 0;            // > 0: keep this many objects of the visible layer (incomplete)
-  int count = 1;             // > 1: this many piles, seeds seed…seed+count−1, into the folder `output`
-  int jobs = 2;              // threads for count > 1
+  double noise_t = 0.0;       // metres
+  double noise_r_deg = 0.0;   // degrees
+  int detect = 0;             // > 0: keep this many objects of the visible layer (incomplete)
+  int count = 1;              // > 1: this many piles, seeds seed…seed+count−1, into the folder `output`
+  int jobs = 2;               // threads for count > 1
+  std::string shard = "0/1";  // with count > 1: only the piles k (seed + k) of this shard (ParseShard)
   std::string output;
   bool json = false;
 };
@@ -252,6 +253,7 @@ struct DatasetOptions {
   int subsets = 10;        ///< detections drawn per pile
   std::uint64_t seed = 1;  ///< piles use seeds seed … seed + piles − 1
   int jobs = 2;
+  std::string shard = "0/1";  ///< only the piles k (seed + k) of this shard (ParseShard), of every kind
   double sigma = 0.05, offset = 0.3, cutoff = 4.0;  ///< feature parameters (metres, σ units)
   std::string output;                               ///< folder: <kind>.csv per kind and dataset.json
   bool json = false;

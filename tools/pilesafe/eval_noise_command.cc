@@ -17,6 +17,7 @@
 #include "core/sim/pile_generator.h"
 #include "core/sim/removal_oracle.h"
 #include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/parallel_jobs.h"
 
 namespace pilesafe::cli {
 namespace {
@@ -245,10 +246,7 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
       throw InputError(fmt::format("eval noise: {} --noise-t values but {} --noise-r-deg values: they are pairs",
                                    o.noise_t.size(), o.noise_r_deg.size()));
     }
-    int shard = 0, shards = 1;
-    if (std::sscanf(o.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards) {
-      throw InputError(fmt::format("eval noise --shard \"{}\": expected I/N with 0 ≤ I < N", o.shard));
-    }
+    const Shard shard = ParseShard(o.shard, "eval noise --shard");
     int unit = 0;
     for (int n : o.sizes) {
       for (const auto& kind : o.kinds) {
@@ -256,7 +254,7 @@ int RunEvalNoise(const EvalNoiseOptions& o) {
           const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(p);
           std::optional<Scene> pile;
           for (size_t s = 0; s < o.noise_t.size(); ++s) {
-            if (unit++ % shards != shard) continue;
+            if (!shard.Has(unit++)) continue;
             if (!pile) pile = GeneratePile({.kind = kind, .objects = n, .seed = seed}).scene;
             for (const auto& policy : o.policies) {
               fmt::print(stderr, "eval noise: {} {} seed {} σ {} m / {}°: {}\n", n, kind, seed, o.noise_t[s],

@@ -77,20 +77,26 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
 int GenerateBatch(const GenerateOptions& options) {
   const std::filesystem::path dir = options.output;
   std::filesystem::create_directories(dir);
-  const int jobs = std::max(1, std::min(options.jobs, options.count));
-  const auto one = [&](int k) {
+  const Shard shard = ParseShard(options.shard, "generate --shard");
+  std::vector<int> piles;  // k of seed + k
+  for (int k = 0; k < options.count; ++k) {
+    if (shard.Has(k)) piles.push_back(k);
+  }
+  const int count = static_cast<int>(piles.size());
+  const int jobs = std::max(1, std::min(options.jobs, count));
+  const auto one = [&](int i) {
     GenerateOptions pile = options;
-    pile.seed = options.seed + static_cast<unsigned long long>(k);
+    pile.seed = options.seed + static_cast<unsigned long long>(piles[static_cast<size_t>(i)]);
     pile.output = (dir / fmt::format("{}_{}_{}.json", options.kind, options.objects, pile.seed)).string();
     pile.json = false;
     return pile;
   };
   const auto start = std::chrono::steady_clock::now();
   const std::vector<std::string> failures = RunParallel(
-      options.count, jobs, [&](int k) { return one(k).output; }, [&](int k) { GenerateOne(one(k), /*quiet=*/true); });
+      count, jobs, [&](int i) { return one(i).output; }, [&](int i) { GenerateOne(one(i), /*quiet=*/true); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"piles", options.count - static_cast<int>(failures.size())},
+    std::cout << nlohmann::ordered_json{{"piles", count - static_cast<int>(failures.size())},
                                         {"failed", failures},
                                         {"folder", dir.string()},
                                         {"jobs", jobs},
@@ -99,7 +105,7 @@ int GenerateBatch(const GenerateOptions& options) {
               << "\n";
   } else {
     fmt::print("{}: {} piles of {} {} objects on {} threads in {:.1f} s, {} failed\n", dir.string(),
-               options.count - failures.size(), options.objects, options.kind, jobs, seconds, failures.size());
+               count - failures.size(), options.objects, options.kind, jobs, seconds, failures.size());
     for (const auto& f : failures) fmt::print("  {}\n", f);
   }
   return failures.empty() ? 0 : 1;
@@ -155,6 +161,10 @@ Command GenerateCommand() {
                       .target = &o->jobs,
                       .help = "Threads for --count (one Bullet world each)",
                       .check = {.min = 1, .max = 64}});
+            args.Add({.names = "--shard",
+                      .target = &o->shard,
+                      .help = "With --count: only the piles k (seed SEED+k) with k mod N = I; shards may share the "
+                              "folder"});
             args.Add({.names = "-o,--output",
                       .target = &o->output,
                       .help = "Scene file to write (a folder with --count)",

@@ -33,12 +33,20 @@ int RunDataset(const DatasetOptions& options) {
   pairs.features = {options.sigma, options.offset, options.cutoff};
   nlohmann::ordered_json report = {{"folder", dir.string()}, {"kinds", nlohmann::ordered_json::array()}};
   const auto start = std::chrono::steady_clock::now();
+  const Shard shard = ParseShard(options.shard, "dataset --shard");
+  std::vector<int> units;  // k of seed + k
+  for (int k = 0; k < options.piles; ++k) {
+    if (shard.Has(k)) units.push_back(k);
+  }
+  const int piles = static_cast<int>(units.size());
   for (const auto& kind : options.kinds) {
-    std::vector<std::string> rows(options.piles);
-    std::vector<long> positives(options.piles, 0), counts(options.piles, 0);
-    const auto seed_of = [&](int k) { return options.seed + static_cast<unsigned long long>(k); };
+    std::vector<std::string> rows(piles);
+    std::vector<long> positives(piles, 0), counts(piles, 0);
+    const auto seed_of = [&](int k) {
+      return options.seed + static_cast<unsigned long long>(units[static_cast<size_t>(k)]);
+    };
     const auto failures = RunParallel(
-        options.piles, options.jobs, [&](int k) { return fmt::format("{} pile seed {}", kind, seed_of(k)); },
+        piles, options.jobs, [&](int k) { return fmt::format("{} pile seed {}", kind, seed_of(k)); },
         [&](int k) {
           const auto [pile, scan] = GenerateScannedPile(kind, options.objects, seed_of(k));
           const auto samples = LabelPile(pile, scan, DefaultSensorPose(), pairs, seed_of(k));
@@ -54,20 +62,20 @@ int RunDataset(const DatasetOptions& options) {
     for (const auto& r : rows) out << r;
     if (!out) throw InputError(fmt::format("{}: cannot write", file.string()));
     long total = 0, supporting = 0;
-    for (int k = 0; k < options.piles; ++k) {
+    for (int k = 0; k < piles; ++k) {
       total += counts[k];
       supporting += positives[k];
     }
     report["kinds"].push_back({{"kind", kind},
                                {"file", file.string()},
-                               {"piles", options.piles - static_cast<int>(failures.size())},
+                               {"piles", piles - static_cast<int>(failures.size())},
                                {"pairs", total},
                                {"supporting", supporting},
                                {"skipped", failures}});
     if (!options.json) {
       fmt::print("{}: {} pairs ({} supporting, {:.1f} %) from {} piles of {} {} objects; {} piles skipped\n",
-                 file.string(), total, supporting, total ? 100.0 * supporting / total : 0.0,
-                 options.piles - failures.size(), options.objects, kind, failures.size());
+                 file.string(), total, supporting, total ? 100.0 * supporting / total : 0.0, piles - failures.size(),
+                 options.objects, kind, failures.size());
       for (const auto& f : failures) fmt::print("  skipped {}\n", f);
     }
   }
@@ -181,6 +189,10 @@ Command DatasetCommand() {
                   .check = {.positive = true}});
         args.Add({.names = "--seed", .target = &o->seed, .help = "First pile seed"});
         args.Add({.names = "--jobs", .target = &o->jobs, .help = "Threads", .check = {.min = 1, .max = 64}});
+        args.Add({.names = "--shard",
+                  .target = &o->shard,
+                  .help = "I/N: only the piles k (seed SEED+k) with k mod N = I, of every kind; train takes the "
+                          "shards' pair files together"});
         args.Add({.names = "--sigma", .target = &o->sigma, .help = "σ of the activation kernel, metres"});
         args.Add({.names = "--offset", .target = &o->offset, .help = "d: probe distance from the centroid, metres"});
         args.Add({.names = "--cutoff", .target = &o->cutoff, .help = "Kernel truncated beyond this many σ"});

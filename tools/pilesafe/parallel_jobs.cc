@@ -11,9 +11,21 @@
 
 #include <fmt/format.h>
 
+#include "core/common/input_error.h"
+
 #include "tools/pilesafe/commands.h"
 
 namespace pilesafe::cli {
+
+Shard ParseShard(const std::string& text, std::string_view option) {
+  Shard shard;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &shard.index, &shard.count, &end) != 2 || shard.count < 1 ||
+      shard.index < 0 || shard.index >= shard.count) {
+    throw InputError(fmt::format("{} \"{}\": expected I/N with 0 ≤ I < N", option, text));
+  }
+  return shard;
+}
 
 std::vector<std::string> RunParallel(int count, int jobs, const std::function<std::string(int)>& name,
                                      const std::function<void(int)>& work) {

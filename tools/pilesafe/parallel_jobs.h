@@ -2,9 +2,22 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pilesafe::cli {
+
+/// A --shard I/N option: this run does the work units I, I + N, I + 2N, ... of a protocol whose
+/// units are numbered from 0 with their own seeds, so that the shards together do exactly what
+/// one unsharded run does, whatever N is (docs/reproduce.md, "On a cluster").
+struct Shard {
+  int index = 0;
+  int count = 1;
+  bool Has(int unit) const { return unit % count == index; }
+};
+
+/// "I/N" with 0 ≤ I < N. @throws InputError naming `option` for anything else.
+Shard ParseShard(const std::string& text, std::string_view option);
 
 /// Runs work(k) for k = 0 … count − 1 on `jobs` threads, with progress on stderr: one line
 /// that rewrites itself on a terminal, one line per item (`name(k)`) otherwise. An exception
