@@ -3,7 +3,9 @@
 # of its own: pilesafed, `pilesafe publish` (the stack of three, 2 Hz) and `pilesafe web` on
 # 127.0.0.1:8080; tests/node/web_page.cjs opens the page. What must hold: the page says to
 # remove "top", ranks the three boxes top first, names no unexplained object, lists the services'
-# health, and has drawn the pile. The screenshot is kept in BUILD_DIR/web_page.png.
+# health, and has drawn the pile, after hostile requests (a wrong method, a path outside, binary
+# junk, a 40 kB path, a request never finished) were refused and the server went on. The
+# screenshot is kept in BUILD_DIR/web_page.png.
 #
 #   web_page_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
@@ -32,6 +34,29 @@ web=\$!
 "$pilesafe" publish "$source/tests/data/stack_of_three.json" --rate 2 --config "$work/config.json" \
   2> "$work/publish.err" &
 publish=\$!
+# Hostile requests first: each is answered or dropped, and the server goes on to serve the page.
+python3 - > "$work/hostile.txt" 2> "$work/hostile.err" << 'PY' || status=\$?
+import socket, time
+def ask(data, wait=3.0):
+    for _ in range(50):
+        try:
+            s = socket.create_connection(("127.0.0.1", 8080), timeout=wait)
+            break
+        except OSError:
+            time.sleep(0.1)
+    s.sendall(data)
+    try:
+        return s.recv(200).split(b"\r\n")[0].decode()
+    except (socket.timeout, ConnectionResetError):
+        return "no answer"
+    finally:
+        s.close()
+print(ask(b"DELETE / HTTP/1.1\r\n\r\n"))
+print(ask(b"GET /../../etc/passwd HTTP/1.1\r\n\r\n"))
+print(ask(b"\x00\xff garbage \r\n\r\n"))
+print(ask(b"GET /" + b"A" * 40000 + b" HTTP/1.1\r\n\r\n"))
+print(ask(b"GET / HTTP/1.1\r\n"))  # never finished: the server gives up after 2 s
+PY
 status=0
 node "$source/tests/node/web_page.cjs" http://127.0.0.1:8080/ "$build/web_page.png" > "$work/shown.json" \
   2> "$work/browser.err" || status=\$?
@@ -45,14 +70,18 @@ unshare --map-root-user --net --mount bash "$work/run.sh" || {
   fail "the page was not shown, or a process failed"
 }
 
-python3 - "$work/shown.json" << 'PY'
+python3 - "$work/shown.json" "$work/hostile.txt" << 'PY'
 import json, sys
 shown = json.loads(open(sys.argv[1]).read())
+hostile = open(sys.argv[2]).read().splitlines()
 failures = []
 def check(condition, what):
     print(("ok    " if condition else "FAIL  ") + what)
     if not condition:
         failures.append(what)
+check(hostile[:3] == ["HTTP/1.1 405 Method Not Allowed", "HTTP/1.1 404 Not Found", "HTTP/1.1 405 Method Not Allowed"],
+      f"hostile requests are refused ({hostile[:3]})")
+check(len(hostile) == 5, f"every hostile request was answered or dropped ({hostile[3:]})")
 check(shown["status"].startswith("OK: remove top"), f"the status says to remove top ({shown['status']!r})")
 ids = [row[1] for row in shown["ranking"]]
 check(ids == ["top", "middle", "bottom"], f"the ranking is top first ({ids})")
