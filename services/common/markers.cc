@@ -37,8 +37,9 @@ Marker Make(const std_msgs::msg::Header& header, const char* ns, int id, int typ
   return m;
 }
 
-// The object's shape at its pose: a primitive where one fits, else its hull's triangles.
-void SetShape(const SceneObject& object, Marker* m) {
+// The object's shape at its pose: a primitive where one fits, else the triangles of its hull
+// (the object's polyhedron in the world frame).
+void SetShape(const SceneObject& object, const ConvexPolyhedron& hull, Marker* m) {
   if (const auto* box = std::get_if<Box>(&object.shape)) {
     m->type(kind::CUBE);
     m->pose(ToPoseMsg(object.pose));
@@ -53,7 +54,6 @@ void SetShape(const SceneObject& object, Marker* m) {
     m->scale(ToVector3({2 * barrel->mid_radius, 2 * barrel->mid_radius, barrel->height}));
   } else {
     m->type(kind::TRIANGLE_LIST);  // world-frame points, identity pose
-    const ConvexPolyhedron hull = ConvexPolyhedron::FromShape(object.shape, object.pose);
     for (const auto& face : hull.faces()) {
       for (size_t k = 1; k + 1 < face.loop.size(); ++k) {  // a fan over the face's loop
         for (int v : {face.loop[0], face.loop[k], face.loop[k + 1]}) {
@@ -64,9 +64,8 @@ void SetShape(const SceneObject& object, Marker* m) {
   }
 }
 
-// Half the object's height along world z at its pose, for what is drawn above it.
-double HalfHeight(const SceneObject& object) {
-  const ConvexPolyhedron hull = ConvexPolyhedron::FromShape(object.shape, object.pose);
+// How far the hull reaches above the object's origin along world z, for what is drawn above it.
+double HalfHeight(const SceneObject& object, const ConvexPolyhedron& hull) {
   double top = object.pose.p_WB.z();
   for (const auto& v : hull.vertices()) top = std::max(top, v.z());
   return top - object.pose.p_WB.z();
@@ -93,12 +92,14 @@ visualization_msgs::msg::MarkerArray ToMarkersMsg(const SupportGraph& graph, con
     return std::find(graph.unexplained.begin(), graph.unexplained.end(), i) != graph.unexplained.end();
   };
   Eigen::Vector3d top = Eigen::Vector3d::Zero();  // above the highest object, for the status
+  std::vector<double> halves(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const SceneObject& object = graph.objects[static_cast<size_t>(i)];
-    const double half = HalfHeight(object);
+    const ConvexPolyhedron hull = ConvexPolyhedron::FromShape(object.shape, object.pose);
+    const double half = halves[static_cast<size_t>(i)] = HalfHeight(object, hull);
     if (i == 0 || object.pose.p_WB.z() + half > top.z()) top = object.pose.p_WB + Eigen::Vector3d(0, 0, half);
     Marker shape = Make(header, object.is_static ? kContainerNs : kObjectsNs, i, kind::CUBE);
-    SetShape(object, &shape);
+    SetShape(object, hull, &shape);
     const double p = p_safe[static_cast<size_t>(i)];
     shape.color(object.is_static ? Color(0.6, 0.6, 0.6, 0.15)
                 : !ranked        ? Color(0.5, 0.5, 0.5, 0.9)
@@ -126,8 +127,9 @@ visualization_msgs::msg::MarkerArray ToMarkersMsg(const SupportGraph& graph, con
     markers.push_back(m);
   }
   if (ranked && !ranking.ranking.empty() && ranking.ranking.front().object < n) {
-    const SceneObject& chosen = graph.objects[static_cast<size_t>(ranking.ranking.front().object)];
-    const Eigen::Vector3d above = chosen.pose.p_WB + Eigen::Vector3d(0, 0, HalfHeight(chosen));
+    const auto c = static_cast<size_t>(ranking.ranking.front().object);
+    const SceneObject& chosen = graph.objects[c];
+    const Eigen::Vector3d above = chosen.pose.p_WB + Eigen::Vector3d(0, 0, halves[c]);
     Marker m = Make(header, kChosenNs, 0, kind::ARROW);
     m.points().push_back(ToPoint(above + Eigen::Vector3d(0, 0, 0.5)));
     m.points().push_back(ToPoint(above + Eigen::Vector3d(0, 0, 0.05)));

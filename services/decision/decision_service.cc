@@ -41,10 +41,11 @@ DecisionService::DecisionService(DdsNode& node, const ServiceConfig& config, std
 
 void DecisionService::Publish(msg::Candidates&& candidates, const SupportGraph& graph,
                               const CandidateRanking& ranking) {
-  std::lock_guard lock(mutex_);
+  const visualization_msgs::msg::MarkerArray drawing = ToMarkersMsg(graph, ranking, candidates.header());
+  std::lock_guard lock(mutex_);  // drawn before: the lock is held briefly
   candidates.decision_id(++decisions_);
   writer_.Publish(candidates);
-  markers_.Publish(ToMarkersMsg(graph, ranking, candidates.header()));
+  markers_.Publish(drawing);
   expires_.reset();
   if (candidates.status().code() <= msg::Status_Constants::NO_SAFE_OBJECT) {
     const auto age = Clock::now() - FromTime(candidates.header().stamp());
