@@ -77,11 +77,7 @@ int GenerateOne(const GenerateOptions& options, bool quiet) {
 int GenerateBatch(const GenerateOptions& options) {
   const std::filesystem::path dir = options.output;
   std::filesystem::create_directories(dir);
-  const Shard shard = ParseShard(options.shard, "generate --shard");
-  std::vector<int> piles;  // k of seed + k
-  for (int k = 0; k < options.count; ++k) {
-    if (shard.Has(k)) piles.push_back(k);
-  }
+  const std::vector<int> piles = ParseShard(options.shard, "generate --shard").Of(options.count);  // k of seed + k
   const int count = static_cast<int>(piles.size());
   const int jobs = std::max(1, std::min(options.jobs, count));
   const auto one = [&](int i) {

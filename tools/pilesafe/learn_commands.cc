@@ -33,11 +33,7 @@ int RunDataset(const DatasetOptions& options) {
   pairs.features = {options.sigma, options.offset, options.cutoff};
   nlohmann::ordered_json report = {{"folder", dir.string()}, {"kinds", nlohmann::ordered_json::array()}};
   const auto start = std::chrono::steady_clock::now();
-  const Shard shard = ParseShard(options.shard, "dataset --shard");
-  std::vector<int> units;  // k of seed + k
-  for (int k = 0; k < options.piles; ++k) {
-    if (shard.Has(k)) units.push_back(k);
-  }
+  const std::vector<int> units = ParseShard(options.shard, "dataset --shard").Of(options.piles);  // k of seed + k
   const int piles = static_cast<int>(units.size());
   for (const auto& kind : options.kinds) {
     std::vector<std::string> rows(piles);

@@ -86,6 +86,21 @@ std::string StateName(std::uint8_t state) {
   }
 }
 
+// A health message as `health --json` and the web page give it; time_s: when it was heard.
+nlohmann::ordered_json HealthJson(const msg::Health& h, double time_s) {
+  return {{"time_s", time_s},
+          {"service", h.service()},
+          {"state", StateName(h.state())},
+          {"last_scan_id", h.last_scan_id()},
+          {"processing_time_ms", h.processing_time_ms()},
+          {"received", h.received()},
+          {"published", h.published()},
+          {"rejected", h.rejected()},
+          {"detail", h.detail()},
+          {"interface_version", h.interface_version()},
+          {"software_version", h.software_version()}};
+}
+
 int RunHealth(const HealthOptions& options) {
   const services::ServiceConfig config = services::LoadServiceConfig(options.config_path);
   services::BlockShutdownSignals();
@@ -101,21 +116,7 @@ int RunHealth(const HealthOptions& options) {
         const double now = Seconds(Clock::now());
         std::lock_guard lock(mutex);
         if (options.json) {
-          std::fputs((nlohmann::ordered_json{{"time_s", now},
-                                             {"service", h.service()},
-                                             {"state", StateName(h.state())},
-                                             {"last_scan_id", h.last_scan_id()},
-                                             {"processing_time_ms", h.processing_time_ms()},
-                                             {"received", h.received()},
-                                             {"published", h.published()},
-                                             {"rejected", h.rejected()},
-                                             {"detail", h.detail()},
-                                             {"interface_version", h.interface_version()},
-                                             {"software_version", h.software_version()}}
-                          .dump() +
-                      "\n")
-                         .c_str(),
-                     stdout);
+          std::fputs((HealthJson(h, now).dump() + "\n").c_str(), stdout);
           std::fflush(stdout);
         }
         const std::string name = h.service();
@@ -301,19 +302,14 @@ class WebState {
   }
   void Health(const msg::Health& h) {
     std::lock_guard lock(mutex_);
-    health_[h.service()] = {{"service", h.service()},
-                            {"state", StateName(h.state())},
-                            {"last_scan_id", h.last_scan_id()},
-                            {"processing_time_ms", h.processing_time_ms()},
-                            {"detail", h.detail()},
-                            {"heard_s", Seconds(Clock::now())}};
+    health_[h.service()] = HealthJson(h, Seconds(Clock::now()));
   }
   std::string Json() const {
     const double now = Seconds(Clock::now());
     std::lock_guard lock(mutex_);
     nlohmann::ordered_json health = nlohmann::ordered_json::array();
     for (auto [name, h] : health_) {
-      h["age_s"] = now - h["heard_s"].get<double>();
+      h["age_s"] = now - h["time_s"].get<double>();
       health.push_back(std::move(h));
     }
     return nlohmann::ordered_json{

@@ -14,6 +14,12 @@ struct Shard {
   int index = 0;
   int count = 1;
   bool Has(int unit) const { return unit % count == index; }
+  /// The units of 0 … units − 1 that are this shard's, in order.
+  std::vector<int> Of(int units) const {
+    std::vector<int> out;
+    for (int k = index; k < units; k += count) out.push_back(k);
+    return out;
+  }
 };
 
 /// "I/N" with 0 ≤ I < N. @throws InputError naming `option` for anything else.
