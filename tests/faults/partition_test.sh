@@ -35,6 +35,7 @@ ip link set lo up
 until ip link show s0 > /dev/null 2>&1; do sleep 0.05; done
 ip addr add 192.168.77.2/24 dev s0
 ip link set s0 up
+until ip -o link show s0 | grep -q LOWER_UP; do sleep 0.05; done
 ip route add 224.0.0.0/4 dev s0
 "$pilesafe" watch --json --config "$work/config.json" > "$work/far.jsonl" 2> "$work/far.err" &
 watch=\$!
@@ -58,6 +59,9 @@ until [[ "\$(readlink /proc/\$sensor/ns/net)" != "\$(readlink /proc/self/ns/net)
 ip link add c0 type veth peer name s0 netns "\$sensor"
 ip addr add 192.168.77.1/24 dev c0
 ip link set c0 up
+# Until the link has carrier: Fast DDS announces only the running interfaces' addresses, so a
+# participant started before would be reachable on 127.0.0.1 alone (docs/operations.md).
+until ip -o link show c0 | grep -q LOWER_UP; do sleep 0.05; done
 ip route add 224.0.0.0/4 dev c0
 "$build/services/pilesafed" --config "$work/config.json" 2> "$work/pilesafed.log" &
 pilesafed=\$!

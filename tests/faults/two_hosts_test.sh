@@ -46,6 +46,7 @@ ip link set lo up
 until ip link show s0 > /dev/null 2>&1; do sleep 0.05; done
 ip addr add 192.168.78.2/24 dev s0
 ip link set s0 up
+until ip -o link show s0 | grep -q LOWER_UP; do sleep 0.05; done
 until [[ -e "$work/go" ]]; do sleep 0.1; done
 ROS_DISCOVERY_SERVER=192.168.78.1:11811 bash "$work/arm_and_detector.sh" two_hosts
 SENSOR
@@ -62,6 +63,9 @@ until [[ "\$(readlink /proc/\$sensor/ns/net)" != "\$(readlink /proc/self/ns/net)
 ip link add c0 type veth peer name s0 netns "\$sensor"
 ip addr add 192.168.78.1/24 dev c0
 ip link set c0 up
+# Until the link has carrier: Fast DDS announces only the running interfaces' addresses, so a
+# participant started before would be reachable on 127.0.0.1 alone (docs/operations.md).
+until ip -o link show c0 | grep -q LOWER_UP; do sleep 0.05; done
 # On the link's address: with the default (any address) the server sometimes cannot open its port.
 fast-discovery-server -i 0 -l 192.168.78.1 -p 11811 > "$work/server.log" 2>&1 &
 server=\$!

@@ -238,13 +238,21 @@ int RunPublish(const PublishOptions& options) {
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   auto next = std::chrono::steady_clock::now();
   std::uint64_t scan = 0;
+  const auto start = std::chrono::steady_clock::now();
+  bool matched = false;
   RunFor(options.seconds, [&] {
+    if (!matched && writer.matched() > 0) {
+      matched = true;
+      fmt::print(stderr, "pilesafe publish: a subscriber matched after {:.2f} s\n",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
     while (std::chrono::steady_clock::now() >= next) {
       writer.Publish(services::ToDetectedMsg(scene, ++scan, Clock::now()));
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     }
   });
-  fmt::print(stderr, "pilesafe publish: {} scans published\n", scan);
+  fmt::print(stderr, "pilesafe publish: {} scans published; {} subscriber{} matched at the end\n", scan,
+             writer.matched(), writer.matched() == 1 ? "" : "s");
   return 0;
 }
 
