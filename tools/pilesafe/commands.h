@@ -130,6 +130,8 @@ struct EvalSupportOptions {
   bool level_steep_pushes = SupportOptions{}.level_steep_pushes;      ///< the steep rule's pushes horizontal
   bool wall_friction = SupportOptions{}.wall_friction;                ///< friction on static objects' vertical planes
   bool trace = false;                                                 ///< describe every dangerous case on stderr
+  std::string shard = "0/1";                                          ///< this run's units of the protocol (Shard)
+  std::vector<std::string> merge;                                     ///< shard reports to merge instead of running
   bool json = false;
 };
 /// The support analysis against the Bullet removal oracle on generated piles.
@@ -146,6 +148,8 @@ struct EvalRefineOptions {
   double heuristic_weight = 10.0;  // A*: f = g + w·h (thesis: 1)
   bool floor_only = false;         // drop the container's walls and ceiling before refining
   std::string plots;               // folder for gnuplot data and script (Figs. 4.6–4.7); empty: none
+  std::string shard = "0/1";       // this run's units of the protocol (Shard)
+  std::vector<std::string> merge;  // shard reports to merge instead of running
   bool json = false;
 };
 /// Thesis §4.3: both searches on generated noisy piles.

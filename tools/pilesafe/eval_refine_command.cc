@@ -6,6 +6,7 @@
 #include <iostream>
 #include <numeric>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -21,13 +22,71 @@
 namespace pilesafe::cli {
 namespace {
 
-// One refinement of one pile, for the plots against initial overlaps.
+// One refinement of one pile by one algorithm: a unit of the report, from which its rows and
+// plots are made (so that shard reports merge into what one run reports).
 struct PileRun {
-  int objects;
+  int objects = 0;
+  std::uint64_t seed = 0;
   std::string algorithm;
-  double overlaps, per, time_ms;
-  bool success;
+  double overlaps = 0.0;      // initial overlapping pairs
+  std::optional<double> per;  // none when the detection had no translation error
+  double time_ms = 0.0, nodes = 0.0;
+  bool success = false;
 };
+
+nlohmann::ordered_json ToJson(const PileRun& r) {
+  return {{"objects", r.objects},
+          {"seed", r.seed},
+          {"algorithm", r.algorithm},
+          {"initial_overlaps", r.overlaps},
+          {"per", r.per ? nlohmann::ordered_json(*r.per) : nlohmann::ordered_json(nullptr)},
+          {"time_ms", r.time_ms},
+          {"nodes", r.nodes},
+          {"success", r.success}};
+}
+
+PileRun PileRunFromJson(const nlohmann::ordered_json& j) {
+  PileRun r{.objects = j.at("objects").get<int>(),
+            .seed = j.at("seed").get<std::uint64_t>(),
+            .algorithm = j.at("algorithm").get<std::string>(),
+            .overlaps = j.at("initial_overlaps").get<double>(),
+            .time_ms = j.at("time_ms").get<double>(),
+            .nodes = j.at("nodes").get<double>(),
+            .success = j.at("success").get<bool>()};
+  if (!j.at("per").is_null()) r.per = j["per"].get<double>();
+  return r;
+}
+
+// One row per size and algorithm (DLS before A*), sizes ascending.
+nlohmann::ordered_json RowsOf(const std::vector<PileRun>& runs) {
+  std::set<int> sizes;
+  for (const auto& r : runs) sizes.insert(r.objects);
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int n : sizes) {
+    for (const char* algo : {"dls", "astar"}) {
+      std::vector<double> times, nodes, per, overlaps;
+      int successes = 0;
+      for (const auto& r : runs) {
+        if (r.objects != n || r.algorithm != algo) continue;
+        successes += r.success;
+        times.push_back(r.time_ms);
+        nodes.push_back(r.nodes);
+        overlaps.push_back(r.overlaps);
+        if (r.per) per.push_back(*r.per);
+      }
+      rows.push_back({{"objects", n},
+                      {"algorithm", algo},
+                      {"piles", times.size()},
+                      {"success_rate", times.empty() ? 0.0 : static_cast<double>(successes) / times.size()},
+                      {"mean_ms", metrics::Mean(times)},
+                      {"median_ms", metrics::Median(times)},
+                      {"median_nodes", metrics::Median(nodes)},
+                      {"mean_per", metrics::Mean(per)},
+                      {"mean_initial_overlaps", metrics::Mean(overlaps)}});
+    }
+  }
+  return rows;
+}
 
 // Thesis Figs. 4.6–4.7: PER and time against N (means per row) and against the initial
 // overlaps (one point per pile), for both algorithms.
@@ -55,7 +114,8 @@ void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& 
     for (const char* algo : algorithms) {
       for (const auto& r : runs) {
         if (r.algorithm == algo) {
-          data << fmt::format("{} {} {} {} {}\n", r.objects, r.overlaps, r.per, r.time_ms, r.success ? 1 : 0);
+          data << fmt::format("{} {} {} {} {}\n", r.objects, r.overlaps, r.per.value_or(0.0), r.time_ms,
+                              r.success ? 1 : 0);
         }
       }
       data << "\n\n";
@@ -100,96 +160,106 @@ void DropWallsAndCeiling(SceneFile* file) {
   }
 }
 
-}  // namespace
-
-int RunEvalRefine(const EvalRefineOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+// The piles of the shard's units (size n, pile p: unit n_index · piles + p), each refined by both
+// algorithms.
+std::vector<PileRun> RunPiles(const EvalRefineOptions& options, const Shard& shard) {
   std::vector<PileRun> runs;
-  if (!options.json) {
-    fmt::print("{:>4} {:<6} {:>5} {:>8} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "N", "algo", "piles", "success", "mean ms",
-               "median ms", "nodes", "PER", "overlaps");
-  }
+  int unit = 0;
   for (int n : options.sizes) {
+    std::vector<int> mine;
+    for (int p = 0; p < options.piles; ++p) {
+      if (shard.Has(unit++)) mine.push_back(p);
+    }
+    const auto seed_of = [&](int p) { return options.seed + 1000 * static_cast<std::uint64_t>(p); };
     // The same noisy piles for both algorithms, generated on both cores.
-    std::vector<std::optional<SceneFile>> generated(static_cast<size_t>(options.piles));
+    std::vector<std::optional<SceneFile>> generated(mine.size());
     const auto failures = RunParallel(
-        options.piles, 2, [&](int p) { return fmt::format("pile {} of {} objects", p + 1, n); },
-        [&](int p) {
-          PileOptions pile;
-          pile.kind = options.kind;
-          pile.objects = n;
-          pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
-          SceneFile scene = GeneratePile(pile);
-          ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, pile.seed);
+        static_cast<int>(mine.size()), 2, [&](int k) { return fmt::format("pile {} of {} objects", mine[k] + 1, n); },
+        [&](int k) {
+          const std::uint64_t seed = seed_of(mine[k]);
+          SceneFile scene = GeneratePile({.kind = options.kind, .objects = n, .seed = seed});
+          ApplyPoseNoise(&scene, options.noise_t, options.noise_r_deg, seed);
           if (options.floor_only) DropWallsAndCeiling(&scene);
-          generated[p] = std::move(scene);
+          generated[k] = std::move(scene);
         });
     for (const auto& failure : failures) fmt::print(stderr, "eval refine: skipped {}\n", failure);
-    // What both algorithms start from: each pile's polyhedra and initial overlaps.
-    struct Pile {
-      SceneFile file;
-      Bodies bodies;
-      double overlaps;
-    };
-    std::vector<Pile> piles;
-    for (auto& scene : generated) {
-      if (!scene) continue;
-      Pile pile{std::move(*scene), {}, 0.0};
-      pile.bodies = BuildBodies(pile.file.scene.objects, pile.file.scene.name);
-      pile.overlaps = static_cast<double>(FindOverlappingPairs(pile.bodies, 1e-6).size());
-      piles.push_back(std::move(pile));
-    }
-    std::vector<double> overlaps;
-    for (const Pile& pile : piles) overlaps.push_back(pile.overlaps);
-    for (const char* algo : {"dls", "astar"}) {
-      std::vector<double> times, nodes, per;
-      int successes = 0;
-      for (const Pile& pile : piles) {
-        const Scene& scene = pile.file.scene;
+    for (size_t k = 0; k < generated.size(); ++k) {
+      if (!generated[k]) continue;
+      const SceneFile& file = *generated[k];
+      const Scene& scene = file.scene;
+      const Bodies bodies = BuildBodies(scene.objects, scene.name);
+      const double overlaps = static_cast<double>(FindOverlappingPairs(bodies, 1e-6).size());
+      for (const char* algo : {"dls", "astar"}) {
         RefineOptions refine;
         refine.algorithm =
             std::string(algo) == "astar" ? RefineOptions::Algorithm::kAStar : RefineOptions::Algorithm::kDepthLimited;
         refine.actions = *ParseRefineActions(options.actions);  // checked by the command line
         refine.heuristic_weight = options.heuristic_weight;
-        const RefineResult r = Refine(pile.bodies, refine);
-        successes += r.success;
-        times.push_back(r.time_ms);
-        nodes.push_back(r.nodes);
+        const RefineResult r = Refine(bodies, refine);
         // Pose error reduction against truth (thesis Eqs. 4.3–4.5).
         std::vector<Eigen::Vector3d> detected, refined, truth;
         for (size_t i = 0; i < scene.objects.size(); ++i) {
-          if (pile.bodies.is_static()[i]) continue;
+          if (bodies.is_static()[i]) continue;
           detected.push_back(scene.objects[i].pose.p_WB);
           refined.push_back(scene.objects[i].pose.p_WB + r.translations_W[i]);
-          truth.push_back(pile.file.truth[i].pose.p_WB);
+          truth.push_back(file.truth[i].pose.p_WB);
         }
-        const std::optional<double> reduction = metrics::PoseErrorReduction(detected, refined, truth);
-        if (reduction) per.push_back(*reduction);
-        runs.push_back({n, algo, pile.overlaps, reduction.value_or(0.0), r.time_ms, r.success});
+        runs.push_back({.objects = n,
+                        .seed = seed_of(mine[k]),
+                        .algorithm = algo,
+                        .overlaps = overlaps,
+                        .per = metrics::PoseErrorReduction(detected, refined, truth),
+                        .time_ms = r.time_ms,
+                        .nodes = static_cast<double>(r.nodes),
+                        .success = r.success});
       }
-      const double rate = piles.empty() ? 0.0 : static_cast<double>(successes) / piles.size();
-      rows.push_back({{"objects", n},
-                      {"algorithm", algo},
-                      {"piles", piles.size()},
-                      {"success_rate", rate},
-                      {"mean_ms", metrics::Mean(times)},
-                      {"median_ms", metrics::Median(times)},
-                      {"median_nodes", metrics::Median(nodes)},
-                      {"mean_per", metrics::Mean(per)},
-                      {"mean_initial_overlaps", metrics::Mean(overlaps)}});
-      if (!options.json) {
-        fmt::print("{:>4} {:<6} {:>5} {:>7.1f}% {:>10.1f} {:>10.1f} {:>8.0f} {:>8.3f} {:>9.1f}\n", n, algo,
-                   piles.size(), 100 * rate, metrics::Mean(times), metrics::Median(times), metrics::Median(nodes),
-                   metrics::Mean(per), metrics::Mean(overlaps));
-        std::fflush(stdout);
-      }
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+int RunEvalRefine(const EvalRefineOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const nlohmann::ordered_json protocol = {{"sizes", options.sizes},
+                                           {"piles", options.piles},
+                                           {"kind", options.kind},
+                                           {"noise_t", options.noise_t},
+                                           {"noise_r_deg", options.noise_r_deg},
+                                           {"seed", options.seed},
+                                           {"actions", options.actions},
+                                           {"heuristic_weight", options.heuristic_weight},
+                                           {"floor_only", options.floor_only}};
+  std::vector<PileRun> runs;
+  nlohmann::ordered_json report;
+  if (!options.merge.empty()) {
+    report = MergeShardReports(options.merge, "piles", "eval refine");
+    for (const auto& unit : report["piles"]) runs.push_back(PileRunFromJson(unit));
+    report["shard"] = "0/1";
+  } else {
+    runs = RunPiles(options, ParseShard(options.shard, "eval refine --shard"));
+    report = {{"protocol", protocol}, {"shard", options.shard}, {"piles", nlohmann::ordered_json::array()}};
+    for (const auto& r : runs) report["piles"].push_back(ToJson(r));
+  }
+  const nlohmann::ordered_json rows = RowsOf(runs);
+  if (!options.json) {
+    fmt::print("{:>4} {:<6} {:>5} {:>8} {:>10} {:>10} {:>8} {:>8} {:>9}\n", "N", "algo", "piles", "success", "mean ms",
+               "median ms", "nodes", "PER", "overlaps");
+    for (const auto& r : rows) {
+      fmt::print("{:>4} {:<6} {:>5} {:>7.1f}% {:>10.1f} {:>10.1f} {:>8.0f} {:>8.3f} {:>9.1f}\n",
+                 r["objects"].get<int>(), r["algorithm"].get<std::string>(), r["piles"].get<int>(),
+                 100 * r["success_rate"].get<double>(), r["mean_ms"].get<double>(), r["median_ms"].get<double>(),
+                 r["median_nodes"].get<double>(), r["mean_per"].get<double>(),
+                 r["mean_initial_overlaps"].get<double>());
     }
   }
   if (!options.plots.empty()) WritePlots(options.plots, rows, runs);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
+    report["rows"] = rows;
+    report["seconds"] = seconds;
+    std::cout << report.dump(2) << "\n";
   } else {
     fmt::print("PER: (initial − refined translation error) / initial, against truth; {:.0f} s\n", seconds);
   }
@@ -219,6 +289,14 @@ Command EvalRefineCommand() {
                       .target = &o->plots,
                       .help = "Folder for gnuplot data and script: PER and time against N and initial overlaps "
                               "(Figs. 4.6-4.7)"});
+            args.Add({.names = "--shard",
+                      .target = &o->shard,
+                      .help = "Run only the work units I, I+N, ... of I/N (one pile of one size each); merge the "
+                              "--json reports with --merge"});
+            args.Add({.names = "--merge",
+                      .target = &o->merge,
+                      .help = "Merge these --json shard reports instead of running",
+                      .check = {.existing_file = true}});
             args.Flag("--json", &o->json, kJsonHelp);
           },
           [o] { return RunEvalRefine(*o); }};

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <set>
@@ -23,6 +24,7 @@
 #include "core/support/act.h"
 #include "core/support/support_analyzer.h"
 #include "tools/pilesafe/commands.h"
+#include "tools/pilesafe/parallel_jobs.h"
 
 namespace pilesafe::cli {
 namespace {
@@ -58,12 +60,31 @@ struct Score {
   // Of the removals that move nothing in physics, the share called safe: what a cautious
   // rule costs the decision.
   double safe_found() const { return physics_safe ? double(found_safe) / physics_safe : 1.0; }
+  void Add(const Score& o) {
+    removals += o.removals, dangerous += o.dangerous, called_safe += o.called_safe;
+    physics_safe += o.physics_safe, found_safe += o.found_safe;
+    true_moved += o.true_moved, false_moved += o.false_moved, missed += o.missed;
+  }
+  // The rates, and the counts they are made of (which shard reports add up).
   nlohmann::ordered_json Json() const {
-    return {{"removals", removals},         {"precision", precision()},  {"recall", recall()},
-            {"called_safe", called_safe},   {"dangerous", dangerous},    {"dangerous_rate", dangerous_rate()},
-            {"physics_safe", physics_safe}, {"safe_found", safe_found()}};
+    return {{"removals", removals},         {"precision", precision()},   {"recall", recall()},
+            {"called_safe", called_safe},   {"dangerous", dangerous},     {"dangerous_rate", dangerous_rate()},
+            {"physics_safe", physics_safe}, {"safe_found", safe_found()}, {"found_safe", found_safe},
+            {"true_moved", true_moved},     {"false_moved", false_moved}, {"missed", missed}};
+  }
+  static Score FromJson(const nlohmann::ordered_json& j) {
+    Score s;
+    s.removals = j.at("removals").get<int>(), s.dangerous = j.at("dangerous").get<int>();
+    s.called_safe = j.at("called_safe").get<int>(), s.physics_safe = j.at("physics_safe").get<int>();
+    s.found_safe = j.at("found_safe").get<int>(), s.true_moved = j.at("true_moved").get<long>();
+    s.false_moved = j.at("false_moved").get<long>(), s.missed = j.at("missed").get<long>();
+    return s;
   }
 };
+
+// The decision makers each pile scores, in the rows' order.
+constexpr const char* kMakers[] = {"pilesafe", "pilesafe_robust", "pilesafe_accepted", "alone", "act_only",
+                                   "topmost",  "decided"};
 
 // Describes a dangerous case on stderr: removing z was called safe, but `moved` moved. For
 // each moved object: how far it went and turned by 0.25, 0.5, 1, 2 and 4 s (a fall goes on,
@@ -105,8 +126,9 @@ void TraceDangerous(const Scene& scene, const GeneratorInfo& generator, const Su
 // The piles of one kind and size, seeds options.seed + 1000 p, generated on every core (each
 // in its own Bullet world; the same seed gives the same pile on any thread). A pile that
 // cannot be made is skipped with a message on stderr (and missing from the count of piles).
-std::vector<SceneFile> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects) {
-  std::vector<std::optional<SceneFile>> made(static_cast<size_t>(std::max(options.piles, 0)));
+std::vector<SceneFile> GeneratePiles(const EvalSupportOptions& options, const std::string& kind, int objects,
+                                     const std::vector<int>& which) {
+  std::vector<std::optional<SceneFile>> made(which.size());
   std::vector<std::string> failures(made.size());
   ParallelFor(
       static_cast<int>(made.size()),
@@ -114,7 +136,7 @@ std::vector<SceneFile> GeneratePiles(const EvalSupportOptions& options, const st
         PileOptions pile;
         pile.kind = kind;
         pile.objects = objects;
-        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(p);
+        pile.seed = options.seed + 1000 * static_cast<std::uint64_t>(which[p]);
         try {
           made[p] = GeneratePile(pile);
         } catch (const std::runtime_error& e) {
@@ -145,7 +167,9 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
       double points = 0, segments = 0, polygons = 0, act = 0, supp = 0, thesis_supp = 0, disagree = 0, get_ms = 0,
              set_ms = 0;
       int piles = 0;
-      for (SceneFile& file : GeneratePiles(options, kind, n)) {
+      std::vector<int> every(static_cast<size_t>(options.piles));
+      std::iota(every.begin(), every.end(), 0);
+      for (SceneFile& file : GeneratePiles(options, kind, n, every)) {
         Scene& scene = file.scene;
         ++piles;
         const Bodies bodies = BuildBodies(scene.objects, scene.name);
@@ -199,12 +223,190 @@ int RunAnalysisTable(const EvalSupportOptions& options) {
   return 0;
 }
 
+// One pile against Bullet: a unit of the report, with each decision maker's counts.
+nlohmann::ordered_json ScorePile(const EvalSupportOptions& options, int n, SceneFile& file) {
+  const auto pile_start = std::chrono::steady_clock::now();
+  Score pilesafe, robust, accepted, alone, act_only, topmost, decided;
+  int unstable = 0, fragile_objects = 0, refused = 0;
+  Scene& scene = file.scene;
+  const GeneratorInfo& generator = *file.generator;
+  // Physics with every pair at friction_max, the statics' assumption.
+  for (auto& o : scene.objects) o.friction.reset();
+  const Bodies bodies = BuildBodies(scene.objects, scene.name);
+  const std::vector<bool>& is_static = bodies.is_static();
+  const auto masses = ObjectMasses(scene.objects, bodies.polyhedra());
+  const SupportAnalyzer analyzer(bodies,
+                                 {.contact_tolerance = scene.contact_tolerance,
+                                  .friction_max = scene.friction_max,
+                                  .joint_hops = options.joint_hops,
+                                  .friction_margin = options.friction_margin,
+                                  .steep_normal_only = options.steep_normal_only,
+                                  .bound_outside_pushes = options.bound_outside_pushes,
+                                  .unpressed_rest = options.unpressed_rest,
+                                  .level_steep_pushes = options.level_steep_pushes,
+                                  .wall_friction = options.wall_friction},
+                                 masses);
+  // The thesis' statics: each object alone, its neighbours held with unbounded forces.
+  const SupportAnalyzer analyzer_alone(bodies, SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max),
+                                       masses);
+  // pilesafe decide refuses a scene with an object that our statics cannot hold even
+  // with nothing removed (inconsistent input): it calls nothing safe there.
+  const auto inconsistency = analyzer.FindInconsistency();
+  if (inconsistency) {
+    ++refused;
+    if (options.trace) {
+      fmt::print(stderr, "refused: {} seed {}: {} {}\n", generator.kind, generator.seed,
+                 scene.objects[inconsistency->object].id, inconsistency->reason);
+    }
+  }
+  const auto act = analyzer.Act();
+  std::vector<int> movable;
+  for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
+    if (!is_static[i]) movable.push_back(i);
+  }
+  std::vector<int> removals = movable;
+  if (static_cast<int>(removals.size()) > options.max_removals) {
+    std::mt19937_64 rng(generator.seed);
+    std::shuffle(removals.begin(), removals.end(), rng);
+    removals.resize(options.max_removals);
+  }
+  const int top = *std::max_element(movable.begin(), movable.end(), [&](int a, int b) {
+    return analyzer.polyhedra()[a].centroid().z() < analyzer.polyhedra()[b].centroid().z();
+  });
+  // What pilesafe decide would have the arm remove: its first-ranked object (none on a
+  // refused pile), the counterpart of the topmost baseline's one removal.
+  std::optional<int> choice;
+  if (!inconsistency) {
+    std::vector<std::string> ids;
+    for (const auto& o : scene.objects) ids.push_back(o.id);
+    choice = DecideCso(analyzer, ids).ranking.front().object;
+  }
+  std::vector<int> runs = {-1};
+  runs.insert(runs.end(), removals.begin(), removals.end());
+  for (const std::optional<int> extra : {std::optional<int>(top), choice}) {
+    if (extra && std::find(runs.begin(), runs.end(), *extra) == runs.end()) runs.push_back(*extra);
+  }
+  OracleOptions oracle;
+  oracle.physics.friction = scene.friction_max;
+  // The jittered baselines (below) run beside the removals, so that no core idles
+  // while the last of either finishes.
+  auto jittered = std::async(std::launch::async, [&] {
+    return FragileObjects(scene.objects, kFragileJitter, kFragileRuns, generator.seed, oracle);
+  });
+  const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
+  // Objects that move with nothing removed say nothing about support: left out. Nor,
+  // in the robust count, do those that move from poses jittered by 0.1 mm: any jolt tips
+  // them, whatever is removed.
+  const std::set<int> creeping(physics.front().moved.begin(), physics.front().moved.end());
+  unstable += static_cast<int>(creeping.size());
+  std::set<int> fragile = creeping;
+  for (int i : jittered.get()) {
+    if (fragile.insert(i).second) ++fragile_objects;
+  }
+  const auto without = [](const auto& objects, const std::set<int>& left_out) {
+    std::set<int> kept;
+    for (int i : objects) {
+      if (!left_out.count(i)) kept.insert(i);
+    }
+    return kept;
+  };
+  for (size_t k = 1; k < physics.size(); ++k) {
+    const int z = physics[k].removed;
+    const std::set<int> moved = without(physics[k].moved, creeping);
+    const auto would_move = analyzer.WouldMove(z);
+    if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
+    if (z == choice) decided.Add(without(would_move, creeping), moved);
+    if (k > removals.size()) continue;  // runs beyond the sample only served those two
+    if (pilesafe.Add(without(would_move, creeping), moved) && options.trace) {
+      TraceDangerous(scene, generator, analyzer, z, moved, oracle);
+    }
+    robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
+    if (!inconsistency) accepted.Add(without(would_move, creeping), moved);
+    alone.Add(without(analyzer_alone.WouldMove(z), creeping), moved);
+    act_only.Add(without(ObjectsAbove(z, act, is_static), creeping), moved);
+  }
+  nlohmann::ordered_json unit = {{"kind", file.generator->kind}, {"objects", n}, {"seed", file.generator->seed}};
+  const Score* scores[] = {&pilesafe, &robust, &accepted, &alone, &act_only, &topmost, &decided};
+  for (size_t m = 0; m < std::size(kMakers); ++m) unit[kMakers[m]] = scores[m]->Json();
+  unit["unstable_objects"] = unstable;
+  unit["fragile_objects"] = fragile_objects;
+  unit["refused"] = refused;
+  unit["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - pile_start).count();
+  return unit;
+}
+
+// The row of one kind and size: the sums of its piles' counts.
+nlohmann::ordered_json RowOf(const nlohmann::ordered_json& protocol, const std::string& kind, int n,
+                             const nlohmann::ordered_json& units) {
+  Score sums[std::size(kMakers)];
+  int piles = 0, unstable = 0, fragile = 0, refused = 0;
+  double seconds = 0.0;
+  for (const auto& unit : units) {
+    if (unit.at("kind") != kind || unit.at("objects") != n) continue;
+    ++piles;
+    for (size_t m = 0; m < std::size(kMakers); ++m) sums[m].Add(Score::FromJson(unit.at(kMakers[m])));
+    unstable += unit.at("unstable_objects").get<int>();
+    fragile += unit.at("fragile_objects").get<int>();
+    refused += unit.at("refused").get<int>();
+    seconds += unit.at("seconds").get<double>();
+  }
+  nlohmann::ordered_json row = {{"kind", kind}, {"objects", n}, {"piles", piles}};
+  for (const char* key : {"joint_hops", "friction_margin", "steep_normal_only", "bound_outside_pushes",
+                          "unpressed_rest", "level_steep_pushes", "wall_friction"}) {
+    row[key] = protocol.at(key);
+  }
+  for (size_t m = 0; m < std::size(kMakers); ++m) row[kMakers[m]] = sums[m].Json();
+  row["unstable_objects"] = unstable;
+  row["fragile_objects"] = fragile;
+  row["refused_piles"] = refused;
+  row["seconds"] = seconds;
+  return row;
+}
+
+void PrintRow(const nlohmann::ordered_json& row) {
+  const auto score = [&](const char* maker) { return Score::FromJson(row.at(maker)); };
+  const Score pilesafe = score("pilesafe"), robust = score("pilesafe_robust"), accepted = score("pilesafe_accepted"),
+              alone = score("alone"), act_only = score("act_only"), topmost = score("topmost"),
+              decided = score("decided");
+  fmt::print(
+      "{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
+      "{:>9.1f}% {:>5.0f}% {:>9.1f}% {:>7.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
+      row["kind"].get<std::string>(), row["objects"].get<int>(), row["piles"].get<int>(), pilesafe.removals,
+      pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(), 100 * robust.dangerous_rate(),
+      100 * accepted.dangerous_rate(), 100 * pilesafe.safe_found(), 100 * alone.dangerous_rate(),
+      100 * act_only.dangerous_rate(), 100 * act_only.safe_found(), 100 * topmost.dangerous_rate(),
+      100 * decided.dangerous_rate(), row["unstable_objects"].get<int>(), row["fragile_objects"].get<int>(),
+      row["refused_piles"].get<int>(), row["seconds"].get<double>());
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int RunEvalSupport(const EvalSupportOptions& options) {
   if (options.analysis_only) return RunAnalysisTable(options);
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  nlohmann::ordered_json report;
+  if (!options.merge.empty()) {
+    report = MergeShardReports(options.merge, "piles", "eval support");
+    report["shard"] = "0/1";
+  } else {
+    report = {{"protocol",
+               {{"kinds", options.kinds},
+                {"sizes", options.sizes},
+                {"piles", options.piles},
+                {"max_removals", options.max_removals},
+                {"seed", options.seed},
+                {"joint_hops", options.joint_hops},
+                {"friction_margin", options.friction_margin},
+                {"steep_normal_only", options.steep_normal_only},
+                {"bound_outside_pushes", options.bound_outside_pushes},
+                {"unpressed_rest", options.unpressed_rest},
+                {"level_steep_pushes", options.level_steep_pushes},
+                {"wall_friction", options.wall_friction}}},
+              {"shard", options.shard},
+              {"piles", nlohmann::ordered_json::array()}};
+  }
+  const nlohmann::ordered_json& protocol = report["protocol"];
   if (!options.json) {
     fmt::print(
         "{:<9} {:>4} {:>5} {:>8} | {:>9} {:>7} {:>10} {:>7} {:>9} {:>6} | {:>10} {:>10} {:>6} {:>10} {:>8} | {:>8} "
@@ -212,149 +414,29 @@ int RunEvalSupport(const EvalSupportOptions& options) {
         "kind", "N", "piles", "removals", "precision", "recall", "dangerous", "robust", "accepted", "found", "alone",
         "ACT-only", "found", "topmost", "decided", "unstable", "fragile", "refused", "seconds");
   }
-  for (const auto& kind : options.kinds) {
-    for (int n : options.sizes) {
-      const auto row_start = std::chrono::steady_clock::now();
-      Score pilesafe, robust, accepted, alone, act_only, topmost, decided;
-      int unstable = 0, fragile_objects = 0, piles = 0, refused = 0;
-      for (SceneFile& file : GeneratePiles(options, kind, n)) {
-        Scene& scene = file.scene;
-        const GeneratorInfo& generator = *file.generator;
-        ++piles;
-        // Physics with every pair at friction_max, the statics' assumption.
-        for (auto& o : scene.objects) o.friction.reset();
-        const Bodies bodies = BuildBodies(scene.objects, scene.name);
-        const std::vector<bool>& is_static = bodies.is_static();
-        const auto masses = ObjectMasses(scene.objects, bodies.polyhedra());
-        const SupportAnalyzer analyzer(bodies,
-                                       {.contact_tolerance = scene.contact_tolerance,
-                                        .friction_max = scene.friction_max,
-                                        .joint_hops = options.joint_hops,
-                                        .friction_margin = options.friction_margin,
-                                        .steep_normal_only = options.steep_normal_only,
-                                        .bound_outside_pushes = options.bound_outside_pushes,
-                                        .unpressed_rest = options.unpressed_rest,
-                                        .level_steep_pushes = options.level_steep_pushes,
-                                        .wall_friction = options.wall_friction},
-                                       masses);
-        // The thesis' statics: each object alone, its neighbours held with unbounded forces.
-        const SupportAnalyzer analyzer_alone(
-            bodies, SupportOptions::Thesis(scene.contact_tolerance, scene.friction_max), masses);
-        // pilesafe decide refuses a scene with an object that our statics cannot hold even
-        // with nothing removed (inconsistent input): it calls nothing safe there.
-        const auto inconsistency = analyzer.FindInconsistency();
-        if (inconsistency) {
-          ++refused;
-          if (options.trace) {
-            fmt::print(stderr, "refused: {} seed {}: {} {}\n", kind, generator.seed,
-                       scene.objects[inconsistency->object].id, inconsistency->reason);
-          }
+  const Shard shard = ParseShard(options.shard, "eval support --shard");
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  int unit = 0;  // the units: each pile of each kind and size, in this order
+  for (const auto& kind : protocol["kinds"].get<std::vector<std::string>>()) {
+    for (int n : protocol["sizes"].get<std::vector<int>>()) {
+      if (options.merge.empty()) {
+        std::vector<int> mine;
+        for (int p = 0; p < options.piles; ++p) {
+          if (shard.Has(unit++)) mine.push_back(p);
         }
-        const auto act = analyzer.Act();
-        std::vector<int> movable;
-        for (int i = 0; i < static_cast<int>(is_static.size()); ++i) {
-          if (!is_static[i]) movable.push_back(i);
-        }
-        std::vector<int> removals = movable;
-        if (static_cast<int>(removals.size()) > options.max_removals) {
-          std::mt19937_64 rng(generator.seed);
-          std::shuffle(removals.begin(), removals.end(), rng);
-          removals.resize(options.max_removals);
-        }
-        const int top = *std::max_element(movable.begin(), movable.end(), [&](int a, int b) {
-          return analyzer.polyhedra()[a].centroid().z() < analyzer.polyhedra()[b].centroid().z();
-        });
-        // What pilesafe decide would have the arm remove: its first-ranked object (none on a
-        // refused pile), the counterpart of the topmost baseline's one removal.
-        std::optional<int> choice;
-        if (!inconsistency) {
-          std::vector<std::string> ids;
-          for (const auto& o : scene.objects) ids.push_back(o.id);
-          choice = DecideCso(analyzer, ids).ranking.front().object;
-        }
-        std::vector<int> runs = {-1};
-        runs.insert(runs.end(), removals.begin(), removals.end());
-        for (const std::optional<int> extra : {std::optional<int>(top), choice}) {
-          if (extra && std::find(runs.begin(), runs.end(), *extra) == runs.end()) runs.push_back(*extra);
-        }
-        OracleOptions oracle;
-        oracle.physics.friction = scene.friction_max;
-        // The jittered baselines (below) run beside the removals, so that no core idles
-        // while the last of either finishes.
-        auto jittered = std::async(std::launch::async, [&] {
-          return FragileObjects(scene.objects, kFragileJitter, kFragileRuns, generator.seed, oracle);
-        });
-        const auto physics = RunRemovalOracle(scene.objects, runs, oracle);
-        // Objects that move with nothing removed say nothing about support: left out. Nor,
-        // in the robust count, do those that move from poses jittered by 0.1 mm: any jolt tips
-        // them, whatever is removed.
-        const std::set<int> creeping(physics.front().moved.begin(), physics.front().moved.end());
-        unstable += static_cast<int>(creeping.size());
-        std::set<int> fragile = creeping;
-        for (int i : jittered.get()) {
-          if (fragile.insert(i).second) ++fragile_objects;
-        }
-        const auto without = [](const auto& objects, const std::set<int>& left_out) {
-          std::set<int> kept;
-          for (int i : objects) {
-            if (!left_out.count(i)) kept.insert(i);
-          }
-          return kept;
-        };
-        for (size_t k = 1; k < physics.size(); ++k) {
-          const int z = physics[k].removed;
-          const std::set<int> moved = without(physics[k].moved, creeping);
-          const auto would_move = analyzer.WouldMove(z);
-          if (z == top) topmost.Add({}, moved);  // "the topmost object is safe"
-          if (z == choice) decided.Add(without(would_move, creeping), moved);
-          if (k > removals.size()) continue;  // runs beyond the sample only served those two
-          if (pilesafe.Add(without(would_move, creeping), moved) && options.trace) {
-            TraceDangerous(scene, generator, analyzer, z, moved, oracle);
-          }
-          robust.Add(without(would_move, fragile), without(physics[k].moved, fragile));
-          if (!inconsistency) accepted.Add(without(would_move, creeping), moved);
-          alone.Add(without(analyzer_alone.WouldMove(z), creeping), moved);
-          act_only.Add(without(ObjectsAbove(z, act, is_static), creeping), moved);
+        for (SceneFile& file : GeneratePiles(options, kind, n, mine)) {
+          report["piles"].push_back(ScorePile(options, n, file));
         }
       }
-      const double row_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - row_start).count();
-      rows.push_back({{"kind", kind},
-                      {"objects", n},
-                      {"piles", piles},
-                      {"joint_hops", options.joint_hops},
-                      {"friction_margin", options.friction_margin},
-                      {"steep_normal_only", options.steep_normal_only},
-                      {"bound_outside_pushes", options.bound_outside_pushes},
-                      {"unpressed_rest", options.unpressed_rest},
-                      {"level_steep_pushes", options.level_steep_pushes},
-                      {"wall_friction", options.wall_friction},
-                      {"pilesafe", pilesafe.Json()},
-                      {"pilesafe_robust", robust.Json()},
-                      {"pilesafe_accepted", accepted.Json()},
-                      {"alone", alone.Json()},
-                      {"act_only", act_only.Json()},
-                      {"topmost", topmost.Json()},
-                      {"decided", decided.Json()},
-                      {"unstable_objects", unstable},
-                      {"fragile_objects", fragile_objects},
-                      {"refused_piles", refused},
-                      {"seconds", row_seconds}});
-      if (!options.json) {
-        fmt::print(
-            "{:<9} {:>4} {:>5} {:>8} | {:>9.3f} {:>7.3f} {:>9.1f}% {:>6.1f}% {:>8.1f}% {:>5.0f}% | {:>9.1f}% "
-            "{:>9.1f}% {:>5.0f}% {:>9.1f}% {:>7.1f}% | {:>8} {:>8} {:>7} {:>7.0f}\n",
-            kind, n, piles, pilesafe.removals, pilesafe.precision(), pilesafe.recall(), 100 * pilesafe.dangerous_rate(),
-            100 * robust.dangerous_rate(), 100 * accepted.dangerous_rate(), 100 * pilesafe.safe_found(),
-            100 * alone.dangerous_rate(), 100 * act_only.dangerous_rate(), 100 * act_only.safe_found(),
-            100 * topmost.dangerous_rate(), 100 * decided.dangerous_rate(), unstable, fragile_objects, refused,
-            row_seconds);
-        std::fflush(stdout);
-      }
+      rows.push_back(RowOf(protocol, kind, n, report["piles"]));
+      if (!options.json) PrintRow(rows.back());
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.json) {
-    std::cout << nlohmann::ordered_json{{"rows", rows}, {"seconds", seconds}}.dump(2) << "\n";
+    report["rows"] = rows;
+    report["seconds"] = seconds;
+    std::cout << report.dump(2) << "\n";
   } else {
     fmt::print(
         "dangerous: removals called safe that physics shows moving something, of all removals tried.\n"
@@ -421,6 +503,14 @@ Command EvalSupportCommand() {
                   "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
         args.Flag("--trace", &o->trace,
                   "Describe every dangerous case on stderr: what moved, how far and when, and its contacts");
+        args.Add({.names = "--shard",
+                  .target = &o->shard,
+                  .help = "Run only the work units I, I+N, ... of I/N (one pile of one kind and size each); merge "
+                          "the --json reports with --merge"});
+        args.Add({.names = "--merge",
+                  .target = &o->merge,
+                  .help = "Merge these --json shard reports instead of running",
+                  .check = {.existing_file = true}});
         args.Flag("--json", &o->json, kJsonHelp);
       },
       [o] { return RunEvalSupport(*o); }};

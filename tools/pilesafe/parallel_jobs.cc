@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include <fmt/format.h>
@@ -25,6 +27,46 @@ Shard ParseShard(const std::string& text, std::string_view option) {
     throw InputError(fmt::format("{} \"{}\": expected I/N with 0 ≤ I < N", option, text));
   }
   return shard;
+}
+
+nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, const std::string& key,
+                                         std::string_view command) {
+  nlohmann::ordered_json merged;
+  std::set<int> indices;
+  int count = 0;
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    if (!in) throw InputError(fmt::format("{} --merge: cannot read {}", command, file));
+    nlohmann::ordered_json report;
+    try {
+      report = nlohmann::ordered_json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("{} --merge: {} is not JSON: {}", command, file, e.what()));
+    }
+    if (!report.is_object() || !report.contains("protocol") || !report.contains("shard") ||
+        !report["shard"].is_string() || !report.contains(key) || !report[key].is_array()) {
+      throw InputError(fmt::format("{} --merge: {} is not a shard report (it needs \"protocol\", \"shard\" and \"{}\")",
+                                   command, file, key));
+    }
+    const Shard shard = ParseShard(report["shard"].get<std::string>(), fmt::format("{} --merge: {}", command, file));
+    if (merged.is_null()) {
+      merged = {{"protocol", report["protocol"]}, {key, nlohmann::ordered_json::array()}};
+      count = shard.count;
+    } else if (report["protocol"] != merged["protocol"]) {
+      throw InputError(fmt::format("{} --merge: {} ran another protocol than {}: {} against {}", command, file,
+                                   files.front(), report["protocol"].dump(), merged["protocol"].dump()));
+    }
+    if (shard.count != count || !indices.insert(shard.index).second) {
+      throw InputError(fmt::format("{} --merge: {} is shard {}, which does not complete the shards of {}", command,
+                                   file, report["shard"].get<std::string>(), files.front()));
+    }
+    for (auto& unit : report[key]) merged[key].push_back(std::move(unit));
+  }
+  if (merged.is_null()) throw InputError(fmt::format("{} --merge: name the shard reports", command));
+  for (int i = 0; i < count; ++i) {
+    if (!indices.count(i)) throw InputError(fmt::format("{} --merge: shard {}/{} is missing", command, i, count));
+  }
+  return merged;
 }
 
 std::vector<std::string> RunParallel(int count, int jobs, const std::function<std::string(int)>& name,

@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace pilesafe::cli {
 
 /// A --shard I/N option: this run does the work units I, I + N, I + 2N, ... of a protocol whose
@@ -24,6 +26,14 @@ struct Shard {
 
 /// "I/N" with 0 ≤ I < N. @throws InputError naming `option` for anything else.
 Shard ParseShard(const std::string& text, std::string_view option);
+
+/// The shard reports `files` of one protocol, merged: a report whose `key` lists the units of
+/// every file in order, with the first file's "protocol". Each file is a JSON object with
+/// "protocol", "shard" ("I/N") and `key`.
+/// @throws InputError naming `command` and the file when a file cannot be read or parsed, lacks
+///   one of those, or ran another protocol; or when the shards are not each of 0/N … N−1/N once.
+nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, const std::string& key,
+                                         std::string_view command);
 
 /// Runs work(k) for k = 0 … count − 1 on `jobs` threads, with progress on stderr: one line
 /// that rewrites itself on a terminal, one line per item (`name(k)`) otherwise. An exception
