@@ -679,3 +679,54 @@ TEST(CliTest, EvalNoiseRunsEveryPolicyAndMergesItsShards) {
 }
 
 }  // namespace
+
+namespace {
+
+// Each shard's --json (or -o) report, merged with --merge, has the rows of one unsharded run.
+// The time columns are left out of the comparison; everything else must be equal.
+TEST(CliTest, EvalShardsMergeIntoWhatOneRunReports) {
+  const auto dir = std::filesystem::temp_directory_path() / ("eval_shards_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto untimed = [](nlohmann::json rows) {
+    for (auto& row : rows) {
+      for (const char* key : {"seconds", "mean_ms", "median_ms"}) row.erase(key);
+    }
+    return rows;
+  };
+  const std::string model = (kData / ".." / ".." / "deploy" / "models" / "support_random_forest.json").string();
+  struct Eval {
+    std::string command, output;  // output: "--json" to stdout, else "-o FILE"
+  };
+  for (const Eval& eval : {
+           Eval{"eval refine --sizes 4 6 --piles 3 --kind box --seed 3", "--json"},
+           Eval{"eval support --kinds box cylinder --sizes 4 --piles 3 --seed 5", "--json"},
+           Eval{"eval decide --models " + model + " --kinds box --piles 3 --objects 6 --detect 3 --seed 77", "--json"},
+           Eval{"eval detect --kinds box --piles 3 --objects 6 --sensors kinect --distances 1.5 --seed 9", "-o"},
+       }) {
+    const auto report = [&](const std::string& args, const std::string& name) {
+      const std::string path = (dir / name).string();
+      const RunResult run = Pilesafe(args + (eval.output == "-o" ? " -o " + path : " --json"));
+      EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
+      if (eval.output != "-o") std::ofstream(path) << run.out;
+      return path;
+    };
+    const auto all = nlohmann::json::parse(Slurp(report(eval.command, "all.json")));
+    const std::string part0 = report(eval.command + " --shard 0/2", "s0.json");
+    const std::string part1 = report(eval.command + " --shard 1/2", "s1.json");
+    const std::string verb = eval.command.substr(0, eval.command.find(' ', 5));
+    const auto merged = nlohmann::json::parse(Slurp(report(verb + " --merge " + part1 + " " + part0, "merged.json")));
+    ASSERT_FALSE(all["rows"].empty()) << eval.command;
+    EXPECT_EQ(untimed(merged["rows"]), untimed(all["rows"])) << eval.command;
+    const auto one = nlohmann::json::parse(Slurp(part0));
+    EXPECT_NE(untimed(one["rows"]), untimed(all["rows"])) << eval.command << ": a shard alone is not the whole";
+    // A shard missing, or one shard twice, is refused with the shard named.
+    RunResult run = Pilesafe(verb + " --merge " + part0);
+    EXPECT_EQ(run.exit_code, 2) << verb;
+    EXPECT_NE(run.err.find("shard 1/2 is missing"), std::string::npos) << run.err;
+    run = Pilesafe(verb + " --merge " + part0 + " " + part0);
+    EXPECT_EQ(run.exit_code, 2) << verb;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -163,8 +163,10 @@ struct EvalDecideOptions {
   int detected = 5;              ///< m
   std::uint64_t seed = 1000001;  ///< test piles' first seed, apart from the training seeds
   int jobs = 2;
-  bool oracle = true;  ///< also ask Bullet whether each chosen object moves anything
-  std::string plots;   ///< folder for gnuplot data and scripts; empty: none
+  bool oracle = true;              ///< also ask Bullet whether each chosen object moves anything
+  std::string plots;               ///< folder for gnuplot data and scripts; empty: none
+  std::string shard = "0/1";       ///< this run's units of the protocol (Shard)
+  std::vector<std::string> merge;  ///< shard reports to merge instead of running
   bool json = false;
 };
 /// Thesis §5.5.4: ICSO decision makers against random and highest-centroid on test piles.
@@ -240,6 +242,8 @@ struct EvalDetectOptions {
   double max_translation = 0.02;  ///< metres
   double max_rotation_deg = 5.0;
   int jobs = 2;
+  std::string shard = "0/1";       ///< this run's units of the protocol (Shard)
+  std::vector<std::string> merge;  ///< shard reports to merge instead of running
   std::string output;
 };
 

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -128,6 +127,34 @@ struct ScanScore {
 
 constexpr double kFoundDistance = 0.15;  // metres between centres
 
+// A scan's score as a unit of the report, with the cell it belongs to.
+nlohmann::ordered_json ToJson(const ScanScore& s, const std::string& sensor, const std::string& kind, double distance,
+                              std::uint64_t seed) {
+  return {{"sensor", sensor},
+          {"kind", kind},
+          {"distance_m", distance},
+          {"seed", seed},
+          {"visible", s.visible},
+          {"found", s.found},
+          {"successes", s.successes},
+          {"detections", s.detections},
+          {"true_detections", s.true_detections},
+          {"translation_m", s.translation},
+          {"rotation_rad", s.rotation},
+          {"time_ms", s.time_ms}};
+}
+
+ScanScore ScanScoreFromJson(const nlohmann::ordered_json& j) {
+  return {.visible = j.at("visible").get<int>(),
+          .found = j.at("found").get<int>(),
+          .successes = j.at("successes").get<int>(),
+          .detections = j.at("detections").get<int>(),
+          .true_detections = j.at("true_detections").get<int>(),
+          .translation = j.at("translation_m").get<std::vector<double>>(),
+          .rotation = j.at("rotation_rad").get<std::vector<double>>(),
+          .time_ms = j.at("time_ms").get<double>()};
+}
+
 ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult& result, const EvalDetectOptions& o) {
   ScanScore score;
   score.detections = static_cast<int>(result.objects.size());
@@ -172,52 +199,89 @@ ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult&
 }
 
 int RunEvalDetect(const EvalDetectOptions& o) {
-  DetectorSettings settings;
-  settings.catalogue = ReadCatalogue(o.catalogue_path);
-  std::vector<RangeSensor> sensors;
-  for (const auto& name : o.sensors) sensors.push_back(SensorByName(name));
-
-  struct PileJob {
-    std::string kind;
-    std::uint64_t seed;
-  };
-  std::vector<PileJob> jobs;
-  for (const auto& kind : o.kinds) {
-    for (int k = 0; k < o.piles; ++k) jobs.push_back({kind, o.seed + static_cast<std::uint64_t>(k)});
+  nlohmann::ordered_json report;
+  if (!o.merge.empty()) {
+    report = MergeShardReports(o.merge, "scans", "eval detect", {"errors"});
+    report["shard"] = "0/1";
+  } else {
+    report = {{"protocol",
+               {{"kinds", o.kinds},
+                {"piles_per_kind", o.piles},
+                {"objects", o.objects},
+                {"seed", o.seed},
+                {"sensors", o.sensors},
+                {"distances_m", o.distances},
+                {"catalogue", o.catalogue_path},
+                {"sensor_height_m", Container::kHeight / 2.0},
+                {"sensor_pitch_down_deg", 15.0},
+                {"max_translation_m", o.max_translation},
+                {"max_rotation_deg", o.max_rotation_deg},
+                {"found_within_m", kFoundDistance},
+                {"visible_fraction_min", 0.5}}},
+              {"shard", o.shard},
+              {"scans", nlohmann::ordered_json::array()},
+              {"errors", nlohmann::ordered_json::array()}};
+    DetectorSettings settings;
+    settings.catalogue = ReadCatalogue(o.catalogue_path);
+    std::vector<RangeSensor> sensors;
+    for (const auto& name : o.sensors) sensors.push_back(SensorByName(name));
+    struct PileJob {
+      std::string kind;
+      std::uint64_t seed;
+    };
+    const Shard shard = ParseShard(o.shard, "eval detect --shard");
+    std::vector<PileJob> jobs;
+    int unit = 0;  // the units: each pile of each kind, in this order
+    for (const auto& kind : o.kinds) {
+      for (int k = 0; k < o.piles; ++k) {
+        if (shard.Has(unit++)) jobs.push_back({kind, o.seed + static_cast<std::uint64_t>(k)});
+      }
+    }
+    std::vector<nlohmann::ordered_json> scans(jobs.size(), nlohmann::ordered_json::array());
+    const auto errors = RunParallel(
+        static_cast<int>(jobs.size()), o.jobs,
+        [&](int k) {
+          return fmt::format("{} pile seed {}", jobs[static_cast<size_t>(k)].kind, jobs[static_cast<size_t>(k)].seed);
+        },
+        [&](int k) {
+          const PileJob& job = jobs[static_cast<size_t>(k)];
+          PileOptions pile_options;
+          pile_options.kind = job.kind;
+          pile_options.objects = o.objects;
+          pile_options.seed = job.seed;
+          const Scene pile = GeneratePile(pile_options).scene;
+          for (const auto& sensor : sensors) {
+            DetectorSettings for_sensor = settings;
+            UseSensorNoise(sensor, for_sensor);
+            for (const double distance : o.distances) {
+              const Pose X_WS = EvalSensorPose(distance);
+              const RangeScan scan =
+                  SimulateScan(pile, sensor, X_WS, job.seed * 1000 + static_cast<std::uint64_t>(distance * 10));
+              const auto start = std::chrono::steady_clock::now();
+              const DetectionResult result =
+                  DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, for_sensor);
+              ScanScore score = Score(pile, scan, result, o);
+              score.time_ms =
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+              scans[static_cast<size_t>(k)].push_back(ToJson(score, sensor.name, job.kind, distance, job.seed));
+            }
+          }
+        });
+    for (auto& pile : scans) {
+      for (auto& scan : pile) report["scans"].push_back(std::move(scan));
+    }
+    report["errors"] = errors;
+  }
+  for (const auto& e : report["errors"]) {
+    std::fprintf(stderr, "pilesafe eval detect: %s\n", e.get<std::string>().c_str());
   }
   // Cells: sensor × kind × distance.
   std::map<std::tuple<std::string, std::string, double>, std::vector<ScanScore>> cells;
-  std::mutex mutex;
-  const auto errors = RunParallel(
-      static_cast<int>(jobs.size()), o.jobs,
-      [&](int k) {
-        return fmt::format("{} pile seed {}", jobs[static_cast<size_t>(k)].kind, jobs[static_cast<size_t>(k)].seed);
-      },
-      [&](int k) {
-        const PileJob& job = jobs[static_cast<size_t>(k)];
-        PileOptions pile_options;
-        pile_options.kind = job.kind;
-        pile_options.objects = o.objects;
-        pile_options.seed = job.seed;
-        const Scene pile = GeneratePile(pile_options).scene;
-        for (const auto& sensor : sensors) {
-          DetectorSettings for_sensor = settings;
-          UseSensorNoise(sensor, for_sensor);
-          for (const double distance : o.distances) {
-            const Pose X_WS = EvalSensorPose(distance);
-            const RangeScan scan =
-                SimulateScan(pile, sensor, X_WS, job.seed * 1000 + static_cast<std::uint64_t>(distance * 10));
-            const auto start = std::chrono::steady_clock::now();
-            const DetectionResult result =
-                DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, for_sensor);
-            ScanScore score = Score(pile, scan, result, o);
-            score.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-            const std::lock_guard lock(mutex);
-            cells[{sensor.name, job.kind, distance}].push_back(std::move(score));
-          }
-        }
-      });
-  for (const auto& e : errors) std::fprintf(stderr, "pilesafe eval detect: %s\n", e.c_str());
+  for (const auto& unit : report["scans"]) {
+    cells[{unit.at("sensor").get<std::string>(), unit.at("kind").get<std::string>(),
+           unit.at("distance_m").get<double>()}]
+        .push_back(ScanScoreFromJson(unit));
+  }
 
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   fmt::print("{:<12} {:<9} {:>5} {:>7} {:>8} {:>7} {:>9} {:>8} {:>8} {:>8}\n", "sensor", "kind", "dist", "visible",
@@ -259,25 +323,9 @@ int RunEvalDetect(const EvalDetectOptions& o) {
                row["median_rotation_deg"].get<double>(), row["median_ms"].get<double>());
     rows.push_back(std::move(row));
   }
-  if (!o.output.empty()) {
-    nlohmann::ordered_json report = {{"protocol",
-                                      {{"kinds", o.kinds},
-                                       {"piles_per_kind", o.piles},
-                                       {"objects", o.objects},
-                                       {"seed", o.seed},
-                                       {"sensors", o.sensors},
-                                       {"distances_m", o.distances},
-                                       {"sensor_height_m", Container::kHeight / 2.0},
-                                       {"sensor_pitch_down_deg", 15.0},
-                                       {"max_translation_m", o.max_translation},
-                                       {"max_rotation_deg", o.max_rotation_deg},
-                                       {"found_within_m", kFoundDistance},
-                                       {"visible_fraction_min", 0.5}}},
-                                     {"rows", rows},
-                                     {"errors", errors}};
-    std::ofstream(o.output) << report.dump(2) << "\n";
-  }
-  return errors.empty() ? 0 : 1;
+  report["rows"] = rows;
+  if (!o.output.empty()) std::ofstream(o.output) << report.dump(2) << "\n";
+  return report["errors"].empty() ? 0 : 1;
 }
 
 }  // namespace
@@ -345,6 +393,14 @@ Command EvalDetectCommand() {
                   .help = "Success: rotation within this many degrees (under the shape's symmetries)",
                   .check = {.positive = true}});
         args.Add({.names = "--jobs", .target = &o->jobs, .help = "Piles in parallel", .check = {.min = 1, .max = 64}});
+        args.Add({.names = "--shard",
+                  .target = &o->shard,
+                  .help = "Run only the work units I, I+N, ... of I/N (one pile of one kind each); merge the "
+                          "reports with --merge"});
+        args.Add({.names = "--merge",
+                  .target = &o->merge,
+                  .help = "Merge these shard reports (-o) instead of running",
+                  .check = {.existing_file = true}});
         args.Add({.names = "-o,--output", .target = &o->output, .help = "JSON report to write"});
       },
       [o] { return RunEvalDetect(*o); }};

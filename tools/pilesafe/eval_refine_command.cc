@@ -57,8 +57,10 @@ PileRun PileRunFromJson(const nlohmann::ordered_json& j) {
   return r;
 }
 
-// One row per size and algorithm (DLS before A*), sizes ascending.
-nlohmann::ordered_json RowsOf(const std::vector<PileRun>& runs) {
+// One row per size and algorithm (DLS before A*), sizes ascending. The piles are taken in the order
+// of their seeds, so that the means do not depend on the order in which shards are merged.
+nlohmann::ordered_json RowsOf(std::vector<PileRun> runs) {
+  std::stable_sort(runs.begin(), runs.end(), [](const PileRun& a, const PileRun& b) { return a.seed < b.seed; });
   std::set<int> sizes;
   for (const auto& r : runs) sizes.insert(r.objects);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/common/input_error.h"
 
@@ -30,7 +31,9 @@ Shard ParseShard(const std::string& text, std::string_view option) {
 }
 
 nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, const std::string& key,
-                                         std::string_view command) {
+                                         std::string_view command, const std::vector<std::string>& also) {
+  std::vector<std::string> keys = {key};
+  keys.insert(keys.end(), also.begin(), also.end());
   nlohmann::ordered_json merged;
   std::set<int> indices;
   int count = 0;
@@ -43,14 +46,19 @@ nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, 
     } catch (const nlohmann::json::exception& e) {
       throw InputError(fmt::format("{} --merge: {} is not JSON: {}", command, file, e.what()));
     }
-    if (!report.is_object() || !report.contains("protocol") || !report.contains("shard") ||
-        !report["shard"].is_string() || !report.contains(key) || !report[key].is_array()) {
-      throw InputError(fmt::format("{} --merge: {} is not a shard report (it needs \"protocol\", \"shard\" and \"{}\")",
-                                   command, file, key));
+    const bool lists = std::all_of(keys.begin(), keys.end(), [&](const std::string& k) {
+      return report.is_object() && report.contains(k) && report[k].is_array();
+    });
+    if (!lists || !report.contains("protocol") || !report.contains("shard") || !report["shard"].is_string()) {
+      throw InputError(
+          fmt::format("{} --merge: {} is not a shard report (it needs \"protocol\", \"shard\" and "
+                      "the lists \"{}\")",
+                      command, file, fmt::join(keys, "\", \"")));
     }
     const Shard shard = ParseShard(report["shard"].get<std::string>(), fmt::format("{} --merge: {}", command, file));
     if (merged.is_null()) {
-      merged = {{"protocol", report["protocol"]}, {key, nlohmann::ordered_json::array()}};
+      merged = {{"protocol", report["protocol"]}};
+      for (const auto& k : keys) merged[k] = nlohmann::ordered_json::array();
       count = shard.count;
     } else if (report["protocol"] != merged["protocol"]) {
       throw InputError(fmt::format("{} --merge: {} ran another protocol than {}: {} against {}", command, file,
@@ -60,7 +68,9 @@ nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, 
       throw InputError(fmt::format("{} --merge: {} is shard {}, which does not complete the shards of {}", command,
                                    file, report["shard"].get<std::string>(), files.front()));
     }
-    for (auto& unit : report[key]) merged[key].push_back(std::move(unit));
+    for (const auto& k : keys) {
+      for (auto& unit : report[k]) merged[k].push_back(std::move(unit));
+    }
   }
   if (merged.is_null()) throw InputError(fmt::format("{} --merge: name the shard reports", command));
   for (int i = 0; i < count; ++i) {

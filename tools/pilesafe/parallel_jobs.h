@@ -28,12 +28,12 @@ struct Shard {
 Shard ParseShard(const std::string& text, std::string_view option);
 
 /// The shard reports `files` of one protocol, merged: a report whose `key` lists the units of
-/// every file in order, with the first file's "protocol". Each file is a JSON object with
-/// "protocol", "shard" ("I/N") and `key`.
+/// every file in order (and so does each of `also`), with the first file's "protocol". Each file
+/// is a JSON object with "protocol", "shard" ("I/N") and the arrays `key` and `also`.
 /// @throws InputError naming `command` and the file when a file cannot be read or parsed, lacks
 ///   one of those, or ran another protocol; or when the shards are not each of 0/N … N−1/N once.
 nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, const std::string& key,
-                                         std::string_view command);
+                                         std::string_view command, const std::vector<std::string>& also = {});
 
 /// Runs work(k) for k = 0 … count − 1 on `jobs` threads, with progress on stderr: one line
 /// that rewrites itself on a terminal, one line per item (`name(k)`) otherwise. An exception
