@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/common/input_error.h"
 #include "core/common/parallel_for.h"
 #include "core/decide/cso_decision.h"
 #include "core/geometry/shape.h"
@@ -383,7 +384,12 @@ void PrintRow(const nlohmann::ordered_json& row) {
 }  // namespace
 
 int RunEvalSupport(const EvalSupportOptions& options) {
-  if (options.analysis_only) return RunAnalysisTable(options);
+  if (options.analysis_only) {
+    if (options.shard != "0/1" || !options.merge.empty()) {
+      throw InputError("eval support: --analysis-only takes no --shard or --merge (it has no physics to share out)");
+    }
+    return RunAnalysisTable(options);
+  }
   const auto start = std::chrono::steady_clock::now();
   nlohmann::ordered_json report;
   if (!options.merge.empty()) {
