@@ -53,7 +53,7 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
   loop.print = false;
   const CsoSettings cso{.samples_min = samples_min};
   const Decider decide = [&](const Scene& detection, std::uint64_t scan) -> std::optional<ScanDecision> {
-    if (policy != "pilesafe" && policy != "safe-topmost") return std::nullopt;  // the baselines choose alone
+    if (policy != "pilesafe") return std::nullopt;  // the baselines choose without pilesafe
     return DecideDirectly(detection, scan, {}, {}, cso);
   };
   if (policy == "pilesafe") {
@@ -332,7 +332,7 @@ Command EvalNoiseCommand() {
         args.Add({.names = "--policies",
                   .target = &o->policies,
                   .help = "Policies to run",
-                  .check = {.choices = {"pilesafe", "topmost", "random", "safe-topmost"}}});
+                  .check = {.choices = {"pilesafe", "topmost", "random"}}});
         args.Add({.names = "--samples-min",
                   .target = &o->samples_min,
                   .help = "Pose samples per scan (CsoSettings)",

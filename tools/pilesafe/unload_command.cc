@@ -94,9 +94,8 @@ void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* o) {
             .required = true});
   args.Add({.names = "--policy",
             .target = &o->loop.policy,
-            .help = "pilesafe (best ranked), topmost (highest detected centroid), random, or safe-topmost (the "
-                    "highest of the candidates pilesafe calls safe, else pilesafe's best; an experiment)",
-            .check = {.choices = {"pilesafe", "topmost", "random", "safe-topmost"}}});
+            .help = "pilesafe (best ranked), topmost (the highest centroid the detection shows) or random",
+            .check = {.choices = {"pilesafe", "topmost", "random"}}});
   args.Add({.names = "--detections",
             .target = &o->detections,
             .help = "Where each scan's objects come from: truth (the pile's true poses), noisy (true poses with "

@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
-#include <limits>
 #include <random>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "core/io/scene_io.h"
-#include "core/pipeline/pipeline.h"
 
 namespace pilesafe::cli {
 
@@ -31,7 +29,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     }
     // The baselines do not need pilesafe's ranking to choose; they take what pilesafe said
     // (for the expected cost) whatever its status.
-    const bool needs_ranking = options.policy == "pilesafe" || options.policy == "safe-topmost";
+    const bool needs_ranking = options.policy == "pilesafe";
     std::optional<ScanDecision> decision;
     int detected = 0;
     SceneFile detection;
@@ -73,18 +71,6 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     std::string choice;
     if (options.policy == "pilesafe") {
       choice = decision->ranking.front().id;
-    } else if (options.policy == "safe-topmost") {
-      // The highest detected object of those pilesafe calls safe; pilesafe's first when none is.
-      choice = decision->ranking.front().id;
-      double best_z = -std::numeric_limits<double>::infinity();
-      for (const auto& candidate : decision->ranking) {
-        const std::optional<int> index = detection.scene.FindObject(candidate.id);
-        if (candidate.p_safe < DecisionSettings::kDefaultPSafeMin || !index) continue;
-        const double z = detection.scene.objects[*index].pose.p_WB.z();
-        if (z <= best_z) continue;
-        best_z = z;
-        choice = candidate.id;
-      }
     } else if (options.policy == "topmost") {
       // Of what the detection says, as a cell would know it.
       const auto topmost = TopmostObject(detection.scene);
