@@ -49,6 +49,11 @@ class ProcessTest : public ::testing::Test {
 };
 
 TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
+#if defined(__SANITIZE_THREAD__)
+  constexpr auto kStop = 3s;  // ThreadSanitizer slows every stop: 1.7–1.9 s measured
+#else
+  constexpr auto kStop = 1s;
+#endif
   const fs::path config = LoopbackConfigFile(21);
   for (const char* service :
        {"pilesafed", "pilesafe-refiner", "pilesafe-support", "pilesafe-decision", "pilesafe-detector"}) {
@@ -68,7 +73,7 @@ TEST_F(ProcessTest, EveryServiceStopsWithinASecondOfSigintOrSigterm) {
       const auto took = std::chrono::steady_clock::now() - start;
       ASSERT_TRUE(code) << "did not stop";
       EXPECT_EQ(*code, services::kExitOk) << child.log();
-      EXPECT_LT(took, 1s);
+      EXPECT_LT(took, kStop);
       EXPECT_NE(child.log().find("stopped"), std::string::npos);
     }
   }

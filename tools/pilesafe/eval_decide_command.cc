@@ -217,7 +217,7 @@ int RunEvalDecide(const EvalDecideOptions& options) {
         if (shard.Has(unit++)) seeds.push_back(options.seed + static_cast<std::uint64_t>(k));
       }
       std::vector<PileOutcome> outcomes(seeds.size());
-      const auto failures = RunParallel(
+      RunParallel(  // a failed pile is reported on stderr and kept as failed
           static_cast<int>(seeds.size()), options.jobs,
           [&](int k) { return fmt::format("{} test pile seed {}", kind, seeds[k]); },
           [&](int k) { outcomes[k] = RunPile(options, classifiers, predict_mutex, kind, seeds[k]); });
@@ -248,7 +248,6 @@ int RunEvalDecide(const EvalDecideOptions& options) {
     std::vector<MakerScore> scores(count);
     int min_cost_zero = 0, piles = 0;
     for (const auto& out : outcomes) {
-      if (!out.ok) continue;
       ++piles;
       const int best = *std::min_element(out.cost.begin(), out.cost.end());
       min_cost_zero += best == 0 ? 1 : 0;
