@@ -216,15 +216,8 @@ Command RecordCommand() {
       "record", "Record DDS topics as received (raw serialized samples) into a capture file; Ctrl-C stops.",
       [o](Arguments& args) {
         args.Add({.names = "topics", .target = &o->topics, .help = "Topics to record (default: every pilesafe topic)"});
-        args.Add({.names = "--config",
-                  .target = &o->config_path,
-                  .help = "Service config naming the DDS domain and profile",
-                  .required = true,
-                  .check = {.existing_file = true}});
-        args.Add({.names = "--seconds",
-                  .target = &o->seconds,
-                  .help = "Stop after this many seconds (0: at Ctrl-C)",
-                  .check = {.min = 0.0}});
+        DeclareServiceConfigOption(args, &o->config_path);
+        DeclareSecondsOption(args, &o->seconds);
         args.Add({.names = "-o,--output", .target = &o->output, .help = "Capture file to write", .required = true});
         args.Add({.names = "--format",
                   .target = &o->format,
@@ -244,11 +237,7 @@ Command ReplayCommand() {
                       .help = "Capture file (pilesafe record)",
                       .required = true,
                       .check = {.existing_file = true}});
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
+            DeclareServiceConfigOption(args, &o->config_path);
             args.Add({.names = "--rate",
                       .target = &o->replay.rate,
                       .help = "Speed factor (2: twice as fast; 0: as fast as possible)",

@@ -153,11 +153,7 @@ Command CellCommand() {
   return {"cell", "The simulated cell over DDS: publishes detections, takes pilesafed's candidates, removes in Bullet.",
           [o](Arguments& args) {
             DeclareUnloadOptions(args, &o->unload);
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
+            DeclareServiceConfigOption(args, &o->config_path);
             args.Flag("!--no-cloud", &o->publish_cloud, "Do not publish a simulated Kinect cloud with each scan");
             args.Add({.names = "--timeout-s",
                       .target = &o->timeout_s,

@@ -96,6 +96,14 @@ struct RefineCommandOptions {
 int RunRefine(const RefineCommandOptions& options);
 /// The refinement search's --actions and --heuristic-weight (refine, eval refine).
 void DeclareSearchOptions(Arguments& args, std::string* actions, double* heuristic_weight);
+/// --config, a required service config naming the DDS domain and profile (the DDS commands).
+void DeclareServiceConfigOption(Arguments& args, std::string* config_path);
+/// --seconds, how long to run (0: until Ctrl-C).
+void DeclareSecondsOption(Arguments& args, double* seconds);
+/// --shard I/N and --merge of an evaluation whose work unit is `unit`, and whose shard reports
+/// are written by `written_by` (--json or -o).
+void DeclareShardOptions(Arguments& args, std::string* shard, std::vector<std::string>* merge, const std::string& unit,
+                         const std::string& written_by);
 
 struct GenerateOptions {
   std::string kind = "mix";

@@ -393,14 +393,7 @@ Command EvalDetectCommand() {
                   .help = "Success: rotation within this many degrees (under the shape's symmetries)",
                   .check = {.positive = true}});
         args.Add({.names = "--jobs", .target = &o->jobs, .help = "Piles in parallel", .check = {.min = 1, .max = 64}});
-        args.Add({.names = "--shard",
-                  .target = &o->shard,
-                  .help = "Run only the work units I, I+N, ... of I/N (one pile of one kind each); merge the "
-                          "reports with --merge"});
-        args.Add({.names = "--merge",
-                  .target = &o->merge,
-                  .help = "Merge these shard reports (-o) instead of running",
-                  .check = {.existing_file = true}});
+        DeclareShardOptions(args, &o->shard, &o->merge, "one pile of one kind each", "-o");
         args.Add({.names = "-o,--output", .target = &o->output, .help = "JSON report to write"});
       },
       [o] { return RunEvalDetect(*o); }};

@@ -344,14 +344,7 @@ Command EvalDecideCommand() {
         args.Flag("!--no-oracle", &o->oracle, "Skip the Bullet check of each choice");
         args.Add(
             {.names = "--plots", .target = &o->plots, .help = "Folder for gnuplot data and script (Figs. 5.17-5.19)"});
-        args.Add({.names = "--shard",
-                  .target = &o->shard,
-                  .help = "Run only the work units I, I+N, ... of I/N (one test pile of one kind each); merge the "
-                          "--json reports with --merge"});
-        args.Add({.names = "--merge",
-                  .target = &o->merge,
-                  .help = "Merge these --json shard reports instead of running",
-                  .check = {.existing_file = true}});
+        DeclareShardOptions(args, &o->shard, &o->merge, "one test pile of one kind each", "--json");
         args.Flag("--json", &o->json, kJsonHelp);
       },
       [o] { return RunEvalDecide(*o); }};

@@ -291,14 +291,7 @@ Command EvalRefineCommand() {
                       .target = &o->plots,
                       .help = "Folder for gnuplot data and script: PER and time against N and initial overlaps "
                               "(Figs. 4.6-4.7)"});
-            args.Add({.names = "--shard",
-                      .target = &o->shard,
-                      .help = "Run only the work units I, I+N, ... of I/N (one pile of one size each); merge the "
-                              "--json reports with --merge"});
-            args.Add({.names = "--merge",
-                      .target = &o->merge,
-                      .help = "Merge these --json shard reports instead of running",
-                      .check = {.existing_file = true}});
+            DeclareShardOptions(args, &o->shard, &o->merge, "one pile of one size each", "--json");
             args.Flag("--json", &o->json, kJsonHelp);
           },
           [o] { return RunEvalRefine(*o); }};

@@ -509,14 +509,7 @@ Command EvalSupportCommand() {
                   "Thesis Table 5.4 instead: contacts by type, ACT, SUPP, GET and SET times; no physics");
         args.Flag("--trace", &o->trace,
                   "Describe every dangerous case on stderr: what moved, how far and when, and its contacts");
-        args.Add({.names = "--shard",
-                  .target = &o->shard,
-                  .help = "Run only the work units I, I+N, ... of I/N (one pile of one kind and size each); merge "
-                          "the --json reports with --merge"});
-        args.Add({.names = "--merge",
-                  .target = &o->merge,
-                  .help = "Merge these --json shard reports instead of running",
-                  .check = {.existing_file = true}});
+        DeclareShardOptions(args, &o->shard, &o->merge, "one pile of one kind and size each", "--json");
         args.Flag("--json", &o->json, kJsonHelp);
       },
       [o] { return RunEvalSupport(*o); }};

@@ -415,23 +415,31 @@ int RunWeb(const WebOptions& options) {
 
 }  // namespace
 
+void DeclareServiceConfigOption(Arguments& args, std::string* config_path) {
+  args.Add({.names = "--config",
+            .target = config_path,
+            .help = "Service config naming the DDS domain and profile",
+            .required = true,
+            .check = {.existing_file = true}});
+}
+
+void DeclareSecondsOption(Arguments& args, double* seconds) {
+  args.Add({.names = "--seconds",
+            .target = seconds,
+            .help = "Stop after this many seconds (0: at Ctrl-C)",
+            .check = {.min = 0.0}});
+}
+
 Command WebCommand() {
   auto o = std::make_shared<WebOptions>();
   return {"web",
           "Serve a live web page of the cell: the pile in 3D as the decision's markers draw it, the ranking, the "
           "unexplained objects and every service's health (GET / and /state.json); Ctrl-C stops.",
           [o](Arguments& args) {
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
+            DeclareServiceConfigOption(args, &o->config_path);
             args.Add({.names = "--bind", .target = &o->bind, .help = "IPv4 address to listen on (0.0.0.0: every one)"});
             args.Add({.names = "--port", .target = &o->port, .help = "TCP port", .check = {.min = 1, .max = 65535}});
-            args.Add({.names = "--seconds",
-                      .target = &o->seconds,
-                      .help = "Stop after this many seconds (0: at Ctrl-C)",
-                      .check = {.min = 0.0}});
+            DeclareSecondsOption(args, &o->seconds);
           },
           [o] { return RunWeb(*o); }};
 }
@@ -442,15 +450,8 @@ Command HealthCommand() {
           "A live table of every service and driver on rt/pilesafe/health: state, last scan, processing time, "
           "counters, version, detail; redrawn in place on a terminal; Ctrl-C stops.",
           [o](Arguments& args) {
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
-            args.Add({.names = "--seconds",
-                      .target = &o->seconds,
-                      .help = "Stop after this many seconds (0: at Ctrl-C)",
-                      .check = {.min = 0.0}});
+            DeclareServiceConfigOption(args, &o->config_path);
+            DeclareSecondsOption(args, &o->seconds);
             args.Add({.names = "--silent-s",
                       .target = &o->silent_s,
                       .help = "A service not heard for this long is shown SILENT",
@@ -468,15 +469,8 @@ Command WatchCommand() {
           "Print every ranking on rt/pilesafe/decision/candidates as it arrives (status, best candidate, age of its "
           "scan), and when the decision service's liveliness is lost or back; Ctrl-C stops.",
           [o](Arguments& args) {
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
-            args.Add({.names = "--seconds",
-                      .target = &o->seconds,
-                      .help = "Stop after this many seconds (0: at Ctrl-C)",
-                      .check = {.min = 0.0}});
+            DeclareServiceConfigOption(args, &o->config_path);
+            DeclareSecondsOption(args, &o->seconds);
             args.Flag("--json", &o->json, "One JSON object per line on stdout (time_s: this host's clock, Unix s)");
           },
           [o] { return RunWatch(*o); }};
@@ -493,19 +487,12 @@ Command PublishCommand() {
                       .help = "Scene file (docs/design.md, \"Scene files\")",
                       .required = true,
                       .check = {.existing_file = true}});
-            args.Add({.names = "--config",
-                      .target = &o->config_path,
-                      .help = "Service config naming the DDS domain and profile",
-                      .required = true,
-                      .check = {.existing_file = true}});
+            DeclareServiceConfigOption(args, &o->config_path);
             args.Add({.names = "--rate",
                       .target = &o->rate_hz,
                       .help = "Detections per second",
                       .check = {.min = 0.01, .max = 100.0}});
-            args.Add({.names = "--seconds",
-                      .target = &o->seconds,
-                      .help = "Stop after this many seconds (0: at Ctrl-C)",
-                      .check = {.min = 0.0}});
+            DeclareSecondsOption(args, &o->seconds);
           },
           [o] { return RunPublish(*o); }};
 }

@@ -79,6 +79,18 @@ nlohmann::ordered_json MergeShardReports(const std::vector<std::string>& files, 
   return merged;
 }
 
+void DeclareShardOptions(Arguments& args, std::string* shard, std::vector<std::string>* merge, const std::string& unit,
+                         const std::string& written_by) {
+  args.Add(
+      {.names = "--shard",
+       .target = shard,
+       .help = fmt::format("Run only the work units I, I+N, ... of I/N ({}); merge their reports with --merge", unit)});
+  args.Add({.names = "--merge",
+            .target = merge,
+            .help = fmt::format("Merge these shard reports ({}) instead of running", written_by),
+            .check = {.existing_file = true}});
+}
+
 std::vector<std::string> RunParallel(int count, int jobs, const std::function<std::string(int)>& name,
                                      const std::function<void(int)>& work) {
   std::atomic<int> next{0};
