@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace pilesafe {
 namespace {
@@ -11,39 +12,109 @@ struct Best {
   double overlap = std::numeric_limits<double>::infinity();
   Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // unit, from a towards b
   SatAxisKind kind = SatAxisKind::kFaceOfA;
+  size_t index = std::numeric_limits<size_t>::max();  // of the axis in the order visited
 };
 
-// Visits every fundamental axis, keeping the least overlap. Stops, returning false, at the
-// first axis whose overlap is ≤ stop_at (use −∞ to visit them all).
-bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop_at, Best* best) {
-  const auto test = [&](const Eigen::Vector3d& axis_W, SatAxisKind kind) {
-    const Interval ia = a.Project(axis_W);
-    const Interval ib = b.Project(axis_W);
-    const double slide_down = ia.max - ib.min;  // move a by −slide_down · axis: a below b
-    const double slide_up = ib.max - ia.min;    // move a by +slide_up · axis: a above b
-    const double overlap = std::min(slide_down, slide_up);
-    if (overlap < best->overlap) {
-      best->overlap = overlap;
-      best->n_W = slide_down < slide_up ? axis_W : Eigen::Vector3d(-axis_W);
-      best->kind = kind;
-    }
-    return overlap > stop_at;
-  };
-  for (const auto& n_W : a.unique_face_normals()) {
-    if (!test(n_W, SatAxisKind::kFaceOfA)) return false;
-  }
-  for (const auto& n_W : b.unique_face_normals()) {
-    if (!test(n_W, SatAxisKind::kFaceOfB)) return false;
-  }
+double Overlap(const Interval& ia, const Interval& ib) { return std::min(ia.max - ib.min, ib.max - ia.min); }
+
+// Calls visit(axis) on each unit axis from a pair of edge families that may be a normal of the
+// Minkowski difference (the only edge-edge axes that can give the minimum), in order, until
+// visit returns false; returns false then.
+template <typename Visit>
+bool ForEachEdgeAxis(const ConvexPolyhedron& a, const ConvexPolyhedron& b, Visit visit) {
   for (const auto& family_a : a.edge_families()) {
     for (const auto& family_b : b.edge_families()) {
+      if (!family_a.MayPairWith(family_b.u_W) || !family_b.MayPairWith(family_a.u_W)) continue;
       const Eigen::Vector3d axis_W = family_a.u_W.cross(family_b.u_W);
       const double length = axis_W.norm();
       if (length < ConvexPolyhedron::kParallelTolerance) continue;
-      // Only normals of faces of the Minkowski difference can give the minimum.
-      if (!family_a.MayBeMinkowskiNormal(axis_W) || !family_b.MayBeMinkowskiNormal(axis_W)) continue;
-      if (!test(axis_W / length, SatAxisKind::kEdgeEdge)) return false;
+      if (!visit(Eigen::Vector3d(axis_W / length))) return false;
     }
+  }
+  return true;
+}
+
+// Projects a fundamental axis exactly: keeps it in `best` when its overlap is less (or equal
+// and `index` earlier); false when it separates (overlap ≤ stop_at).
+bool TestAxis(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Eigen::Vector3d& axis_W, SatAxisKind kind,
+              size_t index, double stop_at, Best* best) {
+  const Interval ia = a.Project(axis_W);
+  const Interval ib = b.Project(axis_W);
+  const double slide_down = ia.max - ib.min;  // move a by −slide_down · axis: a below b
+  const double slide_up = ib.max - ia.min;    // move a by +slide_up · axis: a above b
+  const double overlap = std::min(slide_down, slide_up);
+  if (overlap < best->overlap || (overlap == best->overlap && index < best->index)) {
+    best->overlap = overlap;
+    best->n_W = slide_down < slide_up ? axis_W : Eigen::Vector3d(-axis_W);
+    best->kind = kind;
+    best->index = index;
+  }
+  return overlap > stop_at;
+}
+
+// VisitAxes for shapes whose bounds would cost what exact projections do: every axis
+// projected, in order.
+bool VisitEveryAxis(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop_at, Best* best) {
+  size_t index = 0;
+  for (const auto& n_W : a.unique_face_normals()) {
+    if (!TestAxis(a, b, n_W, SatAxisKind::kFaceOfA, index++, stop_at, best)) return false;
+  }
+  for (const auto& n_W : b.unique_face_normals()) {
+    if (!TestAxis(a, b, n_W, SatAxisKind::kFaceOfB, index++, stop_at, best)) return false;
+  }
+  return ForEachEdgeAxis(a, b, [&](const Eigen::Vector3d& axis_W) {
+    return TestAxis(a, b, axis_W, SatAxisKind::kEdgeEdge, index++, stop_at, best);
+  });
+}
+
+// Visits every fundamental axis, keeping the least overlap (the first axis of the least, in
+// the order: unique face normals of a, then of b, then edge-family pairs). Stops, returning
+// false, at an axis whose overlap is ≤ stop_at (use −∞ to visit them all).
+//
+// Exact projections are the cost, so they are spent only where they can matter. A first pass
+// bounds every axis' overlap from both sides with the cheap bounds of BoundProjection: an
+// upper bound ≤ stop_at is a separating axis, and the search stops there (the face normals
+// are bounded before the edge axes are formed). The exact pass then starts at the axis of the
+// least lower bound and projects only the axes whose lower bound does not exceed the least
+// overlap found. The others' overlap is larger than one already seen: they change nothing,
+// and separate nothing when nothing separated. The result is the one of projecting every
+// axis exactly.
+bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop_at, Best* best) {
+  if (!a.has_round_bounds() && !b.has_round_bounds()) return VisitEveryAxis(a, b, stop_at, best);
+  thread_local std::vector<Eigen::Vector3d> axes;
+  thread_local std::vector<double> lower;
+  axes.clear();
+  axes.insert(axes.end(), a.unique_face_normals().begin(), a.unique_face_normals().end());
+  axes.insert(axes.end(), b.unique_face_normals().begin(), b.unique_face_normals().end());
+  const size_t faces_of_a = a.unique_face_normals().size(), faces = axes.size();
+  const auto kind_of = [&](size_t i) {
+    return i < faces_of_a ? SatAxisKind::kFaceOfA : i < faces ? SatAxisKind::kFaceOfB : SatAxisKind::kEdgeEdge;
+  };
+  lower.clear();
+  size_t first = 0;
+  const auto bound_from = [&](size_t begin) {
+    for (size_t i = begin; i < axes.size(); ++i) {
+      const auto bounds_a = a.BoundProjection(axes[i]);
+      const auto bounds_b = b.BoundProjection(axes[i]);
+      if (Overlap(bounds_a.outer, bounds_b.outer) <= stop_at) return false;
+      lower.push_back(Overlap(bounds_a.inner, bounds_b.inner));
+      if (lower[i] < lower[first]) first = i;
+    }
+    return true;
+  };
+  if (!bound_from(0)) return false;
+  ForEachEdgeAxis(a, b, [&](const Eigen::Vector3d& axis_W) {
+    axes.push_back(axis_W);
+    return true;
+  });
+  if (!bound_from(faces)) return false;
+  if (axes.empty()) return true;
+  const auto test = [&](size_t i) { return TestAxis(a, b, axes[i], kind_of(i), i, stop_at, best); };
+  if (!test(first)) return false;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    // 1e-12 m: the bounds' rounding, which may differ from Project's.
+    if (i == first || lower[i] > best->overlap + 1e-12) continue;
+    if (!test(i)) return false;
   }
   return true;
 }

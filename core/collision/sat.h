@@ -28,10 +28,12 @@ struct Penetration {
 /// ConvexPolyhedron::kParallelTolerance are skipped: their axes are covered by the face
 /// normals), and so are pairs whose edges' arcs on the Gauss map do not cross (their axis
 /// is no face normal of the Minkowski difference). On each axis the overlap is the shorter of the two slides that pull
-/// the projections apart; the depth is the least overlap over all axes.
+/// the projections apart; the depth is the least overlap over all axes. Only the axes that
+/// cheap bounds (ConvexPolyhedron::BoundProjection) cannot rule out are projected exactly;
+/// the answer is the same as projecting every one.
 ///
 /// Returns std::nullopt when the polyhedra are separated or touching, i.e. when some axis
-/// has an overlap ≤ `tolerance` (metres); the search stops at the first such axis.
+/// has an overlap ≤ `tolerance` (metres); the search stops at such an axis.
 /// Otherwise translating `a` by `mtv_W` leaves the two touching.
 std::optional<Penetration> CalcPenetration(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
                                            double tolerance = 0.0);

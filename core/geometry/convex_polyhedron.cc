@@ -64,7 +64,9 @@ Interval ProjectRing(const internal::RingSupport& ring, const Eigen::Vector3d& a
 
 internal::RingSupport MakeRingSupport(const Eigen::Matrix3d& R_WB, int segments, double end_radius, double mid_radius,
                                       double half_height) {
-  internal::RingSupport ring{R_WB, segments, end_radius, mid_radius, half_height, {}, {}};
+  internal::RingSupport ring{R_WB,       segments,    end_radius,
+                             mid_radius, half_height, std::cos(std::numbers::pi / segments) * (1.0 - 1e-12),
+                             {},         {}};
   for (int k = -1; k <= segments; ++k) {
     const int wrapped = (k + segments) % segments;  // the same doubles as ShapePoints
     const double angle = 2.0 * std::numbers::pi * wrapped / segments;
@@ -269,8 +271,8 @@ ConvexPolyhedron ConvexPolyhedron::Transformed(const Eigen::Isometry3d& X) const
   for (auto& family : out.edge_families_) {
     family.u_W = R * family.u_W;
     for (auto& arc : family.arcs) {
-      arc.g1_W = R * arc.g1_W;
-      arc.g2_W = R * arc.g2_W;
+      arc.h1_W = R * arc.h1_W;
+      arc.h2_W = R * arc.h2_W;
     }
   }
   out.centroid_W_ = X * centroid_W_;
@@ -417,7 +419,8 @@ void ConvexPolyhedron::BuildFromLoops(const std::vector<Eigen::Vector3d>& points
       edge_families_.push_back(EdgeFamily{u, false, {}});
       covered.push_back(0.0);
     }
-    edge_families_[family].arcs.push_back({c.cross(f1), f2.cross(c)});
+    const Eigen::Vector3d& family_u = edge_families_[family].u_W;
+    edge_families_[family].arcs.push_back({c.cross(f1).cross(family_u), f2.cross(c).cross(family_u)});
     covered[family] += std::atan2(c.norm(), f1.dot(f2));
   }
   for (size_t family = 0; family < edge_families_.size(); ++family) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <variant>
 #include <vector>
 
@@ -32,6 +34,8 @@ struct RingSupport {
   double end_radius = 0.0;
   double mid_radius = 0.0;  // 0 for a cylinder
   double half_height = 0.0;
+  /// cos(π/segments), less a margin for rounding: the inner circle of the polygon, radius 1.
+  double inner = 0.0;
   std::vector<double> cos_k, sin_k;  // of vertex k's angle 2πk/segments at index k + 1,
                                      // for k = −1 … segments (wrapping around)
 };
@@ -64,15 +68,20 @@ struct EdgeFamily {
   /// edge of a prism): any n ⟂ u_W qualifies and `arcs` is left empty.
   bool full_circle = false;
   struct Arc {
-    Eigen::Vector3d g1_W, g2_W;  ///< n ⟂ u lies on the arc from f1 to f2 iff n·g1 ≥ 0 and n·g2 ≥ 0
+    /// g1 × u and g2 × u, where n ⟂ u lies on the arc from f1 to f2 iff n·g1 ≥ 0 and n·g2 ≥ 0
+    /// (g1 = (f1 × f2) × f1, g2 = f2 × (f1 × f2)): since (u × v)·g = v·(g × u), the test of the
+    /// axis u × v needs v only.
+    Eigen::Vector3d h1_W, h2_W;
   };
   std::vector<Arc> arcs;
 
-  /// Whether ±n_W (with n_W ⟂ u_W) lies on one of the arcs, with a slack of `slack`.
-  bool MayBeMinkowskiNormal(const Eigen::Vector3d& n_W, double slack = 1e-9) const {
+  /// Whether ±(u_W × v_W) lies on one of the arcs, for a unit v_W (another family's
+  /// direction), with a slack of `slack` on the unnormalised product (so never stricter than
+  /// the same slack on the unit axis).
+  bool MayPairWith(const Eigen::Vector3d& v_W, double slack = 1e-9) const {
     if (full_circle) return true;
     for (const auto& arc : arcs) {
-      const double s1 = n_W.dot(arc.g1_W), s2 = n_W.dot(arc.g2_W);
+      const double s1 = v_W.dot(arc.h1_W), s2 = v_W.dot(arc.h2_W);
       if ((s1 >= -slack && s2 >= -slack) || (s1 <= slack && s2 <= slack)) return true;
     }
     return false;
@@ -130,6 +139,19 @@ class ConvexPolyhedron {
   /// Extent of the polyhedron along `axis_W` (any non-zero vector; a unit one gives metres).
   Interval Project(const Eigen::Vector3d& axis_W) const;
 
+  /// Intervals within and around Project(axis_W), cheaper to find: exact for a box; for a
+  /// cylinder or a barrel, the projections of its round shape with the polygon's inner and
+  /// outer radii (cos(π/segments) and 1 times the vertices'), no search for the extreme
+  /// vertex; for other hulls the centroid's projection and the bounding box's. Both hold to
+  /// within rounding (below 1e-12 m on a unit axis).
+  struct ProjectionBounds {
+    Interval inner;  ///< within Project(axis_W)
+    Interval outer;  ///< around it
+  };
+  ProjectionBounds BoundProjection(const Eigen::Vector3d& axis_W) const;
+  /// A cylinder or a barrel: BoundProjection is cheaper than Project and close to it.
+  bool has_round_bounds() const { return std::holds_alternative<internal::RingSupport>(support_); }
+
   /// Moves the polyhedron by t_W; normals and directions are unchanged.
   void Translate(const Eigen::Vector3d& t_W);
 
@@ -158,5 +180,29 @@ class ConvexPolyhedron {
   internal::Support support_;
   Eigen::Vector3d p_WB_ = Eigen::Vector3d::Zero();  // origin of the closed-form support
 };
+
+// Inline: the separating-axis test calls it on every axis.
+inline ConvexPolyhedron::ProjectionBounds ConvexPolyhedron::BoundProjection(const Eigen::Vector3d& axis_W) const {
+  if (const auto* ring = std::get_if<internal::RingSupport>(&support_)) {
+    const double center = axis_W.dot(p_WB_);
+    const Eigen::Vector3d d_B = ring->R_WB.transpose() * axis_W;
+    const double along = d_B.z();
+    const double across = std::sqrt(d_B.x() * d_B.x() + d_B.y() * d_B.y());
+    const double height_reach = ring->half_height * std::abs(along);
+    const double radius = std::max(ring->end_radius, ring->mid_radius) * across;
+    // The vertices lie on the circle; the polygon's edges stay outside the inner circle.
+    const double inner = std::max(ring->inner * ring->end_radius * across + height_reach, ring->inner * radius);
+    const double outer = (std::max(ring->end_radius * across + height_reach, radius)) * (1.0 + 1e-12);
+    return {{center - inner, center + inner}, {center - outer, center + outer}};
+  }
+  if (std::holds_alternative<internal::BoxSupport>(support_)) {
+    const Interval exact = Project(axis_W);
+    return {exact, exact};
+  }
+  const double center = axis_W.dot(centroid_W_);
+  const double box_center = axis_W.dot(bounding_box_W_.center());
+  const double box_reach = 0.5 * axis_W.cwiseAbs().dot(bounding_box_W_.sizes());
+  return {{center, center}, {box_center - box_reach, box_center + box_reach}};
+}
 
 }  // namespace pilesafe
