@@ -1,6 +1,7 @@
 #include "core/geometry/convex_polyhedron.h"
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -128,9 +129,13 @@ TEST(ConvexPolyhedronTest, DegeneratePointSetsAreRejected) {
       {"not be convex"}));
 }
 
-// The closed-form projections of boxes, cylinders and barrels agree with scanning vertices.
-TEST(ConvexPolyhedronTest, ClosedFormProjectionMatchesVertexScan) {
-  std::mt19937_64 rng(42);
+// Calls check(shape, p, hull, axis, trial) 200 times per shape kind: p the shape at a random
+// pose, hull the same vertices as a hull of points (no closed form), axis random or, every
+// fourth trial, one of p's face normals (exact ties).
+void ForShapesAndAxes(std::uint64_t seed,
+                      const std::function<void(const Shape&, const ConvexPolyhedron&, const ConvexPolyhedron&,
+                                               const Eigen::Vector3d&, int)>& check) {
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> g;
   const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36}, Cylinder{0.2, 0.5, 7},
                                      Barrel{0.2, 0.3, 0.9, 36}, Barrel{0.2, 0.25, 0.4, 5}};
@@ -139,43 +144,43 @@ TEST(ConvexPolyhedronTest, ClosedFormProjectionMatchesVertexScan) {
       const auto p = ConvexPolyhedron::FromShape(shape, RandomPose(rng));
       const auto hull = ConvexPolyhedron::FromPoints(p.vertices());
       Eigen::Vector3d axis(g(rng), g(rng), g(rng));
-      if (trial % 4 == 0) axis = p.faces()[trial % p.faces().size()].n_W;  // exact ties
-      const Interval a = p.Project(axis);
-      const Interval b = hull.Project(axis);
-      ASSERT_NEAR(a.min, b.min, 1e-12) << ShapeKindName(shape) << " trial " << trial;
-      ASSERT_NEAR(a.max, b.max, 1e-12) << ShapeKindName(shape) << " trial " << trial;
+      if (trial % 4 == 0) axis = p.faces()[trial % p.faces().size()].n_W;
+      check(shape, p, hull, axis, trial);
+      if (::testing::Test::HasFatalFailure()) return;
     }
   }
 }
 
+// The closed-form projections of boxes, cylinders and barrels agree with scanning vertices.
+TEST(ConvexPolyhedronTest, ClosedFormProjectionMatchesVertexScan) {
+  ForShapesAndAxes(42, [](const Shape& shape, const ConvexPolyhedron& p, const ConvexPolyhedron& hull,
+                          const Eigen::Vector3d& axis, int trial) {
+    const Interval a = p.Project(axis);
+    const Interval b = hull.Project(axis);
+    ASSERT_NEAR(a.min, b.min, 1e-12) << ShapeKindName(shape) << " trial " << trial;
+    ASSERT_NEAR(a.max, b.max, 1e-12) << ShapeKindName(shape) << " trial " << trial;
+  });
+}
+
 TEST(ConvexPolyhedronTest, ProjectionBoundsHoldTheExactProjection) {
-  std::mt19937_64 rng(43);
-  std::normal_distribution<double> g;
-  const std::vector<Shape> shapes = {Box{{0.6, 0.4, 0.2}}, Cylinder{0.3, 0.7, 36}, Cylinder{0.2, 0.5, 7},
-                                     Barrel{0.2, 0.3, 0.9, 36}, Barrel{0.2, 0.25, 0.4, 5}};
-  for (const auto& shape : shapes) {
-    for (int trial = 0; trial < 200; ++trial) {
-      const auto p = ConvexPolyhedron::FromShape(shape, RandomPose(rng));
-      // A hull of points has no closed form: the centroid and the bounding box bound it.
-      const auto hull = ConvexPolyhedron::FromPoints(p.vertices());
-      Eigen::Vector3d axis(g(rng), g(rng), g(rng));
-      if (trial % 4 == 0) axis = p.faces()[trial % p.faces().size()].n_W;
-      for (const ConvexPolyhedron* body : {&p, &hull}) {
-        const Interval exact = body->Project(axis);
-        const auto bounds = body->BoundProjection(axis);
-        const double rounding = 1e-12 * axis.norm();
-        ASSERT_LE(bounds.outer.min, exact.min + rounding) << ShapeKindName(shape) << " trial " << trial;
-        ASSERT_LE(exact.min, bounds.inner.min + rounding) << ShapeKindName(shape) << " trial " << trial;
-        ASSERT_LE(bounds.inner.max, exact.max + rounding) << ShapeKindName(shape) << " trial " << trial;
-        ASSERT_LE(exact.max, bounds.outer.max + rounding) << ShapeKindName(shape) << " trial " << trial;
-      }
-      // Close for round shapes: within the polygon's sagitta, (1 − cos(π/n)) times the radius.
-      const auto bounds = p.BoundProjection(axis);
-      const double radius = 0.3;  // the largest of the round shapes here
-      EXPECT_LT(bounds.outer.max - bounds.inner.max,
-                axis.norm() * radius * (1.0 - std::cos(std::numbers::pi / 5)) + 1e-12);
+  ForShapesAndAxes(43, [](const Shape& shape, const ConvexPolyhedron& p, const ConvexPolyhedron& hull,
+                          const Eigen::Vector3d& axis, int trial) {
+    // The hull has no closed form: the centroid and the bounding box bound it.
+    for (const ConvexPolyhedron* body : {&p, &hull}) {
+      const Interval exact = body->Project(axis);
+      const auto bounds = body->BoundProjection(axis);
+      const double rounding = 1e-12 * axis.norm();
+      ASSERT_LE(bounds.outer.min, exact.min + rounding) << ShapeKindName(shape) << " trial " << trial;
+      ASSERT_LE(exact.min, bounds.inner.min + rounding) << ShapeKindName(shape) << " trial " << trial;
+      ASSERT_LE(bounds.inner.max, exact.max + rounding) << ShapeKindName(shape) << " trial " << trial;
+      ASSERT_LE(exact.max, bounds.outer.max + rounding) << ShapeKindName(shape) << " trial " << trial;
     }
-  }
+    // Close for round shapes: within the polygon's sagitta, (1 − cos(π/n)) times the radius.
+    const auto bounds = p.BoundProjection(axis);
+    const double radius = 0.3;  // the largest of the round shapes here
+    EXPECT_LT(bounds.outer.max - bounds.inner.max,
+              axis.norm() * radius * (1.0 - std::cos(std::numbers::pi / 5)) + 1e-12);
+  });
 }
 
 TEST(ConvexPolyhedronTest, TranslateMovesEverything) {
