@@ -18,6 +18,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # PCL's CMake config drags VTK's, which fails without MPI installed; pkg-config gives
 # pcl_io alone (with its OpenNI dependencies).
 pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
+# FPFH, SAC-IA and NDT: the thesis' detector (core/detect/fpfh_ndt.cc) only.
+pkg_check_modules(PCL_REGISTRATION REQUIRED IMPORTED_TARGET pcl_registration pcl_features pcl_filters)
 # libsystemd: sd_notify for Type=notify units and their watchdog.
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 # libfreenect: the Kinect driver's device backend only.

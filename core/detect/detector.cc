@@ -94,6 +94,24 @@ std::pair<double, double> RayAngles(const WorldCloud& cloud) {
   return {h.empty() ? 0.0 : Quantile(h, 0.5), v.empty() ? 0.0 : Quantile(v, 0.5)};
 }
 
+// Whether `p` lies farther than `margin` outside every wall.
+bool OutsideWalls(const Eigen::Vector3d& p, const std::vector<ConvexPolyhedron>& walls, double margin) {
+  for (const auto& wall : walls) {
+    double outside = -std::numeric_limits<double>::infinity();
+    for (const auto& face : wall.faces()) outside = std::max(outside, face.n_W.dot(p) - face.offset);
+    if (outside < margin) return false;
+  }
+  return true;
+}
+
+std::vector<ConvexPolyhedron> Walls(const std::vector<SceneObject>& container) {
+  std::vector<ConvexPolyhedron> walls;
+  for (const auto& object : container) {
+    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
+  }
+  return walls;
+}
+
 Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls, const DetectorSettings& s,
                DetectionResult& result) {
   // Columns are subsampled to at most max_columns, rows to the same angular step (a tilting
@@ -120,16 +138,7 @@ Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& wal
       g.full_index[static_cast<size_t>(i)] = full;
       if (!q.allFinite()) continue;
       const Eigen::Vector3d p = q.cast<double>();
-      bool keep = true;
-      for (const auto& wall : walls) {
-        double inside = -std::numeric_limits<double>::infinity();
-        for (const auto& face : wall.faces()) inside = std::max(inside, face.n_W.dot(p) - face.offset);
-        if (inside < s.crop_margin) {
-          keep = false;
-          break;
-        }
-      }
-      if (!keep) continue;
+      if (!OutsideWalls(p, walls, s.crop_margin)) continue;
       g.p[static_cast<size_t>(i)] = p;
       g.valid[static_cast<size_t>(i)] = 1;
       ++result.kept;
@@ -903,8 +912,7 @@ WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width,
   return cloud;
 }
 
-DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneObject>& container,
-                              const DetectorSettings& settings) {
+void CheckCloud(const WorldCloud& cloud) {
   if (cloud.width <= 0 || cloud.height <= 0 ||
       cloud.points_W.size() != static_cast<size_t>(cloud.width) * static_cast<size_t>(cloud.height)) {
     throw InputError(
@@ -913,12 +921,27 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   if (!cloud.X_WS.p_WB.allFinite() || !cloud.X_WS.q_WB.coeffs().allFinite()) {
     throw InputError("cloud viewpoint is not finite");
   }
+}
+
+std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                                                   double margin, double noise_sigma0, double noise_sigma2) {
+  const std::vector<ConvexPolyhedron> walls = Walls(container);
+  std::vector<Eigen::Vector3d> inside;
+  for (const auto& q : cloud.points_W) {
+    if (!q.allFinite()) continue;
+    const Eigen::Vector3d p = q.cast<double>();
+    const double r2 = (p - cloud.X_WS.p_WB).squaredNorm();
+    if (OutsideWalls(p, walls, std::max(margin, 3.0 * (noise_sigma0 + noise_sigma2 * r2)))) inside.push_back(p);
+  }
+  return inside;
+}
+
+DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                              const DetectorSettings& settings) {
+  CheckCloud(cloud);
   DetectionResult result;
   const Eigen::Vector3d eye = cloud.X_WS.p_WB;
-  std::vector<ConvexPolyhedron> walls;
-  for (const auto& object : container) {
-    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
-  }
+  const std::vector<ConvexPolyhedron> walls = Walls(container);
   Grid g = BuildGrid(cloud, walls, settings, result);
   EstimateNormals(g, eye, settings);
   std::vector<Surface> surfaces;

@@ -25,6 +25,16 @@ struct WorldCloud {
 /// @throws InputError when the sizes disagree with width × height.
 WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width, int height, const Pose& X_WS);
 
+/// @throws InputError when the cloud's sizes disagree with width × height or its viewpoint
+/// is not finite.
+void CheckCloud(const WorldCloud& cloud);
+
+/// The finite points of `cloud` outside every static object of `container` (the container's
+/// walls, floor and ceiling, in W) by more than `margin` metres, or by more than 3σ(r) where
+/// that is larger, σ(r) = noise_sigma0 + noise_sigma2·r² at range r from the sensor.
+std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                                                   double margin, double noise_sigma0 = 0.0, double noise_sigma2 = 0.0);
+
 /// The generator's objects of fixed size: the thesis' carton 0.59 × 0.57 × 0.55 m and the
 /// P205/55R16 tire (radius 0.316 m, height 0.205 m).
 std::vector<Shape> DefaultCatalogue();

@@ -26,5 +26,5 @@ add_executable(pilesafe
 pilesafe_target_defaults(pilesafe)
 target_link_libraries(pilesafe PRIVATE
   pilesafe::collision pilesafe::io pilesafe::pcd pilesafe::support pilesafe::decide pilesafe::sim pilesafe::refine
-  pilesafe::pipeline pilesafe::detect pilesafe::services pilesafe::learn pilesafe::learn_data pilesafe::metrics pilesafe::capture
+  pilesafe::pipeline pilesafe::detect pilesafe::fpfh_ndt pilesafe::services pilesafe::learn pilesafe::learn_data pilesafe::metrics pilesafe::capture
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

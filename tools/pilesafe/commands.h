@@ -232,10 +232,10 @@ int RunScan(const ScanOptions& options);
 
 struct DetectOptions {
   std::string cloud_path;
-  std::string container_path;     ///< empty: Container::Walls()
-  std::string catalogue_path;     ///< empty: the thesis' carton and tire
-  std::string sensor = "kinect";  ///< for the range-noise model
-  std::string method = "pilesafe";
+  std::string container_path;       ///< empty: Container::Walls()
+  std::string catalogue_path;       ///< empty: the thesis' carton and tire
+  std::string sensor = "kinect";    ///< for the range-noise model
+  std::string method = "pilesafe";  ///< or "fpfh-ndt", the thesis' FPFH-NDT-PE
   std::string output;
   bool json = false;
 };
@@ -248,6 +248,8 @@ struct EvalDetectOptions {
   std::vector<std::string> sensors = {"kinect", "sr4000", "fotonic", "sick_lms200"};
   std::vector<double> distances = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
   std::string catalogue_path;
+  /// "pilesafe" and "fpfh-ndt"; fpfh-ndt runs only on piles whose objects are all catalogue shapes
+  std::vector<std::string> methods = {"pilesafe", "fpfh-ndt"};
   double max_translation = 0.02;  ///< metres
   double max_rotation_deg = 5.0;
   int jobs = 2;

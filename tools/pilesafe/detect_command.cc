@@ -15,6 +15,7 @@
 
 #include "core/common/input_error.h"
 #include "core/detect/detector.h"
+#include "core/detect/fpfh_ndt.h"
 #include "core/detect/sensor_noise.h"
 #include "core/io/pcd_io.h"
 #include "core/io/scene_io.h"
@@ -44,16 +45,27 @@ std::vector<SceneObject> ReadContainer(const std::string& path) {
   return statics;
 }
 
+// One scan through the chosen method, with the sensor's noise model and the catalogue.
+DetectionResult Detect(const std::string& method, const WorldCloud& cloud, const std::vector<SceneObject>& container,
+                       const std::vector<Shape>& catalogue, const RangeSensor& sensor, std::uint64_t seed) {
+  if (method == "fpfh-ndt") {
+    FpfhNdtSettings settings{.catalogue = catalogue, .seed = seed};
+    UseSensorNoise(sensor, settings);
+    return DetectByFpfhNdt(cloud, container, settings);
+  }
+  DetectorSettings settings{.catalogue = catalogue};
+  UseSensorNoise(sensor, settings);
+  return DetectObjects(cloud, container, settings);
+}
+
 int RunDetect(const DetectOptions& options) {
   const PcdCloud pcd = ReadPcdFile(options.cloud_path);
-  DetectorSettings settings;
-  settings.catalogue = ReadCatalogue(options.catalogue_path);
-  UseSensorNoise(SensorByName(options.sensor), settings);
+  const std::vector<Shape> catalogue = ReadCatalogue(options.catalogue_path);
   const std::vector<SceneObject> container = ReadContainer(options.container_path);
   const auto start = std::chrono::steady_clock::now();
   const WorldCloud cloud =
       CloudToWorld(pcd.points, static_cast<int>(pcd.width), static_cast<int>(pcd.height), pcd.viewpoint);
-  const DetectionResult result = DetectObjects(cloud, container, settings);
+  const DetectionResult result = Detect(options.method, cloud, container, catalogue, SensorByName(options.sensor), 1);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   SceneFile file{.points = options.cloud_path};
@@ -86,6 +98,7 @@ int RunDetect(const DetectOptions& options) {
   }
   if (options.json) {
     std::cout << nlohmann::ordered_json{{"file", options.output},
+                                        {"method", options.method},
                                         {"objects", objects},
                                         {"returns", result.returns},
                                         {"kept", result.kept},
@@ -128,9 +141,10 @@ struct ScanScore {
 constexpr double kFoundDistance = 0.15;  // metres between centres
 
 // A scan's score as a unit of the report, with the cell it belongs to.
-nlohmann::ordered_json ToJson(const ScanScore& s, const std::string& sensor, const std::string& kind, double distance,
-                              std::uint64_t seed) {
-  return {{"sensor", sensor},
+nlohmann::ordered_json ToJson(const ScanScore& s, const std::string& method, const std::string& sensor,
+                              const std::string& kind, double distance, std::uint64_t seed) {
+  return {{"method", method},
+          {"sensor", sensor},
           {"kind", kind},
           {"distance_m", distance},
           {"seed", seed},
@@ -198,6 +212,17 @@ ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult&
   return score;
 }
 
+// Whether every movable object of the pile has a catalogue shape: a template method can only
+// find those.
+bool AllInCatalogue(const Scene& pile, const std::vector<Shape>& catalogue) {
+  return std::all_of(pile.objects.begin(), pile.objects.end(), [&](const SceneObject& o) {
+    return o.is_static || std::any_of(catalogue.begin(), catalogue.end(), [&](const Shape& entry) {
+             const auto error = DetectionError(o, entry, o.pose);
+             return error && error->size < 1e-3;
+           });
+  });
+}
+
 int RunEvalDetect(const EvalDetectOptions& o) {
   nlohmann::ordered_json report;
   if (!o.merge.empty()) {
@@ -212,6 +237,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
                 {"sensors", o.sensors},
                 {"distances_m", o.distances},
                 {"catalogue", o.catalogue_path},
+                {"methods", o.methods},
                 {"sensor_height_m", Container::kHeight / 2.0},
                 {"sensor_pitch_down_deg", 15.0},
                 {"max_translation_m", o.max_translation},
@@ -221,8 +247,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
               {"shard", o.shard},
               {"scans", nlohmann::ordered_json::array()},
               {"errors", nlohmann::ordered_json::array()}};
-    DetectorSettings settings;
-    settings.catalogue = ReadCatalogue(o.catalogue_path);
+    const std::vector<Shape> catalogue = ReadCatalogue(o.catalogue_path);
     std::vector<RangeSensor> sensors;
     for (const auto& name : o.sensors) sensors.push_back(SensorByName(name));
     struct PileJob {
@@ -250,20 +275,24 @@ int RunEvalDetect(const EvalDetectOptions& o) {
           pile_options.objects = o.objects;
           pile_options.seed = job.seed;
           const Scene pile = GeneratePile(pile_options).scene;
+          const bool templated = AllInCatalogue(pile, catalogue);
           for (const auto& sensor : sensors) {
-            DetectorSettings for_sensor = settings;
-            UseSensorNoise(sensor, for_sensor);
             for (const double distance : o.distances) {
               const Pose X_WS = EvalSensorPose(distance);
-              const RangeScan scan =
-                  SimulateScan(pile, sensor, X_WS, job.seed * 1000 + static_cast<std::uint64_t>(distance * 10));
-              const auto start = std::chrono::steady_clock::now();
-              const DetectionResult result =
-                  DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, for_sensor);
-              ScanScore score = Score(pile, scan, result, o);
-              score.time_ms =
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-              scans[static_cast<size_t>(k)].push_back(ToJson(score, sensor.name, job.kind, distance, job.seed));
+              const std::uint64_t scan_seed = job.seed * 1000 + static_cast<std::uint64_t>(distance * 10);
+              const RangeScan scan = SimulateScan(pile, sensor, X_WS, scan_seed);
+              for (const auto& method : o.methods) {
+                if (method == "fpfh-ndt" && !templated) continue;
+                const auto start = std::chrono::steady_clock::now();
+                const DetectionResult result =
+                    Detect(method, CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, catalogue,
+                           sensor, scan_seed);
+                ScanScore score = Score(pile, scan, result, o);
+                score.time_ms =
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+                scans[static_cast<size_t>(k)].push_back(
+                    ToJson(score, method, sensor.name, job.kind, distance, job.seed));
+              }
             }
           }
         });
@@ -275,19 +304,25 @@ int RunEvalDetect(const EvalDetectOptions& o) {
   for (const auto& e : report["errors"]) {
     std::fprintf(stderr, "pilesafe eval detect: %s\n", e.get<std::string>().c_str());
   }
-  // Cells: sensor × kind × distance.
-  std::map<std::tuple<std::string, std::string, double>, std::vector<ScanScore>> cells;
+  // Cells: sensor × kind × distance × method.
+  std::map<std::tuple<std::string, std::string, double, std::string>, std::vector<ScanScore>> cells;
+  // Successes and visible objects per sensor × kind × method, over the distances.
+  std::map<std::tuple<std::string, std::string, std::string>, std::pair<int, int>> totals;
   for (const auto& unit : report["scans"]) {
-    cells[{unit.at("sensor").get<std::string>(), unit.at("kind").get<std::string>(),
-           unit.at("distance_m").get<double>()}]
-        .push_back(ScanScoreFromJson(unit));
+    const std::string method = unit.value("method", "pilesafe");
+    const std::string sensor = unit.at("sensor").get<std::string>();
+    const std::string kind = unit.at("kind").get<std::string>();
+    cells[{sensor, kind, unit.at("distance_m").get<double>(), method}].push_back(ScanScoreFromJson(unit));
+    auto& [successes, visible] = totals[{sensor, kind, method}];
+    successes += unit.at("successes").get<int>();
+    visible += unit.at("visible").get<int>();
   }
 
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  fmt::print("{:<12} {:<9} {:>5} {:>7} {:>8} {:>7} {:>9} {:>8} {:>8} {:>8}\n", "sensor", "kind", "dist", "visible",
-             "success", "recall", "precision", "med_cm", "med_deg", "ms/frame");
+  fmt::print("{:<12} {:<9} {:>5} {:<9} {:>7} {:>8} {:>7} {:>9} {:>8} {:>8} {:>8}\n", "sensor", "kind", "dist", "method",
+             "visible", "success", "recall", "precision", "med_cm", "med_deg", "ms/frame");
   for (const auto& [key, scores] : cells) {
-    const auto& [sensor, kind, distance] = key;
+    const auto& [sensor, kind, distance, method] = key;
     int visible = 0, found = 0, successes = 0, detections = 0, true_detections = 0;
     std::vector<double> translation, rotation, times;
     for (const auto& s : scores) {
@@ -304,7 +339,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
     nlohmann::ordered_json row = {{"sensor", sensor},
                                   {"kind", kind},
                                   {"distance_m", distance},
-                                  {"method", "pilesafe"},
+                                  {"method", method},
                                   {"scans", scores.size()},
                                   {"visible", visible},
                                   {"found", found},
@@ -317,13 +352,33 @@ int RunEvalDetect(const EvalDetectOptions& o) {
                                   {"median_translation_m", metrics::Median(translation)},
                                   {"median_rotation_deg", metrics::Median(rotation) / kDeg},
                                   {"median_ms", metrics::Median(times)}};
-    fmt::print("{:<12} {:<9} {:>5.1f} {:>7} {:>8.2f} {:>7.2f} {:>9.2f} {:>8.2f} {:>8.2f} {:>8.0f}\n", sensor, kind,
-               distance, visible, row["success_rate"].get<double>(), row["recall"].get<double>(),
+    fmt::print("{:<12} {:<9} {:>5.1f} {:<9} {:>7} {:>8.2f} {:>7.2f} {:>9.2f} {:>8.2f} {:>8.2f} {:>8.0f}\n", sensor,
+               kind, distance, method, visible, row["success_rate"].get<double>(), row["recall"].get<double>(),
                row["precision"].get<double>(), 100 * row["median_translation_m"].get<double>(),
                row["median_rotation_deg"].get<double>(), row["median_ms"].get<double>());
     rows.push_back(std::move(row));
   }
   report["rows"] = rows;
+  // pilesafe against the thesis' method on the same scans, over all distances.
+  nlohmann::ordered_json comparison = nlohmann::ordered_json::array();
+  for (const auto& [key, fpfh] : totals) {
+    const auto& [sensor, kind, method] = key;
+    const auto ours = totals.find({sensor, kind, "pilesafe"});
+    if (method != "fpfh-ndt" || ours == totals.end() || fpfh.second == 0) continue;
+    const double rate_fpfh = static_cast<double>(fpfh.first) / fpfh.second;
+    const double rate_ours = static_cast<double>(ours->second.first) / std::max(1, ours->second.second);
+    if (comparison.empty()) {
+      fmt::print("\n{:<12} {:<9} {:>7} {:>16} {:>16}\n", "sensor", "kind", "visible", "success pilesafe",
+                 "success fpfh-ndt");
+    }
+    fmt::print("{:<12} {:<9} {:>7} {:>16.2f} {:>16.2f}\n", sensor, kind, fpfh.second, rate_ours, rate_fpfh);
+    comparison.push_back({{"sensor", sensor},
+                          {"kind", kind},
+                          {"visible", fpfh.second},
+                          {"success_rate_pilesafe", rate_ours},
+                          {"success_rate_fpfh_ndt", rate_fpfh}});
+  }
+  report["comparison"] = comparison;
   if (!o.output.empty()) std::ofstream(o.output) << report.dump(2) << "\n";
   return report["errors"].empty() ? 0 : 1;
 }
@@ -355,8 +410,9 @@ Command DetectCommand() {
                       .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
             args.Add({.names = "--method",
                       .target = &o->method,
-                      .help = "pilesafe (planes and creases, cylinders)",
-                      .check = {.choices = {"pilesafe"}}});
+                      .help = "pilesafe (planes and creases, cylinders) or fpfh-ndt (the thesis' FPFH-NDT-PE: "
+                              "catalogue templates, FPFH + SAC-IA, then 3D-NDT)",
+                      .check = {.choices = {"pilesafe", "fpfh-ndt"}}});
             args.Add({.names = "-o,--output", .target = &o->output, .help = "Scene file to write", .required = true});
             args.Flag("--json", &o->json, kJsonHelp);
           },
@@ -384,6 +440,11 @@ Command EvalDetectCommand() {
                   .target = &o->distances,
                   .help = "Sensor distances in front of the container's open end, metres"});
         args.Add({.names = "--catalogue", .target = &o->catalogue_path, .help = "Catalogue file (see detect)"});
+        args.Add({.names = "--methods",
+                  .target = &o->methods,
+                  .help = "Detectors on the same scans (see detect --method); fpfh-ndt only on piles whose objects "
+                          "all have a catalogue shape",
+                  .check = {.choices = {"pilesafe", "fpfh-ndt"}}});
         args.Add({.names = "--max-translation",
                   .target = &o->max_translation,
                   .help = "Success: centre within this many metres",

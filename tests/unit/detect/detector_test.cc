@@ -1,5 +1,7 @@
 #include "core/detect/detector.h"
 
+#include "core/detect/fpfh_ndt.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -45,12 +47,15 @@ Pose SensorAtOpening() {
   return X_WS;
 }
 
-DetectionResult ScanAndDetect(const Scene& scene, const DetectorSettings& settings = {}, std::uint64_t seed = 1,
-                              const std::string& sensor = "kinect") {
+WorldCloud Scan(const Scene& scene, std::uint64_t seed = 1, const std::string& sensor = "kinect") {
   const Pose X_WS = SensorAtOpening();
   const RangeScan scan = SimulateScan(scene, SensorByName(sensor), X_WS, seed);
-  const WorldCloud cloud = CloudToWorld(scan.points_S, scan.width, scan.height, X_WS);
-  return DetectObjects(cloud, scene.objects, settings);
+  return CloudToWorld(scan.points_S, scan.width, scan.height, X_WS);
+}
+
+DetectionResult ScanAndDetect(const Scene& scene, const DetectorSettings& settings = {}, std::uint64_t seed = 1,
+                              const std::string& sensor = "kinect") {
+  return DetectObjects(Scan(scene, seed, sensor), scene.objects, settings);
 }
 
 // The detection nearest `truth` and its error.
@@ -145,6 +150,61 @@ TEST(Detector, RefusesACloudWhoseSizesDisagree) {
   cloud.points_W.assign(16, Eigen::Vector3f::Zero());
   cloud.X_WS.p_WB.x() = std::nan("");
   EXPECT_THROW(DetectObjects(cloud, {}), InputError);
+}
+
+// The thesis' baseline: a template of the catalogue, FPFH + SAC-IA, then NDT.
+void ExpectWithin(const DetectionResult& result, const SceneObject& truth, double max_translation, double max_size) {
+  const auto [found, error] = Nearest(result, truth);
+  EXPECT_NE(found, nullptr) << truth.id << " not detected";
+  EXPECT_LT(error.translation, max_translation) << truth.id;
+  EXPECT_LT(error.rotation, kMaxRotation) << truth.id;
+  EXPECT_LT(error.size, max_size) << truth.id;
+}
+
+TEST(FpfhNdt, FindsALoneTireAndALoneCartonAtTheirPoses) {
+  const Cylinder tire{0.316, 0.205, 36};
+  FpfhNdtSettings settings;
+  settings.catalogue = {kCarton, tire};
+  const SceneObject lone_tire = Movable("tire", tire, {-1.2, -0.2, 0.1025});
+  Scene scene = InContainer({lone_tire});
+  DetectionResult result = DetectByFpfhNdt(Scan(scene), scene.objects, settings);
+  EXPECT_EQ(result.objects.size(), 1u);
+  ExpectWithin(result, lone_tire, kMaxTranslation, 1e-9);
+  EXPECT_LT(result.unexplained, result.kept / 5);
+  // The carton is nearly a cube, and a template cannot tell its sides apart when its bottom is
+  // hidden: it may take the 0.59 m side for the 0.55 m one (the centre then 2 cm off).
+  const SceneObject carton = Movable("carton", kCarton, {-1.3, 0.3, 0.275}, 20 * kDeg);
+  scene = InContainer({carton});
+  result = DetectByFpfhNdt(Scan(scene), scene.objects, settings);
+  EXPECT_EQ(result.objects.size(), 1u);
+  ExpectWithin(result, carton, 0.03, 0.045);
+  EXPECT_LT(result.unexplained, result.kept / 5);
+}
+
+TEST(FpfhNdt, IsRepeatableForASeedAndFindsNothingInAnEmptyContainer) {
+  const Scene scene =
+      InContainer({Movable("a", kCarton, {-1.2, 0.3, 0.275}), Movable("b", kCarton, {-1.2, -0.3, 0.275})});
+  const WorldCloud cloud = Scan(scene);
+  const DetectionResult first = DetectByFpfhNdt(cloud, scene.objects);
+  const DetectionResult second = DetectByFpfhNdt(cloud, scene.objects);
+  ASSERT_EQ(first.objects.size(), second.objects.size());
+  for (size_t i = 0; i < first.objects.size(); ++i) {
+    EXPECT_TRUE(first.objects[i].pose.p_WB.isApprox(second.objects[i].pose.p_WB)) << i;
+  }
+  const Scene empty = InContainer({});
+  EXPECT_TRUE(DetectByFpfhNdt(Scan(empty), empty.objects).objects.empty());
+}
+
+TEST(FpfhNdt, RefusesATemplateItCannotSampleAndABadCloud) {
+  const Scene scene = InContainer({});
+  FpfhNdtSettings settings;
+  settings.catalogue = {Barrel{0.28, 0.3, 0.88, 36}};
+  EXPECT_THROW(DetectByFpfhNdt(Scan(scene), scene.objects, settings), InputError);
+  WorldCloud cloud;
+  cloud.width = 2;
+  cloud.height = 2;
+  cloud.points_W.assign(3, Eigen::Vector3f::Zero());
+  EXPECT_THROW(DetectByFpfhNdt(cloud, {}), InputError);
 }
 
 TEST(DetectionError, AllowsTheSymmetriesOfABoxAndACylinder) {
