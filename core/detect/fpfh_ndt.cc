@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
+#include <pcl/console/print.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/ia_ransac.h>
@@ -265,6 +266,9 @@ Eigen::Matrix4f FineAlign(const Template& t, Eigen::Matrix4f T, const CloudXyz::
 DetectionResult DetectByFpfhNdt(const WorldCloud& cloud, const std::vector<SceneObject>& container,
                                 const FpfhNdtSettings& settings) {
   CheckCloud(cloud);
+  // NDT prints to stderr when a remaining scene is too sparse for its cells; that alignment
+  // then fails, which the search handles.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   const FpfhNdtSettings& s = settings;
   std::vector<ConvexPolyhedron> walls;
   for (const auto& object : container) {

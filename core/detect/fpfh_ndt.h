@@ -10,9 +10,11 @@ namespace pilesafe {
 /// The thesis' pose estimator FPFH-NDT-PE (chapter 3), the baseline pilesafe's detector is
 /// measured against (docs/design.md, "Detector"). A template cloud is sampled from each
 /// catalogue shape; FPFH features of template and scene at voxel-grid interest points; PCL's
-/// SAC-IA aligns them roughly and PCL's 3D-NDT finely. Run as a detector of many objects: the
-/// best-scoring template is accepted, the scene points it explains are taken out, and the
-/// search goes on until `max_misses` searches in a row find nothing. Metres, W frame.
+/// SAC-IA aligns them roughly and PCL's 3D-NDT finely, on the template's side that faces the
+/// sensor. Run as a detector of many objects: the template with the most inliers is accepted
+/// when it is plausible (not seen through, not in the container's walls, not inside an object
+/// already accepted), the scene points near and inside it are taken out, and the search goes
+/// on until `max_misses` searches in a row accept nothing. Metres, W frame.
 struct FpfhNdtSettings {
   double crop_margin = 0.03;  ///< metres: points nearer the container's surfaces are dropped
   /// The sensor's range noise σ(r) = noise_sigma0 + noise_sigma2·r², as DetectorSettings';
@@ -28,11 +30,11 @@ struct FpfhNdtSettings {
   int sac_iterations = 500;              ///< SAC-IA hypotheses per template and search
   double sac_min_sample_distance = 0.1;  ///< metres between SAC-IA's three samples
   double sac_max_correspondence = 0.05;  ///< metres: SAC-IA's truncated error
-  int ndt_iterations = 30;
-  double ndt_resolution = 0.10;    ///< metres: NDT's voxel
-  double ndt_step = 0.1;           ///< metres: NDT's largest line-search step
-  double inlier_distance = 0.015;  ///< metres off the aligned shape's surface that it explains
-  int min_inliers = 100;           ///< scene points (at `voxel` spacing) an accepted object explains
+  int ndt_iterations = 30;               ///< per pass
+  double ndt_resolution = 0.10;          ///< metres: NDT's cell in its second pass (three times it in the first)
+  double ndt_step = 0.1;                 ///< metres: NDT's largest line-search step
+  double inlier_distance = 0.015;        ///< metres off the aligned shape's surface that it explains
+  int min_inliers = 100;                 ///< scene points (at `voxel` spacing) an accepted object explains
   /// An alignment is refused when more scene points than this share of its inliers lie deeper
   /// than 2 × inlier_distance inside the shape: the sensor saw through it.
   double max_inside_share = 0.2;
