@@ -229,12 +229,23 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
       surface.cells.push_back(i);
       const int r = i / g.width;
       const int c = i % g.width;
-      const std::array<std::pair<int, int>, 4> next{{{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}}};
-      for (const auto& [rr, cc] : next) {
-        if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) continue;
-        const int j = g.at(rr, cc);
+      // The next return in each grid direction, across up to two missing ones (dark surfaces
+      // such as tyre rubber lose many returns).
+      const std::array<std::pair<int, int>, 4> directions{{{-1, 0}, {1, 0}, {0, -1}, {0, 1}}};
+      for (const auto& [dr, dc] : directions) {
+        int j = -1;
+        for (int k = 1; k <= 3; ++k) {
+          const int rr = r + k * dr;
+          const int cc = c + k * dc;
+          if (rr < 0 || cc < 0 || rr >= g.height || cc >= g.width) break;
+          if (g.valid[static_cast<size_t>(g.at(rr, cc))]) {
+            j = g.at(rr, cc);
+            break;
+          }
+        }
+        if (j < 0) continue;
         const auto uj = static_cast<size_t>(j);
-        if (label[uj] >= 0 || !g.valid[uj] || g.curvature[uj] > s.max_curvature) continue;
+        if (label[uj] >= 0 || g.curvature[uj] > s.max_curvature) continue;
         const Eigen::Vector3d d = g.p[uj] - g.p[static_cast<size_t>(i)];
         // Off the tangent plane: the noise, and the normal's own error over the step.
         const double step =
@@ -1061,17 +1072,12 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       }
     }
   }
-  // A lone disk of a catalogue cylinder's radius is that cylinder's cap (a tire lying flat).
-  // A face with a crease to another is a box's.
+  // A disk of a catalogue cylinder's radius is that cylinder's cap (a tire lying flat or
+  // standing), even where it meets another face at a crease (a neighbour, or the facets of the
+  // tire's own tread): no box face passes the disk test.
   for (int id = 0; id < count; ++id) {
     Surface& cap = surfaces[static_cast<size_t>(id)];
     if (cap.used || cap.curved || cap.cells.empty()) continue;
-    bool creased = false;
-    for (int other = 0; other < count; ++other) {
-      if (other != id && crease[static_cast<size_t>(std::min(id, other) * count + std::max(id, other))] >= 5)
-        creased = true;
-    }
-    if (creased) continue;
     const auto points = Points(g, cap.cells);
     const Outline outline = FaceOutline(points, cap.normal);
     const auto disk = DiskOf(outline, points);
@@ -1115,6 +1121,7 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   for (const auto& [n, a, b] : pairs) {
     const auto& sa = surfaces[static_cast<size_t>(a)];
     const auto& sb = surfaces[static_cast<size_t>(b)];
+    if (sa.used || sb.used) continue;  // a cylinder's cap already
     if (std::abs(sa.normal.dot(sb.normal)) > std::sin(15.0 * kDeg)) continue;
     // Convex: each face lies behind the other's plane.
     if (sa.normal.dot(sb.centroid - sa.centroid) > 0.01 || sb.normal.dot(sa.centroid - sb.centroid) > 0.01) continue;

@@ -11,9 +11,9 @@
 #include <unordered_map>
 
 #include <fmt/format.h>
+#include <pcl/console/print.h>
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
-#include <pcl/console/print.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/ia_ransac.h>

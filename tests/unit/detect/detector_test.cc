@@ -120,6 +120,27 @@ TEST(Detector, FindsALyingAndAStandingCylinder) {
   }
 }
 
+// Dark rubber loses many returns: the tyres' surfaces grow across the holes.
+TEST(Detector, FindsRubberTyresLyingAndStandingByTheCatalogue) {
+  const Cylinder tire{0.316, 0.205, 36};
+  SceneObject lying = Movable("lying", tire, {-1.6, 0.5, 0.1025});
+  SceneObject standing = Movable("standing", tire, {-1.5, -0.5, 0.316}, 60 * kDeg, 90 * kDeg);
+  lying.surface = standing.surface = "rubber";
+  const Scene scene = InContainer({lying, standing});
+  DetectorSettings settings;
+  settings.catalogue = DefaultCatalogue();
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const DetectionResult result = ScanAndDetect(scene, settings, seed);
+    for (const auto& truth : {lying, standing}) {
+      const auto [detection, error] = Nearest(result, truth);
+      found += detection != nullptr && error.translation < kMaxTranslation && error.rotation < kMaxRotation ? 1 : 0;
+    }
+    for (const auto& object : result.objects) EXPECT_TRUE(std::holds_alternative<Cylinder>(object.shape)) << seed;
+  }
+  EXPECT_GE(found, 4) << "of 8";  // 0 of 8 when the surfaces stop at every missing return
+}
+
 TEST(Detector, FindsAPartlyOccludedBoxOfTheCatalogue) {
   // A low box in front hides the lower half of the carton's front face.
   const Box low{{0.3, 0.8, 0.3}};
