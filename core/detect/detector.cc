@@ -29,6 +29,7 @@ struct Grid {
   int height = 0;
   std::vector<Eigen::Vector3d> p;                 // world points
   std::vector<char> valid;                        // finite and inside the container
+  std::vector<char> returned;                     // finite: the sensor had a return there
   std::vector<int> full_index;                    // index into the input cloud
   std::vector<Eigen::Vector3d> n;                 // unit normals, towards the sensor
   std::vector<double> curvature;                  // λ0 / (λ0 + λ1 + λ2) of the neighbourhood
@@ -128,6 +129,7 @@ Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& wal
   const size_t cells = static_cast<size_t>(g.width) * static_cast<size_t>(g.height);
   g.p.assign(cells, Eigen::Vector3d::Zero());
   g.valid.assign(cells, 0);
+  g.returned.assign(cells, 0);
   g.full_index.assign(cells, -1);
   for (const auto& q : cloud.points_W) result.returns += q.allFinite() ? 1 : 0;
   for (int r = 0; r < g.height; ++r) {
@@ -137,6 +139,7 @@ Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& wal
       const int i = g.at(r, c);
       g.full_index[static_cast<size_t>(i)] = full;
       if (!q.allFinite()) continue;
+      g.returned[static_cast<size_t>(i)] = 1;
       const Eigen::Vector3d p = q.cast<double>();
       if (!OutsideWalls(p, walls, s.crop_margin)) continue;
       g.p[static_cast<size_t>(i)] = p;
@@ -229,8 +232,9 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
       surface.cells.push_back(i);
       const int r = i / g.width;
       const int c = i % g.width;
-      // The next return in each grid direction, across up to two missing ones (dark surfaces
-      // such as tyre rubber lose many returns).
+      // The next point in each grid direction, across up to two missing returns (dark
+      // surfaces such as tyre rubber lose many), never across a cropped one (the floor or a
+      // wall seen between two objects).
       const std::array<std::pair<int, int>, 4> directions{{{-1, 0}, {1, 0}, {0, -1}, {0, 1}}};
       for (const auto& [dr, dc] : directions) {
         int j = -1;
@@ -242,6 +246,7 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
             j = g.at(rr, cc);
             break;
           }
+          if (g.returned[static_cast<size_t>(g.at(rr, cc))]) break;
         }
         if (j < 0) continue;
         const auto uj = static_cast<size_t>(j);
@@ -1072,12 +1077,28 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       }
     }
   }
+  // Whether a point lies on one of the cylinders found from curved surfaces (within 5 cm).
+  const auto on_cylinder = [&](const Eigen::Vector3d& c) {
+    for (size_t k = 0; k < cylinders; ++k) {
+      const auto& o = result.objects[k];
+      const auto* cylinder = std::get_if<Cylinder>(&o.shape);
+      if (cylinder == nullptr) continue;
+      const Eigen::Vector3d axis = o.pose.q_WB.toRotationMatrix().col(2);
+      const Eigen::Vector3d d = c - o.pose.p_WB;
+      if (std::abs(axis.dot(d)) <= cylinder->height / 2.0 + 0.05 &&
+          (d - axis.dot(d) * axis).norm() <= cylinder->radius + 0.05) {
+        return true;
+      }
+    }
+    return false;
+  };
   // A disk of a catalogue cylinder's radius is that cylinder's cap (a tire lying flat or
   // standing), even where it meets another face at a crease (a neighbour, or the facets of the
-  // tire's own tread): no box face passes the disk test.
+  // tire's own tread): no box face passes the disk test. A disk on a cylinder found already
+  // is that one's.
   for (int id = 0; id < count; ++id) {
     Surface& cap = surfaces[static_cast<size_t>(id)];
-    if (cap.used || cap.curved || cap.cells.empty()) continue;
+    if (cap.used || cap.curved || cap.cells.empty() || on_cylinder(cap.centroid)) continue;
     const auto points = Points(g, cap.cells);
     const Outline outline = FaceOutline(points, cap.normal);
     const auto disk = DiskOf(outline, points);
@@ -1153,20 +1174,7 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
       continue;
     }
     // A lone flat patch on a cylinder found already is its cap or a facet of it, no box.
-    if (faces.size() == 1) {
-      const Eigen::Vector3d& c = surfaces[static_cast<size_t>(faces[0])].centroid;
-      bool on_cylinder = false;
-      for (size_t k = 0; k < cylinders; ++k) {
-        const auto& o = result.objects[k];
-        const auto* cylinder = std::get_if<Cylinder>(&o.shape);
-        if (cylinder == nullptr) continue;
-        const Eigen::Vector3d axis = o.pose.q_WB.toRotationMatrix().col(2);
-        const Eigen::Vector3d d = c - o.pose.p_WB;
-        on_cylinder |= std::abs(axis.dot(d)) <= cylinder->height / 2.0 + 0.05 &&
-                       (d - axis.dot(d) * axis).norm() <= cylinder->radius + 0.05;
-      }
-      if (on_cylinder) continue;
-    }
+    if (faces.size() == 1 && on_cylinder(surfaces[static_cast<size_t>(faces[0])].centroid)) continue;
     for (auto& box : FitBox(g, surfaces, faces, settings)) result.objects.push_back(std::move(box));
   }
   std::vector<int> owner(cloud.points_W.size(), -1);
