@@ -267,8 +267,11 @@ DetectionResult DetectByFpfhNdt(const WorldCloud& cloud, const std::vector<Scene
                                 const FpfhNdtSettings& settings) {
   CheckCloud(cloud);
   // NDT prints to stderr when a remaining scene is too sparse for its cells; that alignment
-  // then fails, which the search handles.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  // then fails, which the search handles. Set once: PCL's console level is the process's.
+  [[maybe_unused]] static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
   const FpfhNdtSettings& s = settings;
   std::vector<ConvexPolyhedron> walls;
   for (const auto& object : container) {
