@@ -233,7 +233,7 @@ std::vector<int> GrowSurfaces(const Grid& g, const DetectorSettings& s, std::vec
       const int r = i / g.width;
       const int c = i % g.width;
       // The next point in each grid direction, across up to two missing returns (dark
-      // surfaces such as tyre rubber lose many), never across a cropped one (the floor or a
+      // surfaces such as tire rubber lose many), never across a cropped one (the floor or a
       // wall seen between two objects).
       const std::array<std::pair<int, int>, 4> directions{{{-1, 0}, {1, 0}, {0, -1}, {0, 1}}};
       for (const auto& [dr, dc] : directions) {

@@ -120,8 +120,8 @@ TEST(Detector, FindsALyingAndAStandingCylinder) {
   }
 }
 
-// Dark rubber loses many returns: the tyres' surfaces grow across the holes.
-TEST(Detector, FindsRubberTyresLyingAndStandingByTheCatalogue) {
+// Dark rubber loses many returns: the tires' surfaces grow across the holes.
+TEST(Detector, FindsRubberTiresLyingAndStandingByTheCatalogue) {
   const Cylinder tire{0.316, 0.205, 36};
   SceneObject lying = Movable("lying", tire, {-1.6, 0.5, 0.1025});
   SceneObject standing = Movable("standing", tire, {-1.5, -0.5, 0.316}, 60 * kDeg, 90 * kDeg);
