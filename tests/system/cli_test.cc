@@ -682,6 +682,35 @@ TEST(CliTest, EvalNoiseRunsEveryPolicyAndMergesItsShards) {
 
 namespace {
 
+// Both detectors on the same scans: FPFH-NDT-PE only where every object has a template.
+TEST(CliTest, EvalDetectComparesTheBaselineOnCataloguePilesOnly) {
+  const auto dir = std::filesystem::temp_directory_path() / ("eval_detect_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string report_path = (dir / "detect.json").string();
+  std::filesystem::create_directories(dir);
+  const RunResult run = Pilesafe(
+      "eval detect --kinds carton box --piles 1 --objects 4 --sensors kinect --distances 1.5 "
+      "--seed 21 --plots " +
+      (dir / "plots").string() + " -o " + report_path);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto report = nlohmann::json::parse(Slurp(report_path));
+  std::set<std::pair<std::string, std::string>> cells;
+  for (const auto& row : report["rows"])
+    cells.insert({row["kind"].get<std::string>(), row["method"].get<std::string>()});
+  const std::set<std::pair<std::string, std::string>> expected = {
+      {"box", "pilesafe"}, {"carton", "fpfh-ndt"}, {"carton", "pilesafe"}};
+  EXPECT_EQ(cells, expected);
+  ASSERT_EQ(report["comparison"].size(), 1u);
+  EXPECT_EQ(report["comparison"][0]["kind"], "carton");
+  EXPECT_NE(Slurp((dir / "plots" / "eval_detect.gp").string()).find("title 'fpfh-ndt'"), std::string::npos);
+  EXPECT_FALSE(Slurp((dir / "plots" / "eval_detect.dat").string()).empty());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
 // Each shard's --json (or -o) report, merged with --merge, has the rows of one unsharded run.
 // The time columns are left out of the comparison; everything else must be equal.
 TEST(CliTest, EvalShardsMergeIntoWhatOneRunReports) {

@@ -255,6 +255,7 @@ struct EvalDetectOptions {
   int jobs = 2;
   std::string shard = "0/1";       ///< this run's units of the protocol (Shard)
   std::vector<std::string> merge;  ///< shard reports to merge instead of running
+  std::string plots;               ///< folder for the gnuplot data and script
   std::string output;
 };
 

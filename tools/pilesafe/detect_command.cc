@@ -212,6 +212,61 @@ ScanScore Score(const Scene& pile, const RangeScan& scan, const DetectionResult&
   return score;
 }
 
+// gnuplot data and script in `dir`, in the style of the thesis' Fig. 3.5: success against
+// distance, a panel per kind (rows) and sensor (columns), a line per method.
+void WritePlots(const std::filesystem::path& dir, const nlohmann::ordered_json& rows) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> kinds, sensors, methods;
+  const auto add = [](std::vector<std::string>& list, const std::string& x) {
+    if (std::find(list.begin(), list.end(), x) == list.end()) list.push_back(x);
+  };
+  for (const auto& row : rows) {
+    add(kinds, row["kind"].get<std::string>());
+    add(sensors, row["sensor"].get<std::string>());
+    add(methods, row["method"].get<std::string>());
+  }
+  std::string panels =
+      fmt::format("set multiplot layout {},{}\nset grid\nset key top right\nset yrange [0:1]\nset xrange [0.25:3.25]\n",
+                  kinds.size(), sensors.size());
+  std::ofstream data(dir / "eval_detect.dat");
+  data << "# distance_m success_rate visible; one block per kind, sensor and method in the order of the script\n";
+  int block = 0;
+  for (const auto& kind : kinds) {
+    for (const auto& sensor : sensors) {
+      panels += fmt::format("set title '{} {}' noenhanced\nset xlabel 'distance m'\nset ylabel 'success rate'\nplot ",
+                            sensor, kind);
+      bool first = true;
+      for (const auto& method : methods) {
+        std::vector<std::pair<double, nlohmann::ordered_json>> points;
+        for (const auto& row : rows) {
+          if (row["kind"] == kind && row["sensor"] == sensor && row["method"] == method) {
+            points.emplace_back(row["distance_m"].get<double>(), row);
+          }
+        }
+        if (points.empty()) continue;
+        std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& [distance, row] : points) {
+          data << fmt::format("{} {} {}\n", distance,
+                              row["success_rate"].is_number() ? row["success_rate"].get<double>() : std::nan(""),
+                              row["visible"].get<int>());
+        }
+        data << "\n\n";
+        panels += fmt::format("{}'eval_detect.dat' index {} using 1:2 with linespoints title '{}'", first ? "" : ", ",
+                              block++, method);
+        first = false;
+      }
+      panels += first ? "NaN notitle\n" : "\n";
+    }
+  }
+  panels += "unset multiplot\n";
+  const std::string size = fmt::format("{},{}", 360 * sensors.size(), 300 * kinds.size());
+  std::ofstream(dir / "eval_detect.gp") << "# gnuplot eval_detect.gp → eval_detect.png and eval_detect.svg\n"
+                                        << "set terminal pngcairo size " << size << "\nset output 'eval_detect.png'\n"
+                                        << panels << "set terminal svg size " << size
+                                        << "\nset output 'eval_detect.svg'\n"
+                                        << panels;
+}
+
 // Whether every movable object of the pile has a catalogue shape: a template method can only
 // find those.
 bool AllInCatalogue(const Scene& pile, const std::vector<Shape>& catalogue) {
@@ -379,6 +434,7 @@ int RunEvalDetect(const EvalDetectOptions& o) {
                           {"success_rate_fpfh_ndt", rate_fpfh}});
   }
   report["comparison"] = comparison;
+  if (!o.plots.empty()) WritePlots(o.plots, rows);
   if (!o.output.empty()) std::ofstream(o.output) << report.dump(2) << "\n";
   return report["errors"].empty() ? 0 : 1;
 }
@@ -454,6 +510,10 @@ Command EvalDetectCommand() {
                   .help = "Success: rotation within this many degrees (under the shape's symmetries)",
                   .check = {.positive = true}});
         args.Add({.names = "--jobs", .target = &o->jobs, .help = "Piles in parallel", .check = {.min = 1, .max = 64}});
+        args.Add({.names = "--plots",
+                  .target = &o->plots,
+                  .help = "Folder for gnuplot data and script: success against distance per sensor, kind and method, "
+                          "as the thesis' Fig. 3.5 (gnuplot eval_detect.gp there)"});
         DeclareShardOptions(args, &o->shard, &o->merge, "one pile of one kind each", "-o");
         args.Add({.names = "-o,--output", .target = &o->output, .help = "JSON report to write"});
       },
