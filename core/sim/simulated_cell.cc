@@ -28,7 +28,9 @@ int SimulatedCell::remaining() const {
   return n;
 }
 
-bool SimulatedCell::Has(const std::string& id) const {
+bool SimulatedCell::Has(const std::string& detected_id) const {
+  const auto alias = also_on_.find(detected_id);
+  const std::string& id = alias == also_on_.end() ? detected_id : alias->second;
   const auto index = scene_.FindObject(id);
   return index && !scene_.objects[*index].is_static;
 }
@@ -65,6 +67,10 @@ SceneFile SimulatedCell::Detect() {
       if (named[d] || taken[t]) continue;
       named[d] = taken[t] = 1;
       detected[d].object.id = scene_.objects[t].id;
+    }
+    also_on_.clear();
+    for (const auto& [points, d, t] : pairs) {
+      if (!named[d]) also_on_.emplace(detected[d].object.id, scene_.objects[t].id);
     }
     SceneFile detection{.scene = scene_, .truth = scene_.objects};
     detection.scene.objects.clear();
@@ -107,7 +113,9 @@ SceneFile SimulatedCell::Detect() {
   return detection;
 }
 
-CellRemoval SimulatedCell::Remove(const std::string& id) {
+CellRemoval SimulatedCell::Remove(const std::string& detected_id) {
+  const auto alias = also_on_.find(detected_id);
+  const std::string id = alias == also_on_.end() ? detected_id : alias->second;
   const auto index = scene_.FindObject(id);
   if (!index || scene_.objects[*index].is_static) {
     throw InputError(fmt::format("cannot remove \"{}\": not a movable object of the pile", id));

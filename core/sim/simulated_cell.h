@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -33,8 +34,9 @@ struct CellOptions {
   /// mounting is handed to this detector (scan, sensor pose X_WS), whose movable objects make
   /// the detection (complete false). The arm takes the object whose surface it reaches at a
   /// detection: each detected object is named after the true object that at least half of
-  /// its points lie on (one each, most points first); one with none keeps its id and is a
-  /// miss (Has() is false).
+  /// its points lie on (one each, most points first). A second detection of an object keeps
+  /// its id, and taking it takes that object (Has() and Remove() resolve it). One whose points
+  /// lie on no object by half keeps its id and is a miss (Has() is false).
   std::function<std::vector<CloudDetection>(const RangeScan& scan, const Pose& X_WS)> detector;
   /// Clouds from a sensor that advances with the unloading (a robot that drives into the
   /// container): the default mounting, moved in so that it stays 1.5 m in front of the
@@ -71,7 +73,8 @@ class SimulatedCell {
   const Scene& scene() const { return scene_; }
   /// Movable objects left.
   int remaining() const;
-  /// Whether `id` is a movable object of the pile.
+  /// Whether `id` is a movable object of the pile, or a second detection of one in the last
+  /// detection from clouds (CellOptions::detector).
   bool Has(const std::string& id) const;
 
   /// A detection of the pile: true poses with the configured noise, each movable object
@@ -84,7 +87,8 @@ class SimulatedCell {
   /// The sensor pose X_WS of last_scan().
   const Pose& last_sensor_pose() const { return last_sensor_pose_; }
 
-  /// Lifts object `id` out, simulates, lists what moved, lets the pile settle.
+  /// Lifts object `id` out (the object a second detection lies on, as Has()), simulates,
+  /// lists what moved, lets the pile settle. CellRemoval::removed is the object's id.
   /// @throws InputError when `id` is not a movable object of the pile.
   CellRemoval Remove(const std::string& id);
 
@@ -93,6 +97,8 @@ class SimulatedCell {
   CellOptions options_;
   std::mt19937_64 rng_;
   std::optional<RangeScan> last_scan_;
+  /// The last detection's second detections of an object: their id → the object's.
+  std::map<std::string, std::string> also_on_;
   Pose last_sensor_pose_ = DefaultSensorPose();
 };
 

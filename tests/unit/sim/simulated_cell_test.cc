@@ -72,6 +72,37 @@ TEST(SimulatedCellTest, DetectionsCarryNoiseAndMissesWithTheTruthKept) {
   EXPECT_NEAR(complete / 200.0, 0.125, 0.06);  // all three kept: 0.5³
 }
 
+// From clouds, the arm takes the object under the chosen detection: a second detection of
+// an object takes that object; one on no object is a miss.
+TEST(SimulatedCellTest, ASecondDetectionOfAnObjectTakesThatObject) {
+  CellOptions options;
+  const Scene pile = Stack();
+  const auto top = *pile.FindObject("top");
+  options.detector = [&](const RangeScan& scan, const Pose&) {
+    std::vector<int> on_top;
+    for (size_t ray = 0; ray < scan.object.size(); ++ray) {
+      if (scan.object[ray] == static_cast<int>(top)) on_top.push_back(static_cast<int>(ray));
+    }
+    const auto split = on_top.begin() + static_cast<std::ptrdiff_t>(on_top.size() * 3 / 5);
+    std::vector<CloudDetection> detections(3);
+    for (size_t k = 0; k < detections.size(); ++k) {
+      detections[k].object = pile.objects[top];
+      detections[k].object.id = "D" + std::to_string(k);
+    }
+    detections[0].rays.assign(on_top.begin(), split);  // the larger share: named "top"
+    detections[1].rays.assign(split, on_top.end());    // also on top
+    detections[2].rays = {-1, -1};                     // on nothing
+    return detections;
+  };
+  SimulatedCell cell(pile, options);
+  const SceneFile detection = cell.Detect();
+  EXPECT_TRUE(detection.scene.FindObject("top"));
+  EXPECT_TRUE(cell.Has("D1"));
+  EXPECT_FALSE(cell.Has("D2"));
+  EXPECT_EQ(cell.Remove("D1").removed, "top");
+  EXPECT_FALSE(cell.Has("top"));
+}
+
 TEST(SimulatedCellTest, OnlyMovableObjectsOfThePileCanBeRemoved) {
   SimulatedCell cell(Stack(), {});
   EXPECT_THROW(cell.Remove("floor"), InputError);
