@@ -95,24 +95,6 @@ std::pair<double, double> RayAngles(const WorldCloud& cloud) {
   return {h.empty() ? 0.0 : Quantile(h, 0.5), v.empty() ? 0.0 : Quantile(v, 0.5)};
 }
 
-// Whether `p` lies farther than `margin` outside every wall.
-bool OutsideWalls(const Eigen::Vector3d& p, const std::vector<ConvexPolyhedron>& walls, double margin) {
-  for (const auto& wall : walls) {
-    double outside = -std::numeric_limits<double>::infinity();
-    for (const auto& face : wall.faces()) outside = std::max(outside, face.n_W.dot(p) - face.offset);
-    if (outside < margin) return false;
-  }
-  return true;
-}
-
-std::vector<ConvexPolyhedron> Walls(const std::vector<SceneObject>& container) {
-  std::vector<ConvexPolyhedron> walls;
-  for (const auto& object : container) {
-    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
-  }
-  return walls;
-}
-
 Grid BuildGrid(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls, const DetectorSettings& s,
                DetectionResult& result) {
   // Columns are subsampled to at most max_columns, rows to the same angular step (a tilting
@@ -939,9 +921,25 @@ void CheckCloud(const WorldCloud& cloud) {
   }
 }
 
-std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+bool OutsideWalls(const Eigen::Vector3d& p, const std::vector<ConvexPolyhedron>& walls, double margin) {
+  for (const auto& wall : walls) {
+    double outside = -std::numeric_limits<double>::infinity();
+    for (const auto& face : wall.faces()) outside = std::max(outside, face.n_W.dot(p) - face.offset);
+    if (outside < margin) return false;
+  }
+  return true;
+}
+
+std::vector<ConvexPolyhedron> ContainerWalls(const std::vector<SceneObject>& container) {
+  std::vector<ConvexPolyhedron> walls;
+  for (const auto& object : container) {
+    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
+  }
+  return walls;
+}
+
+std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls,
                                                    double margin, double noise_sigma0, double noise_sigma2) {
-  const std::vector<ConvexPolyhedron> walls = Walls(container);
   std::vector<Eigen::Vector3d> inside;
   for (const auto& q : cloud.points_W) {
     if (!q.allFinite()) continue;
@@ -957,7 +955,7 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   CheckCloud(cloud);
   DetectionResult result;
   const Eigen::Vector3d eye = cloud.X_WS.p_WB;
-  const std::vector<ConvexPolyhedron> walls = Walls(container);
+  const std::vector<ConvexPolyhedron> walls = ContainerWalls(container);
   Grid g = BuildGrid(cloud, walls, settings, result);
   EstimateNormals(g, eye, settings);
   std::vector<Surface> surfaces;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "core/geometry/convex_polyhedron.h"
 #include "core/geometry/pose.h"
 #include "core/geometry/shape.h"
 #include "core/scene/scene.h"
@@ -29,10 +30,18 @@ WorldCloud CloudToWorld(const std::vector<Eigen::Vector3f>& points_S, int width,
 /// is not finite.
 void CheckCloud(const WorldCloud& cloud);
 
-/// The finite points of `cloud` outside every static object of `container` (the container's
-/// walls, floor and ceiling, in W) by more than `margin` metres, or by more than 3σ(r) where
-/// that is larger, σ(r) = noise_sigma0 + noise_sigma2·r² at range r from the sensor.
-std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<SceneObject>& container,
+/// The polyhedra of the static objects of `container`: the container's walls, floor and
+/// ceiling, in W.
+std::vector<ConvexPolyhedron> ContainerWalls(const std::vector<SceneObject>& container);
+
+/// Whether `p` lies farther than `margin` metres outside every wall (a negative margin: no
+/// deeper than −margin inside any).
+bool OutsideWalls(const Eigen::Vector3d& p, const std::vector<ConvexPolyhedron>& walls, double margin);
+
+/// The finite points of `cloud` outside every wall by more than `margin` metres, or by more
+/// than 3σ(r) where that is larger, σ(r) = noise_sigma0 + noise_sigma2·r² at range r from
+/// the sensor.
+std::vector<Eigen::Vector3d> PointsInsideContainer(const WorldCloud& cloud, const std::vector<ConvexPolyhedron>& walls,
                                                    double margin, double noise_sigma0 = 0.0, double noise_sigma2 = 0.0);
 
 /// The generator's objects of fixed size: the thesis' carton 0.59 × 0.57 × 0.55 m and the

@@ -149,7 +149,6 @@ std::pair<CloudN::Ptr, std::shared_ptr<Features>> Describe(const CloudN::Ptr& su
 struct Template {
   Shape shape;
   CloudN::Ptr surface;  // dense, in B
-  CloudXyz::Ptr surface_xyz;
   CloudN::Ptr keypoints;
   std::shared_ptr<Features> features;
   double circumradius = 0.0;
@@ -159,9 +158,7 @@ Template MakeTemplate(const Shape& shape, const FpfhNdtSettings& s) {
   Template t;
   t.shape = shape;
   t.surface = SampleSurface(shape, s.voxel);
-  t.surface_xyz = std::make_shared<CloudXyz>();
   for (const auto& p : *t.surface) {
-    t.surface_xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
     t.circumradius = std::max(t.circumradius, static_cast<double>(p.getVector3fMap().norm()));
   }
   std::tie(t.keypoints, t.features) =
@@ -210,12 +207,7 @@ bool Plausible(const Template& t, const Eigen::Isometry3d& X_WB, const std::vect
                const std::vector<std::pair<const Template*, Eigen::Isometry3d>>& accepted, double tolerance) {
   const Eigen::Vector3d centre = X_WB.translation();
   for (const auto& q : *t.surface) {
-    const Eigen::Vector3d p = X_WB * q.getVector3fMap().cast<double>();
-    for (const auto& wall : walls) {
-      double outside = -std::numeric_limits<double>::infinity();
-      for (const auto& face : wall.faces()) outside = std::max(outside, face.n_W.dot(p) - face.offset);
-      if (outside < -tolerance) return false;
-    }
+    if (!OutsideWalls(X_WB * q.getVector3fMap().cast<double>(), walls, -tolerance)) return false;
   }
   for (const auto& [other, X_WO] : accepted) {
     if (SignedDistance(other->shape, X_WO.inverse() * centre) < 0.0 ||
@@ -273,10 +265,7 @@ DetectionResult DetectByFpfhNdt(const WorldCloud& cloud, const std::vector<Scene
     return true;
   }();
   const FpfhNdtSettings& s = settings;
-  std::vector<ConvexPolyhedron> walls;
-  for (const auto& object : container) {
-    if (object.is_static) walls.push_back(ConvexPolyhedron::FromShape(object.shape, object.pose));
-  }
+  const std::vector<ConvexPolyhedron> walls = ContainerWalls(container);
   std::vector<Template> templates;
   for (const auto& shape : s.catalogue.empty() ? DefaultCatalogue() : s.catalogue) {
     templates.push_back(MakeTemplate(shape, s));
@@ -287,7 +276,7 @@ DetectionResult DetectByFpfhNdt(const WorldCloud& cloud, const std::vector<Scene
   // The scene: the points inside the container on a voxel grid, their normals towards the
   // sensor, FPFH features at interest points.
   auto raw = std::make_shared<CloudXyz>();
-  for (const auto& p : PointsInsideContainer(cloud, container, s.crop_margin, s.noise_sigma0, s.noise_sigma2)) {
+  for (const auto& p : PointsInsideContainer(cloud, walls, s.crop_margin, s.noise_sigma0, s.noise_sigma2)) {
     raw->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   }
   auto scene = std::make_shared<CloudXyz>();

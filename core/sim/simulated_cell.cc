@@ -28,10 +28,13 @@ int SimulatedCell::remaining() const {
   return n;
 }
 
-bool SimulatedCell::Has(const std::string& detected_id) const {
+const std::string& SimulatedCell::ObjectTaken(const std::string& detected_id) const {
   const auto alias = also_on_.find(detected_id);
-  const std::string& id = alias == also_on_.end() ? detected_id : alias->second;
-  const auto index = scene_.FindObject(id);
+  return alias == also_on_.end() ? detected_id : alias->second;
+}
+
+bool SimulatedCell::Has(const std::string& detected_id) const {
+  const auto index = scene_.FindObject(ObjectTaken(detected_id));
   return index && !scene_.objects[*index].is_static;
 }
 
@@ -114,8 +117,7 @@ SceneFile SimulatedCell::Detect() {
 }
 
 CellRemoval SimulatedCell::Remove(const std::string& detected_id) {
-  const auto alias = also_on_.find(detected_id);
-  const std::string id = alias == also_on_.end() ? detected_id : alias->second;
+  const std::string id = ObjectTaken(detected_id);
   const auto index = scene_.FindObject(id);
   if (!index || scene_.objects[*index].is_static) {
     throw InputError(fmt::format("cannot remove \"{}\": not a movable object of the pile", id));

@@ -93,6 +93,8 @@ class SimulatedCell {
   CellRemoval Remove(const std::string& id);
 
  private:
+  /// The id of the object that taking `detected_id` takes (also_on_ resolved).
+  const std::string& ObjectTaken(const std::string& detected_id) const;
   Scene scene_;
   CellOptions options_;
   std::mt19937_64 rng_;

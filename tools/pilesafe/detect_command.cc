@@ -361,16 +361,10 @@ int RunEvalDetect(const EvalDetectOptions& o) {
   }
   // Cells: sensor × kind × distance × method.
   std::map<std::tuple<std::string, std::string, double, std::string>, std::vector<ScanScore>> cells;
-  // Successes and visible objects per sensor × kind × method, over the distances.
-  std::map<std::tuple<std::string, std::string, std::string>, std::pair<int, int>> totals;
   for (const auto& unit : report["scans"]) {
-    const std::string method = unit.value("method", "pilesafe");
-    const std::string sensor = unit.at("sensor").get<std::string>();
-    const std::string kind = unit.at("kind").get<std::string>();
-    cells[{sensor, kind, unit.at("distance_m").get<double>(), method}].push_back(ScanScoreFromJson(unit));
-    auto& [successes, visible] = totals[{sensor, kind, method}];
-    successes += unit.at("successes").get<int>();
-    visible += unit.at("visible").get<int>();
+    cells[{unit.at("sensor").get<std::string>(), unit.at("kind").get<std::string>(),
+           unit.at("distance_m").get<double>(), unit.value("method", "pilesafe")}]
+        .push_back(ScanScoreFromJson(unit));
   }
 
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -414,7 +408,14 @@ int RunEvalDetect(const EvalDetectOptions& o) {
     rows.push_back(std::move(row));
   }
   report["rows"] = rows;
-  // pilesafe against the thesis' method on the same scans, over all distances.
+  // pilesafe against the thesis' method on the same scans, over all distances: successes and
+  // visible objects per sensor × kind × method.
+  std::map<std::tuple<std::string, std::string, std::string>, std::pair<int, int>> totals;
+  for (const auto& row : rows) {
+    auto& [successes, visible] = totals[{row["sensor"], row["kind"], row["method"]}];
+    successes += row["successes"].get<int>();
+    visible += row["visible"].get<int>();
+  }
   nlohmann::ordered_json comparison = nlohmann::ordered_json::array();
   for (const auto& [key, fpfh] : totals) {
     const auto& [sensor, kind, method] = key;
