@@ -1,9 +1,13 @@
 #include "core/collision/sat.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
+
+#include "core/geometry/vectorised.h"
 
 namespace pilesafe {
 namespace {
@@ -16,24 +20,243 @@ struct Best {
   size_t index = std::numeric_limits<size_t>::max();  // of the axis in the order visited
 };
 
-double Overlap(const Interval& ia, const Interval& ib) { return std::min(ia.max - ib.min, ib.max - ia.min); }
+// The loops over many axes below are vectorised (PILESAFE_VECTORISED), over columns padded to
+// a multiple of kLanes. Only bounds and the Gauss-map test run in them; every exact projection
+// is the scalar one.
+constexpr size_t kLanes = 8;
 
-// Calls visit(axis) on each unit axis from a pair of edge families that may be a normal of the
-// Minkowski difference (the only edge-edge axes that can give the minimum), in order, until
-// visit returns false; returns false then.
-template <typename Visit>
-bool ForEachEdgeAxis(const ConvexPolyhedron& a, const ConvexPolyhedron& b, Visit visit) {
-  for (const auto& family_a : a.edge_families()) {
-    for (const auto& family_b : b.edge_families()) {
-      if (!family_a.MayPairWith(family_b.u_W) || !family_b.MayPairWith(family_a.u_W)) continue;
-      const Eigen::Vector3d axis_W = family_a.u_W.cross(family_b.u_W);
-      const double length = axis_W.norm();
-      if (length < ConvexPolyhedron::kParallelTolerance) continue;
-      if (!visit(Eigen::Vector3d(axis_W / length))) return false;
+size_t Padded(size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
+
+// Columns of doubles whose length only grows, so that refilling them costs no allocation
+// and no zeroing.
+struct Column {
+  std::vector<double> values;
+  double* Reserve(size_t n) {
+    if (values.size() < n) values.resize(n);
+    return values.data();
+  }
+};
+
+// The edge families of a polyhedron in columns, padded with zero directions. Arc slot k of
+// family g is the family's k-th arc, or none (valid 0).
+struct FamilyColumns {
+  size_t count = 0, slots = 0;
+  Column x, y, z;                          // unit directions
+  std::vector<std::uint64_t> full_circle;  // EdgeFamily::full_circle, 0 in the padding
+  Column h1x, h1y, h1z, h2x, h2y, h2z;     // EdgeFamily::Arc of slot k, family g at k · Padded(count) + g
+  std::vector<std::uint64_t> valid;        // of each slot
+
+  void Fill(const ConvexPolyhedron& p) {
+    const auto& families = p.edge_families();
+    count = families.size();
+    const size_t n = Padded(count);
+    slots = 0;
+    for (const auto& family : families) slots = std::max(slots, family.arcs.size());
+    Column* columns[] = {&x, &y, &z};
+    for (int k = 0; k < 3; ++k) {
+      double* u = columns[k]->Reserve(n);
+      for (size_t g = 0; g < count; ++g) u[g] = families[g].u_W[k];
+      std::fill(u + count, u + n, 0.0);
     }
+    full_circle.assign(n, 0);
+    for (size_t g = 0; g < count; ++g) full_circle[g] = families[g].full_circle;
+    valid.assign(slots * n, 0);
+    double* arcs[] = {h1x.Reserve(slots * n), h1y.Reserve(slots * n), h1z.Reserve(slots * n),
+                      h2x.Reserve(slots * n), h2y.Reserve(slots * n), h2z.Reserve(slots * n)};
+    for (size_t g = 0; g < count; ++g) {
+      for (size_t k = 0; k < families[g].arcs.size(); ++k) {
+        const auto& arc = families[g].arcs[k];
+        for (int i = 0; i < 3; ++i) {
+          arcs[i][k * n + g] = arc.h1_W[i];
+          arcs[3 + i][k * n + g] = arc.h2_W[i];
+        }
+        valid[k * n + g] = 1;
+      }
+    }
+  }
+};
+
+// EdgeFamily::MayPairWith's test of one arc: s1 = v·h1 and s2 = v·h2.
+inline std::uint64_t OnArc(double s1, double s2) {
+  constexpr double kSlack = 1e-9;  // MayPairWith's
+  return static_cast<std::uint64_t>(((s1 >= -kSlack) & (s2 >= -kSlack)) | ((s1 <= kSlack) & (s2 <= kSlack)));
+}
+
+// For family f of a (direction u, arcs `arcs_of_f` of a's table) and every family g of b:
+// the axis u × v_g in (cx, cy, cz), its length, and keep[g] = 1 when both families' arcs
+// accept it (EdgeFamily::MayPairWith both ways) and they are not parallel. False, with
+// nothing else written, when f's own arcs accept no v_g.
+PILESAFE_VECTORISED
+bool EdgeAxisRow(const FamilyColumns& a, size_t f, const FamilyColumns& b, double* __restrict cx, double* __restrict cy,
+                 double* __restrict cz, double* __restrict length, std::uint64_t* __restrict keep) {
+  const size_t n = Padded(b.count), stride_a = Padded(a.count);
+  const double ux = a.x.values[f], uy = a.y.values[f], uz = a.z.values[f];
+  const double* __restrict x = b.x.values.data();
+  const double* __restrict y = b.y.values.data();
+  const double* __restrict z = b.z.values.data();
+  const std::uint64_t full_f = a.full_circle[f];
+  for (size_t g = 0; g < n; ++g) keep[g] = full_f;
+  // f's arcs against each v_g.
+  for (size_t k = 0; k < a.slots && a.valid[k * stride_a + f] != 0; ++k) {
+    const size_t i = k * stride_a + f;
+    const double h1x = a.h1x.values[i], h1y = a.h1y.values[i], h1z = a.h1z.values[i];
+    const double h2x = a.h2x.values[i], h2y = a.h2y.values[i], h2z = a.h2z.values[i];
+    for (size_t g = 0; g < n; ++g) {
+      keep[g] |= OnArc(x[g] * h1x + y[g] * h1y + z[g] * h1z, x[g] * h2x + y[g] * h2y + z[g] * h2z);
+    }
+  }
+  std::uint64_t any = 0;
+  for (size_t g = 0; g < n; ++g) any |= keep[g];
+  if (any == 0) return false;
+  // Each g's arcs against u.
+  const std::uint64_t* __restrict full_b = b.full_circle.data();
+  thread_local std::vector<std::uint64_t> accepted_by_b;
+  accepted_by_b.assign(full_b, full_b + n);
+  std::uint64_t* __restrict by_b = accepted_by_b.data();
+  for (size_t k = 0; k < b.slots; ++k) {
+    const double* __restrict h1x = b.h1x.values.data() + k * n;
+    const double* __restrict h1y = b.h1y.values.data() + k * n;
+    const double* __restrict h1z = b.h1z.values.data() + k * n;
+    const double* __restrict h2x = b.h2x.values.data() + k * n;
+    const double* __restrict h2y = b.h2y.values.data() + k * n;
+    const double* __restrict h2z = b.h2z.values.data() + k * n;
+    const std::uint64_t* __restrict valid = b.valid.data() + k * n;
+    for (size_t g = 0; g < n; ++g) {
+      by_b[g] |= valid[g] & OnArc(ux * h1x[g] + uy * h1y[g] + uz * h1z[g], ux * h2x[g] + uy * h2y[g] + uz * h2z[g]);
+    }
+  }
+  for (size_t g = 0; g < n; ++g) {
+    cx[g] = uy * z[g] - uz * y[g];
+    cy[g] = uz * x[g] - ux * z[g];
+    cz[g] = ux * y[g] - uy * x[g];
+    length[g] = std::sqrt(cx[g] * cx[g] + cy[g] * cy[g] + cz[g] * cz[g]);
+    keep[g] &= by_b[g] & static_cast<std::uint64_t>(length[g] >= ConvexPolyhedron::kParallelTolerance);
   }
   return true;
 }
+
+// The axes of one pair in columns, with lower bounds of their overlaps.
+class AxisColumns {
+ public:
+  size_t size() const { return count_; }
+  void Clear() { count_ = 0; }
+  void Add(const Eigen::Vector3d& n_W) {
+    Reserve(count_ + 1);
+    x_.values[count_] = n_W.x();
+    y_.values[count_] = n_W.y();
+    z_.values[count_] = n_W.z();
+    ++count_;
+  }
+  Eigen::Vector3d Axis(size_t i) const { return {x_.values[i], y_.values[i], z_.values[i]}; }
+  double lower(size_t i) const { return lower_.values[i]; }
+
+  // Appends the unit axis u × v of each pair of edge families of a and b (u of a, v of b, in
+  // the order of a's families, then of b's) that may be a normal of the Minkowski difference:
+  // their edges' arcs on the Gauss map cross (EdgeFamily::MayPairWith both ways), and they
+  // are not parallel. These are the only edge-edge axes that can give the minimum.
+  void AddEdgeAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
+    thread_local FamilyColumns families_a, families_b;
+    thread_local Column cx, cy, cz, length;
+    thread_local std::vector<std::uint64_t> keep;
+    thread_local std::vector<size_t> accepted;
+    families_a.Fill(a);
+    families_b.Fill(b);
+    const size_t na = families_a.count, nb = families_b.count, stride_b = Padded(nb);
+    const size_t begin = count_;
+    Reserve(count_ + na * nb);
+    keep.resize(stride_b);
+    accepted.resize(stride_b);
+    for (size_t f = 0; f < na; ++f) {
+      if (!EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
+                       length.Reserve(stride_b), keep.data())) {
+        continue;
+      }
+      // The accepted g, without a branch to mispredict: each index is written, and kept
+      // when accepted.
+      size_t kept = 0;
+      for (size_t g = 0; g < nb; ++g) {
+        accepted[kept] = g;
+        kept += keep[g];
+      }
+      for (size_t i = 0; i < kept; ++i) {
+        const size_t g = accepted[i];
+        x_.values[count_] = cx.values[g];
+        y_.values[count_] = cy.values[g];
+        z_.values[count_] = cz.values[g];
+        lower_.values[count_] = length.values[g];  // the length until Normalise
+        ++count_;
+      }
+    }
+    Normalise(x_.values.data() + begin, y_.values.data() + begin, z_.values.data() + begin,
+              lower_.values.data() + begin, count_ - begin);
+  }
+
+  // Bounds the overlap of the axes from `begin` on, in blocks: false at the first block with an
+  // axis whose upper bound is ≤ stop_at (a separating axis). Otherwise keeps each lower bound
+  // and moves `first` to the axis of the least one.
+  bool Bound(const ConvexPolyhedron& a, const ConvexPolyhedron& b, size_t begin, double stop_at, size_t* first) {
+    constexpr size_t kBlock = 4 * kLanes;  // separated pairs stop early; longer loops vectorise better
+    double* columns[8];
+    for (int k = 0; k < 8; ++k) columns[k] = bounds_[k].Reserve(count_);
+    double* lower = lower_.Reserve(count_);
+    for (size_t start = begin; start < count_; start += kBlock) {
+      const size_t count = std::min(kBlock, count_ - start);
+      const auto bounds = [&](int k) {
+        return ConvexPolyhedron::BoundColumns{columns[k] + start, columns[k + 1] + start, columns[k + 2] + start,
+                                              columns[k + 3] + start};
+      };
+      const double* x = x_.values.data() + start;
+      const double* y = y_.values.data() + start;
+      const double* z = z_.values.data() + start;
+      a.BoundProjections(x, y, z, count, bounds(0));
+      b.BoundProjections(x, y, z, count, bounds(4));
+      if (!Overlaps(columns, start, count, stop_at, lower)) return false;
+      for (size_t i = start; i < start + count; ++i) {
+        if (lower[i] < lower[*first]) *first = i;
+      }
+    }
+    return true;
+  }
+
+ private:
+  void Reserve(size_t n) {
+    x_.Reserve(n);
+    y_.Reserve(n);
+    z_.Reserve(n);
+    lower_.Reserve(n);
+  }
+
+  PILESAFE_VECTORISED
+  static void Normalise(double* __restrict x, double* __restrict y, double* __restrict z,
+                        const double* __restrict length, size_t count) {
+    for (size_t i = 0; i < count; ++i) {
+      x[i] /= length[i];
+      y[i] /= length[i];
+      z[i] /= length[i];
+    }
+  }
+
+  // Lower bounds of the overlaps from the inner intervals of a (columns 0–1: centre, reach)
+  // and b (4–5); false when an upper one from the outer intervals (2–3, 6–7) is ≤ stop_at. The
+  // overlap of c_a ± r_a and c_b ± r_b is r_a + r_b − |c_a − c_b|.
+  PILESAFE_VECTORISED
+  static bool Overlaps(double* const* columns, size_t start, size_t count, double stop_at, double* __restrict lower) {
+    bool separated = false;
+    for (size_t i = start; i < start + count; ++i) {
+      const double upper = columns[3][i] + columns[7][i] - std::abs(columns[2][i] - columns[6][i]);
+      separated |= upper <= stop_at;
+      lower[i] = columns[1][i] + columns[5][i] - std::abs(columns[0][i] - columns[4][i]);
+    }
+    return !separated;
+  }
+
+  size_t count_ = 0;
+  Column x_, y_, z_;  // unit axes
+  Column lower_;      // of each bounded axis' overlap
+  // Scratch of ConvexPolyhedron::BoundProjections: inner centre and reach, outer centre and
+  // reach, of a then of b.
+  std::array<Column, 8> bounds_;
+};
 
 // Projects a fundamental axis exactly: keeps it in `best` when its overlap is less (or equal
 // and `index` earlier); false when it separates (overlap ≤ stop_at).
@@ -67,8 +290,14 @@ bool VisitEveryAxis(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double
   const auto test = [&](const Eigen::Vector3d& axis_W) {
     return TestAxis(a, b, axis_W, SatAxisKind::kEdgeEdge, index++, stop_at, best);
   };
-  if (edge_axes == nullptr) return ForEachEdgeAxis(a, b, test);
-  return std::all_of(edge_axes->begin(), edge_axes->end(), test);
+  if (edge_axes != nullptr) return std::all_of(edge_axes->begin(), edge_axes->end(), test);
+  thread_local AxisColumns axes;
+  axes.Clear();
+  axes.AddEdgeAxes(a, b);
+  for (size_t i = 0; i < axes.size(); ++i) {
+    if (!test(axes.Axis(i))) return false;
+  }
+  return true;
 }
 
 // VisitAxes for two boxes: their 15 axes from the rotation between the two frames, computed
@@ -144,43 +373,28 @@ bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop
                const std::vector<Eigen::Vector3d>* edge_axes, Best* best) {
   if (a.box() != nullptr && b.box() != nullptr) return VisitBoxAxes(a, b, stop_at, best);
   if (!a.has_round_bounds() && !b.has_round_bounds()) return VisitEveryAxis(a, b, stop_at, edge_axes, best);
-  thread_local std::vector<Eigen::Vector3d> axes;
-  thread_local std::vector<double> lower;
-  axes.clear();
-  axes.insert(axes.end(), a.unique_face_normals().begin(), a.unique_face_normals().end());
-  axes.insert(axes.end(), b.unique_face_normals().begin(), b.unique_face_normals().end());
+  thread_local AxisColumns axes;
+  axes.Clear();
+  for (const auto& n_W : a.unique_face_normals()) axes.Add(n_W);
+  for (const auto& n_W : b.unique_face_normals()) axes.Add(n_W);
   const size_t faces_of_a = a.unique_face_normals().size(), faces = axes.size();
   const auto kind_of = [&](size_t i) {
     return i < faces_of_a ? SatAxisKind::kFaceOfA : i < faces ? SatAxisKind::kFaceOfB : SatAxisKind::kEdgeEdge;
   };
-  lower.clear();
   size_t first = 0;
-  const auto bound_from = [&](size_t begin) {
-    for (size_t i = begin; i < axes.size(); ++i) {
-      const auto bounds_a = a.BoundProjection(axes[i]);
-      const auto bounds_b = b.BoundProjection(axes[i]);
-      if (Overlap(bounds_a.outer, bounds_b.outer) <= stop_at) return false;
-      lower.push_back(Overlap(bounds_a.inner, bounds_b.inner));
-      if (lower[i] < lower[first]) first = i;
-    }
-    return true;
-  };
-  if (!bound_from(0)) return false;
+  if (!axes.Bound(a, b, 0, stop_at, &first)) return false;
   if (edge_axes == nullptr) {
-    ForEachEdgeAxis(a, b, [&](const Eigen::Vector3d& axis_W) {
-      axes.push_back(axis_W);
-      return true;
-    });
+    axes.AddEdgeAxes(a, b);
   } else {
-    axes.insert(axes.end(), edge_axes->begin(), edge_axes->end());
+    for (const auto& axis_W : *edge_axes) axes.Add(axis_W);
   }
-  if (!bound_from(faces)) return false;
-  if (axes.empty()) return true;
-  const auto test = [&](size_t i) { return TestAxis(a, b, axes[i], kind_of(i), i, stop_at, best); };
+  if (!axes.Bound(a, b, faces, stop_at, &first)) return false;
+  if (axes.size() == 0) return true;
+  const auto test = [&](size_t i) { return TestAxis(a, b, axes.Axis(i), kind_of(i), i, stop_at, best); };
   if (!test(first)) return false;
   for (size_t i = 0; i < axes.size(); ++i) {
     // 1e-12 m: the bounds' rounding, which may differ from Project's.
-    if (i == first || lower[i] > best->overlap + 1e-12) continue;
+    if (i == first || axes.lower(i) > best->overlap + 1e-12) continue;
     if (!test(i)) return false;
   }
   return true;
@@ -205,11 +419,11 @@ Separation Separate(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
 }  // namespace
 
 std::vector<Eigen::Vector3d> EdgeAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
-  std::vector<Eigen::Vector3d> axes;
-  ForEachEdgeAxis(a, b, [&](const Eigen::Vector3d& axis_W) {
-    axes.push_back(axis_W);
-    return true;
-  });
+  thread_local AxisColumns columns;
+  columns.Clear();
+  columns.AddEdgeAxes(a, b);
+  std::vector<Eigen::Vector3d> axes(columns.size());
+  for (size_t i = 0; i < axes.size(); ++i) axes[i] = columns.Axis(i);
   return axes;
 }
 

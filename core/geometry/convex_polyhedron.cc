@@ -15,6 +15,7 @@
 
 #include "core/common/input_error.h"
 #include "core/geometry/rough_atan2.h"
+#include "core/geometry/vectorised.h"
 
 namespace pilesafe {
 namespace {
@@ -74,6 +75,50 @@ internal::RingSupport MakeRingSupport(const Eigen::Matrix3d& R_WB, int segments,
     ring.sin_k.push_back(std::sin(angle));
   }
   return ring;
+}
+
+// BoundProjection of a cylinder or a barrel on axes in columns: the projections of its round
+// shape with the polygon's inner and outer radii. The vertices lie on the circle; the
+// polygon's edges stay outside the inner circle.
+PILESAFE_VECTORISED void BoundRing(const internal::RingSupport& ring, const Eigen::Vector3d& p_W,
+                                   const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                                   size_t count, double* __restrict center, double* __restrict inner_reach,
+                                   double* __restrict outer_reach) {
+  const Eigen::Matrix3d& R = ring.R_WB;
+  const double px = p_W.x(), py = p_W.y(), pz = p_W.z();
+  const double r00 = R(0, 0), r10 = R(1, 0), r20 = R(2, 0), r01 = R(0, 1), r11 = R(1, 1), r21 = R(2, 1);
+  const double r02 = R(0, 2), r12 = R(1, 2), r22 = R(2, 2);
+  const double end = ring.end_radius, widest = std::max(ring.end_radius, ring.mid_radius);
+  const double half_height = ring.half_height, inner = ring.inner;
+  for (size_t i = 0; i < count; ++i) {
+    center[i] = x[i] * px + y[i] * py + z[i] * pz;
+    const double dx = x[i] * r00 + y[i] * r10 + z[i] * r20;  // the axis in the ring's frame
+    const double dy = x[i] * r01 + y[i] * r11 + z[i] * r21;
+    const double dz = x[i] * r02 + y[i] * r12 + z[i] * r22;
+    const double across = std::sqrt(dx * dx + dy * dy);
+    const double height_reach = half_height * std::abs(dz);
+    const double radius = widest * across;
+    inner_reach[i] = std::max(inner * end * across + height_reach, inner * radius);
+    outer_reach[i] = std::max(end * across + height_reach, radius) * (1.0 + 1e-12);
+  }
+}
+
+// The exact projection of a box (half sizes along the columns of R, centred at p_W) on axes in
+// columns.
+PILESAFE_VECTORISED void BoundBox(const Eigen::Matrix3d& R, const Eigen::Vector3d& half_size,
+                                  const Eigen::Vector3d& p_W, const double* __restrict x, const double* __restrict y,
+                                  const double* __restrict z, size_t count, double* __restrict center,
+                                  double* __restrict reach) {
+  const double px = p_W.x(), py = p_W.y(), pz = p_W.z();
+  const double r00 = R(0, 0), r10 = R(1, 0), r20 = R(2, 0), r01 = R(0, 1), r11 = R(1, 1), r21 = R(2, 1);
+  const double r02 = R(0, 2), r12 = R(1, 2), r22 = R(2, 2);
+  const double hx = half_size.x(), hy = half_size.y(), hz = half_size.z();
+  for (size_t i = 0; i < count; ++i) {
+    center[i] = x[i] * px + y[i] * py + z[i] * pz;
+    reach[i] = std::abs(x[i] * r00 + y[i] * r10 + z[i] * r20) * hx +
+               std::abs(x[i] * r01 + y[i] * r11 + z[i] * r21) * hy +
+               std::abs(x[i] * r02 + y[i] * r12 + z[i] * r22) * hz;
+  }
 }
 
 }  // namespace
@@ -464,6 +509,32 @@ Interval ConvexPolyhedron::Project(const Eigen::Vector3d& axis_W) const {
     out.max = std::max(out.max, s);
   }
   return out;
+}
+
+ConvexPolyhedron::ProjectionBounds ConvexPolyhedron::BoundProjection(const Eigen::Vector3d& axis_W) const {
+  double inner_center = 0.0, inner_reach = 0.0, outer_center = 0.0, outer_reach = 0.0;
+  BoundProjections(&axis_W.x(), &axis_W.y(), &axis_W.z(), 1,
+                   {&inner_center, &inner_reach, &outer_center, &outer_reach});
+  return {{inner_center - inner_reach, inner_center + inner_reach},
+          {outer_center - outer_reach, outer_center + outer_reach}};
+}
+
+void ConvexPolyhedron::BoundProjections(const double* x, const double* y, const double* z, size_t count,
+                                        const BoundColumns& out) const {
+  if (const auto* ring = std::get_if<internal::RingSupport>(&support_)) {
+    BoundRing(*ring, p_WB_, x, y, z, count, out.inner_center, out.inner_reach, out.outer_reach);
+    std::copy_n(out.inner_center, count, out.outer_center);
+  } else if (const auto* box = std::get_if<internal::BoxSupport>(&support_)) {
+    BoundBox(box->R_WB, box->half_size, p_WB_, x, y, z, count, out.inner_center, out.inner_reach);
+    std::copy_n(out.inner_center, count, out.outer_center);
+    std::copy_n(out.inner_reach, count, out.outer_reach);
+  } else {
+    // The centroid's projection within, the bounding box's around.
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    BoundBox(Eigen::Matrix3d::Identity(), zero, centroid_W_, x, y, z, count, out.inner_center, out.inner_reach);
+    BoundBox(Eigen::Matrix3d::Identity(), bounding_box_W_.sizes() / 2.0, bounding_box_W_.center(), x, y, z, count,
+             out.outer_center, out.outer_reach);
+  }
 }
 
 void ConvexPolyhedron::Translate(const Eigen::Vector3d& t_W) {

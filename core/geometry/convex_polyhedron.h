@@ -153,6 +153,16 @@ class ConvexPolyhedron {
     Interval outer;  ///< around it
   };
   ProjectionBounds BoundProjection(const Eigen::Vector3d& axis_W) const;
+  /// BoundProjection of `count` unit axes at once, axis i being (x[i], y[i], z[i]), in loops
+  /// that the compiler vectorises: its inner interval is inner_center[i] ± inner_reach[i]
+  /// and its outer one outer_center[i] ± outer_reach[i].
+  struct BoundColumns {
+    double* inner_center;
+    double* inner_reach;
+    double* outer_center;
+    double* outer_reach;
+  };
+  void BoundProjections(const double* x, const double* y, const double* z, size_t count, const BoundColumns& out) const;
   /// A cylinder or a barrel: BoundProjection is cheaper than Project and close to it.
   bool has_round_bounds() const { return std::holds_alternative<internal::RingSupport>(support_); }
   /// A box's frame and half sizes, nullptr for any other polyhedron; its centre is
@@ -189,29 +199,5 @@ class ConvexPolyhedron {
   internal::Support support_;
   Eigen::Vector3d p_WB_ = Eigen::Vector3d::Zero();  // origin of the closed-form support
 };
-
-// Inline: the separating-axis test calls it on every axis.
-inline ConvexPolyhedron::ProjectionBounds ConvexPolyhedron::BoundProjection(const Eigen::Vector3d& axis_W) const {
-  if (const auto* ring = std::get_if<internal::RingSupport>(&support_)) {
-    const double center = axis_W.dot(p_WB_);
-    const Eigen::Vector3d d_B = ring->R_WB.transpose() * axis_W;
-    const double along = d_B.z();
-    const double across = std::sqrt(d_B.x() * d_B.x() + d_B.y() * d_B.y());
-    const double height_reach = ring->half_height * std::abs(along);
-    const double radius = std::max(ring->end_radius, ring->mid_radius) * across;
-    // The vertices lie on the circle; the polygon's edges stay outside the inner circle.
-    const double inner = std::max(ring->inner * ring->end_radius * across + height_reach, ring->inner * radius);
-    const double outer = (std::max(ring->end_radius * across + height_reach, radius)) * (1.0 + 1e-12);
-    return {{center - inner, center + inner}, {center - outer, center + outer}};
-  }
-  if (std::holds_alternative<internal::BoxSupport>(support_)) {
-    const Interval exact = Project(axis_W);
-    return {exact, exact};
-  }
-  const double center = axis_W.dot(centroid_W_);
-  const double box_center = axis_W.dot(bounding_box_W_.center());
-  const double box_reach = 0.5 * axis_W.cwiseAbs().dot(bounding_box_W_.sizes());
-  return {{center, center}, {box_center - box_reach, box_center + box_reach}};
-}
 
 }  // namespace pilesafe
