@@ -23,9 +23,7 @@ struct Best {
 // The loops over many axes below are vectorised (PILESAFE_VECTORISED), over columns padded to
 // a multiple of kLanes. Only bounds and the Gauss-map test run in them; every exact projection
 // is the scalar one.
-constexpr size_t kLanes = 8;
-
-size_t Padded(size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
+constexpr size_t kLanes = EdgeFamilyColumns::kPadding;
 
 // Columns of doubles whose length only grows, so that refilling them costs no allocation
 // and no zeroing.
@@ -37,102 +35,97 @@ struct Column {
   }
 };
 
-// The edge families of a polyhedron in columns, padded with zero directions. Arc slot k of
-// family g is the family's k-th arc, or none (valid 0).
-struct FamilyColumns {
-  size_t count = 0, slots = 0;
-  Column x, y, z;                          // unit directions
-  std::vector<std::uint64_t> full_circle;  // EdgeFamily::full_circle, 0 in the padding
-  Column h1x, h1y, h1z, h2x, h2y, h2z;     // EdgeFamily::Arc of slot k, family g at k · Padded(count) + g
-  std::vector<std::uint64_t> valid;        // of each slot
-
-  void Fill(const ConvexPolyhedron& p) {
-    const auto& families = p.edge_families();
-    count = families.size();
-    const size_t n = Padded(count);
-    slots = 0;
-    for (const auto& family : families) slots = std::max(slots, family.arcs.size());
-    Column* columns[] = {&x, &y, &z};
-    for (int k = 0; k < 3; ++k) {
-      double* u = columns[k]->Reserve(n);
-      for (size_t g = 0; g < count; ++g) u[g] = families[g].u_W[k];
-      std::fill(u + count, u + n, 0.0);
-    }
-    full_circle.assign(n, 0);
-    for (size_t g = 0; g < count; ++g) full_circle[g] = families[g].full_circle;
-    valid.assign(slots * n, 0);
-    double* arcs[] = {h1x.Reserve(slots * n), h1y.Reserve(slots * n), h1z.Reserve(slots * n),
-                      h2x.Reserve(slots * n), h2y.Reserve(slots * n), h2z.Reserve(slots * n)};
-    for (size_t g = 0; g < count; ++g) {
-      for (size_t k = 0; k < families[g].arcs.size(); ++k) {
-        const auto& arc = families[g].arcs[k];
-        for (int i = 0; i < 3; ++i) {
-          arcs[i][k * n + g] = arc.h1_W[i];
-          arcs[3 + i][k * n + g] = arc.h2_W[i];
-        }
-        valid[k * n + g] = 1;
-      }
-    }
-  }
-};
-
 // EdgeFamily::MayPairWith's test of one arc: s1 = v·h1 and s2 = v·h2.
 inline std::uint64_t OnArc(double s1, double s2) {
   constexpr double kSlack = 1e-9;  // MayPairWith's
   return static_cast<std::uint64_t>(((s1 >= -kSlack) & (s2 >= -kSlack)) | ((s1 <= kSlack) & (s2 <= kSlack)));
 }
 
-// For family f of a (direction u, arcs `arcs_of_f` of a's table) and every family g of b:
-// the axis u × v_g in (cx, cy, cz), its length, and keep[g] = 1 when both families' arcs
-// accept it (EdgeFamily::MayPairWith both ways) and they are not parallel. False, with
-// nothing else written, when f's own arcs accept no v_g.
-PILESAFE_VECTORISED
-bool EdgeAxisRow(const FamilyColumns& a, size_t f, const FamilyColumns& b, double* __restrict cx, double* __restrict cy,
-                 double* __restrict cz, double* __restrict length, std::uint64_t* __restrict keep) {
-  const size_t n = Padded(b.count), stride_a = Padded(a.count);
-  const double ux = a.x.values[f], uy = a.y.values[f], uz = a.z.values[f];
-  const double* __restrict x = b.x.values.data();
-  const double* __restrict y = b.y.values.data();
-  const double* __restrict z = b.z.values.data();
-  const std::uint64_t full_f = a.full_circle[f];
-  for (size_t g = 0; g < n; ++g) keep[g] = full_f;
-  // f's arcs against each v_g.
-  for (size_t k = 0; k < a.slots && a.valid[k * stride_a + f] != 0; ++k) {
+// For family f of a (direction u, with kArcsF arcs) and every family g of b (at most kSlotsB
+// arcs each): the axis u × v_g in (cx, cy, cz), its length, and keep[g] = 1 when both
+// families' arcs accept it (EdgeFamily::MayPairWith both ways) and they are not parallel.
+// One loop over g, unrolled over the arcs.
+template <size_t kArcsF, size_t kSlotsB>
+[[gnu::always_inline]] inline void EdgeAxisRowOf(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b,
+                                                 double* __restrict cx, double* __restrict cy, double* __restrict cz,
+                                                 double* __restrict length, std::uint64_t* __restrict keep) {
+  const size_t n = b.padded, stride_a = a.padded;
+  const double ux = a.x[f], uy = a.y[f], uz = a.z[f];
+  std::array<std::array<double, 6>, kArcsF> h_f;  // h1, h2 of f's arcs
+  for (size_t k = 0; k < kArcsF; ++k) {
     const size_t i = k * stride_a + f;
-    const double h1x = a.h1x.values[i], h1y = a.h1y.values[i], h1z = a.h1z.values[i];
-    const double h2x = a.h2x.values[i], h2y = a.h2y.values[i], h2z = a.h2z.values[i];
-    for (size_t g = 0; g < n; ++g) {
-      keep[g] |= OnArc(x[g] * h1x + y[g] * h1y + z[g] * h1z, x[g] * h2x + y[g] * h2y + z[g] * h2z);
-    }
+    h_f[k] = {a.h1x[i], a.h1y[i], a.h1z[i], a.h2x[i], a.h2y[i], a.h2z[i]};
   }
-  std::uint64_t any = 0;
-  for (size_t g = 0; g < n; ++g) any |= keep[g];
-  if (any == 0) return false;
-  // Each g's arcs against u.
+  const double* __restrict x = b.x.data();
+  const double* __restrict y = b.y.data();
+  const double* __restrict z = b.z.data();
   const std::uint64_t* __restrict full_b = b.full_circle.data();
-  thread_local std::vector<std::uint64_t> accepted_by_b;
-  accepted_by_b.assign(full_b, full_b + n);
-  std::uint64_t* __restrict by_b = accepted_by_b.data();
-  for (size_t k = 0; k < b.slots; ++k) {
-    const double* __restrict h1x = b.h1x.values.data() + k * n;
-    const double* __restrict h1y = b.h1y.values.data() + k * n;
-    const double* __restrict h1z = b.h1z.values.data() + k * n;
-    const double* __restrict h2x = b.h2x.values.data() + k * n;
-    const double* __restrict h2y = b.h2y.values.data() + k * n;
-    const double* __restrict h2z = b.h2z.values.data() + k * n;
-    const std::uint64_t* __restrict valid = b.valid.data() + k * n;
-    for (size_t g = 0; g < n; ++g) {
-      by_b[g] |= valid[g] & OnArc(ux * h1x[g] + uy * h1y[g] + uz * h1z[g], ux * h2x[g] + uy * h2y[g] + uz * h2z[g]);
-    }
-  }
+  const std::uint64_t* __restrict valid = b.valid.data();
+  const double* __restrict h1x = b.h1x.data();
+  const double* __restrict h1y = b.h1y.data();
+  const double* __restrict h1z = b.h1z.data();
+  const double* __restrict h2x = b.h2x.data();
+  const double* __restrict h2y = b.h2y.data();
+  const double* __restrict h2z = b.h2z.data();
+  const std::uint64_t full_f = a.full_circle[f];
   for (size_t g = 0; g < n; ++g) {
+    std::uint64_t by_f = full_f;  // f's arcs against v_g
+    for (const auto& h : h_f) {
+      by_f |= OnArc(x[g] * h[0] + y[g] * h[1] + z[g] * h[2], x[g] * h[3] + y[g] * h[4] + z[g] * h[5]);
+    }
+    std::uint64_t by_g = full_b[g];  // g's arcs against u
+    for (size_t k = 0; k < kSlotsB; ++k) {
+      const size_t i = k * n + g;
+      by_g |= valid[i] & OnArc(ux * h1x[i] + uy * h1y[i] + uz * h1z[i], ux * h2x[i] + uy * h2y[i] + uz * h2z[i]);
+    }
     cx[g] = uy * z[g] - uz * y[g];
     cy[g] = uz * x[g] - ux * z[g];
     cz[g] = ux * y[g] - uy * x[g];
     length[g] = std::sqrt(cx[g] * cx[g] + cy[g] * cy[g] + cz[g] * cz[g]);
-    keep[g] &= by_b[g] & static_cast<std::uint64_t>(length[g] >= ConvexPolyhedron::kParallelTolerance);
+    keep[g] = by_f & by_g & static_cast<std::uint64_t>(length[g] >= ConvexPolyhedron::kParallelTolerance);
   }
-  return true;
+}
+
+// EdgeAxisRowOf for the arc counts of boxes, cylinders and barrels (at most two per family);
+// false for others.
+PILESAFE_VECTORISED
+bool EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b, double* __restrict cx,
+                 double* __restrict cy, double* __restrict cz, double* __restrict length,
+                 std::uint64_t* __restrict keep) {
+  size_t arcs_f = 0;
+  while (arcs_f < a.slots && a.valid[arcs_f * a.padded + f] != 0) ++arcs_f;
+  if (arcs_f > 2 || b.slots > 2) return false;
+  const auto row = [&]<size_t kArcsF, size_t kSlotsB>() {
+    EdgeAxisRowOf<kArcsF, kSlotsB>(a, f, b, cx, cy, cz, length, keep);
+    return true;
+  };
+  switch (3 * arcs_f + b.slots) {
+    case 0: return row.template operator()<0, 0>();
+    case 1: return row.template operator()<0, 1>();
+    case 2: return row.template operator()<0, 2>();
+    case 3: return row.template operator()<1, 0>();
+    case 4: return row.template operator()<1, 1>();
+    case 5: return row.template operator()<1, 2>();
+    case 6: return row.template operator()<2, 0>();
+    case 7: return row.template operator()<2, 1>();
+    default: return row.template operator()<2, 2>();
+  }
+}
+
+// The same row for any arc counts, family by family (hulls whose families have more arcs).
+void EdgeAxisRowOfAnyHull(const ConvexPolyhedron& a, size_t f, const ConvexPolyhedron& b, double* cx, double* cy,
+                          double* cz, double* length, std::uint64_t* keep) {
+  const EdgeFamily& family_a = a.edge_families()[f];
+  for (size_t g = 0; g < b.edge_families().size(); ++g) {
+    const EdgeFamily& family_b = b.edge_families()[g];
+    const Eigen::Vector3d axis_W = family_a.u_W.cross(family_b.u_W);
+    cx[g] = axis_W.x();
+    cy[g] = axis_W.y();
+    cz[g] = axis_W.z();
+    length[g] = axis_W.norm();
+    keep[g] = family_a.MayPairWith(family_b.u_W) && family_b.MayPairWith(family_a.u_W) &&
+              length[g] >= ConvexPolyhedron::kParallelTolerance;
+  }
 }
 
 // The axes of one pair in columns, with lower bounds of their overlaps.
@@ -140,12 +133,14 @@ class AxisColumns {
  public:
   size_t size() const { return count_; }
   void Clear() { count_ = 0; }
-  void Add(const Eigen::Vector3d& n_W) {
-    Reserve(count_ + 1);
-    x_.values[count_] = n_W.x();
-    y_.values[count_] = n_W.y();
-    z_.values[count_] = n_W.z();
-    ++count_;
+  void Add(const std::vector<Eigen::Vector3d>& axes_W) {
+    Reserve(count_ + axes_W.size());
+    for (const auto& n_W : axes_W) {
+      x_.values[count_] = n_W.x();
+      y_.values[count_] = n_W.y();
+      z_.values[count_] = n_W.z();
+      ++count_;
+    }
   }
   Eigen::Vector3d Axis(size_t i) const { return {x_.values[i], y_.values[i], z_.values[i]}; }
   double lower(size_t i) const { return lower_.values[i]; }
@@ -155,13 +150,12 @@ class AxisColumns {
   // their edges' arcs on the Gauss map cross (EdgeFamily::MayPairWith both ways), and they
   // are not parallel. These are the only edge-edge axes that can give the minimum.
   void AddEdgeAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
-    thread_local FamilyColumns families_a, families_b;
     thread_local Column cx, cy, cz, length;
     thread_local std::vector<std::uint64_t> keep;
     thread_local std::vector<size_t> accepted;
-    families_a.Fill(a);
-    families_b.Fill(b);
-    const size_t na = families_a.count, nb = families_b.count, stride_b = Padded(nb);
+    const EdgeFamilyColumns& families_a = a.edge_family_columns();
+    const EdgeFamilyColumns& families_b = b.edge_family_columns();
+    const size_t na = families_a.count, nb = families_b.count, stride_b = families_b.padded;
     const size_t begin = count_;
     Reserve(count_ + na * nb);
     keep.resize(stride_b);
@@ -169,7 +163,8 @@ class AxisColumns {
     for (size_t f = 0; f < na; ++f) {
       if (!EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
                        length.Reserve(stride_b), keep.data())) {
-        continue;
+        EdgeAxisRowOfAnyHull(a, f, b, cx.values.data(), cy.values.data(), cz.values.data(), length.values.data(),
+                             keep.data());
       }
       // The accepted g, without a branch to mispredict: each index is written, and kept
       // when accepted.
@@ -375,8 +370,8 @@ bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop
   if (!a.has_round_bounds() && !b.has_round_bounds()) return VisitEveryAxis(a, b, stop_at, edge_axes, best);
   thread_local AxisColumns axes;
   axes.Clear();
-  for (const auto& n_W : a.unique_face_normals()) axes.Add(n_W);
-  for (const auto& n_W : b.unique_face_normals()) axes.Add(n_W);
+  axes.Add(a.unique_face_normals());
+  axes.Add(b.unique_face_normals());
   const size_t faces_of_a = a.unique_face_normals().size(), faces = axes.size();
   const auto kind_of = [&](size_t i) {
     return i < faces_of_a ? SatAxisKind::kFaceOfA : i < faces ? SatAxisKind::kFaceOfB : SatAxisKind::kEdgeEdge;
@@ -386,7 +381,7 @@ bool VisitAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double stop
   if (edge_axes == nullptr) {
     axes.AddEdgeAxes(a, b);
   } else {
-    for (const auto& axis_W : *edge_axes) axes.Add(axis_W);
+    axes.Add(*edge_axes);
   }
   if (!axes.Bound(a, b, faces, stop_at, &first)) return false;
   if (axes.size() == 0) return true;

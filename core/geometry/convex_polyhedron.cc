@@ -121,6 +121,50 @@ PILESAFE_VECTORISED void BoundBox(const Eigen::Matrix3d& R, const Eigen::Vector3
   }
 }
 
+// edge_families in columns (EdgeFamilyColumns).
+EdgeFamilyColumns FamilyColumnsOf(const std::vector<EdgeFamily>& families) {
+  EdgeFamilyColumns out;
+  out.count = families.size();
+  out.padded =
+      (out.count + EdgeFamilyColumns::kPadding - 1) / EdgeFamilyColumns::kPadding * EdgeFamilyColumns::kPadding;
+  for (const auto& family : families) out.slots = std::max(out.slots, family.arcs.size());
+  for (auto* column : {&out.x, &out.y, &out.z}) column->assign(out.padded, 0.0);
+  for (auto* column : {&out.h1x, &out.h1y, &out.h1z, &out.h2x, &out.h2y, &out.h2z}) {
+    column->assign(out.slots * out.padded, 0.0);
+  }
+  out.full_circle.assign(out.padded, 0);
+  out.valid.assign(out.slots * out.padded, 0);
+  for (size_t g = 0; g < out.count; ++g) {
+    const EdgeFamily& family = families[g];
+    out.x[g] = family.u_W.x();
+    out.y[g] = family.u_W.y();
+    out.z[g] = family.u_W.z();
+    out.full_circle[g] = family.full_circle;
+    for (size_t k = 0; k < family.arcs.size(); ++k) {
+      const size_t i = k * out.padded + g;
+      const auto& arc = family.arcs[k];
+      out.h1x[i] = arc.h1_W.x();
+      out.h1y[i] = arc.h1_W.y();
+      out.h1z[i] = arc.h1_W.z();
+      out.h2x[i] = arc.h2_W.x();
+      out.h2y[i] = arc.h2_W.y();
+      out.h2z[i] = arc.h2_W.z();
+      out.valid[i] = 1;
+    }
+  }
+  return out;
+}
+
+// Turns the vectors (x[i], y[i], z[i]) by R.
+void RotateColumns(const Eigen::Matrix3d& R, std::vector<double>* x, std::vector<double>* y, std::vector<double>* z) {
+  for (size_t i = 0; i < x->size(); ++i) {
+    const Eigen::Vector3d v = R * Eigen::Vector3d((*x)[i], (*y)[i], (*z)[i]);
+    (*x)[i] = v.x();
+    (*y)[i] = v.y();
+    (*z)[i] = v.z();
+  }
+}
+
 }  // namespace
 
 namespace internal {
@@ -331,6 +375,10 @@ ConvexPolyhedron ConvexPolyhedron::Transformed(const Eigen::Isometry3d& X) const
       arc.h2_W = R * arc.h2_W;
     }
   }
+  EdgeFamilyColumns& columns = out.family_columns_;
+  RotateColumns(R, &columns.x, &columns.y, &columns.z);
+  RotateColumns(R, &columns.h1x, &columns.h1y, &columns.h1z);
+  RotateColumns(R, &columns.h2x, &columns.h2y, &columns.h2z);
   out.centroid_W_ = X * centroid_W_;
   out.p_WB_ = X * p_WB_;
   out.bounding_box_W_.setEmpty();
@@ -485,6 +533,7 @@ void ConvexPolyhedron::BuildFromLoops(const std::vector<Eigen::Vector3d>& points
       edge_families_[family].arcs.clear();
     }
   }
+  family_columns_ = FamilyColumnsOf(edge_families_);
 
   bounding_box_W_.setEmpty();
   for (const auto& v : vertices_W_) bounding_box_W_.extend(v);

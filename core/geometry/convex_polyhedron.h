@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <variant>
 #include <vector>
 
@@ -92,6 +93,21 @@ struct EdgeFamily {
   }
 };
 
+/// The edge families of a polyhedron in columns, for loops that the compiler vectorises.
+/// Family g's direction is (x[g], y[g], z[g]); the columns are padded with zero directions to
+/// `padded` entries, a multiple of kPadding. Arc slot k of family g (at k · padded + g) holds
+/// the family's k-th arc (EdgeFamily::Arc: h1 = (h1x, h1y, h1z), h2 likewise) when valid is 1.
+struct EdgeFamilyColumns {
+  static constexpr size_t kPadding = 8;
+  size_t count = 0;   ///< families
+  size_t padded = 0;  ///< count rounded up to a multiple of kPadding
+  size_t slots = 0;   ///< the most arcs of any family
+  std::vector<double> x, y, z;
+  std::vector<std::uint64_t> full_circle;  ///< EdgeFamily::full_circle, 0 in the padding
+  std::vector<double> h1x, h1y, h1z, h2x, h2y, h2z;
+  std::vector<std::uint64_t> valid;
+};
+
 /// A closed convex polyhedron in the world frame W, with the features that the
 /// separating-axis test and the contact analysis need.
 ///
@@ -136,6 +152,8 @@ class ConvexPolyhedron {
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<Eigen::Vector3d>& unique_face_normals() const { return unique_normals_W_; }
   const std::vector<EdgeFamily>& edge_families() const { return edge_families_; }
+  /// edge_families() in columns.
+  const EdgeFamilyColumns& edge_family_columns() const { return family_columns_; }
   const Eigen::Vector3d& centroid() const { return centroid_W_; }
   double volume() const { return volume_; }
   const Eigen::AlignedBox3d& bounding_box() const { return bounding_box_W_; }
@@ -193,6 +211,7 @@ class ConvexPolyhedron {
   std::vector<Edge> edges_;
   std::vector<Eigen::Vector3d> unique_normals_W_;
   std::vector<EdgeFamily> edge_families_;
+  EdgeFamilyColumns family_columns_;
   Eigen::Vector3d centroid_W_ = Eigen::Vector3d::Zero();
   double volume_ = 0.0;
   Eigen::AlignedBox3d bounding_box_W_;
