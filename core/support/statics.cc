@@ -69,11 +69,14 @@ class PassiveColumns {
     const Eigen::VectorXd l = k ? L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solve(cross) : cross;
     const double d2 = a.squaredNorm() - l.squaredNorm();
     if (!(d2 > kPivot * a.squaredNorm())) return false;
-    Eigen::MatrixXd grown = Eigen::MatrixXd::Zero(k + 1, k + 1);
-    grown.topLeftCorner(k, k) = L_.topLeftCorner(k, k);
-    grown.block(k, 0, 1, k) = l.transpose();
-    grown(k, k) = std::sqrt(d2);
-    L_ = std::move(grown);
+    if (L_.rows() < k + 1) {  // room for the new row, grown by doubling
+      const Eigen::Index room = std::max<Eigen::Index>(2 * L_.rows(), 16);
+      Eigen::MatrixXd grown(room, room);
+      grown.topLeftCorner(k, k) = L_.topLeftCorner(k, k);
+      L_ = std::move(grown);
+    }
+    L_.block(k, 0, 1, k) = l.transpose();
+    L_(k, k) = std::sqrt(d2);
     return true;
   }
 
@@ -97,7 +100,7 @@ class PassiveColumns {
   Eigen::VectorXd Solve(const std::vector<Eigen::Index>& set) const {
     const Eigen::Index k = static_cast<Eigen::Index>(set.size());
     Eigen::VectorXd rhs(k);
-    for (Eigen::Index i = 0; i < k; ++i) rhs(i) = A_.col(set[i]).dot(b_);
+    for (Eigen::Index i = 0; i < k; ++i) rhs(i) = ColumnDotB(set[i]);
     const auto L = L_.topLeftCorner(k, k).triangularView<Eigen::Lower>();
     L.solveInPlace(rhs);
     L.transpose().solveInPlace(rhs);
@@ -105,10 +108,18 @@ class PassiveColumns {
   }
 
  private:
+  // A's column j · b, computed once per column.
+  double ColumnDotB(Eigen::Index j) const {
+    if (std::isnan(column_dot_b_[j])) column_dot_b_[j] = A_.col(j).dot(b_);
+    return column_dot_b_[j];
+  }
+
   static constexpr double kPivot = 1e-10;  // least share of a column outside the others' span
   const Eigen::MatrixXd& A_;
   const Eigen::VectorXd& b_;
-  Eigen::MatrixXd L_;
+  mutable std::vector<double> column_dot_b_ =
+      std::vector<double>(static_cast<size_t>(A_.cols()), std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixXd L_;  // the factor in its top-left corner, of the set's size
 };
 
 // The `set` columns of A.
@@ -145,12 +156,12 @@ template <typename Price>
 Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Price& price) {
   const Eigen::Index n = A.cols();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  std::vector<bool> passive(n, false);
+  std::vector<unsigned char> passive(n, 0);  // bytes, not std::vector<bool>: read for every column per step
   // Columns that numerically lie in the passive columns' span (in exact arithmetic their
   // w is then 0): passed over until the passive set shrinks, or until nothing else can
   // lower the residual. Adding them to the Cholesky factor made the active set cycle until
   // the iteration limit.
-  std::vector<bool> dependent(n, false);
+  std::vector<unsigned char> dependent(n, 0);
   PassiveColumns columns(A, b);
   bool cholesky = true;
   std::vector<Eigen::Index> set;  // the passive columns
@@ -159,9 +170,15 @@ Eigen::VectorXd SolveNnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, co
   constexpr double kTol = 1e-13;
   for (int outer = 0; outer < 3 * n + 10; ++outer) {
     price(residual, w);
+    // The first of the largest w(j) > kTol over the columns neither passive nor passed over.
     Eigen::Index best = -1;
+    double best_w = kTol;
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (!passive[j] && !dependent[j] && w(j) > kTol && (best < 0 || w(j) > w(best))) best = j;
+      const double w_j = (passive[j] | dependent[j]) ? -std::numeric_limits<double>::infinity() : w(j);
+      if (w_j > best_w) {
+        best_w = w_j;
+        best = j;
+      }
     }
     if (best < 0) {
       // Columns passed over that would still lower the residual: they may not be in the
