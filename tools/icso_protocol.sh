@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The ICSO protocol of docs/evaluation/results.md, from nothing: training pairs, classifiers, the shipped
+# The ICSO protocol of docs/evaluation/icso.md, from nothing: training pairs, classifiers, the shipped
 # default model, and the decision evaluation on held-apart test piles.
 #
 #   tools/icso_protocol.sh [WORK_DIR]        (default: build/icso; about 80 minutes on 2 cores)

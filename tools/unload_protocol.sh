@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The closed loop of docs/evaluation/results.md (The closed loop): settle piles, unload each to the end
+# The closed loop of docs/evaluation/services.md (The closed loop): settle piles, unload each to the end
 # with every policy (pilesafe unload), and print each run's totals.
 #
 #   tools/unload_protocol.sh [OBJECTS] [FIRST_SEED] [PILES] [KIND...]

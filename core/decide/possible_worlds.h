@@ -51,7 +51,7 @@ std::int64_t CountConsistentWorlds(int n);
 /// the forced value and multiplies the sample's weight by its probability, a free one is drawn
 /// from p. A sample that reaches a contradiction gets weight 0. The self-normalised weighted
 /// averages estimate the marginals and p_safe (consistent as samples → ∞; the error against
-/// EnumerateWorlds is measured in the tests and docs/evaluation/results.md).
+/// EnumerateWorlds is measured in the tests and docs/algorithms/icso.md).
 /// With a `deadline`, sampling stops early once it has passed and at least
 /// kMinSamplesBeforeDeadline samples are drawn (`worlds` says how many were).
 /// @throws std::invalid_argument when p is not square, samples < 1, or an entry is not finite.

@@ -35,7 +35,7 @@ struct RefineOptions {
   std::size_t max_state_bytes = 0;
   /// A* only: f = g + w·h. w = 1 is the thesis' A*; larger w trusts the heuristic more.
   /// Default 10: along a productive path g grows about as h falls, so with w = 1 every
-  /// order of the same moves ties and A* spreads over them (eval refine, docs/evaluation/results.md).
+  /// order of the same moves ties and A* spreads over them (eval refine, docs/evaluation/refine.md).
   double heuristic_weight = 10.0;
   double goal_tolerance = 1e-6;  ///< metres of penetration a goal may keep
   /// Metres: states are the same when their translations round alike. No coarser than the

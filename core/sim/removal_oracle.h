@@ -13,7 +13,7 @@ namespace pilesafe {
 /// loaded pile creeps after a removal although nothing loses its support — about 1 cm/s at
 /// the generator's 240 Hz, still up to 2.5 cm/s for some boxes at 1 kHz — and the 2 cm
 /// threshold takes that creep for motion. The creep halves with each halving of the time
-/// step; a real fall does not (docs/evaluation/results.md, *The oracle's creep*).
+/// step; a real fall does not (docs/evaluation/support.md, *The oracle's creep*).
 PhysicsOptions OraclePhysics();
 
 /// The physics engine that judges a removal: Bullet (the engine that builds the piles and runs

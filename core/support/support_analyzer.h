@@ -30,7 +30,7 @@ struct SupportOptions {
   /// the cascade asks an object that could rest before the removal with friction up to
   /// friction_margin·μ on its contacts with movable objects (μ on static ones) to rest with
   /// that much after it; one that needed more, with μ. 1: no margin, as the thesis.
-  /// Chosen on generated piles against the removal oracle (docs/evaluation/results.md).
+  /// Chosen on generated piles against the removal oracle (docs/evaluation/support.md).
   double friction_margin = 0.5;
   /// Friction on a steep contact needs a squeeze, and a squeeze needs a load that presses
   /// the two objects together; when a removal takes away what an object rested on, nothing
@@ -38,7 +38,7 @@ struct SupportOptions {
   /// cascade also asks an object that could rest before the removal with contacts whose
   /// |n_z| is below this (planes within asin(steep_normal_only) of vertical) carrying normal
   /// force only to rest that way after it. At most kVerticalPlaneBound: no such rule.
-  /// Chosen on generated piles against the removal oracle (docs/evaluation/results.md).
+  /// Chosen on generated piles against the removal oracle (docs/evaluation/support.md).
   double steep_normal_only = 0.2;
   /// The thesis' model instead of docs/design.md's: each contact pushes at one point, the centroid
   /// of its point-set, so no contact resists twisting (for comparison; off by default).
@@ -48,7 +48,7 @@ struct SupportOptions {
   /// every object above it (ACT, transitively, with nothing removed: an over-estimate once
   /// objects above it are gone). False: such objects push without bound, as
   /// if held. Off by default: on generated piles it lowered no dangerous rate and cost
-  /// precision and time (docs/evaluation/results.md, *The clamps*); a lever can press harder than the weight
+  /// precision and time (docs/evaluation/support.md, *The clamps*); a lever can press harder than the weight
   /// it carries.
   bool bound_outside_pushes = false;
   /// A clamp: an object left on an edge or a point by a removal, which the statics lets the
@@ -57,7 +57,7 @@ struct SupportOptions {
   /// could rest alone before the removal without pushes from movable objects above it (ACT)
   /// to rest that way after it. The price is a lever: a load on an object's far side can
   /// truly hold it (tests/data/plank_levered_by_heavy_stack.json). Chosen on generated
-  /// piles against the removal oracle (docs/evaluation/results.md).
+  /// piles against the removal oracle (docs/evaluation/support.md).
   bool unpressed_rest = true;
   /// A wedge: an object left between the near-vertical sides of its neighbours, held by
   /// normal forces whose small upward part the held neighbours make as large as its weight
@@ -65,13 +65,13 @@ struct SupportOptions {
   /// neighbours give way and it slides down. So where the steep rule makes a contact carry
   /// normal force only, its push is also taken as horizontal: it carries no weight. Only
   /// with steep_normal_only > kVerticalPlaneBound. Checked on generated piles against the
-  /// removal oracle (docs/evaluation/results.md).
+  /// removal oracle (docs/evaluation/support.md).
   bool level_steep_pushes = true;
   /// Friction on the (near-)vertical planes of contacts with static objects, such as the
   /// container's walls, where docs/design.md's model gives normal force only. Proposition 5.1
   /// leaves ACT unidentified on such a plane, but a static object's side is known: it
   /// acts, it is never supported. Off by default (docs/design.md's model); an experiment on the
-  /// piles that model refuses (docs/evaluation/results.md).
+  /// piles that model refuses (docs/evaluation/support.md).
   bool wall_friction = false;
 
   /// The thesis' statics (Algorithm 5.2): each object alone with its neighbours held, no

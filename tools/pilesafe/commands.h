@@ -125,7 +125,7 @@ struct EvalSupportOptions {
   std::vector<std::string> kinds = kPileKinds;
   std::vector<int> sizes = {10, 25, 50, 100};
   /// 4 piles a kind and size: the default protocol (16 rows, 1,120 removals) must finish
-  /// within 45 min on the 2-core machine: it took 39.5 min, and 5 piles 47 (docs/evaluation/results.md).
+  /// within 45 min on the 2-core machine: it took 39.5 min, and 5 piles 47 (docs/evaluation/support.md).
   int piles = 4;
   int max_removals = 20;  ///< removals tried per pile above this many objects are sampled
   std::uint64_t seed = 1;

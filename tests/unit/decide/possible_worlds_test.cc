@@ -193,7 +193,7 @@ TEST(PossibleWorldsTest, RejectsBadInput) {
 
 // The estimate converges to the exact answer: on random classifiers (uniform p, the hard case:
 // many near-certain, contradicting outputs) for N = 4 and 5 the largest error of any expected
-// cost or p_safe with 200,000 samples stays within what was measured (docs/evaluation/results.md: about 0.05 in
+// cost or p_safe with 200,000 samples stays within what was measured (docs/algorithms/icso.md: about 0.05 in
 // cost and 0.02 in p_safe at N = 6 with 100,000 samples; 0.1 and 0.03 at N = 7 with a
 // million).
 TEST(PossibleWorldsTest, EstimateIsCloseToExact) {
