@@ -153,6 +153,45 @@ TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileThroughPilesafed) {
   EXPECT_NE(daemon.log().find("the arm removed \"plank\""), std::string::npos) << daemon.log();
 }
 
+// The production path from the sensor on: the cell publishes only Kinect clouds (and the
+// mounting), pilesafed's detector turns each into the detection, and its refiner, support and
+// decision services rank what the detector found. The cell learns the detection from its topic
+// and names the objects after the true ones they lie on, to remove them in Bullet.
+TEST_F(ProcessTest, TheSimulatedCellUnloadsAPileFromCloudsThroughPilesafedsDetector) {
+  const fs::path config = WriteConfig("config.json", fmt::format(R"({{"dds": {{"domain_id": 26, "qos_file": "{}",
+        "participant_profile": "{}"}}, "health_period_s": 0.2, "detector": {{"enabled": true, "sensor": "kinect"}}}})",
+                                                                 services::DefaultQosFile(), kLoopbackProfile));
+  const std::string pilesafe = std::string(PILESAFE_BINARY_DIR) + "/tools/pilesafe/pilesafe";
+  const fs::path pile = dir_ / "pile.json";
+  Child generate({pilesafe, "generate", "--kind", "box", "--objects", "6", "--seed", "3", "-o", pile.string()},
+                 dir_ / "generate.txt");
+  ASSERT_EQ(generate.Wait(60s), std::optional<int>(0)) << generate.log();
+  Child daemon({ServiceBinary("pilesafed"), "--config", config.string()}, dir_ / "pilesafed.txt");
+  const fs::path out = dir_ / "cell.json";
+  Child cell({pilesafe, "cell", "--json", "--config", config.string(), "--timeout-s", "20", "--detections", "clouds",
+              pile.string()},
+             dir_ / "cell.txt", out);
+  const auto code = cell.Wait(120s);
+  ASSERT_TRUE(code) << cell.log();
+  ASSERT_EQ(*code, 0) << cell.log() << daemon.log();
+  std::ifstream in(out);
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["totals"]["removed"], 6) << json.dump();
+  EXPECT_TRUE(json["totals"]["stopped"].is_null()) << json.dump();
+  EXPECT_EQ(json["steps"].size(), 6u) << "each pick took an object: " << json.dump();
+  daemon.Signal(SIGTERM);
+  EXPECT_EQ(daemon.Wait(5s), std::optional<int>(services::kExitOk));
+  // Every scan was detected by pilesafed, and the arm's events named the detector's objects.
+  const std::string log = daemon.log();
+  size_t detections = 0;
+  for (size_t at = log.find("objects in kinect cloud"); at != std::string::npos;
+       at = log.find("objects in kinect cloud", at + 1)) {
+    ++detections;
+  }
+  EXPECT_GE(detections, json["steps"].size()) << log;
+  EXPECT_NE(log.find("the arm removed \"D"), std::string::npos) << log;
+}
+
 // Started by systemd (Type=notify, WatchdogSec): READY=1 once the services run, the watchdog fed,
 // STOPPING=1 on SIGTERM.
 TEST_F(ProcessTest, PilesafedTellsSystemdItIsReadyFeedsItsWatchdogAndSaysWhenItStops) {
