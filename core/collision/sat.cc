@@ -86,18 +86,16 @@ template <size_t kArcsF, size_t kSlotsB>
   }
 }
 
-// EdgeAxisRowOf for the arc counts of boxes, cylinders and barrels (at most two per family);
-// false for others.
+// EdgeAxisRowOf, for f's arc count and b's slots (each at most EdgeFamilyColumns::kMaxSlots).
 PILESAFE_VECTORISED
-bool EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b, double* __restrict cx,
+void EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b, double* __restrict cx,
                  double* __restrict cy, double* __restrict cz, double* __restrict length,
                  std::uint64_t* __restrict keep) {
   size_t arcs_f = 0;
   while (arcs_f < a.slots && a.valid[arcs_f * a.padded + f] != 0) ++arcs_f;
-  if (arcs_f > 2 || b.slots > 2) return false;
+  static_assert(EdgeFamilyColumns::kMaxSlots == 2, "the cases below");
   const auto row = [&]<size_t kArcsF, size_t kSlotsB>() {
     EdgeAxisRowOf<kArcsF, kSlotsB>(a, f, b, cx, cy, cz, length, keep);
-    return true;
   };
   switch (3 * arcs_f + b.slots) {
     case 0: return row.template operator()<0, 0>();
@@ -109,22 +107,6 @@ bool EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& 
     case 6: return row.template operator()<2, 0>();
     case 7: return row.template operator()<2, 1>();
     default: return row.template operator()<2, 2>();
-  }
-}
-
-// The same row for any arc counts, family by family (hulls whose families have more arcs).
-void EdgeAxisRowOfAnyHull(const ConvexPolyhedron& a, size_t f, const ConvexPolyhedron& b, double* cx, double* cy,
-                          double* cz, double* length, std::uint64_t* keep) {
-  const EdgeFamily& family_a = a.edge_families()[f];
-  for (size_t g = 0; g < b.edge_families().size(); ++g) {
-    const EdgeFamily& family_b = b.edge_families()[g];
-    const Eigen::Vector3d axis_W = family_a.u_W.cross(family_b.u_W);
-    cx[g] = axis_W.x();
-    cy[g] = axis_W.y();
-    cz[g] = axis_W.z();
-    length[g] = axis_W.norm();
-    keep[g] = family_a.MayPairWith(family_b.u_W) && family_b.MayPairWith(family_a.u_W) &&
-              length[g] >= ConvexPolyhedron::kParallelTolerance;
   }
 }
 
@@ -148,7 +130,9 @@ class AxisColumns {
   // Appends the unit axis u × v of each pair of edge families of a and b (u of a, v of b, in
   // the order of a's families, then of b's) that may be a normal of the Minkowski difference:
   // their edges' arcs on the Gauss map cross (EdgeFamily::MayPairWith both ways), and they
-  // are not parallel. These are the only edge-edge axes that can give the minimum.
+  // are not parallel. These are the only edge-edge axes that can give the minimum. (A family of
+  // more arcs than EdgeFamilyColumns::kMaxSlots pairs with every family: more axes, the same
+  // answer.)
   void AddEdgeAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
     thread_local Column cx, cy, cz, length;
     thread_local std::vector<std::uint64_t> keep;
@@ -161,11 +145,8 @@ class AxisColumns {
     keep.resize(stride_b);
     accepted.resize(stride_b);
     for (size_t f = 0; f < na; ++f) {
-      if (!EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
-                       length.Reserve(stride_b), keep.data())) {
-        EdgeAxisRowOfAnyHull(a, f, b, cx.values.data(), cy.values.data(), cz.values.data(), length.values.data(),
-                             keep.data());
-      }
+      EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
+                  length.Reserve(stride_b), keep.data());
       // The accepted g, without a branch to mispredict: each index is written, and kept
       // when accepted.
       size_t kept = 0;

@@ -127,7 +127,12 @@ EdgeFamilyColumns FamilyColumnsOf(const std::vector<EdgeFamily>& families) {
   out.count = families.size();
   out.padded =
       (out.count + EdgeFamilyColumns::kPadding - 1) / EdgeFamilyColumns::kPadding * EdgeFamilyColumns::kPadding;
-  for (const auto& family : families) out.slots = std::max(out.slots, family.arcs.size());
+  const auto in_slots = [](const EdgeFamily& family) {
+    return !family.full_circle && family.arcs.size() <= EdgeFamilyColumns::kMaxSlots;
+  };
+  for (const auto& family : families) {
+    if (in_slots(family)) out.slots = std::max(out.slots, family.arcs.size());
+  }
   for (auto* column : {&out.x, &out.y, &out.z}) column->assign(out.padded, 0.0);
   for (auto* column : {&out.h1x, &out.h1y, &out.h1z, &out.h2x, &out.h2y, &out.h2z}) {
     column->assign(out.slots * out.padded, 0.0);
@@ -139,8 +144,8 @@ EdgeFamilyColumns FamilyColumnsOf(const std::vector<EdgeFamily>& families) {
     out.x[g] = family.u_W.x();
     out.y[g] = family.u_W.y();
     out.z[g] = family.u_W.z();
-    out.full_circle[g] = family.full_circle;
-    for (size_t k = 0; k < family.arcs.size(); ++k) {
+    out.full_circle[g] = !in_slots(family);
+    for (size_t k = 0; k < family.arcs.size() && in_slots(family); ++k) {
       const size_t i = k * out.padded + g;
       const auto& arc = family.arcs[k];
       out.h1x[i] = arc.h1_W.x();

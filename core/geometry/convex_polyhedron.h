@@ -97,11 +97,15 @@ struct EdgeFamily {
 /// Family g's direction is (x[g], y[g], z[g]); the columns are padded with zero directions to
 /// `padded` entries, a multiple of kPadding. Arc slot k of family g (at k · padded + g) holds
 /// the family's k-th arc (EdgeFamily::Arc: h1 = (h1x, h1y, h1z), h2 likewise) when valid is 1.
+/// A family of more than kMaxSlots arcs (boxes, cylinders and barrels have none) is marked
+/// full_circle here: it pairs with every family, which adds axes that are no normal of the
+/// Minkowski difference. Their overlap is never below the depth, so answers stay the same.
 struct EdgeFamilyColumns {
   static constexpr size_t kPadding = 8;
+  static constexpr size_t kMaxSlots = 2;
   size_t count = 0;   ///< families
   size_t padded = 0;  ///< count rounded up to a multiple of kPadding
-  size_t slots = 0;   ///< the most arcs of any family
+  size_t slots = 0;   ///< the most arcs of any family, at most kMaxSlots
   std::vector<double> x, y, z;
   std::vector<std::uint64_t> full_circle;  ///< EdgeFamily::full_circle, 0 in the padding
   std::vector<double> h1x, h1y, h1z, h2x, h2y, h2z;
