@@ -36,43 +36,17 @@ using services::Clock;
 
 std::string StatusName(std::uint8_t code) { return std::string(StageStatusName(static_cast<StageStatus>(code))); }
 
-// Keeps the newest candidates and lets the loop wait for those of one scan.
-class CandidatesInbox {
+// Keeps the newest messages by key and lets the loop wait for the one of a key; taking it
+// forgets the others (older scans' answers).
+template <class Key, class Message>
+class Inbox {
  public:
-  void Put(msg::Candidates&& candidates) {
+  void Put(Key key, Message&& message) {
     std::lock_guard lock(mutex_);
-    latest_[candidates.scan_id()] = std::move(candidates);
+    latest_[key] = std::move(message);
     arrived_.notify_all();
   }
-  std::optional<msg::Candidates> WaitFor(std::uint64_t scan_id, std::chrono::duration<double> timeout) {
-    std::unique_lock lock(mutex_);
-    // The decision service may first withdraw the previous scan's ranking (STALE_INPUT for
-    // that scan): only this scan's candidates count.
-    if (!arrived_.wait_for(lock, timeout, [&] { return latest_.contains(scan_id); })) return std::nullopt;
-    auto out = latest_.at(scan_id);
-    latest_.clear();
-    return out;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable arrived_;
-  std::map<std::uint64_t, msg::Candidates> latest_;
-};
-
-// Keeps the detections of the detector service and lets the cell wait for that of one cloud,
-// by the cloud's stamp.
-class DetectionsInbox {
- public:
-  void Put(msg::DetectedObjects&& detection) {
-    std::lock_guard lock(mutex_);
-    const auto& t = detection.header().stamp();
-    latest_[{t.sec(), t.nanosec()}] = std::move(detection);
-    arrived_.notify_all();
-  }
-  std::optional<msg::DetectedObjects> WaitFor(Clock::time_point stamp, std::chrono::duration<double> timeout) {
-    const auto t = services::ToTime(stamp);
-    const std::pair<std::int32_t, std::uint32_t> key{t.sec(), t.nanosec()};
+  std::optional<Message> WaitFor(const Key& key, std::chrono::duration<double> timeout) {
     std::unique_lock lock(mutex_);
     if (!arrived_.wait_for(lock, timeout, [&] { return latest_.contains(key); })) return std::nullopt;
     auto out = latest_.at(key);
@@ -83,8 +57,16 @@ class DetectionsInbox {
  private:
   std::mutex mutex_;
   std::condition_variable arrived_;
-  std::map<std::pair<std::int32_t, std::uint32_t>, msg::DetectedObjects> latest_;
+  std::map<Key, Message> latest_;
 };
+
+// Candidates by scan id. The decision service may first withdraw the previous scan's ranking
+// (STALE_INPUT for that scan): only the scan's own candidates count.
+using CandidatesInbox = Inbox<std::uint64_t, msg::Candidates>;
+// The detector service's detections by their cloud's stamp (seconds, nanoseconds).
+using StampKey = std::pair<std::int32_t, std::uint32_t>;
+using DetectionsInbox = Inbox<StampKey, msg::DetectedObjects>;
+StampKey KeyOf(const builtin_interfaces::msg::Time& t) { return {t.sec(), t.nanosec()}; }
 
 // The scan's rays whose points lie on `object`: within 1.5 cm outside its surface or inside it.
 std::vector<int> RaysOn(const SceneObject& object, const std::vector<Eigen::Vector3f>& points_W) {
@@ -147,12 +129,14 @@ int RunCell(const CellCommandOptions& options) {
   } service_scan;
   if (from_clouds) {
     detections_subscription = node.Subscribe<msg::DetectedObjectsPubSubType>(
-        services::topics::kDetected, services::profiles::kObjects,
-        [&](msg::DetectedObjects&& detection) { detections.Put(std::move(detection)); });
+        services::topics::kDetected, services::profiles::kObjects, [&](msg::DetectedObjects&& detection) {
+          const StampKey key = KeyOf(detection.header().stamp());
+          detections.Put(key, std::move(detection));
+        });
     cell_options.detector = [&](const RangeScan& scan, const Pose& X_WS) {
       const auto stamp = Clock::now();
       publish_cloud(scan, X_WS, stamp);
-      const auto message = detections.WaitFor(stamp, timeout);
+      const auto message = detections.WaitFor(KeyOf(services::ToTime(stamp)), timeout);
       if (!message) {
         throw InputError(
             fmt::format("pilesafed's detector gave no detection of the Kinect cloud within {} s", options.timeout_s));
@@ -176,8 +160,10 @@ int RunCell(const CellCommandOptions& options) {
   truth.Publish(services::ToDetectedMsg(cell.scene(), 0, Clock::now()));
   CandidatesInbox inbox;
   auto subscription = node.Subscribe<msg::CandidatesPubSubType>(
-      services::topics::kCandidates, services::profiles::kCandidates,
-      [&](msg::Candidates&& candidates) { inbox.Put(std::move(candidates)); });
+      services::topics::kCandidates, services::profiles::kCandidates, [&](msg::Candidates&& candidates) {
+        const std::uint64_t scan_id = candidates.scan_id();
+        inbox.Put(scan_id, std::move(candidates));
+      });
 
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (detected.matched() == 0 || subscription->matched() == 0 || (from_clouds && points.matched() == 0)) {
