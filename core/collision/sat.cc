@@ -147,17 +147,12 @@ class AxisColumns {
     for (size_t f = 0; f < na; ++f) {
       EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
                   length.Reserve(stride_b), keep.data());
-      // The accepted g: blocks of kLanes with none skipped (most, where f's arcs are short),
-      // then in a block each index written, and kept when accepted, without a branch.
+      // The accepted g, without a branch to mispredict: each index is written, and kept
+      // when accepted.
       size_t kept = 0;
-      for (size_t block = 0; block < stride_b; block += kLanes) {
-        std::uint64_t any = 0;
-        for (size_t j = 0; j < kLanes; ++j) any |= keep[block + j];
-        if (any == 0) continue;
-        for (size_t j = 0; j < kLanes; ++j) {
-          accepted[kept] = block + j;
-          kept += keep[block + j];
-        }
+      for (size_t g = 0; g < nb; ++g) {
+        accepted[kept] = g;
+        kept += keep[g];
       }
       for (size_t i = 0; i < kept; ++i) {
         const size_t g = accepted[i];
