@@ -107,7 +107,7 @@ struct EdgeFamilyColumns {
   size_t padded = 0;  ///< count rounded up to a multiple of kPadding
   size_t slots = 0;   ///< the most arcs of any family, at most kMaxSlots
   std::vector<double> x, y, z;
-  std::vector<std::uint64_t> full_circle;  ///< EdgeFamily::full_circle, 0 in the padding
+  std::vector<std::uint64_t> full_circle;  ///< EdgeFamily::full_circle or more than kMaxSlots arcs; 0 in the padding
   std::vector<double> h1x, h1y, h1z, h2x, h2y, h2z;
   std::vector<std::uint64_t> valid;
 };

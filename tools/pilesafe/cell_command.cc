@@ -49,7 +49,7 @@ class Inbox {
   std::optional<Message> WaitFor(const Key& key, std::chrono::duration<double> timeout) {
     std::unique_lock lock(mutex_);
     if (!arrived_.wait_for(lock, timeout, [&] { return latest_.contains(key); })) return std::nullopt;
-    auto out = latest_.at(key);
+    std::optional<Message> out = std::move(latest_.at(key));
     latest_.clear();
     return out;
   }
