@@ -5,7 +5,8 @@
 #
 #   cmake/setup.sh deps    install missing Debian packages only
 #   cmake/setup.sh build   deps + configure + build
-#   cmake/setup.sh demo    build + the main job
+#   cmake/setup.sh demo    build + the main job: piles unloaded from simulated Kinect clouds
+#                          through pilesafed's detector (`demo noisy`: from noisy true poses)
 #   cmake/setup.sh test    build + the whole test suite, the format check included, then every
 #                          fuzz target for 10 s (the fuzz preset: clang, ASan + UBSan); what CI runs
 set -euo pipefail
@@ -23,7 +24,7 @@ PACKAGES=(
 )
 
 log() { printf '[setup] %s\n' "$*" >&2; }
-usage() { sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 
 install_deps() {
   local missing=()
@@ -70,14 +71,26 @@ case "${1:-}" in
   deps) install_deps ;;
   build) build ;;
   demo)
+    input=${2:-clouds}
+    [[ $input == clouds || $input == noisy ]] || { usage >&2; exit 2; }
     build
     pilesafe=build/release/tools/pilesafe/pilesafe
-    config=deploy/demo/loopback.json  # DDS domain 42, shared memory + UDP on 127.0.0.1 only
-    # Three piles, seeds fixed here and not chosen for their outcome; the detections are the true
-    # poses with 1 cm / 1° of Gaussian noise, their covariance carried to pilesafe.
+    # Three piles, seeds fixed here and not chosen for their outcome. DDS domain 42, shared memory
+    # and UDP on 127.0.0.1 only.
     seeds=(7 8 9)
-    noise=(--detections noisy --noise-t 0.01 --noise-r-deg 1)
-    log "main job: ${#seeds[@]} mixed 15-object piles settled with Bullet, noisy detections (1 cm / 1°), unloaded through pilesafed over DDS"
+    if [[ $input == clouds ]]; then
+      # The cell publishes a simulated Kinect cloud of each scan; pilesafed's detector turns it into
+      # an incomplete detection, which its refiner, support and decision services rank.
+      config=deploy/demo/loopback_clouds.json
+      detections=(--detections clouds)
+      what="simulated Kinect clouds, detected by pilesafed's detector"
+    else
+      # The true poses with 1 cm / 1° of Gaussian noise, their covariance carried to pilesafe.
+      config=deploy/demo/loopback.json
+      detections=(--detections noisy --noise-t 0.01 --noise-r-deg 1)
+      what="noisy detections (1 cm / 1°)"
+    fi
+    log "main job: ${#seeds[@]} mixed 15-object piles settled with Bullet, unloaded through pilesafed over DDS from $what"
     build/release/services/pilesafed --config "$config" 2>build/demo_pilesafed.log &
     daemon=$!
     trap 'kill "$daemon" 2>/dev/null || true' EXIT
@@ -87,7 +100,7 @@ case "${1:-}" in
       "$pilesafe" generate --kind mix --objects 15 --seed "$seed" -o "build/demo_pile_$seed.json" >/dev/null
       for policy in pilesafe topmost; do
         log "pile $seed, the arm taking $([[ $policy == pilesafe ]] && echo "pilesafe's best candidate" || echo "the topmost object")"
-        "$pilesafe" cell "build/demo_pile_$seed.json" --config "$config" --policy "$policy" "${noise[@]}" --seed "$seed" |
+        "$pilesafe" cell "build/demo_pile_$seed.json" --config "$config" --policy "$policy" "${detections[@]}" --seed "$seed" |
           tee build/demo_last.txt | tail -n 1
         # The last line: "<policy>: removed R of N objects; M removals moved something, D objects disturbed ..."
         read -r r m d < <(tail -n 1 build/demo_last.txt |

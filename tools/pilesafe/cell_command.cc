@@ -126,6 +126,7 @@ int RunCell(const CellCommandOptions& options) {
   struct ServiceScan {
     std::uint64_t scan_id = 0;
     std::vector<std::string> ids;  ///< of its movable objects, in order
+    std::chrono::steady_clock::time_point cloud_published;
   } service_scan;
   if (from_clouds) {
     detections_subscription = node.Subscribe<msg::DetectedObjectsPubSubType>(
@@ -136,13 +137,14 @@ int RunCell(const CellCommandOptions& options) {
     cell_options.detector = [&](const RangeScan& scan, const Pose& X_WS) {
       const auto stamp = Clock::now();
       publish_cloud(scan, X_WS, stamp);
+      const auto published = std::chrono::steady_clock::now();
       const auto message = detections.WaitFor(KeyOf(services::ToTime(stamp)), timeout);
       if (!message) {
         throw InputError(
             fmt::format("pilesafed's detector gave no detection of the Kinect cloud within {} s", options.timeout_s));
       }
       const std::vector<Eigen::Vector3f> points_W = ScanPointsInWorld(scan.points_S, X_WS);
-      service_scan = {message->scan_id(), {}};
+      service_scan = {message->scan_id(), {}, published};
       std::vector<CloudDetection> found;
       for (auto& object : services::SceneFromDetected(*message).objects) {
         if (object.is_static) continue;
@@ -184,7 +186,8 @@ int RunCell(const CellCommandOptions& options) {
   const Decider decide = [&](const Scene& detection, std::uint64_t scan_id) -> std::optional<ScanDecision> {
     const auto stamp = Clock::now();
     truth.Publish(services::ToDetectedMsg(cell.scene(), scan_id, stamp));
-    const auto start = std::chrono::steady_clock::now();
+    // From the cloud: the detector's time counts too.
+    const auto start = from_clouds ? service_scan.cloud_published : std::chrono::steady_clock::now();
     // The detector's ids, as the cell named the objects they lie on.
     std::map<std::string, std::string> name;
     std::uint64_t wait_for = scan_id;
@@ -246,6 +249,7 @@ int RunCell(const CellCommandOptions& options) {
   };
   UnloadOptions loop = options.unload.loop;
   loop.print = !options.unload.json;
+  if (from_clouds) loop.latency_name = "latency from cloud to candidates";
   const auto result = RunUnloadLoop(cell, decide, loop, on_removed);
   if (options.unload.json) std::cout << result.dump(2) << "\n";
   return 0;

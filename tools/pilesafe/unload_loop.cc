@@ -158,6 +158,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       {"rescans", rescans},
       {"missed_picks", missed},
       {"latency_ms_p50", percentile(0.5)},
+      {"latency_ms_p99", percentile(0.99)},
       {"latency_ms_max", latencies.empty() ? 0.0 : latencies.back()},
       {"stopped", stopped.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(stopped)}};
   if (mujoco_judged > 0) {
@@ -168,10 +169,11 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   if (options.print) {
     fmt::print(
         "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}"
-        "decision latency p50 {:.1f} ms, max {:.1f} ms{}\n",
+        "{} p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms{}\n",
         options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed,
-        missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), percentile(0.5),
-        latencies.empty() ? 0.0 : latencies.back(), stopped.empty() ? std::string() : fmt::format("; {}", stopped));
+        missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), options.latency_name,
+        percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
+        stopped.empty() ? std::string() : fmt::format("; {}", stopped));
   }
   return {{"steps", steps}, {"totals", totals}};
 }

@@ -27,7 +27,9 @@ struct ScanDecision {
   };
   std::vector<Candidate> ranking;        ///< best first
   std::vector<std::string> unexplained;  ///< objects pilesafe could not show at rest
-  double latency_ms = 0.0;               ///< from the detection to the decision
+  /// From the detection to the decision (`pilesafe cell --detections clouds`: from the cloud's
+  /// publication to the candidates' arrival).
+  double latency_ms = 0.0;
 };
 
 /// Decides one detection; std::nullopt when no answer came (the message says why).
@@ -40,8 +42,9 @@ struct UnloadOptions {
   int max_steps = 1000;
   int max_rescans =
       3;  ///< per step, when a scan gets no ranking (policy pilesafe only), and picks in a row that find nothing
-  std::uint64_t seed = 1;  ///< the random policy's choices
-  bool print = true;       ///< one line per step on stdout, and the totals
+  std::uint64_t seed = 1;                         ///< the random policy's choices
+  bool print = true;                              ///< one line per step on stdout, and the totals
+  std::string latency_name = "decision latency";  ///< what the totals line calls ScanDecision::latency_ms
   /// When the loop stops for want of a ranking, the last detection is written here (a scene
   /// file, to examine with pilesafe support); empty: not written.
   std::string stop_scene_path;

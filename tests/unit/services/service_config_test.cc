@@ -96,5 +96,18 @@ TEST(ServiceConfigTest, TheDetectorReadsItsCatalogueAndContainerRelativeToTheCon
   std::filesystem::remove_all(dir);
 }
 
+// The configs the repository ships load as they are; the demo's two differ only in the detector.
+TEST(ServiceConfigTest, TheShippedConfigsLoad) {
+  const std::string deploy = std::string(PILESAFE_TEST_DATA_DIR) + "/../../deploy";
+  EXPECT_TRUE(LoadServiceConfig(deploy + "/config/pilesafed.json").detector.enabled);
+  const ServiceConfig poses = LoadServiceConfig(deploy + "/demo/loopback.json");
+  const ServiceConfig clouds = LoadServiceConfig(deploy + "/demo/loopback_clouds.json");
+  EXPECT_FALSE(poses.detector.enabled) << "the cell's detections would meet the detector's";
+  EXPECT_TRUE(clouds.detector.enabled);
+  EXPECT_EQ(clouds.dds.domain_id, poses.dds.domain_id);
+  EXPECT_EQ(clouds.dds.participant_profile, poses.dds.participant_profile);
+  EXPECT_EQ(clouds.dds.qos_file, poses.dds.qos_file);
+}
+
 }  // namespace
 }  // namespace pilesafe::services
