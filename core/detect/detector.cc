@@ -358,6 +358,78 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
   }
 }
 
+// The plane through `points` (least squares): unit normal and centroid, and the rms distance.
+struct PlaneFit {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double rms = 0.0;
+};
+PlaneFit FitPoints(const std::vector<Eigen::Vector3d>& points) {
+  PlaneFit f;
+  for (const auto& q : points) f.centroid += q;
+  f.centroid /= static_cast<double>(std::max<size_t>(points.size(), 1));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Scatter(points, f.centroid));
+  f.normal = eig.eigenvectors().col(0);
+  f.rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  return f;
+}
+
+// Two faces of a box whose crease the normals blurred into one smooth surface: the surface
+// parted by its normals (two clusters), then each point given to the nearer of the two
+// planes. When both parts are planes (rms within max(1 cm, 3σ) of the surface's noise) at
+// least 45° apart, the surface becomes the first part and the second is appended (labels
+// follow).
+void SplitAtCrease(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s, size_t index,
+                   std::vector<Surface>& surfaces, std::vector<int>& label) {
+  const std::vector<int> cells = surfaces[index].cells;
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const int i : cells) {
+    m += g.n[static_cast<size_t>(i)] * g.n[static_cast<size_t>(i)].transpose();
+    mean += g.n[static_cast<size_t>(i)];
+  }
+  mean /= static_cast<double>(cells.size());
+  const Eigen::Vector3d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m / static_cast<double>(cells.size()) - mean * mean.transpose())
+          .eigenvectors()
+          .col(2);
+  std::vector<char> side(cells.size());
+  for (size_t k = 0; k < cells.size(); ++k) side[k] = (g.n[static_cast<size_t>(cells[k])] - mean).dot(spread) > 0.0;
+  std::array<PlaneFit, 2> planes;
+  double sigma = 0.0;
+  for (const int i : cells) sigma = std::max(sigma, g.sigma[static_cast<size_t>(i)]);
+  for (int round = 0; round < 3; ++round) {
+    std::array<std::vector<Eigen::Vector3d>, 2> parts;
+    for (size_t k = 0; k < cells.size(); ++k) parts[side[k]].push_back(g.p[static_cast<size_t>(cells[k])]);
+    if (parts[0].size() < static_cast<size_t>(s.min_points) || parts[1].size() < static_cast<size_t>(s.min_points))
+      return;
+    for (int j = 0; j < 2; ++j) planes[j] = FitPoints(parts[j]);
+    for (size_t k = 0; k < cells.size(); ++k) {
+      const Eigen::Vector3d& q = g.p[static_cast<size_t>(cells[k])];
+      side[k] = std::abs(planes[1].normal.dot(q - planes[1].centroid)) <
+                std::abs(planes[0].normal.dot(q - planes[0].centroid));
+    }
+  }
+  const double flat = std::max(0.01, 3.0 * sigma);
+  if (planes[0].rms > flat || planes[1].rms > flat ||
+      std::abs(planes[0].normal.dot(planes[1].normal)) > std::cos(45.0 * kDeg))
+    return;
+  Surface second;
+  surfaces[index].cells.clear();
+  for (size_t k = 0; k < cells.size(); ++k) (side[k] ? second.cells : surfaces[index].cells).push_back(cells[k]);
+  if (surfaces[index].cells.size() < static_cast<size_t>(s.min_points) ||
+      second.cells.size() < static_cast<size_t>(s.min_points)) {
+    surfaces[index].cells = cells;
+    return;
+  }
+  for (const int i : second.cells) label[static_cast<size_t>(i)] = static_cast<int>(surfaces.size());
+  surfaces.push_back(std::move(second));
+  for (const size_t j : {index, surfaces.size() - 1}) {
+    FitPlane(g, eye_W, surfaces[j]);
+    surfaces[j].curved = false;  // blurred normals at the crease, but planar points
+  }
+}
+
 // A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
 struct CylinderFit {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
@@ -372,6 +444,22 @@ Eigen::Matrix<double, 3, 2> Perpendiculars(const Eigen::Vector3d& a) {
   b.col(0) = u;
   b.col(1) = a.cross(u);
   return b;
+}
+
+// The median angle, across the axis, between a surface's normals and the directions away
+// from a cylinder's axis through its points (a barrel's bulge tilts its normals along the
+// axis only).
+double MedianRadialDeviation(const Grid& g, const Surface& surface, const CylinderFit& f) {
+  std::vector<double> angles;
+  angles.reserve(surface.cells.size());
+  for (const int i : surface.cells) {
+    const Eigen::Vector3d d = g.p[static_cast<size_t>(i)] - f.point;
+    const Eigen::Vector3d radial = d - f.axis.dot(d) * f.axis;
+    const Eigen::Vector3d& n = g.n[static_cast<size_t>(i)];
+    const Eigen::Vector3d across = n - f.axis.dot(n) * f.axis;
+    angles.push_back(std::atan2(across.cross(radial).norm(), std::abs(across.dot(radial))));
+  }
+  return Quantile(angles, 0.5);
 }
 
 double CylinderRms(const std::vector<Eigen::Vector3d>& points, const CylinderFit& f) {
@@ -443,6 +531,16 @@ std::optional<CylinderFit> FitCylinder(const Grid& g, const Surface& surface) {
   }
   fit.rms = CylinderRms(points, fit);
   if (!(fit.radius > 0.0) || !std::isfinite(fit.rms)) return std::nullopt;
+  return fit;
+}
+
+// The cylinder of a curved surface, when it is one: a fit of at most max_radius, much closer
+// to the points than their plane, with normals that point away from its axis.
+std::optional<CylinderFit> CylinderOf(const Grid& g, const Surface& surface, const DetectorSettings& s) {
+  auto fit = FitCylinder(g, surface);
+  if (!fit || fit->radius > s.max_radius || fit->rms > std::max(0.01, 0.8 * surface.plane_rms) ||
+      MedianRadialDeviation(g, surface, *fit) > s.max_radial_deviation_deg * kDeg)
+    return std::nullopt;
   return fit;
 }
 
@@ -961,6 +1059,12 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   std::vector<Surface> surfaces;
   std::vector<int> label = GrowSurfaces(g, settings, surfaces);
   for (auto& surface : surfaces) FitPlane(g, eye, surface);
+  // A curved surface that is no cylinder may be two faces of a box: split, their parts join
+  // the coplanar surfaces next to them. By index: a split appends its second part.
+  for (size_t k = 0; k < surfaces.size(); ++k) {
+    if (surfaces[k].curved && !CylinderOf(g, surfaces[k], settings))
+      SplitAtCrease(g, eye, settings, k, surfaces, label);
+  }
   ExtendPlanes(g, eye, settings, label, surfaces);
   result.surfaces = 0;
   for (const auto& surface : surfaces) result.surfaces += surface.cells.empty() ? 0 : 1;
@@ -968,8 +1072,8 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   // Curved surfaces: cylinders, with the planar caps that close them.
   for (auto& side : surfaces) {
     if (!side.curved) continue;
-    const auto fit = FitCylinder(g, side);
-    if (!fit || fit->radius > settings.max_radius || fit->rms > std::max(0.01, 0.8 * side.plane_rms)) continue;
+    const auto fit = CylinderOf(g, side, settings);
+    if (!fit) continue;
     side.used = true;
     DetectedObject object;
     AddIndices(g, side, object);

@@ -46,4 +46,4 @@ pilesafe_unit_test(tof_frame_test drivers/tof_frame_test.cc LINKS pilesafe::dept
 pilesafe_unit_test(convert_test services/convert_test.cc LINKS pilesafe::service_common pilesafe::io)
 pilesafe_unit_test(markers_test services/markers_test.cc LINKS pilesafe::service_common pilesafe::io)
 pilesafe_unit_test(service_config_test services/service_config_test.cc LINKS pilesafe::service_common)
-pilesafe_unit_test(detector_test detect/detector_test.cc LINKS pilesafe::detect pilesafe::fpfh_ndt pilesafe::sim)
+pilesafe_unit_test(detector_test detect/detector_test.cc LINKS pilesafe::detect pilesafe::fpfh_ndt pilesafe::sim pilesafe::io)

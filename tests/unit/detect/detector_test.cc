@@ -2,12 +2,14 @@
 
 #include "core/detect/fpfh_ndt.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "core/common/input_error.h"
+#include "core/io/scene_io.h"
 #include "core/scene/container.h"
 #include "core/sim/range_sensor.h"
 
@@ -152,6 +154,33 @@ TEST(Detector, FindsAPartlyOccludedBoxOfTheCatalogue) {
   EXPECT_EQ(result.objects.size(), 2u);
   ExpectFound(result, scene.objects[scene.objects.size() - 2], 1e-9);
   ExpectFound(result, scene.objects.back(), 1e-9);
+}
+
+// Two faces of a carton whose crease the normals blurred into one smooth surface: a
+// cylinder fitted to them (radius 0.48 m) is no cylinder, since its normals do not point away
+// from its axis; the surface is split into the two faces, and the carton found. A pile where
+// this happened: 50 generated cartons, the Kinect 1.5 m in front of the open end
+// (`eval detect`'s pose).
+TEST(Detector, ACreaseBlurredIntoOneSurfaceIsNoCylinder) {
+  Scene pile = ReadScene(std::string(PILESAFE_TEST_DATA_DIR) + "/cartons_50_seed501.json");
+  const std::vector<SceneObject> walls = Container::Walls();
+  pile.objects.insert(pile.objects.begin(), walls.begin(), walls.end());
+  Pose X_WS;
+  X_WS.p_WB = Eigen::Vector3d(1.5, 0.0, Container::kHeight / 2.0);
+  X_WS.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) *
+              Eigen::Quaterniond(Eigen::AngleAxisd(15.0 * kDeg, Eigen::Vector3d::UnitY()));
+  const RangeScan scan = SimulateScan(pile, SensorByName("kinect"), X_WS, 501015);
+  DetectorSettings settings;
+  settings.catalogue = DefaultCatalogue();
+  const DetectionResult result =
+      DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), pile.objects, settings);
+  for (const auto& object : result.objects) EXPECT_TRUE(std::holds_alternative<Box>(object.shape));
+  const auto carton =
+      std::find_if(pile.objects.begin(), pile.objects.end(), [](const auto& o) { return o.id == "B24"; });
+  ASSERT_NE(carton, pile.objects.end());
+  const auto [nearest, error] = Nearest(result, *carton);
+  ASSERT_NE(nearest, nullptr);
+  EXPECT_LT(error.translation, kMaxTranslation + 0.01);
 }
 
 TEST(Detector, AnEmptyContainerHasNoObjects) {
