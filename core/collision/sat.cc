@@ -24,6 +24,7 @@ struct Best {
 // a multiple of kLanes. Only bounds and the Gauss-map test run in them; every exact projection
 // is the scalar one.
 constexpr size_t kLanes = EdgeFamilyColumns::kPadding;
+constexpr double kParallelTolerance2 = ConvexPolyhedron::kParallelTolerance * ConvexPolyhedron::kParallelTolerance;
 
 // Columns of doubles whose length only grows, so that refilling them costs no allocation
 // and no zeroing.
@@ -42,13 +43,12 @@ inline std::uint64_t OnArc(double s1, double s2) {
 }
 
 // For family f of a (direction u, with kArcsF arcs) and every family g of b (at most kSlotsB
-// arcs each): the axis u × v_g in (cx, cy, cz), its length, and keep[g] = 1 when both
-// families' arcs accept it (EdgeFamily::MayPairWith both ways) and they are not parallel.
-// One loop over g, unrolled over the arcs.
+// arcs each): keep[g] = 1 when both families' arcs accept the axis u × v_g
+// (EdgeFamily::MayPairWith both ways) and they are not parallel. One loop over g, unrolled
+// over the arcs; only the few axes kept are formed (AddEdgeAxes).
 template <size_t kArcsF, size_t kSlotsB>
 [[gnu::always_inline]] inline void EdgeAxisRowOf(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b,
-                                                 double* __restrict cx, double* __restrict cy, double* __restrict cz,
-                                                 double* __restrict length, std::uint64_t* __restrict keep) {
+                                                 std::uint64_t* __restrict keep) {
   const size_t n = b.padded, stride_a = a.padded;
   const double ux = a.x[f], uy = a.y[f], uz = a.z[f];
   std::array<std::array<double, 6>, kArcsF> h_f;  // h1, h2 of f's arcs
@@ -78,25 +78,18 @@ template <size_t kArcsF, size_t kSlotsB>
       const size_t i = k * n + g;
       by_g |= valid[i] & OnArc(ux * h1x[i] + uy * h1y[i] + uz * h1z[i], ux * h2x[i] + uy * h2y[i] + uz * h2z[i]);
     }
-    cx[g] = uy * z[g] - uz * y[g];
-    cy[g] = uz * x[g] - ux * z[g];
-    cz[g] = ux * y[g] - uy * x[g];
-    length[g] = std::sqrt(cx[g] * cx[g] + cy[g] * cy[g] + cz[g] * cz[g]);
-    keep[g] = by_f & by_g & static_cast<std::uint64_t>(length[g] >= ConvexPolyhedron::kParallelTolerance);
+    const double cx = uy * z[g] - uz * y[g], cy = uz * x[g] - ux * z[g], cz = ux * y[g] - uy * x[g];
+    keep[g] = by_f & by_g & static_cast<std::uint64_t>(cx * cx + cy * cy + cz * cz >= kParallelTolerance2);
   }
 }
 
 // EdgeAxisRowOf, for f's arc count and b's slots (each at most EdgeFamilyColumns::kMaxSlots).
 PILESAFE_VECTORISED
-void EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b, double* __restrict cx,
-                 double* __restrict cy, double* __restrict cz, double* __restrict length,
-                 std::uint64_t* __restrict keep) {
+void EdgeAxisRow(const EdgeFamilyColumns& a, size_t f, const EdgeFamilyColumns& b, std::uint64_t* __restrict keep) {
   size_t arcs_f = 0;
   while (arcs_f < a.slots && a.valid[arcs_f * a.padded + f] != 0) ++arcs_f;
   static_assert(EdgeFamilyColumns::kMaxSlots == 2, "the cases below");
-  const auto row = [&]<size_t kArcsF, size_t kSlotsB>() {
-    EdgeAxisRowOf<kArcsF, kSlotsB>(a, f, b, cx, cy, cz, length, keep);
-  };
+  const auto row = [&]<size_t kArcsF, size_t kSlotsB>() { EdgeAxisRowOf<kArcsF, kSlotsB>(a, f, b, keep); };
   switch (3 * arcs_f + b.slots) {
     case 0: return row.template operator()<0, 0>();
     case 1: return row.template operator()<0, 1>();
@@ -134,7 +127,6 @@ class AxisColumns {
   // more arcs than EdgeFamilyColumns::kMaxSlots pairs with every family: more axes, the same
   // answer.)
   void AddEdgeAxes(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
-    thread_local Column cx, cy, cz, length;
     thread_local std::vector<std::uint64_t> keep;
     thread_local std::vector<size_t> accepted;
     const EdgeFamilyColumns& families_a = a.edge_family_columns();
@@ -145,8 +137,8 @@ class AxisColumns {
     keep.resize(stride_b);
     accepted.resize(stride_b);
     for (size_t f = 0; f < na; ++f) {
-      EdgeAxisRow(families_a, f, families_b, cx.Reserve(stride_b), cy.Reserve(stride_b), cz.Reserve(stride_b),
-                  length.Reserve(stride_b), keep.data());
+      EdgeAxisRow(families_a, f, families_b, keep.data());
+      const double ux = families_a.x[f], uy = families_a.y[f], uz = families_a.z[f];
       // The accepted g, without a branch to mispredict: each index is written, and kept
       // when accepted.
       size_t kept = 0;
@@ -156,10 +148,12 @@ class AxisColumns {
       }
       for (size_t i = 0; i < kept; ++i) {
         const size_t g = accepted[i];
-        x_.values[count_] = cx.values[g];
-        y_.values[count_] = cy.values[g];
-        z_.values[count_] = cz.values[g];
-        lower_.values[count_] = length.values[g];  // the length until Normalise
+        const double vx = families_b.x[g], vy = families_b.y[g], vz = families_b.z[g];
+        const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+        x_.values[count_] = cx;
+        y_.values[count_] = cy;
+        z_.values[count_] = cz;
+        lower_.values[count_] = cx * cx + cy * cy + cz * cz;  // the squared length until Normalise
         ++count_;
       }
     }
@@ -204,11 +198,12 @@ class AxisColumns {
 
   PILESAFE_VECTORISED
   static void Normalise(double* __restrict x, double* __restrict y, double* __restrict z,
-                        const double* __restrict length, size_t count) {
+                        const double* __restrict length2, size_t count) {
     for (size_t i = 0; i < count; ++i) {
-      x[i] /= length[i];
-      y[i] /= length[i];
-      z[i] /= length[i];
+      const double length = std::sqrt(length2[i]);
+      x[i] /= length;
+      y[i] /= length;
+      z[i] /= length;
     }
   }
 
