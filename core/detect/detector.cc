@@ -534,6 +534,64 @@ std::optional<CylinderFit> FitCylinder(const Grid& g, const Surface& surface) {
   return fit;
 }
 
+// A barrel's bulge (core/geometry: two frustums from the middle ring to the end rings): the
+// points' distance from the axis falls linearly with their distance along it from the middle,
+// r = r_mid − slope·|t − t_mid| (t along the axis, absolute). Fitted by least squares for
+// each t_mid on a grid through the seen span; none when the seen surface does not reach to
+// both sides of the middle, or the bulge is within the noise.
+struct BulgeFit {
+  double t_mid = 0.0;
+  double r_mid = 0.0;
+  double slope = 0.0;
+};
+std::optional<BulgeFit> FitBulge(const std::vector<Eigen::Vector3d>& points, const CylinderFit& f, double lo,
+                                 double hi) {
+  std::vector<std::pair<double, double>> tr;  // (t, r)
+  tr.reserve(points.size());
+  for (const auto& q : points) {
+    const Eigen::Vector3d d = q - f.point;
+    tr.emplace_back(f.axis.dot(q), (d - f.axis.dot(d) * f.axis).norm());
+  }
+  BulgeFit best;
+  double best_rms = std::numeric_limits<double>::infinity();
+  constexpr int kSteps = 40;
+  for (int k = 1; k < kSteps; ++k) {
+    const double t_mid = lo + (hi - lo) * k / kSteps;
+    // r = r_mid − slope·u with u = |t − t_mid|: a line in u.
+    double su = 0, suu = 0, sr = 0, sur = 0;
+    for (const auto& [t, r] : tr) {
+      const double u = std::abs(t - t_mid);
+      su += u;
+      suu += u * u;
+      sr += r;
+      sur += u * r;
+    }
+    const double n = static_cast<double>(tr.size());
+    const double det = n * suu - su * su;
+    if (!(det > 0.0)) continue;
+    const double slope = -(n * sur - su * sr) / det;
+    const double r_mid = (sr + slope * su) / n;
+    double sum = 0.0;
+    for (const auto& [t, r] : tr) {
+      const double e = r - (r_mid - slope * std::abs(t - t_mid));
+      sum += e * e;
+    }
+    const double rms = std::sqrt(sum / n);
+    if (rms < best_rms) {
+      best_rms = rms;
+      best = {t_mid, r_mid, slope};
+    }
+  }
+  // The middle inside the seen span, not at its ends (a cone is no barrel), and a bulge over
+  // the seen half-span well above the residual, which it must lower.
+  const double half = std::min(best.t_mid - lo, hi - best.t_mid);
+  if (!std::isfinite(best_rms) || half < 0.2 * (hi - lo) || best.slope <= 0.0 ||
+      best.slope * std::max(best.t_mid - lo, hi - best.t_mid) < std::max(0.01, 3.0 * best_rms) ||
+      best_rms > 0.8 * f.rms)
+    return std::nullopt;
+  return best;
+}
+
 // The cylinder of a curved surface, when it is one: a fit of at most max_radius, much closer
 // to the points than their plane, with normals that point away from its axis.
 std::optional<CylinderFit> CylinderOf(const Grid& g, const Surface& surface, const DetectorSettings& s) {
@@ -1078,7 +1136,8 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
     DetectedObject object;
     AddIndices(g, side, object);
     const auto points = Points(g, side.cells);
-    auto [lo, hi] = Span(points, fit->axis);
+    const auto [seen_lo, seen_hi] = Span(points, fit->axis);
+    double lo = seen_lo, hi = seen_hi;  // the caps found extend them
     int caps = 0;
     for (auto& cap : surfaces) {
       if (cap.used || cap.curved || cap.cells.empty() || std::abs(cap.normal.dot(fit->axis)) < std::cos(15.0 * kDeg))
@@ -1108,13 +1167,25 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
         object.from_catalogue = true;
       }
     }
-    const double axis_mid = (lo + hi) / 2.0;
+    double axis_mid = (lo + hi) / 2.0;
+    object.shape = Cylinder{radius, height, 36};
+    // A bulge makes it a barrel, whose middle ring also places it along its axis when a cap
+    // is hidden: the seen end farthest from the middle is taken for an end.
+    if (const auto bulge = object.from_catalogue ? std::nullopt : FitBulge(points, *fit, seen_lo, seen_hi)) {
+      const double mid = caps < 2 ? bulge->t_mid : axis_mid;
+      const double length = caps < 2 ? 2.0 * std::max(mid - lo, hi - mid) : height;
+      const double end_radius = bulge->r_mid - bulge->slope * length / 2.0;
+      if (end_radius >= 0.5 * bulge->r_mid) {
+        axis_mid = mid;
+        height = length;
+        object.shape = Barrel{end_radius, bulge->r_mid, length, 36};
+      }
+    }
     const Eigen::Vector3d centre = fit->point + (axis_mid - fit->axis.dot(fit->point)) * fit->axis;
     Eigen::Matrix3d R;
     R.col(2) = fit->axis;
     R.col(0) = fit->axis.unitOrthogonal();
     R.col(1) = R.col(2).cross(R.col(0));
-    object.shape = Cylinder{radius, height, 36};
     object.pose.p_WB = centre;
     object.pose.q_WB = ToQuaternion(R);
     object.faces = 1 + caps;
@@ -1184,11 +1255,13 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
     for (size_t k = 0; k < cylinders; ++k) {
       const auto& o = result.objects[k];
       const auto* cylinder = std::get_if<Cylinder>(&o.shape);
-      if (cylinder == nullptr) continue;
+      const auto* barrel = std::get_if<Barrel>(&o.shape);
+      if (cylinder == nullptr && barrel == nullptr) continue;
+      const double radius = cylinder != nullptr ? cylinder->radius : barrel->mid_radius;
+      const double height = cylinder != nullptr ? cylinder->height : barrel->height;
       const Eigen::Vector3d axis = o.pose.q_WB.toRotationMatrix().col(2);
       const Eigen::Vector3d d = c - o.pose.p_WB;
-      if (std::abs(axis.dot(d)) <= cylinder->height / 2.0 + 0.05 &&
-          (d - axis.dot(d) * axis).norm() <= cylinder->radius + 0.05) {
+      if (std::abs(axis.dot(d)) <= height / 2.0 + 0.05 && (d - axis.dot(d) * axis).norm() <= radius + 0.05) {
         return true;
       }
     }

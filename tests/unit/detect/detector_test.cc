@@ -123,6 +123,26 @@ TEST(Detector, FindsALyingAndAStandingCylinder) {
 }
 
 // Dark rubber loses many returns: the tires' surfaces grow across the holes.
+// A bulge makes a barrel: its radii from the profile of its side, its centre from its middle
+// ring.
+TEST(Detector, FindsALyingAndAStandingBarrelByTheirBulge) {
+  const Barrel lying_shape{0.2, 0.25, 0.7, 36}, standing_shape{0.22, 0.27, 0.6, 36};
+  const Scene scene = InContainer({Movable("standing", standing_shape, {-1.3, 0.5, 0.3}),
+                                   Movable("lying", lying_shape, {-1.1, -0.45, 0.25}, 0.0, 90 * kDeg)});
+  const DetectionResult result = ScanAndDetect(scene);
+  for (const auto& [truth, shape] : {std::pair{scene.objects[scene.objects.size() - 2], standing_shape},
+                                     std::pair{scene.objects.back(), lying_shape}}) {
+    const auto [found, error] = Nearest(result, truth);
+    ASSERT_NE(found, nullptr) << truth.id;
+    const auto* barrel = std::get_if<Barrel>(&found->shape);
+    ASSERT_NE(barrel, nullptr) << truth.id << " is no barrel";
+    EXPECT_NEAR(barrel->mid_radius, shape.mid_radius, 0.02) << truth.id;
+    EXPECT_NEAR(barrel->end_radius, shape.end_radius, 0.03) << truth.id;
+    EXPECT_LT(error.translation, kMaxTranslation + 0.01) << truth.id;
+    EXPECT_LT(error.rotation, kMaxRotation) << truth.id;
+  }
+}
+
 TEST(Detector, FindsRubberTiresLyingAndStandingByTheCatalogue) {
   const Cylinder tire{0.316, 0.205, 36};
   SceneObject lying = Movable("lying", tire, {-1.6, 0.5, 0.1025});
