@@ -74,7 +74,7 @@ struct DetectorSettings {
   double max_radius = 1.0;       ///< metres: a curved surface of larger radius is no object
   /// Degrees: on a cylinder's side each normal points away from the axis; a fit whose median
   /// normal deviates more is of something else (two faces of a box meeting at a crease).
-  double max_radial_deviation_deg = 10.0;
+  double max_radial_deviation_deg = 6.0;
   /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
   /// box takes the size of the entry nearest its measured sizes that none of them exceeds by
   /// more than catalogue_tolerance (a measured size may fall short: something in front can
