@@ -262,16 +262,27 @@ std::vector<Eigen::Vector3d> Points(const Grid& g, const std::vector<int>& cells
   return points;
 }
 
+// The plane through `points` (least squares): unit normal and centroid, and the rms distance.
+struct PlaneFit {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double rms = 0.0;
+};
+PlaneFit FitPoints(const std::vector<Eigen::Vector3d>& points) {
+  PlaneFit f;
+  for (const auto& q : points) f.centroid += q;
+  f.centroid /= static_cast<double>(std::max<size_t>(points.size(), 1));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Scatter(points, f.centroid));
+  f.normal = eig.eigenvectors().col(0);
+  f.rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  return f;
+}
+
 void FitPlane(const Grid& g, const Eigen::Vector3d& eye_W, Surface& surface) {
-  const auto points = Points(g, surface.cells);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& q : points) mean += q;
-  mean /= static_cast<double>(points.size());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Scatter(points, mean));
-  surface.centroid = mean;
-  surface.normal = eig.eigenvectors().col(0);
-  if (surface.normal.dot(eye_W - mean) < 0.0) surface.normal = -surface.normal;
-  surface.plane_rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+  const PlaneFit plane = FitPoints(Points(g, surface.cells));
+  surface.centroid = plane.centroid;
+  surface.normal = plane.normal.dot(eye_W - plane.centroid) < 0.0 ? -plane.normal : plane.normal;
+  surface.plane_rms = plane.rms;
   // Normals of a plane agree up to noise; those of a curved surface spread across its arc.
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   for (const int i : surface.cells) m += g.n[static_cast<size_t>(i)] * g.n[static_cast<size_t>(i)].transpose();
@@ -358,22 +369,6 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
   }
 }
 
-// The plane through `points` (least squares): unit normal and centroid, and the rms distance.
-struct PlaneFit {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  double rms = 0.0;
-};
-PlaneFit FitPoints(const std::vector<Eigen::Vector3d>& points) {
-  PlaneFit f;
-  for (const auto& q : points) f.centroid += q;
-  f.centroid /= static_cast<double>(std::max<size_t>(points.size(), 1));
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Scatter(points, f.centroid));
-  f.normal = eig.eigenvectors().col(0);
-  f.rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
-  return f;
-}
-
 // Two faces of a box whose crease the normals blurred into one smooth surface: the surface
 // parted by its normals (two clusters), then each point given to the nearer of the two
 // planes. When both parts are planes (rms within max(1 cm, 3σ) of the surface's noise) at
@@ -428,6 +423,13 @@ void SplitAtCrease(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSe
     FitPlane(g, eye_W, surfaces[j]);
     surfaces[j].curved = false;  // blurred normals at the crease, but planar points
   }
+}
+
+// The radius (a barrel's middle one) and height of a round shape; none for other shapes.
+std::optional<std::pair<double, double>> RoundExtent(const Shape& shape) {
+  if (const auto* c = std::get_if<Cylinder>(&shape)) return std::pair{c->radius, c->height};
+  if (const auto* b = std::get_if<Barrel>(&shape)) return std::pair{b->mid_radius, b->height};
+  return std::nullopt;
 }
 
 // A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
@@ -1128,6 +1130,7 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   for (const auto& surface : surfaces) result.surfaces += surface.cells.empty() ? 0 : 1;
 
   // Curved surfaces: cylinders, with the planar caps that close them.
+  // Fitted again: a planar surface that ExtendPlanes grew may have turned curved.
   for (auto& side : surfaces) {
     if (!side.curved) continue;
     const auto fit = CylinderOf(g, side, settings);
@@ -1254,11 +1257,9 @@ DetectionResult DetectObjects(const WorldCloud& cloud, const std::vector<SceneOb
   const auto on_cylinder = [&](const Eigen::Vector3d& c) {
     for (size_t k = 0; k < cylinders; ++k) {
       const auto& o = result.objects[k];
-      const auto* cylinder = std::get_if<Cylinder>(&o.shape);
-      const auto* barrel = std::get_if<Barrel>(&o.shape);
-      if (cylinder == nullptr && barrel == nullptr) continue;
-      const double radius = cylinder != nullptr ? cylinder->radius : barrel->mid_radius;
-      const double height = cylinder != nullptr ? cylinder->height : barrel->height;
+      const auto round = RoundExtent(o.shape);
+      if (!round) continue;
+      const auto [radius, height] = *round;
       const Eigen::Vector3d axis = o.pose.q_WB.toRotationMatrix().col(2);
       const Eigen::Vector3d d = c - o.pose.p_WB;
       if (std::abs(axis.dot(d)) <= height / 2.0 + 0.05 && (d - axis.dot(d) * axis).norm() <= radius + 0.05) {
@@ -1411,13 +1412,8 @@ std::optional<PoseError> DetectionError(const SceneObject& truth, const Shape& s
     error.size = matched ? size_at_best : size_any;
     return error;
   }
-  const auto round = [](const Shape& s) -> std::optional<std::pair<double, double>> {
-    if (const auto* c = std::get_if<Cylinder>(&s)) return std::pair{c->radius, c->height};
-    if (const auto* b = std::get_if<Barrel>(&s)) return std::pair{b->mid_radius, b->height};
-    return std::nullopt;
-  };
-  const auto round_t = round(truth.shape);
-  const auto round_d = round(shape);
+  const auto round_t = RoundExtent(truth.shape);
+  const auto round_d = RoundExtent(shape);
   if (!round_t || !round_d) return std::nullopt;
   const double cos_axes = std::abs(R_t.col(2).dot(R_d.col(2)));
   error.rotation = std::acos(std::clamp(cos_axes, -1.0, 1.0));

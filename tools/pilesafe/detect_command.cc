@@ -444,37 +444,36 @@ int RunEvalDetect(const EvalDetectOptions& o) {
 
 Command DetectCommand() {
   auto o = std::make_shared<DetectOptions>();
-  return {
-      "detect",
-      "Objects (boxes, cylinders, barrels) from a PCD cloud with its VIEWPOINT as the sensor pose; writes a detection "
-      "(complete: false) as a scene file.",
-      [o](Arguments& args) {
-        args.Add({.names = "cloud",
-                  .target = &o->cloud_path,
-                  .help = "PCD file (as pilesafe scan writes it)",
-                  .required = true});
-        args.Add({.names = "--container",
-                  .target = &o->container_path,
-                  .help = "Scene file whose static objects are the container (default: the generator's 20-foot "
-                          "container)"});
-        args.Add({.names = "--catalogue",
-                  .target = &o->catalogue_path,
-                  .help = "JSON list of the shapes to look for, as scene files write shapes (default: the "
-                          "thesis' carton 0.59 × 0.57 × 0.55 m and P205/55R16 tire; other sizes from the cloud)"});
-        args.Add({.names = "--sensor",
-                  .target = &o->sensor,
-                  .help = "The sensor that took the cloud, for its range noise: kinect, sr4000, fotonic or "
-                          "sick_lms200",
-                  .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
-        args.Add({.names = "--method",
-                  .target = &o->method,
-                  .help = "pilesafe (planes and creases, cylinders and barrels) or fpfh-ndt (the thesis' FPFH-NDT-PE: "
-                          "catalogue templates, FPFH + SAC-IA, then 3D-NDT)",
-                  .check = {.choices = {"pilesafe", "fpfh-ndt"}}});
-        args.Add({.names = "-o,--output", .target = &o->output, .help = "Scene file to write", .required = true});
-        args.Flag("--json", &o->json, kJsonHelp);
-      },
-      [o] { return RunDetect(*o); }};
+  return {"detect",
+          "Boxes, cylinders and barrels from a PCD cloud with its VIEWPOINT as the sensor pose; writes a detection "
+          "(complete: false) as a scene file.",
+          [o](Arguments& args) {
+            args.Add({.names = "cloud",
+                      .target = &o->cloud_path,
+                      .help = "PCD file (as pilesafe scan writes it)",
+                      .required = true});
+            args.Add({.names = "--container",
+                      .target = &o->container_path,
+                      .help = "Scene file whose static objects are the container (default: the generator's 20-foot "
+                              "container)"});
+            args.Add({.names = "--catalogue",
+                      .target = &o->catalogue_path,
+                      .help = "JSON list of the shapes to look for, as scene files write shapes (default: the "
+                              "thesis' carton 0.59 × 0.57 × 0.55 m and P205/55R16 tire; other sizes from the cloud)"});
+            args.Add({.names = "--sensor",
+                      .target = &o->sensor,
+                      .help = "The sensor that took the cloud, for its range noise: kinect, sr4000, fotonic or "
+                              "sick_lms200",
+                      .check = {.choices = {"kinect", "sr4000", "fotonic", "sick_lms200"}}});
+            args.Add({.names = "--method",
+                      .target = &o->method,
+                      .help = "pilesafe (planes and creases; cylinders, barrels) or fpfh-ndt (the thesis' "
+                              "FPFH-NDT-PE: catalogue templates, FPFH + SAC-IA, then 3D-NDT)",
+                      .check = {.choices = {"pilesafe", "fpfh-ndt"}}});
+            args.Add({.names = "-o,--output", .target = &o->output, .help = "Scene file to write", .required = true});
+            args.Flag("--json", &o->json, kJsonHelp);
+          },
+          [o] { return RunDetect(*o); }};
 }
 
 Command EvalDetectCommand() {
