@@ -148,7 +148,7 @@ Pose PhysicsWorld::pose(int i) const {
   return pose;
 }
 
-void PhysicsWorld::Freeze(int i, const Pose& pose) {
+void PhysicsWorld::Place(int i, const Pose& pose) {
   btRigidBody& body = *impl_->bodies[i];
   btTransform X_WCm;
   X_WCm.setOrigin(ToBt(pose.ToIsometry() * impl_->p_BoCm_B[i]));
@@ -157,8 +157,6 @@ void PhysicsWorld::Freeze(int i, const Pose& pose) {
   body.getMotionState()->setWorldTransform(X_WCm);
   body.setLinearVelocity(btVector3(0, 0, 0));
   body.setAngularVelocity(btVector3(0, 0, 0));
-  body.setLinearFactor(btVector3(0, 0, 0));
-  body.setAngularFactor(btVector3(0, 0, 0));
 }
 
 double PhysicsWorld::linear_speed(int i) const { return impl_->bodies[i]->getLinearVelocity().length(); }

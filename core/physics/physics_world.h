@@ -67,9 +67,8 @@ class PhysicsWorld {
   void Step(double seconds);
 
   Pose pose(int i) const;
-  /// Puts movable body i at `pose` and holds it there: it no longer moves, but still pushes
-  /// the bodies that touch it.
-  void Freeze(int i, const Pose& pose);
+  /// Puts movable body i at `pose` at rest; it stays free to move from there.
+  void Place(int i, const Pose& pose);
   double linear_speed(int i) const;   ///< m/s
   double angular_speed(int i) const;  ///< rad/s
   int size() const;

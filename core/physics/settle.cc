@@ -100,19 +100,21 @@ SettleResult SettleWithinBounds(const std::vector<SceneObject>& objects, const s
   physics.time_step = options.time_step;
   PhysicsWorld world(bodies, physics);
   const int quiet_steps_needed = std::max(1, static_cast<int>(std::lround(options.quiet_seconds / physics.time_step)));
-  std::vector<bool> held(bodies.size(), false);
+  // A body that leaves its bound is put back onto it at rest, and stays free: the bound is a
+  // wall, not a clamp, so a body that later finds a support within it still comes to rest
+  // there (holding it where it reached the bound left it hanging in the air).
+  std::vector<bool> at_bound(bodies.size(), false);
   int quiet = 0;
   for (; result.simulated_s < options.max_seconds && quiet < quiet_steps_needed;
        result.simulated_s += physics.time_step) {
     world.Step(physics.time_step);
     bool calm = true;
     for (int i : free) {
-      if (held[i]) continue;
       const Pose pose = world.pose(i);
-      if (!WithinBound(OffsetOf(pose, anchors[i]), bounds[i])) {
-        world.Freeze(i, ClampToBound(pose, anchors[i], bounds[i]));
-        held[i] = true;
-        continue;
+      at_bound[i] = !WithinBound(OffsetOf(pose, anchors[i]), bounds[i]);
+      if (at_bound[i]) {
+        world.Place(i, ClampToBound(pose, anchors[i], bounds[i]));
+        continue;  // at rest on its bound
       }
       const bool still = world.linear_speed(i) < options.max_linear && world.angular_speed(i) < options.max_angular;
       calm = calm && still;
@@ -122,7 +124,7 @@ SettleResult SettleWithinBounds(const std::vector<SceneObject>& objects, const s
   result.settled = quiet >= quiet_steps_needed;
   for (int i : free) {
     result.poses[i] = world.pose(i);
-    if (held[i]) result.held_at_bound.push_back(i);
+    if (at_bound[i]) result.held_at_bound.push_back(i);
   }
   return result;
 }

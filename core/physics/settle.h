@@ -68,8 +68,8 @@ inline SettleOptions SampleSettleOptions() {
 struct SettleResult {
   std::vector<Pose> poses;  ///< one per object; static and exact ones unchanged
   bool settled = false;     ///< every free body came to rest within max_seconds
-  /// The free bodies that reached their bound and were held there from then on (their rest
-  /// needs a pose the bound does not allow: they would have fallen or rolled further).
+  /// The free bodies held at their bound when the settle ended (their rest needs a pose the
+  /// bound does not allow: they would have fallen or rolled further).
   std::vector<int> held_at_bound;
   double simulated_s = 0.0;
 };
@@ -77,7 +77,7 @@ struct SettleResult {
 /// Settles `objects` from their poses under gravity (0, 0, −9.81) in Bullet: static objects
 /// and objects with exact poses (zero covariance) stay where they are; every other object
 /// moves freely within bound_sigma σ of `anchors` (its detected pose, one per object); one that
-/// leaves that bound is put back onto it and held there for the rest of the settle. Bullet
+/// leaves that bound is put back onto it at rest, free to move back inside. Bullet
 /// also pushes penetrating objects apart, so the settle resolves penetrations, gaps and tilts
 /// together.
 /// @throws InputError when an object's shape cannot be built.
