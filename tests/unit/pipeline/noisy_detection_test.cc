@@ -143,6 +143,35 @@ TEST(NoisyDetectionTest, TheSettleClosesTheGapNoiseOpenedUnderARestingBox) {
   EXPECT_EQ(RunSupportStage(refined.scene, "gap").status, StageStatus::kOk);
 }
 
+// A lying cylinder detected 1 cm up the side of the groove between two others rolls down and
+// past the bottom before it comes back. Its rest (1 cm from its detection) is within its bound
+// (3 σ = 1.2 cm), but the roll overshoots the bound on the way: the bound must stop it without
+// holding it there, or it is left hanging on one side and named.
+TEST(NoisyDetectionTest, AnObjectThatOvershootsItsBoundOnTheWayComesBackToRestWithinIt) {
+  constexpr double r = 0.2;
+  Scene scene;
+  scene.name = "groove";
+  scene.objects.push_back(StaticBox("floor", {4.0, 4.0, 0.1}, {0, 0, -0.05}));
+  const Eigen::Quaterniond lying(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  for (const auto& [id, x] : {std::pair{"L", -r}, std::pair{"R", r}, std::pair{"T", 0.01}}) {
+    SceneObject o;
+    o.id = id;
+    o.shape = Cylinder{r, 0.8, 36};
+    o.pose.q_WB = lying;
+    o.pose.p_WB = {x, 0, r};
+    o.is_static = o.id != "T";
+    scene.objects.push_back(o);
+  }
+  SceneObject& top = scene.objects.back();
+  top.pose.p_WB.z() = r + std::sqrt(4 * r * r - (0.01 - r) * (0.01 - r)) + 0.003;  // on R's side, 3 mm above
+  top.pose_covariance = DiagonalPoseCovariance(0.004, 2.0 * M_PI / 180.0);
+  const RefineStageResult refined = RunRefineStage(scene, {}, "groove");
+  ASSERT_EQ(refined.status, StageStatus::kOk) << refined.reason;
+  EXPECT_TRUE(refined.left_bound.empty()) << "named: " << refined.left_bound.front();
+  EXPECT_NEAR(refined.scene.objects[3].pose.p_WB.x(), 0.0, 0.001) << "at the bottom of the groove";
+  EXPECT_EQ(RunSupportStage(refined.scene, "groove").status, StageStatus::kOk);
+}
+
 TEST(NoisyDetectionTest, AnObjectFloatingFarBeyondItsBoundIsInconsistentByName) {
   Scene scene = ReadScene(kData / "stack_of_three.json");
   ApplyPoseNoise(&scene, kSigmaT, kSigmaRDeg, 1);
