@@ -142,11 +142,22 @@ CellRemoval SimulatedCell::Remove(const std::string& detected_id) {
   for (int i : MovedObjects(scene_.objects, world, *index, options_.physics))
     removal.moved.push_back(scene_.objects[i].id);
   removal.settled = SettleDamped(world, options_.max_settle_seconds, options_.physics.physics);
+  // Below everything static (the ground's underside) is out of the cell.
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
+    if (scene_.objects[i].is_static) lowest = std::min(lowest, world.bounding_box(i).min().z());
+  }
   std::vector<SceneObject> left;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     if (i == *index) continue;
     SceneObject object = scene_.objects[i];
-    if (!object.is_static) object.pose = world.pose(i);
+    if (!object.is_static) {
+      object.pose = world.pose(i);
+      if (world.bounding_box(i).max().z() < lowest) {
+        removal.fell_out.push_back(object.id);
+        continue;
+      }
+    }
     left.push_back(std::move(object));
   }
   scene_.objects = std::move(left);

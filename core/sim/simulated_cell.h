@@ -56,6 +56,9 @@ struct CellRemoval {
   std::string removed;
   std::vector<std::string> moved;  ///< objects that moved or turned past the thresholds
   bool settled = true;             ///< the pile came to rest again within the bound
+  /// Moved objects that fell off the ground, out of the cell (an object rolling out of the
+  /// container's open end): they are no longer in the pile.
+  std::vector<std::string> fell_out;
   /// With CellOptions::second_judge: what MuJoCo moves on the same removal, less what it
   /// moves with nothing removed.
   std::optional<std::vector<std::string>> mujoco_moved;

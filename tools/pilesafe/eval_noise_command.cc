@@ -150,7 +150,9 @@ nlohmann::ordered_json Summarise(const nlohmann::ordered_json& runs) {
     std::vector<double> latencies;
     for (const auto& run : members) {
       const auto& t = run["totals"];
-      complete += t["stopped"].is_null() && t["removed"] == t["objects"] ? 1 : 0;
+      // An object that fell out of the cell has left the pile as surely as one taken.
+      const int gone = t["removed"].get<int>() + t.value("fell_out", 0);
+      complete += t["stopped"].is_null() && gone == t["objects"].get<int>() ? 1 : 0;
       disturbing += t["steps_that_moved_something"].get<int>();
       disturbed += t["objects_disturbed"].get<int>();
       safe_moved += t["called_safe_that_moved"].get<int>();

@@ -17,7 +17,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   std::mt19937_64 rng(options.seed);
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   const int initial = cell.remaining();
-  int disturbing_steps = 0, disturbed = 0, unsettled = 0, rescans = 0, missed = 0, missed_in_a_row = 0;
+  int disturbing_steps = 0, disturbed = 0, unsettled = 0, rescans = 0, missed = 0, missed_in_a_row = 0, fell_out = 0;
   int mujoco_judged = 0, mujoco_disturbing_steps = 0, judges_disagree = 0;  // the second judge, when on
   std::vector<double> latencies;
   std::string stopped;
@@ -119,6 +119,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     }
     disturbed += static_cast<int>(removal.moved.size());
     unsettled += removal.settled ? 0 : 1;
+    fell_out += static_cast<int>(removal.fell_out.size());
 
     nlohmann::ordered_json line = {{"step", step},           {"scan", scan},         {"status", decision->status},
                                    {"mode", decision->mode}, {"detected", detected}, {"removed", choice}};
@@ -132,14 +133,19 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     line["moved"] = removal.moved;
     if (removal.mujoco_moved) line["mujoco_moved"] = *removal.mujoco_moved;
     line["settled"] = removal.settled;
+    if (!removal.fell_out.empty()) line["fell_out"] = removal.fell_out;
     line["latency_ms"] = decision->latency_ms;
     if (!annotation.is_null()) line["annotation"] = std::move(annotation);
     steps.push_back(line);
     if (options.print) {
       fmt::print("  step {:3}  scan {:3}  remove {:<6} expected cost {:<4} physics: {}  latency {:.1f} ms\n", step,
                  scan, choice, ranked != decision->ranking.end() ? fmt::format("{:g}", ranked->expected_cost) : "-",
-                 removal.moved.empty() ? std::string("nothing moved")
-                                       : fmt::format("moved [{}]", fmt::join(removal.moved, ", ")),
+                 removal.moved.empty()
+                     ? std::string("nothing moved")
+                     : fmt::format("moved [{}]{}", fmt::join(removal.moved, ", "),
+                                   removal.fell_out.empty()
+                                       ? std::string()
+                                       : fmt::format(", out of the cell [{}]", fmt::join(removal.fell_out, ", "))),
                  decision->latency_ms);
     }
   }
@@ -151,7 +157,8 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   nlohmann::ordered_json totals = {
       {"policy", options.policy},
       {"objects", initial},
-      {"removed", initial - cell.remaining()},
+      {"removed", initial - cell.remaining() - fell_out},
+      {"fell_out", fell_out},
       {"steps_that_moved_something", disturbing_steps},
       {"objects_disturbed", disturbed},
       {"unsettled_steps", unsettled},
@@ -170,9 +177,10 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     fmt::print(
         "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}"
         "{} p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms{}\n",
-        options.policy, initial - cell.remaining(), initial, disturbing_steps, disturbed,
-        missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), options.latency_name,
-        percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
+        options.policy, initial - cell.remaining() - fell_out, initial, disturbing_steps, disturbed,
+        fmt::format("{}{}", fell_out > 0 ? fmt::format("{} fell out of the cell; ", fell_out) : std::string(),
+                    missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string()),
+        options.latency_name, percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
         stopped.empty() ? std::string() : fmt::format("; {}", stopped));
   }
   return {{"steps", steps}, {"totals", totals}};

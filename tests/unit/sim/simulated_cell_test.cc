@@ -23,6 +23,30 @@ TEST(SimulatedCellTest, RemovingTheBottomOfAStackMovesTheRest) {
   EXPECT_NEAR(cell.scene().objects[*cell.scene().FindObject("middle")].pose.p_WB.z(), 0.15, 0.01);
 }
 
+// A box resting on a box at the ground's edge, its centre beyond that edge: once its support is
+// taken it tips off the ground and falls out of the cell, and it is no longer in the pile.
+TEST(SimulatedCellTest, AnObjectThatFallsOffTheGroundLeavesThePile) {
+  Scene scene;
+  scene.name = "edge";
+  const auto box = [](const std::string& id, double x, double z) {
+    SceneObject o;
+    o.id = id;
+    o.shape = Box{{0.3, 0.3, 0.3}};
+    o.pose.p_WB = {x, 0, z};
+    return o;
+  };
+  SceneObject ground = box("ground", 0, -0.05);
+  ground.shape = Box{{2.0, 2.0, 0.1}};
+  ground.is_static = true;
+  scene.objects = {ground, box("support", 0.9, 0.15), box("over", 1.05, 0.45)};
+  SimulatedCell cell(scene, {});
+  const CellRemoval removal = cell.Remove("support");
+  EXPECT_EQ(removal.moved, std::vector<std::string>{"over"});
+  EXPECT_EQ(removal.fell_out, std::vector<std::string>{"over"});
+  EXPECT_EQ(cell.remaining(), 0);
+  EXPECT_FALSE(cell.scene().FindObject("over"));
+}
+
 TEST(SimulatedCellTest, RemovingTheTopMovesNothingAndLeavesThePoses) {
   SimulatedCell cell(Stack(), {});
   const Scene before = cell.scene();
