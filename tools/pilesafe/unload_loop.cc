@@ -138,17 +138,16 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     if (!annotation.is_null()) line["annotation"] = std::move(annotation);
     steps.push_back(line);
     if (options.print) {
+      std::string physics =
+          removal.moved.empty() ? "nothing moved" : fmt::format("moved [{}]", fmt::join(removal.moved, ", "));
+      if (!removal.fell_out.empty())
+        physics += fmt::format(", out of the cell [{}]", fmt::join(removal.fell_out, ", "));
       fmt::print("  step {:3}  scan {:3}  remove {:<6} expected cost {:<4} physics: {}  latency {:.1f} ms\n", step,
                  scan, choice, ranked != decision->ranking.end() ? fmt::format("{:g}", ranked->expected_cost) : "-",
-                 removal.moved.empty()
-                     ? std::string("nothing moved")
-                     : fmt::format("moved [{}]{}", fmt::join(removal.moved, ", "),
-                                   removal.fell_out.empty()
-                                       ? std::string()
-                                       : fmt::format(", out of the cell [{}]", fmt::join(removal.fell_out, ", "))),
-                 decision->latency_ms);
+                 physics, decision->latency_ms);
     }
   }
+  const int removed = initial - cell.remaining() - fell_out;
   std::sort(latencies.begin(), latencies.end());
   const auto percentile = [&](double p) {
     return latencies.empty() ? 0.0
@@ -157,7 +156,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   nlohmann::ordered_json totals = {
       {"policy", options.policy},
       {"objects", initial},
-      {"removed", initial - cell.remaining() - fell_out},
+      {"removed", removed},
       {"fell_out", fell_out},
       {"steps_that_moved_something", disturbing_steps},
       {"objects_disturbed", disturbed},
@@ -177,7 +176,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     fmt::print(
         "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}"
         "{} p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms{}\n",
-        options.policy, initial - cell.remaining() - fell_out, initial, disturbing_steps, disturbed,
+        options.policy, removed, initial, disturbing_steps, disturbed,
         fmt::format("{}{}", fell_out > 0 ? fmt::format("{} fell out of the cell; ", fell_out) : std::string(),
                     missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string()),
         options.latency_name, percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
