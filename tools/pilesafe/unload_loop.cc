@@ -174,12 +174,12 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
   }
   if (options.print) {
     fmt::print(
-        "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}"
+        "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}{}"
         "{} p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms{}\n",
         options.policy, removed, initial, disturbing_steps, disturbed,
-        fmt::format("{}{}", fell_out > 0 ? fmt::format("{} fell out of the cell; ", fell_out) : std::string(),
-                    missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string()),
-        options.latency_name, percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
+        fell_out > 0 ? fmt::format("{} fell out of the cell; ", fell_out) : std::string(),
+        missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), options.latency_name,
+        percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
         stopped.empty() ? std::string() : fmt::format("; {}", stopped));
   }
   return {{"steps", steps}, {"totals", totals}};
