@@ -25,6 +25,11 @@ RULES = {
     "safe ones highest first, then expected cost": lambda cs: min(
         cs, key=lambda c: (not safe(c), -c["z"] if safe(c) else c["expected_cost"], -c["p_safe"])),
     "p_safe, then expected cost": lambda cs: min(cs, key=lambda c: (-c["p_safe"], c["expected_cost"], -c["z"])),
+    "safe first, then expected cost (the decision)": lambda cs: min(
+        cs, key=lambda c: (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])),
+    "the same, the topmost when none is safe": lambda cs: min(
+        cs, key=lambda c: (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])) if any(map(safe, cs)) else max(
+        cs, key=lambda c: c["z"]),
     "the topmost object": lambda cs: max(cs, key=lambda c: c["z"]),
     "the best candidate in hindsight": lambda cs: min(cs, key=lambda c: c["moved"]),
 }
