@@ -19,16 +19,19 @@ def safe(c):
     return c["p_safe"] >= P_SAFE_MIN
 
 
+def decision_order(c):
+    """The decision stage's order: the safe ones first, then expected cost, p_safe, height."""
+    return (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])
+
+
 RULES = {
     "expected cost, then p_safe, then height": lambda cs: min(
         cs, key=lambda c: (c["expected_cost"], -c["p_safe"], -c["z"])),
     "safe ones highest first, then expected cost": lambda cs: min(
         cs, key=lambda c: (not safe(c), -c["z"] if safe(c) else c["expected_cost"], -c["p_safe"])),
     "p_safe, then expected cost": lambda cs: min(cs, key=lambda c: (-c["p_safe"], c["expected_cost"], -c["z"])),
-    "safe first, then expected cost (the decision)": lambda cs: min(
-        cs, key=lambda c: (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])),
-    "the same, the topmost when none is safe": lambda cs: min(
-        cs, key=lambda c: (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])) if any(map(safe, cs)) else max(
+    "safe first, then expected cost (the decision)": lambda cs: min(cs, key=decision_order),
+    "the same, the topmost when none is safe": lambda cs: min(cs, key=decision_order) if any(map(safe, cs)) else max(
         cs, key=lambda c: c["z"]),
     "the topmost object": lambda cs: max(cs, key=lambda c: c["z"]),
     "the best candidate in hindsight": lambda cs: min(cs, key=lambda c: c["moved"]),
