@@ -24,6 +24,10 @@ def decision_order(c):
     return (not safe(c), c["expected_cost"], -c["p_safe"], -c["z"])
 
 
+def topmost(cs):
+    return max(cs, key=lambda c: c["z"])
+
+
 RULES = {
     "expected cost, then p_safe, then height": lambda cs: min(
         cs, key=lambda c: (c["expected_cost"], -c["p_safe"], -c["z"])),
@@ -31,9 +35,9 @@ RULES = {
         cs, key=lambda c: (not safe(c), -c["z"] if safe(c) else c["expected_cost"], -c["p_safe"])),
     "p_safe, then expected cost": lambda cs: min(cs, key=lambda c: (-c["p_safe"], c["expected_cost"], -c["z"])),
     "safe first, then expected cost (the decision)": lambda cs: min(cs, key=decision_order),
-    "the same, the topmost when none is safe": lambda cs: min(cs, key=decision_order) if any(map(safe, cs)) else max(
-        cs, key=lambda c: c["z"]),
-    "the topmost object": lambda cs: max(cs, key=lambda c: c["z"]),
+    "the same, the topmost when none is safe": lambda cs: (
+        min(cs, key=decision_order) if any(map(safe, cs)) else topmost(cs)),
+    "the topmost object": topmost,
     "the best candidate in hindsight": lambda cs: min(cs, key=lambda c: c["moved"]),
 }
 
