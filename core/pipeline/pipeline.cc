@@ -115,16 +115,13 @@ SupportOptions CsoOptions(const Scene& scene, const CsoSettings& cso) {
           .wall_friction = cso.wall_friction};
 }
 
-// What one pose sample of a scene says: the objects that cannot rest, and would_move of each.
-struct SampleOutcome {
-  std::vector<int> unexplained;
-  std::vector<std::vector<int>> would_move;
-};
+// would_move of each object of a scene: the objects its removal moves.
+using WouldMove = std::vector<std::vector<int>>;
 
 // Draws the movable objects' poses from their covariances (draw k of `seed`), refines the
 // draw and analyses it; none when the draw is inconsistent (no rest explains it).
-std::optional<SampleOutcome> AnalyseSample(const Scene& scene, std::string_view source, const CsoSettings& cso,
-                                           const SupportOptions& options, int k) {
+std::optional<WouldMove> AnalyseSample(const Scene& scene, std::string_view source, const CsoSettings& cso,
+                                       const SupportOptions& options, int k) {
   std::seed_seq seq{static_cast<std::uint32_t>(cso.seed), static_cast<std::uint32_t>(cso.seed >> 32),
                     static_cast<std::uint32_t>(k)};
   std::mt19937_64 rng(seq);
@@ -140,7 +137,7 @@ std::optional<SampleOutcome> AnalyseSample(const Scene& scene, std::string_view 
   std::vector<double> masses = ObjectMasses(refined.scene.objects, bodies.polyhedra());
   const SupportAnalyzer analyzer(std::move(bodies), options, std::move(masses));
   if (analyzer.FindInconsistency()) return std::nullopt;
-  return SampleOutcome{analyzer.Unexplained(), analyzer.WouldMoveAll()};
+  return analyzer.WouldMoveAll();
 }
 
 // Sets the graph's relations to their frequencies over pose samples (CsoSettings); false,
@@ -154,18 +151,18 @@ bool SampleSupport(const Scene& scene, std::string_view source, const CsoSetting
   int samples = 0;
   for (int attempts = 0; attempts < cso.samples_max;) {
     const int batch = std::min(std::max(cso.samples_min - samples, 4), cso.samples_max - attempts);
-    std::vector<std::optional<SampleOutcome>> outcomes(batch);
+    std::vector<std::optional<WouldMove>> outcomes(batch);
     ParallelFor(batch,
                 [&](unsigned, int k) { outcomes[k] = AnalyseSample(scene, source, cso, options, attempts + k); });
     attempts += batch;
     for (const auto& outcome : outcomes) {
       if (!outcome) continue;
       ++samples;
+      // A draw counts against z only when removing z moves something in it, whether or not z
+      // itself can rest in it (docs/design.md, "Support under pose uncertainty").
       for (int z = 0; z < n; ++z) {
-        for (int x : outcome->would_move[z]) ++moved(z, x);
-        const bool unexplained =
-            std::find(outcome->unexplained.begin(), outcome->unexplained.end(), z) != outcome->unexplained.end();
-        if (!scene.objects[z].is_static && outcome->would_move[z].empty() && !unexplained) ++safe[z];
+        for (int x : (*outcome)[z]) ++moved(z, x);
+        if (!scene.objects[z].is_static && (*outcome)[z].empty()) ++safe[z];
       }
     }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;

@@ -119,7 +119,7 @@ struct SupportGraph {
   /// Pose samples behind supp's probabilities and p_safe; 1: the poses as given alone.
   int samples = 1;
   /// When sampled: per object, the fraction of the samples in which removing it moves
-  /// nothing (and it was explained). Empty otherwise (the poses as given alone).
+  /// nothing, whether or not it can rest in them. Empty otherwise (the poses as given alone).
   std::vector<double> p_safe;
   double time_ms = 0.0;
 };

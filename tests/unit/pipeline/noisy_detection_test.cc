@@ -10,6 +10,7 @@
 #include "core/io/scene_io.h"
 #include "core/physics/settle.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sim/pile_generator.h"
 #include "core/sim/pose_noise.h"
 
 namespace pilesafe {
@@ -183,6 +184,26 @@ TEST(NoisyDetectionTest, AnObjectFloatingFarBeyondItsBoundIsInconsistentByName) 
   EXPECT_EQ(ranking.status, StageStatus::kInconsistent);
   EXPECT_NE(ranking.reason.find("\"top\""), std::string::npos) << ranking.reason;
   EXPECT_NE(ranking.reason.find("touches nothing"), std::string::npos) << ranking.reason;
+}
+
+// The last object of a pile, alone on the floor: its removal moves nothing, whatever the
+// draws say of its own rest (a lying barrel's rest on its middle ring and one cone's side is
+// lost in many draws). Safe, unless its detected pose cannot rest: then it is unexplained,
+// and never safe.
+TEST(NoisyDetectionTest, ALoneObjectIsSafeUnlessItsDetectionCannotRest) {
+  int explained = 0;
+  for (const char* kind : {"barrel", "cylinder"}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      SCOPED_TRACE(std::string(kind) + ", seed " + std::to_string(seed));
+      const Decided d = DecideNoisy(GeneratePile({.kind = kind, .objects = 1, .seed = seed}).scene, seed);
+      ASSERT_EQ(d.ranking.ranking.size(), 1u);
+      const bool unexplained = !d.graph.unexplained.empty();
+      explained += !unexplained;
+      EXPECT_EQ(d.ranking.ranking.front().p_safe, unexplained ? 0.0 : 1.0);
+      EXPECT_EQ(d.ranking.ranking.front().expected_cost, 0.0);
+    }
+  }
+  EXPECT_GE(explained, 6);
 }
 
 TEST(NoisyDetectionTest, TheSamePoseSamplesGiveTheSameAnswer) {
