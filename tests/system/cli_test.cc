@@ -341,6 +341,31 @@ TEST(CliTest, UnloadNeverCallsAnUnexplainedObjectSafe) {
   EXPECT_TRUE(json["totals"]["stopped"].is_null());
 }
 
+// Each scan's input is kept for replay: the noisy detection, with the pile's truth beside it.
+TEST(CliTest, UnloadSavesEveryScanWithTheTruthBesideIt) {
+  const auto folder = std::filesystem::temp_directory_path() / "pilesafe_cli_scans";
+  std::filesystem::remove_all(folder);
+  const RunResult run = Pilesafe("unload --json --detections noisy --noise-t 0.005 --noise-r-deg 0.5 --save-scans " +
+                                 folder.string() + " " + (kData / "plank_on_tall_box.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  const int scans = json["totals"]["removed"].get<int>() + json["totals"]["rescans"].get<int>();
+  for (int scan = 1; scan <= scans; ++scan) {
+    const auto path = folder / ("scan_" + std::to_string(scan) + ".json");
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    const pilesafe::SceneFile saved = pilesafe::ReadSceneFile(path);
+    ASSERT_FALSE(saved.truth.empty()) << path;
+    ASSERT_EQ(saved.scene.objects.size(), saved.truth.size());
+    bool noisy = false;
+    for (size_t i = 0; i < saved.truth.size(); ++i) {
+      if (!saved.truth[i].is_static) noisy |= saved.scene.objects[i].pose.p_WB != saved.truth[i].pose.p_WB;
+    }
+    EXPECT_TRUE(noisy) << path << ": the detection is the truth";
+  }
+  EXPECT_FALSE(std::filesystem::exists(folder / ("scan_" + std::to_string(scans + 1) + ".json")));
+  std::filesystem::remove_all(folder);
+}
+
 TEST(CliTest, UnloadTopmostKnocksThePlankOverWherePilesafeDoesNot) {
   const RunResult run = Pilesafe("unload --json --policy topmost " + (kData / "plank_on_tall_box.json").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;

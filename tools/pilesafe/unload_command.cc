@@ -1,5 +1,8 @@
 #include <chrono>
+#include <filesystem>
 #include <iostream>
+
+#include <fmt/format.h>
 
 #include "core/common/input_error.h"
 #include "core/detect/detector.h"
@@ -67,6 +70,11 @@ int RunUnload(const UnloadCommandOptions& options) {
   SimulatedCell cell(ReadScene(options.scene_path), options.cell);
   UnloadOptions loop = options.loop;
   loop.print = !options.json;
+  if (!loop.scans_folder.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(loop.scans_folder, error);
+    if (error) throw InputError(fmt::format("--save-scans {}: {}", loop.scans_folder, error.message()));
+  }
   CsoSettings cso = options.cso;
   const RefineStageOptions refine =
       options.refine == "translations" ? RefineStageOptions{.settle = std::nullopt} : RefineStageOptions{};
@@ -124,6 +132,10 @@ void DeclareUnloadOptions(Arguments& args, UnloadCommandOptions* o) {
   args.Add({.names = "--save-stop",
             .target = &o->loop.stop_scene_path,
             .help = "When the loop stops for want of a ranking, write the last detection to this scene file"});
+  args.Add({.names = "--save-scans",
+            .target = &o->loop.scans_folder,
+            .help = "Write every scan's detection, with the pile's true objects, to this folder as scan_N.json (N the "
+                    "scan id; the folder is made)"});
   args.Flag("--json", &o->json, kJsonHelp);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <filesystem>
 #include <random>
 
 #include <fmt/format.h>
@@ -11,6 +12,19 @@
 #include "core/io/scene_io.h"
 
 namespace pilesafe::cli {
+
+namespace {
+
+void SaveScan(const SceneFile& detection, const std::string& folder, std::uint64_t scan) {
+  const std::string path = (std::filesystem::path(folder) / fmt::format("scan_{}.json", scan)).string();
+  try {
+    WriteSceneFile(detection, path);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "scan {} not saved: {}\n", scan, e.what());
+  }
+}
+
+}  // namespace
 
 nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide, const UnloadOptions& options,
                                      const std::function<void(const std::string&, std::uint64_t)>& on_removed) {
@@ -36,6 +50,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     SceneFile detection;
     for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
       detection = cell.Detect();
+      if (!options.scans_folder.empty()) SaveScan(detection, options.scans_folder, scan + 1);
       detected = static_cast<int>(std::count_if(detection.scene.objects.begin(), detection.scene.objects.end(),
                                                 [](const SceneObject& o) { return !o.is_static; }));
       decision = decide(detection.scene, ++scan);

@@ -48,6 +48,10 @@ struct UnloadOptions {
   /// When the loop stops for want of a ranking, the last detection is written here (a scene
   /// file, to examine with pilesafe support); empty: not written.
   std::string stop_scene_path;
+  /// When set, every scan's detection is written to this folder as scan_N.json (N the scan id),
+  /// with the pile's true objects: each scan's input, to replay with pilesafe refine, decide
+  /// and oracle. A file that cannot be written is said on stderr; the loop goes on.
+  std::string scans_folder;
   /// When set, called with the pile as it stands (true poses) and each decision before the
   /// removal; what it returns is the step's "annotation" (an evaluation's extra judgement).
   std::function<nlohmann::ordered_json(const Scene& pile, const ScanDecision& decision)> annotate;
