@@ -50,10 +50,11 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
     SceneFile detection;
     for (int attempt = 0; attempt <= options.max_rescans; ++attempt) {
       detection = cell.Detect();
-      if (!options.scans_folder.empty()) SaveScan(detection, options.scans_folder, scan + 1);
+      ++scan;
+      if (!options.scans_folder.empty()) SaveScan(detection, options.scans_folder, scan);
       detected = static_cast<int>(std::count_if(detection.scene.objects.begin(), detection.scene.objects.end(),
                                                 [](const SceneObject& o) { return !o.is_static; }));
-      decision = decide(detection.scene, ++scan);
+      decision = decide(detection.scene, scan);
       if (!needs_ranking) {
         if (!decision) decision = ScanDecision{"NO ANSWER", "", "cso", {}, {}, 0.0};
         break;
