@@ -14,6 +14,28 @@
 
 namespace pilesafe {
 
+Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor) {
+  Pose X_WS = DefaultSensorPose();
+  const SceneObject* front = nullptr;
+  for (const auto& o : pile.objects) {
+    if (!o.is_static && (front == nullptr || o.pose.p_WB.x() > front->pose.p_WB.x())) front = &o;
+  }
+  if (front == nullptr) return X_WS;
+  // In view: the centre within 80 % of the half field of view's tangent, both ways.
+  constexpr double kMargin = 0.8;
+  const Eigen::Matrix3d R_SW = X_WS.q_WB.toRotationMatrix().transpose();
+  const auto in_view = [&](double x) {
+    const Eigen::Vector3d p_S = R_SW * (front->pose.p_WB - Eigen::Vector3d(x, X_WS.p_WB.y(), X_WS.p_WB.z()));
+    return p_S.x() > 0.0 && std::abs(p_S.y()) <= kMargin * std::tan(sensor.h_fov / 2.0) * p_S.x() &&
+           std::abs(p_S.z()) <= kMargin * std::tan(sensor.v_fov / 2.0) * p_S.x();
+  };
+  constexpr double kStandoff = 1.5, kStep = 0.05;
+  double x = std::min(X_WS.p_WB.x(), front->pose.p_WB.x() + kStandoff);
+  while (x < X_WS.p_WB.x() && !in_view(x)) x = std::min(X_WS.p_WB.x(), x + kStep);
+  X_WS.p_WB.x() = x;
+  return X_WS;
+}
+
 SimulatedCell::SimulatedCell(Scene pile, CellOptions options)
     : scene_(std::move(pile)), options_(options), rng_(options_.seed) {
   scene_.complete = true;
@@ -40,15 +62,9 @@ bool SimulatedCell::Has(const std::string& detected_id) const {
 
 SceneFile SimulatedCell::Detect() {
   if (options_.detector) {
-    last_sensor_pose_ = DefaultSensorPose();
-    if (options_.sensor_follows_pile) {
-      double front = -std::numeric_limits<double>::infinity();
-      for (const auto& o : scene_.objects) {
-        if (!o.is_static) front = std::max(front, o.pose.p_WB.x());
-      }
-      if (std::isfinite(front)) last_sensor_pose_.p_WB.x() = std::min(last_sensor_pose_.p_WB.x(), front + 1.5);
-    }
-    last_scan_ = SimulateScan(scene_, SensorByName("kinect"), last_sensor_pose_, rng_());
+    const RangeSensor kinect = SensorByName("kinect");
+    last_sensor_pose_ = options_.sensor_follows_pile ? FollowingSensorPose(scene_, kinect) : DefaultSensorPose();
+    last_scan_ = SimulateScan(scene_, kinect, last_sensor_pose_, rng_());
     std::vector<CloudDetection> detected = options_.detector(*last_scan_, last_sensor_pose_);
     // Name each detection after the true object most of its points lie on, most points first.
     std::vector<std::tuple<int, size_t, size_t>> pairs;  // (−points, detection, object)

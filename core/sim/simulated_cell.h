@@ -39,8 +39,7 @@ struct CellOptions {
   /// lie on no object by half keeps its id and is a miss (Has() is false).
   std::function<std::vector<CloudDetection>(const RangeScan& scan, const Pose& X_WS)> detector;
   /// Clouds from a sensor that advances with the unloading (a robot that drives into the
-  /// container): the default mounting, moved in so that it stays 1.5 m in front of the
-  /// nearest remaining object's centre (never out of the container's front).
+  /// container): FollowingSensorPose. False: the default mounting always.
   bool sensor_follows_pile = true;
   /// Physics after each removal: how long, and what counts as moving (as the oracle).
   OracleOptions physics;
@@ -106,6 +105,15 @@ class SimulatedCell {
   std::map<std::string, std::string> also_on_;
   Pose last_sensor_pose_ = DefaultSensorPose();
 };
+
+/// Where a sensor that advances with the unloading (a robot that drives into the container)
+/// scans `pile` from: the default mounting moved in along x to 1.5 m in front of the nearest
+/// movable object's centre, then back until that centre lies well inside the sensor's field of
+/// view (within 80 % of its half-angles' tangents), never further back than the default
+/// mounting. Without the step back, an object on the floor 1.5 m ahead lies below a Kinect's
+/// view from 1.6 m, and one beside a side wall outside it. The default mounting when the pile
+/// has no movable object.
+Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor);
 
 /// The movable object with the highest centroid (the "topmost" baseline policy), or
 /// std::nullopt when none is left.

@@ -4,6 +4,8 @@
 
 #include "core/common/input_error.h"
 #include "core/io/scene_io.h"
+#include "core/scene/container.h"
+#include "core/sim/range_sensor.h"
 
 namespace pilesafe {
 namespace {
@@ -125,6 +127,31 @@ TEST(SimulatedCellTest, ASecondDetectionOfAnObjectTakesThatObject) {
   EXPECT_FALSE(cell.Has("D2"));
   EXPECT_EQ(cell.Remove("D1").removed, "top");
   EXPECT_FALSE(cell.Has("top"));
+}
+
+// The last objects of an unloading often lie on the floor, some beside a side wall. The sensor
+// that follows the pile must still see them: 1.5 m in front of an object on the floor, a Kinect
+// 1.6 m high and 20° down sees it below its view, and one 0.86 m beside the middle outside it.
+TEST(SimulatedCellTest, TheFollowingSensorSeesALyingObjectAnywhereOnTheFloor) {
+  const RangeSensor kinect = SensorByName("kinect");
+  for (const double x : {-0.4, -0.74, -1.7, -3.0, -4.4}) {
+    for (const double y : {0.0, -0.47, 0.86}) {
+      Scene pile;
+      pile.objects = Container::Walls();
+      SceneObject cylinder;
+      cylinder.id = "C";
+      cylinder.shape = Cylinder{0.107, 0.6};
+      cylinder.pose.p_WB = {x, y, 0.107};
+      cylinder.pose.q_WB = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());  // lying along y
+      pile.objects.push_back(cylinder);
+      const Pose X_WS = FollowingSensorPose(pile, kinect);
+      EXPECT_LE(X_WS.p_WB.x(), DefaultSensorPose().p_WB.x());
+      EXPECT_GE(X_WS.p_WB.x() - x, 1.5 - 1e-9) << "at least 1.5 m in front of it";
+      const RangeScan scan = SimulateScan(pile, kinect, X_WS, 1);
+      const auto on = std::count(scan.object.begin(), scan.object.end(), static_cast<int>(pile.objects.size()) - 1);
+      EXPECT_GE(on, 1000) << "x " << x << " y " << y << ", sensor at x " << X_WS.p_WB.x();
+    }
+  }
 }
 
 TEST(SimulatedCellTest, OnlyMovableObjectsOfThePileCanBeRemoved) {
