@@ -374,6 +374,46 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
 // planes. When both parts are planes (rms within max(1 cm, 3σ) of the surface's noise) at
 // least 45° apart, the surface becomes the first part and the second is appended (labels
 // follow).
+// A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
+struct CylinderFit {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double rms = std::numeric_limits<double>::infinity();
+};
+
+std::optional<CylinderFit> CylinderOf(const Grid& g, const Surface& surface, const DetectorSettings& s);
+
+// A round object's flat cap and its side, blurred into one surface at the rim (a short barrel
+// standing, seen from above): when one of SplitAtCrease's two parts is flat, its plane takes
+// the points on it whose normals agree with it, and the rest is a side of its own if it is a
+// cylinder (CylinderOf). The surface stays whole otherwise.
+void SplitOffCap(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s, size_t index,
+                 const std::array<PlaneFit, 2>& planes, double flat, std::vector<Surface>& surfaces,
+                 std::vector<int>& label) {
+  const std::vector<int> cells = surfaces[index].cells;
+  for (const PlaneFit& plane : planes) {
+    if (plane.rms > flat) continue;
+    Surface cap, side;
+    for (const int i : cells) {
+      const bool on_cap = std::abs(plane.normal.dot(g.p[static_cast<size_t>(i)] - plane.centroid)) <= flat &&
+                          std::abs(plane.normal.dot(g.n[static_cast<size_t>(i)])) >= std::cos(30.0 * kDeg);
+      (on_cap ? cap : side).cells.push_back(i);
+    }
+    if (cap.cells.size() < static_cast<size_t>(s.min_points) || side.cells.size() < static_cast<size_t>(s.min_points))
+      continue;
+    FitPlane(g, eye_W, side);
+    if (!CylinderOf(g, side, s)) continue;
+    FitPlane(g, eye_W, cap);
+    cap.curved = false;  // blurred normals at the rim, but planar points
+    side.curved = true;
+    surfaces[index] = std::move(cap);
+    for (const int i : side.cells) label[static_cast<size_t>(i)] = static_cast<int>(surfaces.size());
+    surfaces.push_back(std::move(side));
+    return;
+  }
+}
+
 void SplitAtCrease(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s, size_t index,
                    std::vector<Surface>& surfaces, std::vector<int>& label) {
   const std::vector<int> cells = surfaces[index].cells;
@@ -407,8 +447,10 @@ void SplitAtCrease(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSe
   }
   const double flat = std::max(0.01, 3.0 * sigma);
   if (planes[0].rms > flat || planes[1].rms > flat ||
-      std::abs(planes[0].normal.dot(planes[1].normal)) > std::cos(45.0 * kDeg))
+      std::abs(planes[0].normal.dot(planes[1].normal)) > std::cos(45.0 * kDeg)) {
+    SplitOffCap(g, eye_W, s, index, planes, flat, surfaces, label);
     return;
+  }
   Surface second;
   surfaces[index].cells.clear();
   for (size_t k = 0; k < cells.size(); ++k) (side[k] ? second.cells : surfaces[index].cells).push_back(cells[k]);
@@ -431,14 +473,6 @@ std::optional<std::pair<double, double>> RoundExtent(const Shape& shape) {
   if (const auto* b = std::get_if<Barrel>(&shape)) return std::pair{b->mid_radius, b->height};
   return std::nullopt;
 }
-
-// A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
-struct CylinderFit {
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-  double rms = std::numeric_limits<double>::infinity();
-};
 
 Eigen::Matrix<double, 3, 2> Perpendiculars(const Eigen::Vector3d& a) {
   const Eigen::Vector3d u = a.unitOrthogonal();

@@ -143,6 +143,24 @@ TEST(Detector, FindsALyingAndAStandingBarrelByTheirBulge) {
   }
 }
 
+// Seen from above at 1.9 m, a short standing barrel's cap and side blur into one surface at
+// the rim, which is neither a cylinder nor two planes: the flat cap is split off, and the
+// side found where the barrel stands. (Its axis still comes out tilted, by 22°: the side
+// alone is a short band, and the cap then does not join it.)
+TEST(Detector, FindsAShortStandingBarrelWhoseCapAndSideBlurTogether) {
+  const Barrel shape{0.237, 0.281, 0.30, 36};
+  const Scene scene = InContainer({Movable("standing", shape, {-0.914, -0.541, 0.151})});
+  Pose X_WS = DefaultSensorPose();
+  X_WS.p_WB.x() = 0.9;
+  const RangeScan scan = SimulateScan(scene, SensorByName("kinect"), X_WS, 1);
+  const DetectionResult result =
+      DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), scene.objects, {});
+  const auto [found, error] = Nearest(result, scene.objects.back());
+  ASSERT_NE(found, nullptr) << "not detected";
+  EXPECT_FALSE(std::holds_alternative<Box>(found->shape));
+  EXPECT_LT(error.translation, 0.05);
+}
+
 TEST(Detector, FindsRubberTiresLyingAndStandingByTheCatalogue) {
   const Cylinder tire{0.316, 0.205, 36};
   SceneObject lying = Movable("lying", tire, {-1.6, 0.5, 0.1025});
