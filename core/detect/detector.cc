@@ -369,11 +369,6 @@ void ExtendPlanes(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSet
   }
 }
 
-// Two faces of a box whose crease the normals blurred into one smooth surface: the surface
-// parted by its normals (two clusters), then each point given to the nearer of the two
-// planes. When both parts are planes (rms within max(1 cm, 3σ) of the surface's noise) at
-// least 45° apart, the surface becomes the first part and the second is appended (labels
-// follow).
 // A cylinder fitted to a curved surface: axis direction, a point on the axis, radius, rms.
 struct CylinderFit {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
@@ -414,6 +409,11 @@ void SplitOffCap(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSett
   }
 }
 
+// Two faces of a box whose crease the normals blurred into one smooth surface: the surface
+// parted by its normals (two clusters), then each point given to the nearer of the two
+// planes. When both parts are planes (rms within max(1 cm, 3σ) of the surface's noise) at
+// least 45° apart, the surface becomes the first part and the second is appended (labels
+// follow); otherwise SplitOffCap tries a cap and a side.
 void SplitAtCrease(const Grid& g, const Eigen::Vector3d& eye_W, const DetectorSettings& s, size_t index,
                    std::vector<Surface>& surfaces, std::vector<int>& label) {
   const std::vector<int> cells = surfaces[index].cells;
