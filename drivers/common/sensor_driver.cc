@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <mutex>
 #include <numbers>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -251,9 +252,14 @@ int DriverMain(int argc, char** argv, const std::string& sensor_name, const Devi
                const std::string& device_help, const SimOpener& open_sim) {
   const std::string name = "pilesafe-driver-" + sensor_name;
   const RangeSensor sensor = SensorByName(sensor_name == "sick-lms200" ? "sick_lms200" : sensor_name);
+  // The node and the driver on it, made again with a new participant when the process has been
+  // suspended (SIGSTOP, a paused VM) for longer than its discovery lease: its peers have then
+  // dropped it, and Fast DDS 2.9 does not always match the same participant again when it
+  // comes back (docs/design.md, "DDS").
   struct Running {
     std::unique_ptr<services::DdsNode> node;
     std::unique_ptr<SensorDriver> driver;  // destroyed before the node
+    std::jthread rejoin;                   // destroyed first
   };
   return services::ProcessMain(
       argc, argv, name,
@@ -264,8 +270,34 @@ int DriverMain(int argc, char** argv, const std::string& sensor_name, const Devi
       [&](const std::string& path) { return LoadDriverConfig(path, sensor); },
       [&](const DriverConfig& config, std::shared_ptr<spdlog::logger> logger) {
         auto running = std::make_unique<Running>();
-        running->node = std::make_unique<services::DdsNode>(config.dds, name);
-        running->driver = std::make_unique<SensorDriver>(*running->node, config, sensor, open_device, logger, open_sim);
+        const auto start = [&, logger, r = running.get()] {
+          r->node = std::make_unique<services::DdsNode>(config.dds, name);
+          r->driver = std::make_unique<SensorDriver>(*r->node, config, sensor, open_device, logger, open_sim);
+        };
+        start();
+        running->rejoin = std::jthread([start, logger, r = running.get()](std::stop_token stop) {
+          const std::chrono::duration<double> lease = r->node->lease();
+          for (auto last = std::chrono::steady_clock::now(); !stop.stop_requested();) {
+            SleepFor(stop, 0.1);
+            const std::chrono::duration<double> gap = std::chrono::steady_clock::now() - last;
+            if (gap >= lease || !r->driver) {
+              if (r->driver) {
+                logger->warn(
+                    "suspended for {:.1f} s, longer than the DDS lease ({:.1f} s): rejoining as a new participant",
+                    gap.count(), lease.count());
+              }
+              try {
+                r->driver.reset();
+                r->node.reset();
+                start();
+              } catch (const std::exception& e) {
+                logger->error("cannot rejoin: {}; next attempt in 1 s", e.what());
+                SleepFor(stop, 1.0);
+              }
+            }
+            last = std::chrono::steady_clock::now();
+          }
+        });
         return running;
       });
 }

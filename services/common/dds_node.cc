@@ -122,6 +122,11 @@ DdsNode::DdsNode(const DdsSettings& settings, const std::string& name) {
   }
 }
 
+std::chrono::duration<double> DdsNode::lease() const {
+  const auto& lease = participant_->get_qos().wire_protocol().builtin.discovery_config.leaseDuration;
+  return std::chrono::duration<double>(lease.seconds + 1e-9 * lease.nanosec);
+}
+
 DdsNode::~DdsNode() {
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -164,6 +165,10 @@ class DdsNode {
   ~DdsNode();
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
+
+  /// The participant's discovery lease: a peer that hears nothing from it for this long
+  /// drops it and every endpoint it had matched.
+  std::chrono::duration<double> lease() const;
 
   template <class PubSubType>
   Writer<PubSubType> CreateWriter(const std::string& topic, const std::string& profile) {

@@ -250,7 +250,14 @@ TEST_P(DriverFaultTest, AKilledOrStoppedDriverLeavesNoRankingOlderThanItsMaxAge)
   withdrawn_in_time(*resumed, Clock::now());
   const auto continued = Clock::now();
   driver->Signal(SIGCONT);
-  ASSERT_TRUE(ranked_after(continued)) << "the cell did not resume after the driver continued\n" << logs();
+  if (!ranked_after(continued)) {
+    const auto exit = driver->Wait(0ms);
+    FAIL() << "the cell did not resume after the driver continued; the driver "
+           << (exit ? fmt::format("had exited ({})", *exit) : std::string("was still running")) << "\n"
+           << logs();
+  }
+  // Stopped for longer than its 2 s discovery lease, the driver came back as a new participant.
+  EXPECT_NE(Slurp(dir_ / "driver.txt").find("rejoining as a new participant"), std::string::npos) << logs();
 
   // Every scan decided once, in the order it was taken.
   std::optional<Clock::time_point> previous;
