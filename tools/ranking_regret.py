@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Ranking rules against Bullet on the scans of `pilesafe eval noise --oracle` reports.
 
+Reports of `pilesafe unload --oracle` (one closed loop) are read too.
 Every scan of such a report carries, per candidate, its p_safe, expected cost, true
 height and the number of objects Bullet moved when it alone was removed. This prints,
 for each rule, in how many scans its choice would have moved something, and how well
@@ -38,6 +39,9 @@ RULES = {
     "the same, the topmost when none is safe": lambda cs: (
         min(cs, key=decision_order) if any(map(safe, cs)) else topmost(cs)),
     "the topmost object": topmost,
+    **{f"the highest within {delta} of the least expected cost": (
+        lambda cs, delta=delta: topmost([c for c in cs if c["expected_cost"] <= min(
+            d["expected_cost"] for d in cs) + delta])) for delta in (0.02, 0.05, 0.1, 0.2)},
     "the best candidate in hindsight": lambda cs: min(cs, key=lambda c: c["moved"]),
 }
 
@@ -46,16 +50,19 @@ def main(paths):
     scans = []
     for path in paths:
         with open(path) as f:
-            for run in json.load(f)["runs"]:
-                for step in run["totals"].get("steps", []):
+            report = json.load(f)
+            # pilesafe eval noise --oracle: runs of steps; pilesafe unload --oracle: one run.
+            runs = [run["totals"] for run in report["runs"]] if "runs" in report else [report]
+            for run in runs:
+                for step in run.get("steps", []):
                     candidates = step.get("annotation", {}).get("candidates")
                     if candidates:
                         scans.append((step["status"], candidates))
     if not scans:
-        sys.exit("no scan with candidates tried by Bullet: run pilesafe eval noise with --oracle")
+        sys.exit("no scan with candidates tried by Bullet: run pilesafe eval noise or unload with --oracle")
     no_safe = sum(1 for status, _ in scans if status == "NO_SAFE_OBJECT")
     print(f"{len(scans)} scans, {no_safe} of them NO_SAFE_OBJECT")
-    print(f"{'rule':46} {'moved something':>16} {'objects moved':>14} {'in NO_SAFE_OBJECT':>18}")
+    print(f"{'rule':52} {'moved something':>16} {'objects moved':>14} {'in NO_SAFE_OBJECT':>18}")
     for name, rule in RULES.items():
         moved = objects = in_no_safe = 0
         for status, candidates in scans:
@@ -63,7 +70,7 @@ def main(paths):
             moved += choice["moved"] > 0
             objects += choice["moved"]
             in_no_safe += status == "NO_SAFE_OBJECT" and choice["moved"] > 0
-        print(f"{name:46} {moved:16} {objects:14} {in_no_safe:18}")
+        print(f"{name:52} {moved:16} {objects:14} {in_no_safe:18}")
     bins = collections.defaultdict(lambda: [0, 0])
     for _, candidates in scans:
         for c in candidates:

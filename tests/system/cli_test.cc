@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -375,6 +376,20 @@ TEST(CliTest, UnloadTopmostKnocksThePlankOverWherePilesafeDoesNot) {
   EXPECT_EQ(json["steps"][0]["moved"], nlohmann::json::parse(R"(["plank"])"));
   EXPECT_EQ(json["steps"][0]["expected_to_move"], nlohmann::json::parse(R"(["plank"])")) << "pilesafe foresaw it";
   EXPECT_EQ(json["totals"]["removed"], 2);
+}
+
+TEST(CliTest, UnloadOracleTellsWhatEachCandidateWouldHaveMoved) {
+  const RunResult run = Pilesafe("unload --json --oracle --max-steps 1 " + (kData / "stack_of_three.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto json = nlohmann::json::parse(run.out);
+  ASSERT_EQ(json["steps"].size(), 1u);
+  std::map<std::string, int> moved;
+  for (const auto& candidate : json["steps"][0]["annotation"]["candidates"]) {
+    moved[candidate["id"]] = candidate["moved"];
+    EXPECT_TRUE(candidate["z"].is_number() && candidate["p_safe"].is_number()) << candidate.dump();
+  }
+  EXPECT_EQ(moved, (std::map<std::string, int>{{"bottom", 2}, {"middle", 1}, {"top", 0}})) << run.out;
+  EXPECT_EQ(json["steps"][0]["removed"], "top");
 }
 
 // The thesis' Fig. 5.15 loop: after every removal the Kinect rescans and a new incomplete

@@ -192,6 +192,7 @@ struct UnloadCommandOptions {
   CsoSettings cso{.samples_min = 16};
   double sample_budget_s = 0.0;
   bool no_wall_friction = false;
+  bool oracle = false;  ///< Bullet tries every candidate at every scan (OracleCandidates)
   UnloadOptions loop;
   bool json = false;
 };

@@ -75,22 +75,9 @@ nlohmann::ordered_json RunOne(const Scene& pile, const std::string& policy, doub
         }
         annotation["at_rest"] = {{"bullet_moves", moves}, {"called_resting", called_resting}};
       }
-      if (oracle) {
-        // What each candidate's removal would really move, on the very pile the loop then
-        // takes its choice from: the ranking's regret against physics.
-        std::vector<int> removals;
-        for (const auto& candidate : decision.ranking) removals.push_back(*pile.FindObject(candidate.id));
-        const auto outcomes = RunRemovalOracle(pile.objects, removals, OracleOptions{});
-        annotation["candidates"] = nlohmann::ordered_json::array();
-        for (size_t k = 0; k < outcomes.size(); ++k) {
-          const auto& candidate = decision.ranking[k];
-          annotation["candidates"].push_back({{"id", candidate.id},
-                                              {"p_safe", candidate.p_safe},
-                                              {"expected_cost", candidate.expected_cost},
-                                              {"z", pile.objects[removals[k]].pose.p_WB.z()},
-                                              {"moved", outcomes[k].moved.size()}});
-        }
-      }
+      // What each candidate's removal would really move, on the very pile the loop then takes
+      // its choice from.
+      if (oracle) annotation["candidates"] = OracleCandidates(pile, decision);
       return annotation;
     };
   }

@@ -90,6 +90,11 @@ int RunUnload(const UnloadCommandOptions& options) {
     if (cell.last_scan() != nullptr) cloud_W = ScanPointsInWorld(cell.last_scan()->points_S, cell.last_sensor_pose());
     return DecideDirectly(detection, scan, refine, {classifier ? &*classifier : nullptr, &cloud_W}, cso);
   };
+  if (options.oracle) {
+    loop.annotate = [](const Scene& pile, const ScanDecision& decision) {
+      return nlohmann::ordered_json{{"candidates", OracleCandidates(pile, decision)}};
+    };
+  }
   const auto result = RunUnloadLoop(cell, decide, loop);
   if (options.json) std::cout << result.dump(2) << "\n";
   return 0;
@@ -181,6 +186,9 @@ Command UnloadCommand() {
                       .target = &o->sample_budget_s,
                       .help = "Seconds the sampling may take per scan beyond --samples-min",
                       .check = {.min = 0.0, .max = 3600.0}});
+            args.Flag("--oracle", &o->oracle,
+                      "At every scan, let Bullet remove each candidate in turn from the true pile and keep what "
+                      "each moved in the step's annotation, for tools/ranking_regret.py (slow)");
             args.Flag("--no-wall-friction", &o->no_wall_friction,
                       "The complete-set analysis without friction on the container walls' vertical planes (the "
                       "design's statics: normal force only there)");

@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "core/io/scene_io.h"
+#include "core/sim/removal_oracle.h"
 
 namespace pilesafe::cli {
 
@@ -25,6 +26,28 @@ void SaveScan(const SceneFile& detection, const std::string& folder, std::uint64
 }
 
 }  // namespace
+
+nlohmann::ordered_json OracleCandidates(const Scene& pile, const ScanDecision& decision) {
+  std::vector<int> removals;
+  std::vector<const ScanDecision::Candidate*> tried;
+  for (const auto& candidate : decision.ranking) {
+    const auto index = pile.FindObject(candidate.id);
+    if (!index || pile.objects[*index].is_static) continue;  // a detection of no object in the pile
+    removals.push_back(*index);
+    tried.push_back(&candidate);
+  }
+  const auto outcomes = RunRemovalOracle(pile.objects, removals, OracleOptions{});
+  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < outcomes.size(); ++k) {
+    const auto& candidate = *tried[k];
+    candidates.push_back({{"id", candidate.id},
+                          {"p_safe", candidate.p_safe},
+                          {"expected_cost", candidate.expected_cost},
+                          {"z", pile.objects[removals[k]].pose.p_WB.z()},
+                          {"moved", outcomes[k].moved.size()}});
+  }
+  return candidates;
+}
 
 nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide, const UnloadOptions& options,
                                      const std::function<void(const std::string&, std::uint64_t)>& on_removed) {

@@ -57,6 +57,12 @@ struct UnloadOptions {
   std::function<nlohmann::ordered_json(const Scene& pile, const ScanDecision& decision)> annotate;
 };
 
+/// What Bullet moves when each of the decision's candidates alone is removed from the pile as
+/// it stands (true poses), in ranking order: id, p_safe, expected cost, true centroid height z
+/// and the number of objects moved. The ranking's regret against physics
+/// (tools/ranking_regret.py); slow: one removal oracle per candidate.
+nlohmann::ordered_json OracleCandidates(const Scene& pile, const ScanDecision& decision);
+
 /// Unloads the cell's pile until it is empty: scan, decide, remove the policy's choice in
 /// physics, report, repeat. `on_removed(id, scan_id)` runs after each removal (the DDS loop
 /// publishes its cell event there). Returns the steps and totals as JSON.
