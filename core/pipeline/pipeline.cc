@@ -378,9 +378,17 @@ CandidateRanking RunDecisionStage(const SupportGraph& graph, const DecisionSetti
     out.reason = "no movable object in the scene";
     return out;
   }
-  // The safe candidates first, each group in the order of expected cost.
+  // The safe candidates first, each group in the order of expected cost. Under incomplete
+  // detection the safe ones go highest first: among them the classifier's expected costs did
+  // not tell which removal moves something, and the closed loop from clouds disturbed less
+  // taking them from the top (docs/decisions/0006).
   const auto safe = [&](const RankedObject& r) { return r.p_safe >= settings.p_safe_min; };
-  std::stable_partition(out.ranking.begin(), out.ranking.end(), safe);
+  const auto safe_end = std::stable_partition(out.ranking.begin(), out.ranking.end(), safe);
+  if (graph.mode == AnalysisMode::kIcso) {
+    std::stable_sort(out.ranking.begin(), safe_end, [&](const RankedObject& l, const RankedObject& r) {
+      return heights[l.object] > heights[r.object];
+    });
+  }
   if (std::none_of(out.ranking.begin(), out.ranking.end(), safe)) {
     const RankedObject& best = out.ranking.front();
     out.status = StageStatus::kNoSafeObject;

@@ -204,6 +204,27 @@ TEST(PipelineTest, TheTimeBudgetBoundsALargeIncompleteDecision) {
   EXPECT_EQ(ranking.status, StageStatus::kNoSafeObject) << "with every p = 0.5 nothing is 90 % safe";
 }
 
+// Under incomplete detection the safe candidates go highest first, the others by expected
+// cost (docs/decisions/0006): "low" is safe with the least expected cost, "high" safe and
+// higher, "base" unsafe. A complete detection keeps the order of expected cost.
+TEST(PipelineTest, IncompleteDetectionTakesTheSafeCandidatesFromTheTop) {
+  SupportGraph graph;
+  graph.mode = AnalysisMode::kIcso;
+  graph.ids = {"base", "low", "high"};
+  graph.is_static = {false, false, false};
+  graph.centroids_W = {{0.0, 0.0, 0.2}, {1.0, 0.0, 0.3}, {2.0, 0.0, 0.9}};
+  graph.supp = {{0, 1, 0.9, false}, {0, 2, 0.9, false}, {2, 0, 0.05, false}};
+  const CandidateRanking ranking = RunDecisionStage(graph);
+  ASSERT_EQ(ranking.status, StageStatus::kOk) << ranking.reason;
+  ASSERT_EQ(ranking.ranking.size(), 3u);
+  std::vector<std::string> order;
+  for (const auto& r : ranking.ranking) order.push_back(graph.ids[r.object]);
+  EXPECT_EQ(order, (std::vector<std::string>{"high", "low", "base"}));
+  EXPECT_LT(ranking.ranking[1].expected_cost, ranking.ranking[0].expected_cost) << "low is the cheaper of the two";
+  EXPECT_GE(ranking.ranking[1].p_safe, DecisionSettings::kDefaultPSafeMin);
+  EXPECT_LT(ranking.ranking[2].p_safe, DecisionSettings::kDefaultPSafeMin);
+}
+
 TEST(PipelineTest, AnUnexplainedObjectIsNeverSafe) {
   SupportGraph graph = RunSupportStage(Stack(), "stack");
   ASSERT_EQ(graph.status, StageStatus::kOk) << graph.reason;
