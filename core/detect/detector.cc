@@ -632,9 +632,9 @@ std::optional<BulgeFit> FitBulge(const std::vector<Eigen::Vector3d>& points, con
 // to the points than their plane, with normals that point away from its axis.
 std::optional<CylinderFit> CylinderOf(const Grid& g, const Surface& surface, const DetectorSettings& s) {
   auto fit = FitCylinder(g, surface);
-  if (!fit || fit->radius > s.max_radius || fit->rms > std::max(0.01, 0.8 * surface.plane_rms) ||
-      MedianRadialDeviation(g, surface, *fit) > s.max_radial_deviation_deg * kDeg)
-    return std::nullopt;
+  if (!fit || fit->radius > s.max_radius || fit->rms > std::max(0.01, 0.8 * surface.plane_rms)) return std::nullopt;
+  const double bound = fit->radius < s.thin_radius ? s.max_radial_deviation_thin_deg : s.max_radial_deviation_deg;
+  if (MedianRadialDeviation(g, surface, *fit) > bound * kDeg) return std::nullopt;
   return fit;
 }
 

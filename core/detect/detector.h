@@ -75,6 +75,11 @@ struct DetectorSettings {
   /// Degrees: on a cylinder's side each normal points away from the axis; a fit whose median
   /// normal deviates more is of something else (two faces of a box meeting at a crease).
   double max_radial_deviation_deg = 6.0;
+  /// The same bound for a fit of radius below thin_radius: the normals' neighbourhood spans
+  /// more of a thin cylinder's arc, and at its outline, where the neighbourhood is one-sided,
+  /// they tilt further from the radial direction (docs/evaluation/detect.md).
+  double thin_radius = 0.15;  ///< metres
+  double max_radial_deviation_thin_deg = 12.0;
   /// Known shapes (boxes, cylinders). Sizes from the cloud alone when empty. Otherwise a
   /// box takes the size of the entry nearest its measured sizes that none of them exceeds by
   /// more than catalogue_tolerance (a measured size may fall short: something in front can

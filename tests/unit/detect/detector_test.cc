@@ -161,6 +161,28 @@ TEST(Detector, FindsAShortStandingBarrelWhoseCapAndSideBlurTogether) {
   EXPECT_LT(error.translation, 0.05);
 }
 
+// Thin round objects lying at the container's mouth, seen from the default mounting (the last
+// objects of two unloadings from clouds, docs/evaluation/detect.md): at the outline of a side of
+// radius 0.12 m the normals tilt from the radial direction by 8–11° at the median, over the 6°
+// that keeps a carton's crease out, and the side was dropped.
+TEST(Detector, FindsThinLyingRoundObjectsAtTheMouth) {
+  SceneObject barrel = Movable("barrel", Barrel{0.118, 0.128, 0.774, 36}, {-0.160, -0.203, 0.128});
+  barrel.pose.q_WB = Eigen::Quaterniond(0.6441, -0.6596, 0.2281, 0.3131).normalized();
+  SceneObject cylinder = Movable("cylinder", Cylinder{0.119, 0.362, 36}, {-0.168, -0.540, 0.119});
+  cylinder.pose.q_WB = Eigen::Quaterniond(0.7037, -0.6672, -0.2342, -0.0697).normalized();
+  for (const auto& truth : {barrel, cylinder}) {
+    const Scene scene = InContainer({truth});
+    const Pose X_WS = DefaultSensorPose();
+    const RangeScan scan = SimulateScan(scene, SensorByName("kinect"), X_WS, 1);
+    const DetectionResult result =
+        DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), scene.objects, {});
+    const auto [found, error] = Nearest(result, truth);
+    ASSERT_NE(found, nullptr) << truth.id << " not detected";
+    EXPECT_FALSE(std::holds_alternative<Box>(found->shape)) << truth.id;
+    EXPECT_LT(error.translation, 0.05) << truth.id;
+  }
+}
+
 TEST(Detector, FindsRubberTiresLyingAndStandingByTheCatalogue) {
   const Cylinder tire{0.316, 0.205, 36};
   SceneObject lying = Movable("lying", tire, {-1.6, 0.5, 0.1025});
