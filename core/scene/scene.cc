@@ -95,8 +95,12 @@ std::optional<int> Scene::FindObject(std::string_view id) const {
 }
 
 void ValidateScene(const Scene& scene, std::string_view source) {
-  if (!(std::isfinite(scene.friction_max) && scene.friction_max >= 0.0)) {
-    throw InputError(fmt::format("{}: friction_max {} must be finite and non-negative", source, scene.friction_max));
+  // No pair of real surfaces grips with a coefficient near 10; far beyond it the statics'
+  // friction cones turn numerically degenerate and its search slow.
+  constexpr double kFrictionMaxBound = 10.0;
+  if (!(scene.friction_max >= 0.0 && scene.friction_max <= kFrictionMaxBound)) {
+    throw InputError(
+        fmt::format("{}: friction_max {} is not within [0, {}]", source, scene.friction_max, kFrictionMaxBound));
   }
   if (!(std::isfinite(scene.contact_tolerance) && scene.contact_tolerance > 0.0)) {
     throw InputError(

@@ -113,6 +113,9 @@ TEST(SceneIoTest, BadFilesNameTheFileObjectAndField) {
                                {"\"B3\"", "shape.box.size", "not a finite number"}));
   EXPECT_TRUE(ThrowsInputError(parse(OneObject(R"(, "surface": "velvet")")), {"\"B3\"", "velvet"}));
   EXPECT_TRUE(ThrowsInputError(parse(R"({"contact_tolerance": -1})"), {"scene.json", "contact_tolerance"}));
+  EXPECT_TRUE(
+      ThrowsInputError(parse(R"({"friction_max": 1.4e308})"), {"scene.json", "friction_max", "within [0, 10]"}));
+  EXPECT_TRUE(ThrowsInputError(parse(R"({"friction_max": -0.1})"), {"scene.json", "friction_max"}));
   EXPECT_TRUE(ThrowsInputError(parse("{not json"), {"scene.json", "not valid JSON at byte 3"}));
   const std::string two = R"({"objects": [
       {"id": "B3", "shape": {"box": {"size": [1, 1, 1]}}, "pose": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}},
