@@ -29,6 +29,14 @@ def topmost(cs):
     return max(cs, key=lambda c: c["z"])
 
 
+def highest_within(delta):
+    """The topmost candidate among those within `delta` of the least expected cost."""
+    def rule(cs):
+        least = min(c["expected_cost"] for c in cs)
+        return topmost([c for c in cs if c["expected_cost"] <= least + delta])
+    return rule
+
+
 RULES = {
     "expected cost, then p_safe, then height": lambda cs: min(
         cs, key=lambda c: (c["expected_cost"], -c["p_safe"], -c["z"])),
@@ -39,9 +47,8 @@ RULES = {
     "the same, the topmost when none is safe": lambda cs: (
         min(cs, key=decision_order) if any(map(safe, cs)) else topmost(cs)),
     "the topmost object": topmost,
-    **{f"the highest within {delta} of the least expected cost": (
-        lambda cs, delta=delta: topmost([c for c in cs if c["expected_cost"] <= min(
-            d["expected_cost"] for d in cs) + delta])) for delta in (0.02, 0.05, 0.1, 0.2)},
+    **{f"the highest within {delta} of the least expected cost": highest_within(delta)
+       for delta in (0.02, 0.05, 0.1, 0.2)},
     "the best candidate in hindsight": lambda cs: min(cs, key=lambda c: c["moved"]),
 }
 

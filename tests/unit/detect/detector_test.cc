@@ -55,6 +55,12 @@ WorldCloud Scan(const Scene& scene, std::uint64_t seed = 1, const std::string& s
   return CloudToWorld(scan.points_S, scan.width, scan.height, X_WS);
 }
 
+// The detection of a scan from X_WS with the default settings.
+DetectionResult DetectFrom(const Scene& scene, const Pose& X_WS) {
+  const RangeScan scan = SimulateScan(scene, SensorByName("kinect"), X_WS, 1);
+  return DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), scene.objects, {});
+}
+
 DetectionResult ScanAndDetect(const Scene& scene, const DetectorSettings& settings = {}, std::uint64_t seed = 1,
                               const std::string& sensor = "kinect") {
   return DetectObjects(Scan(scene, seed, sensor), scene.objects, settings);
@@ -152,9 +158,7 @@ TEST(Detector, FindsAShortStandingBarrelWhoseCapAndSideBlurTogether) {
   const Scene scene = InContainer({Movable("standing", shape, {-0.914, -0.541, 0.151})});
   Pose X_WS = DefaultSensorPose();
   X_WS.p_WB.x() = 0.9;
-  const RangeScan scan = SimulateScan(scene, SensorByName("kinect"), X_WS, 1);
-  const DetectionResult result =
-      DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), scene.objects, {});
+  const DetectionResult result = DetectFrom(scene, X_WS);  // held: Nearest points into it
   const auto [found, error] = Nearest(result, scene.objects.back());
   ASSERT_NE(found, nullptr) << "not detected";
   EXPECT_FALSE(std::holds_alternative<Box>(found->shape));
@@ -171,11 +175,7 @@ TEST(Detector, FindsThinLyingRoundObjectsAtTheMouth) {
   SceneObject cylinder = Movable("cylinder", Cylinder{0.119, 0.362, 36}, {-0.168, -0.540, 0.119});
   cylinder.pose.q_WB = Eigen::Quaterniond(0.7037, -0.6672, -0.2342, -0.0697).normalized();
   for (const auto& truth : {barrel, cylinder}) {
-    const Scene scene = InContainer({truth});
-    const Pose X_WS = DefaultSensorPose();
-    const RangeScan scan = SimulateScan(scene, SensorByName("kinect"), X_WS, 1);
-    const DetectionResult result =
-        DetectObjects(CloudToWorld(scan.points_S, scan.width, scan.height, X_WS), scene.objects, {});
+    const DetectionResult result = DetectFrom(InContainer({truth}), DefaultSensorPose());
     const auto [found, error] = Nearest(result, truth);
     ASSERT_NE(found, nullptr) << truth.id << " not detected";
     EXPECT_FALSE(std::holds_alternative<Box>(found->shape)) << truth.id;
