@@ -14,13 +14,17 @@
 
 namespace pilesafe {
 
-Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor) {
+Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor, int passed) {
   Pose X_WS = DefaultSensorPose();
-  const SceneObject* front = nullptr;
+  std::vector<const SceneObject*> movable;
   for (const auto& o : pile.objects) {
-    if (!o.is_static && (front == nullptr || o.pose.p_WB.x() > front->pose.p_WB.x())) front = &o;
+    if (!o.is_static) movable.push_back(&o);
   }
-  if (front == nullptr) return X_WS;
+  if (movable.empty()) return X_WS;
+  // Nearest the open end (largest x) first; `passed` of them are behind the sensor's target.
+  std::stable_sort(movable.begin(), movable.end(),
+                   [](const SceneObject* a, const SceneObject* b) { return a->pose.p_WB.x() > b->pose.p_WB.x(); });
+  const SceneObject* front = movable[static_cast<size_t>(std::clamp<int>(passed, 0, movable.size() - 1))];
   // In view: the centre within 80 % of the half field of view's tangent, both ways.
   constexpr double kMargin = 0.8;
   const Eigen::Matrix3d R_SW = X_WS.q_WB.toRotationMatrix().transpose();
@@ -63,9 +67,16 @@ bool SimulatedCell::Has(const std::string& detected_id) const {
 SceneFile SimulatedCell::Detect() {
   if (options_.detector) {
     const RangeSensor kinect = SensorByName("kinect");
-    last_sensor_pose_ = options_.sensor_follows_pile ? FollowingSensorPose(scene_, kinect) : DefaultSensorPose();
-    last_scan_ = SimulateScan(scene_, kinect, last_sensor_pose_, rng_());
-    std::vector<CloudDetection> detected = options_.detector(*last_scan_, last_sensor_pose_);
+    // A following sensor that finds nothing in front of the nearest object (one the detector
+    // cannot make out, or one out of reach on the ground) advances past it to the next.
+    std::vector<CloudDetection> detected;
+    const int targets = options_.sensor_follows_pile ? std::max(remaining(), 1) : 1;
+    for (int passed = 0; passed < targets && detected.empty(); ++passed) {
+      last_sensor_pose_ =
+          options_.sensor_follows_pile ? FollowingSensorPose(scene_, kinect, passed) : DefaultSensorPose();
+      last_scan_ = SimulateScan(scene_, kinect, last_sensor_pose_, rng_());
+      detected = options_.detector(*last_scan_, last_sensor_pose_);
+    }
     // Name each detection after the true object most of its points lie on, most points first.
     std::vector<std::tuple<int, size_t, size_t>> pairs;  // (−points, detection, object)
     for (size_t d = 0; d < detected.size(); ++d) {
@@ -158,18 +169,30 @@ CellRemoval SimulatedCell::Remove(const std::string& detected_id) {
   for (int i : MovedObjects(scene_.objects, world, *index, options_.physics))
     removal.moved.push_back(scene_.objects[i].id);
   removal.settled = SettleDamped(world, options_.max_settle_seconds, options_.physics.physics);
-  // Below everything static (the ground's underside) is out of the cell.
+  // Below everything static (the ground's underside) is out of the cell. An object this
+  // removal moved whose centre no longer lies above the container's floor (class "floor") has
+  // left the container: rolled out of its open end, it is no longer in the pile either.
   double lowest = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::AlignedBox3d> floor;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
-    if (scene_.objects[i].is_static) lowest = std::min(lowest, world.bounding_box(i).min().z());
+    if (!scene_.objects[i].is_static) continue;
+    lowest = std::min(lowest, world.bounding_box(i).min().z());
+    if (ObjectClass(scene_.objects[i]) == "floor") floor = world.bounding_box(i);
   }
+  const auto above_floor = [&](const Eigen::Vector3d& p_W) {
+    return floor->min().x() <= p_W.x() && p_W.x() <= floor->max().x() && floor->min().y() <= p_W.y() &&
+           p_W.y() <= floor->max().y();
+  };
   std::vector<SceneObject> left;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     if (i == *index) continue;
     SceneObject object = scene_.objects[i];
     if (!object.is_static) {
       object.pose = world.pose(i);
-      if (world.bounding_box(i).max().z() < lowest) {
+      const bool moved = std::find(removal.moved.begin(), removal.moved.end(), object.id) != removal.moved.end();
+      const bool left_container =
+          moved && floor && above_floor(scene_.objects[i].pose.p_WB) && !above_floor(object.pose.p_WB);
+      if (world.bounding_box(i).max().z() < lowest || left_container) {
         removal.fell_out.push_back(object.id);
         continue;
       }

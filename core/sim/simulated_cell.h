@@ -55,8 +55,9 @@ struct CellRemoval {
   std::string removed;
   std::vector<std::string> moved;  ///< objects that moved or turned past the thresholds
   bool settled = true;             ///< the pile came to rest again within the bound
-  /// Moved objects that fell off the ground, out of the cell (an object rolling out of the
-  /// container's open end): they are no longer in the pile.
+  /// Moved objects that left the pile: fell off the ground, out of the cell, or left the
+  /// container (centre no longer above the scene's "floor"; an object rolling out of its open
+  /// end). They are no longer in the pile.
   std::vector<std::string> fell_out;
   /// With CellOptions::second_judge: what MuJoCo moves on the same removal, less what it
   /// moves with nothing removed.
@@ -112,8 +113,9 @@ class SimulatedCell {
 /// view (within 80 % of its half-angles' tangents), never further back than the default
 /// mounting. Without the step back, an object on the floor 1.5 m ahead lies below a Kinect's
 /// view from 1.6 m, and one beside a side wall outside it. The default mounting when the pile
-/// has no movable object.
-Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor);
+/// has no movable object. `passed` > 0: the sensor has advanced past that many of the nearest
+/// objects (a scan in front of them found nothing to take) and follows the next one.
+Pose FollowingSensorPose(const Scene& pile, const RangeSensor& sensor, int passed = 0);
 
 /// The movable object with the highest centroid (the "topmost" baseline policy), or
 /// std::nullopt when none is left.

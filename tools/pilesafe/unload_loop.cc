@@ -180,7 +180,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
       std::string physics =
           removal.moved.empty() ? "nothing moved" : fmt::format("moved [{}]", fmt::join(removal.moved, ", "));
       if (!removal.fell_out.empty())
-        physics += fmt::format(", out of the cell [{}]", fmt::join(removal.fell_out, ", "));
+        physics += fmt::format(", out of the pile [{}]", fmt::join(removal.fell_out, ", "));
       fmt::print("  step {:3}  scan {:3}  remove {:<6} expected cost {:<4} physics: {}  latency {:.1f} ms\n", step,
                  scan, choice, ranked != decision->ranking.end() ? fmt::format("{:g}", ranked->expected_cost) : "-",
                  physics, decision->latency_ms);
@@ -216,7 +216,7 @@ nlohmann::ordered_json RunUnloadLoop(SimulatedCell& cell, const Decider& decide,
         "{}: removed {} of {} objects; {} removals moved something, {} objects disturbed in all; {}{}"
         "{} p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms{}\n",
         options.policy, removed, initial, disturbing_steps, disturbed,
-        fell_out > 0 ? fmt::format("{} fell out of the cell; ", fell_out) : std::string(),
+        fell_out > 0 ? fmt::format("{} fell out of the pile; ", fell_out) : std::string(),
         missed > 0 ? fmt::format("{} picks found nothing; ", missed) : std::string(), options.latency_name,
         percentile(0.5), percentile(0.99), latencies.empty() ? 0.0 : latencies.back(),
         stopped.empty() ? std::string() : fmt::format("; {}", stopped));

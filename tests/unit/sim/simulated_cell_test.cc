@@ -154,6 +154,83 @@ TEST(SimulatedCellTest, TheFollowingSensorSeesALyingObjectAnywhereOnTheFloor) {
   }
 }
 
+// A detector that cannot make out the nearest object finds nothing in front of it. The
+// following sensor then advances past it to the next object, whose detection the cell hands on.
+TEST(SimulatedCellTest, TheFollowingSensorAdvancesPastAnObjectItCannotDetect) {
+  Scene pile;
+  pile.objects = Container::Walls();
+  const auto box = [](const std::string& id, double x) {
+    SceneObject o;
+    o.id = id;
+    o.shape = Box{{0.4, 0.4, 0.4}};
+    o.pose.p_WB = {x, 0.0, 0.2};
+    return o;
+  };
+  pile.objects.push_back(box("near", -0.5));  // 1.5 m in front of it, the far box is out of range
+  pile.objects.push_back(box("far", -4.0));
+  const int far = static_cast<int>(pile.objects.size()) - 1;
+  CellOptions options;
+  int scans = 0;
+  options.detector = [&](const RangeScan& scan, const Pose&) {
+    ++scans;
+    CloudDetection d{.object = pile.objects.back()};
+    for (size_t ray = 0; ray < scan.object.size(); ++ray) {
+      if (scan.object[ray] == far) d.rays.push_back(static_cast<int>(ray));
+    }
+    return d.rays.size() >= 100 ? std::vector<CloudDetection>{d} : std::vector<CloudDetection>{};
+  };
+  SimulatedCell cell(pile, options);
+  const SceneFile detection = cell.Detect();
+  EXPECT_EQ(scans, 2);
+  EXPECT_TRUE(detection.scene.FindObject("far"));
+  EXPECT_NEAR(cell.last_sensor_pose().p_WB.x(), FollowingSensorPose(pile, SensorByName("kinect"), 1).p_WB.x(), 1e-12);
+  EXPECT_LT(cell.last_sensor_pose().p_WB.x(), -0.5) << "past the near box";
+
+  options.sensor_follows_pile = false;
+  scans = 0;
+  SimulatedCell fixed(pile, options);
+  EXPECT_FALSE(fixed.Detect().scene.FindObject("far")) << "from the default mounting it is out of range";
+  EXPECT_EQ(scans, 1);
+}
+
+// A cylinder held on a ramp by a chock rolls out of the container's open end once the chock is
+// taken, and a kerb stops it on the ground. It has left the pile: the loop does not wait for a
+// sensor to find it there.
+TEST(SimulatedCellTest, AnObjectThatRollsOutOfTheContainerLeavesThePile) {
+  Scene pile;
+  pile.objects = Container::Walls();
+  SceneObject ramp;
+  ramp.id = "ramp";
+  ramp.is_static = true;
+  ramp.shape = Box{{1.0, 1.0, 0.05}};
+  ramp.pose.p_WB = {-0.8, 0.0, 0.15};
+  ramp.pose.q_WB = Eigen::AngleAxisd(15 * M_PI / 180, Eigen::Vector3d::UnitY());  // down towards +x
+  SceneObject cylinder;
+  cylinder.id = "C";
+  cylinder.shape = Cylinder{0.1, 0.5};
+  cylinder.pose.q_WB = ramp.pose.q_WB * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());  // lying along y
+  cylinder.pose.p_WB = ramp.pose.ToIsometry() * Eigen::Vector3d(0.1, 0.0, 0.025 + 0.1);
+  SceneObject chock;
+  chock.id = "chock";
+  chock.shape = Box{{0.1, 0.6, 0.1}};
+  chock.pose.q_WB = ramp.pose.q_WB;
+  chock.pose.p_WB = ramp.pose.ToIsometry() * Eigen::Vector3d(0.25, 0.0, 0.025 + 0.05);
+  SceneObject kerb;  // stops it on the ground, in front of the open end
+  kerb.id = "kerb";
+  kerb.is_static = true;
+  kerb.shape = Box{{0.1, 2.5, 0.1}};
+  kerb.pose.p_WB = {1.0, 0.0, 0.05};
+  pile.objects.push_back(ramp);
+  pile.objects.push_back(kerb);
+  pile.objects.push_back(cylinder);
+  pile.objects.push_back(chock);
+  SimulatedCell cell(pile, {});
+  const CellRemoval removal = cell.Remove("chock");
+  EXPECT_EQ(removal.moved, std::vector<std::string>{"C"});
+  EXPECT_EQ(removal.fell_out, std::vector<std::string>{"C"});
+  EXPECT_EQ(cell.remaining(), 0);
+}
+
 TEST(SimulatedCellTest, OnlyMovableObjectsOfThePileCanBeRemoved) {
   SimulatedCell cell(Stack(), {});
   EXPECT_THROW(cell.Remove("floor"), InputError);
