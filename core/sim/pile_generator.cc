@@ -228,13 +228,20 @@ std::variant<SceneFile, std::string> TryPile(const PileOptions& options, std::ui
       [](const SceneObject& a, const SceneObject& b) { return std::stoi(a.id.substr(1)) < std::stoi(b.id.substr(1)); });
   // Sleeping bodies and loose speeds can hide a pile that is not at rest. With every body
   // awake and the oracle's physics, as the oracle and the simulated cell run it, nothing may
-  // move in 2 s. When something does, the check's own end poses are checked again, from
-  // rest: a body in a slow fall goes on falling, one caught mid-creep stops.
+  // move in 2 s, looked at every 10 ms: a barrel that rocks past the thresholds and back is
+  // not at rest, and at the end of the 2 s alone it can look so. When something moves, the
+  // check's own end poses are checked again, from rest: a body in a slow fall goes on falling,
+  // one caught mid-creep stops.
   const OracleOptions rest_check;
+  constexpr double kLook = 0.01;  // seconds between looks
   for (int round = 0;; ++round) {
     PhysicsWorld check(scene.objects, rest_check.physics);
-    check.Step(rest_check.seconds);
-    if (MovedObjects(scene.objects, check, -1, rest_check).empty()) break;
+    bool moved = false;
+    for (int look = 0; look < static_cast<int>(std::lround(rest_check.seconds / kLook)); ++look) {
+      check.Step(kLook);
+      moved = moved || !MovedObjects(scene.objects, check, -1, rest_check).empty();
+    }
+    if (!moved) break;
     if (round + 1 == kRestChecks) return "keeps moving with every body awake";
     for (size_t i = walls.size(); i < scene.objects.size(); ++i)
       scene.objects[i].pose = check.pose(static_cast<int>(i));

@@ -28,7 +28,7 @@ struct PileOptions {
   double contact_tolerance = kDefaultContactTolerance;  ///< ε; the settled pile must penetrate by less than ε/2
   /// A try is redone when objects still roll out of the open end or stand above the ceiling
   /// after 6 rounds of dropping them again, when its pile still moves with every body awake
-  /// (> 2 cm or 5° in 2 s with the oracle's physics) in 8 checks in a row, or when it
+  /// (> 2 cm or 5° at any moment of 2 s with the oracle's physics) in 8 checks in a row, or when it
   /// penetrates by ε/2 or more.
   int max_tries = 8;
   double max_settle_seconds = 30.0;  ///< per settling phase (simulated), damped after half

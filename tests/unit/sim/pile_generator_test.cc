@@ -8,7 +8,9 @@
 #include "core/common/input_error.h"
 #include "core/contact/contact.h"
 #include "core/io/scene_io.h"
+#include "core/physics/physics_world.h"
 #include "core/scene/container.h"
+#include "core/sim/removal_oracle.h"
 
 namespace pilesafe {
 namespace {
@@ -68,6 +70,20 @@ TEST(PileGeneratorTest, PilesRestInsideTheContainerTouchingAndBarelyPenetrating)
         }
       }
     }
+  }
+}
+
+// At rest means at every moment: an object that rocks past the oracle's thresholds and back
+// must not pass the rest check because it is back when the check ends. The mixed pile of 20
+// of seed 5011 held such an object before the check looked every 10 ms.
+TEST(PileGeneratorTest, NothingMovesAtAnyMomentOfTheRestCheck) {
+  const SceneFile file = GeneratePile(Options("mix", 20, 5011));
+  const OracleOptions oracle;
+  PhysicsWorld world(file.scene.objects, oracle.physics);
+  for (int look = 1; look <= 200; ++look) {
+    world.Step(0.01);
+    const std::vector<int> moved = MovedObjects(file.scene.objects, world, -1, oracle);
+    ASSERT_TRUE(moved.empty()) << file.scene.objects[moved.front()].id << " has moved after " << look * 10 << " ms";
   }
 }
 
