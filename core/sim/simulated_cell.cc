@@ -166,32 +166,29 @@ CellRemoval SimulatedCell::Remove(const std::string& detected_id) {
   PhysicsWorld world(scene_.objects, options_.physics.physics);
   world.Remove(*index);
   world.Step(options_.physics.seconds);
-  for (int i : MovedObjects(scene_.objects, world, *index, options_.physics))
-    removal.moved.push_back(scene_.objects[i].id);
+  const std::vector<int> moved = MovedObjects(scene_.objects, world, *index, options_.physics);
+  for (int i : moved) removal.moved.push_back(scene_.objects[i].id);
   removal.settled = SettleDamped(world, options_.max_settle_seconds, options_.physics.physics);
   // Below everything static (the ground's underside) is out of the cell. An object this
   // removal moved whose centre no longer lies above the container's floor (class "floor") has
   // left the container: rolled out of its open end, it is no longer in the pile either.
   double lowest = std::numeric_limits<double>::infinity();
-  std::optional<Eigen::AlignedBox3d> floor;
+  std::optional<Eigen::AlignedBox2d> floor_xy;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     if (!scene_.objects[i].is_static) continue;
-    lowest = std::min(lowest, world.bounding_box(i).min().z());
-    if (ObjectClass(scene_.objects[i]) == "floor") floor = world.bounding_box(i);
+    const Eigen::AlignedBox3d box = world.bounding_box(i);
+    lowest = std::min(lowest, box.min().z());
+    if (ObjectClass(scene_.objects[i]) == "floor") floor_xy.emplace(box.min().head<2>(), box.max().head<2>());
   }
-  const auto above_floor = [&](const Eigen::Vector3d& p_W) {
-    return floor->min().x() <= p_W.x() && p_W.x() <= floor->max().x() && floor->min().y() <= p_W.y() &&
-           p_W.y() <= floor->max().y();
-  };
+  const auto above_floor = [&](const Eigen::Vector3d& p_W) { return floor_xy->contains(p_W.head<2>()); };
   std::vector<SceneObject> left;
   for (int i = 0; i < static_cast<int>(scene_.objects.size()); ++i) {
     if (i == *index) continue;
     SceneObject object = scene_.objects[i];
     if (!object.is_static) {
       object.pose = world.pose(i);
-      const bool moved = std::find(removal.moved.begin(), removal.moved.end(), object.id) != removal.moved.end();
-      const bool left_container =
-          moved && floor && above_floor(scene_.objects[i].pose.p_WB) && !above_floor(object.pose.p_WB);
+      const bool left_container = floor_xy && std::find(moved.begin(), moved.end(), i) != moved.end() &&
+                                  above_floor(scene_.objects[i].pose.p_WB) && !above_floor(object.pose.p_WB);
       if (world.bounding_box(i).max().z() < lowest || left_container) {
         removal.fell_out.push_back(object.id);
         continue;
